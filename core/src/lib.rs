@@ -1,0 +1,57 @@
+//! # inloop-core
+//!
+//! The numbers behind Chapter 25, "Learning in the Loop": the calibration instrument
+//! (PIT, ECE, scoring), the beam and likelihood-field sensor models, EM and temperature
+//! fitting, ray casting in the Apartment, particle weighting, ESS and soft resampling,
+//! MCL, the differentiable Kalman filter `DiffKf1d`, the learned beam model's forward
+//! pass, and the clinic benchmark itself.
+//!
+//! ## The determinism contract
+//!
+//! Given the same inputs and seed, every function here returns the same bits on
+//! native x86_64 and on wasm32:
+//! - all randomness comes from [`Rng`] (xoshiro256++ seeded by splitmix64), a fixed
+//!   integer algorithm, threaded explicitly through every call that draws;
+//! - every transcendental function (`exp`, `log`, `erf`, `tanh`, ...) is `libm`'s, never
+//!   a platform intrinsic; the crate is `no_std`, so `f64::exp` and friends are not
+//!   even reachable;
+//! - reductions run in a fixed order (no hashing, no threads).
+//!
+//! ## The no-panic contract
+//!
+//! A function that takes data a user supplies validates it and returns
+//! [`Result`] with an [`Error`] naming the input at fault.
+
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+extern crate alloc;
+#[cfg(test)]
+extern crate std;
+
+pub mod error;
+pub mod rng;
+
+pub mod beam;
+pub mod calib;
+pub mod em;
+pub mod temperature;
+
+pub mod diff_kf;
+pub mod mlp;
+pub mod particles;
+pub mod tempering;
+
+pub mod world;
+
+pub use beam::*;
+pub use calib::*;
+pub use diff_kf::*;
+pub use em::*;
+pub use error::{Error, Result};
+pub use mlp::*;
+pub use particles::*;
+pub use rng::Rng;
+pub use temperature::*;
+pub use tempering::*;
