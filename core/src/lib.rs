@@ -44,6 +44,12 @@ pub mod particles;
 pub mod tempering;
 
 pub mod world;
+pub mod mcl;
+pub mod sensor;
+pub mod weights;
+
+pub mod clinic;
+pub mod json;
 
 pub use beam::*;
 pub use calib::*;
@@ -55,3 +61,6 @@ pub use particles::*;
 pub use rng::Rng;
 pub use temperature::*;
 pub use tempering::*;
+pub use mcl::*;
+pub use sensor::*;
+pub use clinic::*;
