@@ -1,1 +1,221 @@
-//! (being written)
+//! Effective sample size from log-weights, and the ESS lemma of F3.
+//!
+//! A particle filter weights particle `i` by `w_i ∝ exp(kappa * l_i)`, with `l_i` its
+//! log-likelihood. The effective sample size `(sum w)^2 / sum w^2` says how many
+//! equally weighted particles the cloud is worth. F3 Step 4 shows that for Gaussian
+//! log-likelihoods of spread `s` the surviving fraction is about `exp(-kappa^2 s^2)`:
+//! the mean cancels, and tempering enters squared inside an exponential.
+//!
+//! Everything here works from log-weights. A 1000-beam scan easily has log-likelihoods
+//! near -5000, whose exponentials are exactly zero in f64; subtracting the largest
+//! log-weight first makes the biggest weight exactly 1 and loses nothing, because ESS
+//! and normalized weights are invariant to a common factor.
+//!
+//! A log-weight of `-inf` is accepted and means a weight of exactly zero (a likelihood
+//! that vanished). NaN and `+inf` are rejected, and at least one log-weight must be
+//! finite.
+
+use alloc::vec::Vec;
+
+use crate::error::{Error, Result};
+
+/// Checks a log-weight slice (F3) and returns its largest finite element.
+fn max_log_weight(log_w: &[f64]) -> Result<f64> {
+    if log_w.is_empty() {
+        return Err(Error::Empty { what: "log_w" });
+    }
+    let mut max = f64::NEG_INFINITY;
+    for &l in log_w {
+        if l.is_nan() || l == f64::INFINITY {
+            return Err(Error::NonFinite { what: "log_w" });
+        }
+        if l > max {
+            max = l;
+        }
+    }
+    if max == f64::NEG_INFINITY {
+        return Err(Error::Invalid {
+            what: "log_w",
+            why: "every log-weight is -inf, so every weight is zero and there is nothing to normalize"
+                .into(),
+        });
+    }
+    Ok(max)
+}
+
+/// ESS = (sum w)^2 / sum w^2 computed from log-weights by max-subtraction: no underflow
+/// even for 1000-beam scans whose log-likelihoods are -5000 (F3, Step 3).
+///
+/// The shifted weights `exp(l_i - max)` lie in [0, 1] with at least one equal to 1, so
+/// both sums are at least 1 and the ratio is exact up to rounding. The result lies in
+/// [1, M].
+pub fn ess_from_log_weights(log_w: &[f64]) -> Result<f64> {
+    let max = max_log_weight(log_w)?;
+    let (mut sum_w, mut sum_w2) = (0.0, 0.0);
+    for &l in log_w {
+        let w = libm::exp(l - max);
+        sum_w += w;
+        sum_w2 += w * w;
+    }
+    Ok(sum_w * sum_w / sum_w2)
+}
+
+/// ESS / M: the fraction of the cloud still doing work after the update, in (0, 1]
+/// (F3, Step 3: the left-hand side of the lemma).
+pub fn ess_fraction_from_log_weights(log_w: &[f64]) -> Result<f64> {
+    Ok(ess_from_log_weights(log_w)? / log_w.len() as f64)
+}
+
+/// The normalized weights `w_i / sum w` from log-weights, by max-subtraction; they sum
+/// to 1 up to rounding (F3; the first line of `soft_resample`).
+pub fn normalized_weights_from_log(log_w: &[f64]) -> Result<Vec<f64>> {
+    let max = max_log_weight(log_w)?;
+    let mut weights: Vec<f64> = log_w.iter().map(|&l| libm::exp(l - max)).collect();
+    let total: f64 = weights.iter().sum();
+    for w in weights.iter_mut() {
+        *w /= total;
+    }
+    Ok(weights)
+}
+
+/// F3 Step 4: the predicted surviving fraction exp(-kappa^2 s^2).
+///
+/// `kappa` is the tempering exponent and `s` the spread of the per-particle
+/// log-likelihoods (see [`log_likelihood_spread`]). Non-finite inputs give NaN or 0.
+pub fn predicted_ess_fraction(kappa: f64, s: f64) -> f64 {
+    libm::exp(-(kappa * kappa) * (s * s))
+}
+
+/// s: sample standard deviation (n-1) of per-particle log-likelihoods within a cloud
+/// (the `s` of the notation table and of F3 Step 3).
+///
+/// Two passes (mean, then squared deviations) so that a cloud whose log-likelihoods are
+/// all near -5000 does not lose its spread to cancellation. Needs at least two finite
+/// values.
+pub fn log_likelihood_spread(log_lik: &[f64]) -> Result<f64> {
+    crate::error::check_all_finite("log_lik", log_lik)?;
+    if log_lik.len() < 2 {
+        return Err(Error::Invalid {
+            what: "log_lik",
+            why: "a spread needs at least two particles".into(),
+        });
+    }
+    let n = log_lik.len() as f64;
+    let mean = log_lik.iter().sum::<f64>() / n;
+    let sum_sq: f64 = log_lik.iter().map(|&l| (l - mean) * (l - mean)).sum();
+    Ok(libm::sqrt(sum_sq / (n - 1.0)))
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+    use crate::rng::Rng;
+
+    #[test]
+    fn ess_of_hand_made_weights() {
+        // Equal weights: ESS = M.
+        let ess = ess_from_log_weights(&[0.3; 4]).unwrap();
+        assert!((ess - 4.0).abs() < 1e-12);
+        // Weights (1, 1, 2): (4)^2 / (1 + 1 + 4) = 16/6.
+        let log_w = [0.0, 0.0, libm::log(2.0)];
+        assert!((ess_from_log_weights(&log_w).unwrap() - 16.0 / 6.0).abs() < 1e-12);
+        assert!((ess_fraction_from_log_weights(&log_w).unwrap() - 16.0 / 18.0).abs() < 1e-12);
+        let w = normalized_weights_from_log(&log_w).unwrap();
+        assert!((w[0] - 0.25).abs() < 1e-15 && (w[2] - 0.5).abs() < 1e-15);
+        // A zero weight (log -inf) counts as absent: ESS of (1, 0, 1) is 2.
+        let ess = ess_from_log_weights(&[0.0, f64::NEG_INFINITY, 0.0]).unwrap();
+        assert!((ess - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn ess_survives_log_likelihoods_near_minus_5000() {
+        // exp(-5000) is 0 in f64, so a naive ESS would be 0/0. Max-subtraction must give
+        // exactly what the same weights shifted to near 0 give.
+        let mut rng = Rng::seed_from_u64(11);
+        let shifted: Vec<f64> = (0..1000).map(|_| rng.gaussian(0.0, 3.0)).collect();
+        let deep: Vec<f64> = shifted.iter().map(|l| l - 5000.0).collect();
+        assert_eq!(libm::exp(deep[0]), 0.0);
+        let a = ess_from_log_weights(&shifted).unwrap();
+        let b = ess_from_log_weights(&deep).unwrap();
+        assert!(a.is_finite() && (1.0..=1000.0).contains(&a));
+        assert!((a - b).abs() <= 1e-9 * a, "{a} vs {b}");
+        let wa = normalized_weights_from_log(&shifted).unwrap();
+        let wb = normalized_weights_from_log(&deep).unwrap();
+        let total: f64 = wb.iter().sum();
+        assert!((total - 1.0).abs() < 1e-12);
+        for (x, y) in wa.iter().zip(&wb) {
+            assert!((x - y).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn bad_log_weights_are_rejected() {
+        assert_eq!(
+            ess_from_log_weights(&[]),
+            Err(Error::Empty { what: "log_w" })
+        );
+        assert_eq!(
+            ess_from_log_weights(&[0.0, f64::NAN]),
+            Err(Error::NonFinite { what: "log_w" })
+        );
+        assert!(ess_from_log_weights(&[f64::INFINITY]).is_err());
+        assert!(normalized_weights_from_log(&[f64::NEG_INFINITY; 3]).is_err());
+        assert!(log_likelihood_spread(&[1.0]).is_err());
+        assert!(log_likelihood_spread(&[1.0, f64::NAN]).is_err());
+    }
+
+    #[test]
+    fn spread_is_the_sample_standard_deviation() {
+        // (1, 2, 3, 4): mean 2.5, squared deviations sum to 5, s = sqrt(5/3).
+        let s = log_likelihood_spread(&[1.0, 2.0, 3.0, 4.0]).unwrap();
+        assert!((s - libm::sqrt(5.0 / 3.0)).abs() < 1e-15);
+        // Shift-invariant even at -5000 (cancellation would break a one-pass formula).
+        let s_deep = log_likelihood_spread(&[-4999.0, -4998.0, -4997.0, -4996.0]).unwrap();
+        assert!((s_deep - s).abs() < 1e-12);
+        // F3 Step 4 with s = 2: kappa = 1 leaves exp(-4) = 1.83% (as the chapter says);
+        // kappa = 2 leaves exp(-16) = 1.13e-7. The chapter prints 3e-5 for the latter,
+        // which does not follow from its own boxed formula (reported, not adopted).
+        assert!((predicted_ess_fraction(1.0, 2.0) - 0.018316).abs() < 1e-6);
+        assert!((predicted_ess_fraction(2.0, 2.0) - 1.1254e-7).abs() < 1e-11);
+    }
+
+    /// The ESS lemma (F3 Steps 3-4): for l ~ N(mu, s^2), ESS/M -> exp(-kappa^2 s^2).
+    ///
+    /// Choices, made before running: s = 0.5 nats, so kappa in [0.5, 2] spans
+    /// kappa*s in [0.25, 1] and predicted fractions from 0.94 down to 0.37. The
+    /// estimator's noise is set by the denominator, a mean of w^2 whose relative
+    /// variance is (exp(4 kappa^2 s^2) - 1)/M; at kappa*s = 1 that is 53.6/M, so with
+    /// M = 100000 one cloud has a relative standard error of about 2.3% (0.0086 in the
+    /// fraction). Averaging four independent clouds halves that to about 0.004, well
+    /// inside the chapter's 0.016 while a wrong formula (say exp(-kappa s) or
+    /// exp(-kappa^2 s^2 / 2)) misses by more than 0.1. A larger s (0.8, kappa*s = 1.6)
+    /// would make a single cloud's error about 0.04, too noisy to test 0.016.
+    /// The mean mu = -3000 also checks that it cancels and underflow does not bite.
+    #[test]
+    fn ess_lemma_matches_the_gaussian_prediction() {
+        let (m, s, mu, clouds) = (100_000usize, 0.5, -3000.0, 4usize);
+        let mut rng = Rng::seed_from_u64(2025);
+        let cloud_lik: Vec<Vec<f64>> = (0..clouds)
+            .map(|_| (0..m).map(|_| rng.gaussian(mu, s)).collect())
+            .collect();
+        for kappa in [0.5, 1.0, 1.5, 2.0] {
+            let mut mean_fraction = 0.0;
+            for lik in &cloud_lik {
+                let log_w: Vec<f64> = lik.iter().map(|l| kappa * l).collect();
+                mean_fraction += ess_fraction_from_log_weights(&log_w).unwrap();
+            }
+            mean_fraction /= clouds as f64;
+            let predicted = predicted_ess_fraction(kappa, s);
+            assert!(
+                (mean_fraction - predicted).abs() <= 0.016,
+                "kappa = {kappa}: ESS/M = {mean_fraction}, predicted {predicted}"
+            );
+        }
+        // The spread estimator recovers s from the same clouds.
+        let s_hat = log_likelihood_spread(&cloud_lik[0]).unwrap();
+        assert!((s_hat - s).abs() < 0.01);
+    }
+}
