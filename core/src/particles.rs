@@ -1,1 +1,372 @@
-//! (being written)
+//! Weighted particles, the low-variance resampler, and F6's soft resampling.
+//!
+//! Classical resampling is piecewise constant in the weights, so no gradient crosses
+//! it (F6, Step 1). Soft resampling draws from the mixture
+//! `q(i) = lambda w_i + (1 - lambda)/M` and keeps the importance ratio `w_i / q(i)` on
+//! each survivor, which keeps the estimator unbiased (Step 3) and lets a fraction
+//! `1 - lambda` of the gradient through in expectation (Step 4).
+//!
+//! Both resamplers walk the same comb (Thrun's Table 4.4): one uniform offset
+//! `r` and `M` teeth `r + m/M`. Here `r` is drawn from `(0, 1/M]` rather than
+//! `[0, 1/M)`, so that no tooth sits at 0 and a particle whose proposal mass is zero
+//! can never be picked; and the walk never passes the last particle with positive
+//! mass, so rounding in the running sum cannot push it past the end.
+
+use alloc::vec::Vec;
+
+use crate::error::{Error, Result};
+use crate::rng::Rng;
+
+/// One hypothesis of a particle filter: a state and its (unnormalized) importance
+/// weight (F6).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Particle<S> {
+    /// The hypothesized state.
+    pub state: S,
+    /// Its importance weight; non-negative and finite.
+    pub weight: f64,
+}
+
+/// Validates a weight vector and returns it normalized to sum 1 (F6, `soft_resample`
+/// line 1). Rejects an empty set, NaN or infinite weights, negative weights, and an
+/// all-zero set.
+fn normalized_weights(weights: impl Iterator<Item = f64>) -> Result<Vec<f64>> {
+    let mut w: Vec<f64> = Vec::new();
+    let mut total = 0.0;
+    for weight in weights {
+        if !weight.is_finite() {
+            return Err(Error::NonFinite {
+                what: "particle weights",
+            });
+        }
+        if weight < 0.0 {
+            return Err(Error::OutOfRange {
+                what: "particle weight",
+                value: weight,
+                min: 0.0,
+                max: f64::INFINITY,
+            });
+        }
+        total += weight;
+        w.push(weight);
+    }
+    if w.is_empty() {
+        return Err(Error::Empty { what: "particles" });
+    }
+    if total <= 0.0 {
+        return Err(Error::Invalid {
+            what: "particle weights",
+            why: "all weights are zero, so there is nothing to resample from".into(),
+        });
+    }
+    if !total.is_finite() {
+        return Err(Error::NonFinite {
+            what: "sum of particle weights",
+        });
+    }
+    for wi in w.iter_mut() {
+        *wi /= total;
+    }
+    Ok(w)
+}
+
+/// The comb of Thrun's Table 4.4 through the proposal `q` (which sums to 1 up to
+/// rounding): returns the `M = q.len()` selected indices, in increasing order.
+///
+/// `q` must be non-negative with at least one positive entry (callers guarantee it).
+fn comb_indices(q: &[f64], rng: &mut Rng) -> Vec<usize> {
+    let m = q.len();
+    let step = 1.0 / m as f64;
+    // The last index with positive mass: the walk stops there whatever rounding does.
+    let last = q.iter().rposition(|&qi| qi > 0.0).unwrap_or(0);
+    // r in (0, 1/M]: every tooth is strictly positive, so a zero-mass index at the
+    // start of the walk is always stepped over.
+    let r = (1.0 - rng.next_f64()) * step;
+    let mut picked = Vec::with_capacity(m);
+    let (mut i, mut c) = (0usize, q[0]);
+    for tooth in 0..m {
+        let u = r + tooth as f64 * step;
+        while u > c && i < last {
+            i += 1;
+            c += q[i];
+        }
+        picked.push(i);
+    }
+    picked
+}
+
+/// Thrun's Table 4.4 low-variance sampler; afterwards all weights are 1/M.
+///
+/// Each particle is copied either floor(M w_i) or ceil(M w_i) times (w normalized),
+/// which is why this sampler loses less diversity than multinomial draws.
+/// Errors: empty set, non-finite or negative weights, all weights zero.
+pub fn low_variance_resample<S: Clone>(
+    particles: &mut Vec<Particle<S>>,
+    rng: &mut Rng,
+) -> Result<()> {
+    let w = normalized_weights(particles.iter().map(|p| p.weight))?;
+    let uniform = 1.0 / w.len() as f64;
+    let survivors: Vec<Particle<S>> = comb_indices(&w, rng)
+        .into_iter()
+        .map(|i| Particle {
+            state: particles[i].state.clone(),
+            weight: uniform,
+        })
+        .collect();
+    *particles = survivors;
+    Ok(())
+}
+
+/// F6: draw by the comb through q(i) = lambda w_i + (1-lambda)/M, give each survivor
+/// w_i/q(i) (state and weight gathered from the same index), return the mean
+/// transmission mean over survivors of ((1-lambda)/M)/q(i).
+///
+/// Here `w` is the normalized weight, so the survivors' weights average 1 in
+/// expectation and `(1/M) sum_j w'_j f(x_j)` is an unbiased estimate of the
+/// pre-resampling `sum_i w_i f(x_i)` (F6, Step 3). The returned transmission is the
+/// mean of `d log w' / d log w` over survivors, whose expectation is `1 - lambda`
+/// (F6, Step 4). `lambda = 1` is the classical sampler with importance weights of 1;
+/// `lambda = 0` keeps every particle once with weight `M w_i`.
+/// Errors: lambda outside [0, 1] or non-finite; empty set; non-finite or negative
+/// weights; all weights zero.
+pub fn soft_resample<S: Clone>(
+    particles: &mut Vec<Particle<S>>,
+    lambda: f64,
+    rng: &mut Rng,
+) -> Result<f64> {
+    crate::error::check_range("lambda", lambda, 0.0, 1.0)?;
+    let w = normalized_weights(particles.iter().map(|p| p.weight))?;
+    let m = w.len();
+    // F6 Step 3: the defensive mixture of the weights and the uniform.
+    let floor = (1.0 - lambda) / m as f64;
+    let q: Vec<f64> = w.iter().map(|&wi| lambda * wi + floor).collect();
+
+    let mut transmission = 0.0;
+    let survivors: Vec<Particle<S>> = comb_indices(&q, rng)
+        .into_iter()
+        .map(|i| {
+            // q(i) > 0 here: the comb never stops on a zero-mass index.
+            transmission += floor / q[i];
+            Particle {
+                state: particles[i].state.clone(),
+                weight: w[i] / q[i],
+            }
+        })
+        .collect();
+    *particles = survivors;
+    Ok(transmission / m as f64)
+}
+
+/// The self-normalized weighted mean `sum w_i v_i / sum w_i` (a small helper for
+/// filter estimates, F6). Errors: empty or mismatched inputs, non-finite values,
+/// negative weights, all weights zero.
+pub fn weighted_mean(values: &[f64], weights: &[f64]) -> Result<f64> {
+    crate::error::check_all_finite("values", values)?;
+    if weights.len() != values.len() {
+        return Err(Error::Shape {
+            what: "weights",
+            expected: values.len(),
+            found: weights.len(),
+        });
+    }
+    let w = normalized_weights(weights.iter().copied())?;
+    Ok(w.iter().zip(values).map(|(wi, vi)| wi * vi).sum())
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+    use alloc::vec;
+
+    /// A deliberately skewed cloud: states x_i = i, weights growing like i^4 plus two
+    /// exact zeros, so most of the mass sits on a few particles at the top.
+    fn skewed_cloud() -> Vec<Particle<f64>> {
+        (0..40)
+            .map(|i| {
+                let x = i as f64;
+                let weight = if i == 0 || i == 17 {
+                    0.0
+                } else {
+                    (x / 39.0).powi(4)
+                };
+                Particle { state: x, weight }
+            })
+            .collect()
+    }
+
+    /// A test function that is not linear in the state, so that gathering the state and
+    /// the weight from different indices would show.
+    fn f(x: f64) -> f64 {
+        libm::sin(0.3 * x) + 0.05 * x * x
+    }
+
+    fn target(cloud: &[Particle<f64>]) -> f64 {
+        let total: f64 = cloud.iter().map(|p| p.weight).sum();
+        cloud.iter().map(|p| p.weight / total * f(p.state)).sum()
+    }
+
+    fn mean_and_standard_error(samples: &[f64]) -> (f64, f64) {
+        let n = samples.len() as f64;
+        let mean = samples.iter().sum::<f64>() / n;
+        let var = samples.iter().map(|s| (s - mean) * (s - mean)).sum::<f64>() / (n - 1.0);
+        (mean, libm::sqrt(var / n))
+    }
+
+    #[test]
+    fn low_variance_copies_each_particle_floor_or_ceil_of_m_w() {
+        let cloud = skewed_cloud();
+        let total: f64 = cloud.iter().map(|p| p.weight).sum();
+        let m = cloud.len() as f64;
+        let mut rng = Rng::seed_from_u64(5);
+        for _ in 0..200 {
+            let mut out = cloud.clone();
+            low_variance_resample(&mut out, &mut rng).unwrap();
+            assert_eq!(out.len(), cloud.len());
+            for p in &cloud {
+                let copies = out.iter().filter(|q| q.state == p.state).count() as f64;
+                let expected = m * p.weight / total;
+                assert!(
+                    copies >= libm::floor(expected) - 1e-9 && copies <= libm::ceil(expected) + 1e-9,
+                    "state {}: {copies} copies, M w = {expected}",
+                    p.state
+                );
+            }
+            assert!(out.iter().all(|q| (q.weight - 1.0 / m).abs() < 1e-15));
+        }
+    }
+
+    #[test]
+    fn the_comb_never_picks_a_zero_weight_or_runs_past_the_end() {
+        // Mass only on the first particle, then only on the last: either way every
+        // survivor must be that particle, including at the comb's floating-point end.
+        let mut rng = Rng::seed_from_u64(9);
+        for hot in [0usize, 6] {
+            for _ in 0..500 {
+                let mut cloud: Vec<Particle<usize>> = (0..7)
+                    .map(|i| Particle {
+                        state: i,
+                        weight: if i == hot { 0.3 } else { 0.0 },
+                    })
+                    .collect();
+                low_variance_resample(&mut cloud, &mut rng).unwrap();
+                assert!(cloud.iter().all(|p| p.state == hot));
+                let mut cloud: Vec<Particle<usize>> = (0..7)
+                    .map(|i| Particle {
+                        state: i,
+                        weight: if i == hot { 0.3 } else { 0.0 },
+                    })
+                    .collect();
+                let t = soft_resample(&mut cloud, 1.0, &mut rng).unwrap();
+                assert!(cloud.iter().all(|p| p.state == hot && p.weight.is_finite()));
+                assert_eq!(t, 0.0);
+            }
+        }
+    }
+
+    /// F6 Step 3: E[(1/M) sum_j w'_j f(x_j)] = sum_i w_i f(x_i) with w normalized. The
+    /// division is by M, not by sum w': that is the estimator whose expectation is the
+    /// identity in Step 3; the self-normalized ratio is only consistent. The comb is
+    /// stratified, so its single-draw variance is not the multinomial one: the standard
+    /// error is estimated from the repetitions.
+    #[test]
+    fn soft_resample_is_unbiased_for_every_lambda() {
+        let cloud = skewed_cloud();
+        let truth = target(&cloud);
+        let m = cloud.len() as f64;
+        let mut rng = Rng::seed_from_u64(77);
+        for lambda in [0.25, 0.5, 0.75, 1.0] {
+            let estimates: Vec<f64> = (0..4000)
+                .map(|_| {
+                    let mut out = cloud.clone();
+                    soft_resample(&mut out, lambda, &mut rng).unwrap();
+                    out.iter().map(|p| p.weight * f(p.state)).sum::<f64>() / m
+                })
+                .collect();
+            let (mean, se) = mean_and_standard_error(&estimates);
+            assert!(
+                se > 0.0,
+                "lambda = {lambda}: the estimator should be random"
+            );
+            assert!(
+                (mean - truth).abs() <= 3.0 * se,
+                "lambda = {lambda}: mean {mean}, truth {truth}, se {se}"
+            );
+        }
+        // lambda = 0: q is uniform, the comb keeps every particle once, w' = M w, and the
+        // estimator equals the pre-resampling value in every single draw.
+        let mut out = cloud.clone();
+        let t = soft_resample(&mut out, 0.0, &mut rng).unwrap();
+        let estimate = out.iter().map(|p| p.weight * f(p.state)).sum::<f64>() / m;
+        assert!((estimate - truth).abs() < 1e-12);
+        assert!((t - 1.0).abs() < 1e-15);
+    }
+
+    /// F6 Step 4: the mean transmission of d log w'/d log w is 1 - lambda in expectation,
+    /// whatever the weights.
+    #[test]
+    fn soft_resample_transmits_one_minus_lambda() {
+        let cloud = skewed_cloud();
+        let mut rng = Rng::seed_from_u64(31);
+        for lambda in [0.0, 0.25, 0.5, 0.75, 1.0] {
+            let draws: Vec<f64> = (0..4000)
+                .map(|_| {
+                    let mut out = cloud.clone();
+                    soft_resample(&mut out, lambda, &mut rng).unwrap()
+                })
+                .collect();
+            let (mean, se) = mean_and_standard_error(&draws);
+            let expected = 1.0 - lambda;
+            // At lambda = 0 and 1 the transmission is exactly 1 and 0 in every draw.
+            assert!(
+                (mean - expected).abs() <= 3.0 * se + 1e-12,
+                "lambda = {lambda}: mean transmission {mean}, expected {expected}, se {se}"
+            );
+        }
+    }
+
+    #[test]
+    fn bad_inputs_are_errors() {
+        let mut rng = Rng::seed_from_u64(1);
+        let mut empty: Vec<Particle<f64>> = Vec::new();
+        assert_eq!(
+            low_variance_resample(&mut empty, &mut rng),
+            Err(Error::Empty { what: "particles" })
+        );
+        let mut cloud = skewed_cloud();
+        for lambda in [-0.1, 1.5, f64::NAN] {
+            assert!(soft_resample(&mut cloud, lambda, &mut rng).is_err());
+        }
+        let mut zeros = vec![
+            Particle {
+                state: 0.0,
+                weight: 0.0
+            };
+            3
+        ];
+        assert!(soft_resample(&mut zeros, 0.5, &mut rng).is_err());
+        let mut negative = vec![
+            Particle {
+                state: 0.0,
+                weight: 1.0,
+            },
+            Particle {
+                state: 1.0,
+                weight: -1.0,
+            },
+        ];
+        assert!(low_variance_resample(&mut negative, &mut rng).is_err());
+        let mut nan = vec![Particle {
+            state: 0.0,
+            weight: f64::NAN,
+        }];
+        assert!(soft_resample(&mut nan, 0.5, &mut rng).is_err());
+        // A failed call leaves the set untouched.
+        assert_eq!(cloud, skewed_cloud());
+        assert_eq!(weighted_mean(&[1.0, 3.0], &[1.0, 3.0]), Ok(2.5));
+        assert!(weighted_mean(&[1.0, 3.0], &[1.0]).is_err());
+        assert!(weighted_mean(&[1.0], &[0.0]).is_err());
+    }
+}
