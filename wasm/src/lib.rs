@@ -1,1 +1,24 @@
-//! (being written)
+//! # inloop-wasm
+//!
+//! The browser side of Chapter 25: wasm-bindgen handles over `inloop-core` for the
+//! three widgets (the Differentiable Filter Trainer, the Tempering Lab and the
+//! Calibration Clinic), drawn with plotters on canvases.
+//!
+//! The crate does no mathematics of its own. Each widget is split in two:
+//! - a *view model* (`trainer`, ...): plain Rust state with numbers, which calls
+//!   core, validates every input and is unit-tested under Node on wasm32;
+//! - `draw`: takes a view model and a canvas and places pixels.
+//!
+//! `handles` holds the exported classes; every exported function returns
+//! `Result<_, JsError>` with a readable message, so one widget's bad input or
+//! failure is shown in that widget and the others keep running.
+
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod draw;
+pub mod error;
+pub mod handles;
+pub mod trainer;
+
+pub use handles::*;

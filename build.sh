@@ -1,0 +1,267 @@
+#!/usr/bin/env bash
+# inloop: build, serve and test the Chapter 25 engine and its web page.
+#
+#   ./build.sh serve [--port N]   install what is missing, build the wasm, serve web/ on 127.0.0.1
+#   ./build.sh build              install what is missing and build the wasm into web/pkg
+#   ./build.sh weights [ARGS...]  run the native trainer (inloop-train) with ARGS
+#   ./build.sh test               every check, in order, failing fast; ends with "N passed, N failed"
+#
+# Needs no standard input and may be run any number of times.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+cd "$ROOT"
+
+export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}"
+export PATH="$HOME/.cargo/bin:$PATH"
+export DEBIAN_FRONTEND=noninteractive
+
+CHROMIUM="${CHROMIUM:-/usr/bin/chromium}"
+WORK="$CARGO_TARGET_DIR/inloop-build"
+mkdir -p "$WORK"
+
+say() { printf '\n==> %s\n' "$*" >&2; }
+die() { printf '\nbuild.sh: %s\n' "$*" >&2; exit 1; }
+
+# ---------------------------------------------------------------- installs
+
+APT_UPDATED=0
+apt_install() {
+  command -v apt-get >/dev/null || die "apt-get not found; install $* by hand"
+  if [ "$APT_UPDATED" = 0 ]; then
+    apt-get update -qq </dev/null
+    APT_UPDATED=1
+  fi
+  apt-get install -y -qq "$@" </dev/null
+}
+
+# The wasm-bindgen version the CLI must match exactly: Cargo.lock's entry, or the
+# "=x.y.z" pin in wasm/Cargo.toml when the lock file does not list it yet.
+locked_wasm_bindgen() {
+  local v=""
+  [ -f Cargo.lock ] &&
+    v=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
+  [ -n "$v" ] || v=$(sed -n 's/^wasm-bindgen = "=\([0-9.]*\)".*/\1/p' wasm/Cargo.toml)
+  echo "$v"
+}
+
+ensure_rust_tools() {
+  command -v cargo >/dev/null || die "cargo not found: install Rust (rustup) first"
+  if ! rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
+    say "adding the wasm32-unknown-unknown target"
+    rustup target add wasm32-unknown-unknown </dev/null
+  fi
+  if ! command -v wasm-pack >/dev/null; then
+    say "installing wasm-pack (a few minutes, once)"
+    cargo install wasm-pack </dev/null
+  fi
+  local want have
+  want="$(locked_wasm_bindgen)"
+  [ -n "$want" ] || die "no wasm-bindgen entry in Cargo.lock"
+  have="$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)"
+  if [ "$have" != "$want" ]; then
+    say "installing wasm-bindgen-cli $want (found '${have:-none}'; a few minutes, once)"
+    cargo install wasm-bindgen-cli --version "$want" --force </dev/null
+  fi
+}
+
+ensure_node() {
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+    say "installing node and npm"
+    apt_install nodejs npm
+  fi
+}
+
+ensure_chromium() {
+  if [ ! -x "$CHROMIUM" ]; then
+    say "installing chromium"
+    apt_install chromium
+    [ -x "$CHROMIUM" ] || CHROMIUM="$(command -v chromium)"
+  fi
+}
+
+# ---------------------------------------------------------------- builds
+
+wasm_size() {
+  local wasm="web/pkg/inloop_wasm_bg.wasm"
+  [ -f "$wasm" ] || return 0
+  local raw gz
+  raw=$(wc -c <"$wasm")
+  gz=$(gzip -9 -c "$wasm" | wc -c)
+  awk -v raw="$raw" -v gz="$gz" 'BEGIN {
+    printf "wasm size: %d bytes raw (%.1f KB), %d bytes gzip (%.1f KB; target <= 150 KB)\n",
+      raw, raw / 1024, gz, gz / 1024 }'
+}
+
+build_web() {
+  ensure_rust_tools
+  say "building the wasm for the page (web/pkg)"
+  wasm-pack build wasm --target web --release --out-dir ../web/pkg --no-typescript </dev/null
+  rm -f web/pkg/.gitignore web/pkg/package.json web/pkg/README.md
+  wasm_size
+}
+
+build_node_pkg() {
+  ensure_rust_tools
+  wasm-pack build wasm --target nodejs --release --out-dir "$WORK/pkg-node" --no-typescript </dev/null
+}
+
+# ---------------------------------------------------------------- commands
+
+cmd_build() {
+  build_web
+}
+
+cmd_serve() {
+  local port=8000
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --port) port="${2:?--port needs a number}"; shift 2 ;;
+      --port=*) port="${1#--port=}"; shift ;;
+      *) die "serve: unknown argument '$1'" ;;
+    esac
+  done
+  [[ "$port" =~ ^[0-9]+$ ]] || die "serve: port must be a number, got '$port'"
+  command -v python3 >/dev/null || apt_install python3
+  build_web
+  say "serving web/ at http://127.0.0.1:$port/ (Ctrl-C stops)"
+  echo "http://127.0.0.1:$port/"
+  cd web
+  exec python3 -c '
+import http.server, sys
+class Handler(http.server.SimpleHTTPRequestHandler):
+    extensions_map = {**http.server.SimpleHTTPRequestHandler.extensions_map,
+                      ".wasm": "application/wasm", ".mjs": "text/javascript",
+                      ".js": "text/javascript", ".json": "application/json"}
+http.server.ThreadingHTTPServer(("127.0.0.1", int(sys.argv[1])), Handler).serve_forever()
+' "$port"
+}
+
+# ---- weights: filled in by the trainer's engineer ---------------------------
+cmd_weights() {
+  cargo run --release -p inloop-train -- "$@"
+}
+# -----------------------------------------------------------------------------
+
+# Test stages. Each runs with no standard input; the first failure stops the run.
+STAGES=()
+RESULTS=()
+
+stage_fmt() { cargo fmt --all --check; }
+stage_clippy() { cargo clippy --workspace --all-targets -- -D warnings; }
+stage_cargo_test() { cargo test --workspace --release; }
+
+# wasm-pack test, then insist that at least one test actually ran on wasm32.
+wasm_pack_test() {
+  local crate="$1" log="$WORK/wasm-test-$1.log"
+  wasm-pack test --node "$crate" 2>&1 | tee "$log"
+  local n
+  n=$(grep -Eo 'test result: ok\. [0-9]+ passed' "$log" | awk '{s += $4} END {print s + 0}')
+  if grep -Eq 'test result: FAILED' "$log"; then
+    echo "wasm-pack test --node $crate: a test failed" >&2
+    return 1
+  fi
+  if [ "$n" -eq 0 ]; then
+    echo "wasm-pack test --node $crate: no test executed on wasm32" >&2
+    return 1
+  fi
+  echo "wasm-pack test --node $crate: $n tests passed on wasm32"
+}
+stage_wasm_test_core() { wasm_pack_test core; }
+stage_wasm_test_wasm() { wasm_pack_test wasm; }
+
+# The clinic computed natively and in wasm32 must agree byte for byte.
+stage_determinism() {
+  cargo run --release -p inloop-core --example clinic -- --json >"$WORK/clinic-native.json"
+  build_node_pkg
+  node tests/browser/clinic_node.cjs "$WORK/pkg-node" >"$WORK/clinic-wasm.json"
+  [ -s "$WORK/clinic-native.json" ] || { echo "native clinic wrote nothing" >&2; return 1; }
+  if cmp -s "$WORK/clinic-native.json" "$WORK/clinic-wasm.json"; then
+    echo "native and wasm32 clinic JSON identical ($(wc -c <"$WORK/clinic-native.json") bytes)"
+  else
+    echo "native and wasm32 clinic JSON differ:" >&2
+    diff <(tr ',' '\n' <"$WORK/clinic-native.json") <(tr ',' '\n' <"$WORK/clinic-wasm.json") | head -40 >&2
+    return 1
+  fi
+}
+
+stage_browser() {
+  ensure_node
+  ensure_chromium
+  build_web
+  [ -s "$WORK/clinic-native.json" ] ||
+    cargo run --release -p inloop-core --example clinic -- --json >"$WORK/clinic-native.json"
+  (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error </dev/null)
+  CHROMIUM="$CHROMIUM" CLINIC_JSON="$WORK/clinic-native.json" node tests/browser/run.mjs
+}
+
+run_stage() {
+  local name="$1" fn="$2" start end
+  STAGES+=("$name")
+  say "stage: $name"
+  start=$(date +%s)
+  # A subshell outside any conditional, so `set -e` stays in force inside the stage.
+  set +e
+  (set -e; "$fn") </dev/null
+  local rc=$?
+  set -e
+  end=$(date +%s)
+  if [ "$rc" = 0 ]; then
+    RESULTS+=("passed $((end - start))s")
+  else
+    RESULTS+=("FAILED $((end - start))s")
+  fi
+  return "$rc"
+}
+
+print_table() {
+  local total=("fmt" "clippy" "cargo test" "wasm test core" "wasm test wasm" "determinism" "browser")
+  local passed=0 failed=0 i
+  printf '\n%-18s %s\n' "stage" "result"
+  printf '%-18s %s\n' "-----" "------"
+  for i in "${!total[@]}"; do
+    if [ "$i" -lt "${#RESULTS[@]}" ]; then
+      printf '%-18s %s\n' "${total[$i]}" "${RESULTS[$i]}"
+      case "${RESULTS[$i]}" in passed*) passed=$((passed + 1)) ;; *) failed=$((failed + 1)) ;; esac
+    else
+      printf '%-18s %s\n' "${total[$i]}" "not run"
+    fi
+  done
+  echo
+  echo "$passed passed, $failed failed"
+}
+
+cmd_test() {
+  export CI="${CI:-true}"
+  ensure_rust_tools
+  ensure_node
+  local ok=1
+  run_stage "fmt" stage_fmt &&
+    run_stage "clippy" stage_clippy &&
+    run_stage "cargo test" stage_cargo_test &&
+    run_stage "wasm test core" stage_wasm_test_core &&
+    run_stage "wasm test wasm" stage_wasm_test_wasm &&
+    run_stage "determinism" stage_determinism &&
+    run_stage "browser" stage_browser || ok=0
+  print_table
+  if [ "$ok" = 0 ]; then
+    echo "build.sh test: stage '${STAGES[-1]}' failed (see its output above)" >&2
+    exit 1
+  fi
+}
+
+usage() {
+  sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
+}
+
+cmd="${1:-}"
+[ $# -gt 0 ] && shift
+case "$cmd" in
+  serve) cmd_serve "$@" ;;
+  build) cmd_build "$@" ;;
+  weights) cmd_weights "$@" ;;
+  test) cmd_test "$@" ;;
+  -h | --help | help) usage ;;
+  *) usage >&2; exit 2 ;;
+esac

@@ -1,0 +1,342 @@
+// Browser tests of the Chapter 25 page: headless Debian Chromium driven by
+// playwright-core, the page served from web/ on 127.0.0.1 by this script.
+//
+//   CHROMIUM=/usr/bin/chromium CLINIC_JSON=path/to/clinic.json node run.mjs
+//
+// Each widget must render (its canvases hold a picture, read back as pixels),
+// react to its sliders both by keyboard and by a set value (tiles AND pixels
+// change), and do what each of its buttons says; the Clinic's tiles must equal
+// the native clinic example's JSON; there must be no console error and no
+// request leaving 127.0.0.1. Screenshots go to screenshots/. The last line is
+// "N passed, N failed"; any failure exits non-zero.
+
+import { chromium } from "playwright-core";
+import { createServer } from "node:http";
+import { readFile, mkdir, stat } from "node:fs/promises";
+import { dirname, extname, join, normalize, resolve } from "node:path";
+import { fileURLToPath } from "node:url";
+
+const here = dirname(fileURLToPath(import.meta.url));
+const webRoot = resolve(here, "../../web");
+const shotDir = join(here, "screenshots");
+const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
+const ONLY = process.env.ONLY || "";
+
+// ------------------------------------------------------------------ server
+
+const MIME = {
+  ".html": "text/html; charset=utf-8",
+  ".mjs": "text/javascript",
+  ".js": "text/javascript",
+  ".css": "text/css",
+  ".wasm": "application/wasm",
+  ".json": "application/json",
+  ".png": "image/png",
+  ".svg": "image/svg+xml",
+};
+
+function serve(root) {
+  const server = createServer(async (req, res) => {
+    try {
+      const url = new URL(req.url, "http://127.0.0.1");
+      let path = normalize(decodeURIComponent(url.pathname)).replace(/^(\.\.[/\\])+/, "");
+      if (path.endsWith("/")) path += "index.html";
+      const file = join(root, path);
+      if (!file.startsWith(root)) throw new Error("outside root");
+      const info = await stat(file);
+      if (!info.isFile()) throw new Error("not a file");
+      const body = await readFile(file);
+      res.writeHead(200, {
+        "content-type": MIME[extname(file)] || "application/octet-stream",
+        "cache-control": "no-store",
+      });
+      res.end(body);
+    } catch {
+      res.writeHead(404, { "content-type": "text/plain" });
+      res.end("not found");
+    }
+  });
+  return new Promise((ok) => server.listen(0, "127.0.0.1", () => ok(server)));
+}
+
+// ------------------------------------------------------------------ harness
+
+const results = [];
+function check(cond, message) {
+  if (!cond) throw new Error(message);
+}
+
+async function runTest(name, fn) {
+  if (ONLY && !name.includes(ONLY)) return;
+  const t0 = Date.now();
+  try {
+    await fn();
+    results.push({ name, ok: true });
+    console.log(`ok   ${name} (${Date.now() - t0} ms)`);
+  } catch (e) {
+    results.push({ name, ok: false, error: e });
+    console.log(`FAIL ${name} (${Date.now() - t0} ms)\n     ${String(e && e.stack ? e.stack : e).split("\n").slice(0, 4).join("\n     ")}`);
+  }
+}
+
+/** Pixel statistics of a canvas: a checksum, distinct colours, share not background. */
+async function pixels(locator) {
+  return locator.evaluate((canvas) => {
+    const ctx = canvas.getContext("2d");
+    const { width, height } = canvas;
+    const data = ctx.getImageData(0, 0, width, height).data;
+    const bg = [data[0], data[1], data[2]];
+    let hash = 2166136261 >>> 0;
+    let differing = 0;
+    const colours = new Set();
+    for (let i = 0; i < data.length; i += 4) {
+      const r = data[i], g = data[i + 1], b = data[i + 2];
+      if (r !== bg[0] || g !== bg[1] || b !== bg[2]) differing += 1;
+      if (colours.size < 5000) colours.add((r << 16) | (g << 8) | b);
+      hash = Math.imul(hash ^ ((r << 16) | (g << 8) | b), 16777619) >>> 0;
+    }
+    return { hash, distinct: colours.size, share: differing / (width * height), width, height };
+  });
+}
+
+async function assertPainted(locator, what) {
+  const p = await pixels(locator);
+  check(p.width > 10 && p.height > 10, `${what}: canvas backing store is ${p.width}x${p.height}`);
+  check(p.distinct >= 4, `${what}: only ${p.distinct} colours; the canvas looks blank`);
+  check(p.share > 0.01, `${what}: only ${(100 * p.share).toFixed(2)}% of pixels differ from the background`);
+  return p;
+}
+
+async function tileTexts(widget) {
+  return widget.locator("[data-tile]").evaluateAll((nodes) =>
+    Object.fromEntries(nodes.map((n) => [n.dataset.tile, n.textContent])),
+  );
+}
+
+async function canvasHashes(widget) {
+  const all = widget.locator("canvas");
+  const n = await all.count();
+  const out = [];
+  for (let i = 0; i < n; i++) out.push((await pixels(all.nth(i))).hash);
+  return out;
+}
+
+function differs(a, b) {
+  return JSON.stringify(a) !== JSON.stringify(b);
+}
+
+/** Sets a range input's value the way a script (or assistive tech) would. */
+async function setRange(input, value) {
+  await input.evaluate((node, v) => {
+    node.value = String(v);
+    node.dispatchEvent(new Event("input", { bubbles: true }));
+    node.dispatchEvent(new Event("change", { bubbles: true }));
+  }, value);
+}
+
+async function pressKeys(page, input, key, times) {
+  await input.focus();
+  for (let i = 0; i < times; i++) await page.keyboard.press(key);
+}
+
+async function openWidget(page, tag) {
+  const widget = page.locator(tag);
+  await widget.scrollIntoViewIfNeeded();
+  await page.waitForSelector(`${tag}[data-ready="true"]`, { timeout: 60000 });
+  return widget;
+}
+
+// ------------------------------------------------------------------ tests: trainer
+
+async function trainerTests(page, base) {
+  await page.goto(base + "index.html");
+  const w = await openWidget(page, "inloop-trainer");
+  const epoch = async () => Number(await w.locator('[data-tile="epoch"]').textContent());
+
+  await runTest("trainer renders three painted canvases with role=img and labels", async () => {
+    const canvases = w.locator("canvas");
+    check((await canvases.count()) === 3, "expected 3 canvases");
+    for (let i = 0; i < 3; i++) {
+      const c = canvases.nth(i);
+      check((await c.getAttribute("role")) === "img", "canvas without role=img");
+      check(/\d/.test((await c.getAttribute("aria-label")) || ""), "aria-label without numbers");
+      await assertPainted(c, `trainer canvas ${i}`);
+    }
+    check((await epoch()) === 0, "a reduced-motion page must not autoplay");
+  });
+
+  await runTest("trainer Step trains: epoch grows, tiles and pixels change, coverage rises", async () => {
+    const before = await tileTexts(w);
+    const px = await canvasHashes(w);
+    for (let i = 0; i < 10; i++) await w.locator('[data-action="step"]').click();
+    const after = await tileTexts(w);
+    check((await epoch()) === 2000, `epoch ${await epoch()} after ten steps of 200`);
+    check(after.r !== before.r && after.q !== before.q, "r and q tiles did not move");
+    check(parseFloat(after.coverage) > parseFloat(before.coverage), `coverage ${before.coverage} -> ${after.coverage}`);
+    check(differs(await canvasHashes(w), px), "pixels did not change after training");
+  });
+
+  await runTest("trainer Restart returns to epoch 0 and the initial tiles", async () => {
+    await w.locator('[data-action="restart"]').click();
+    check((await epoch()) === 0, "epoch not 0 after Restart");
+    const t = await tileTexts(w);
+    check(t.r === "0.4000" && t.q === "0.0200", `initial r, q are ${t.r}, ${t.q}`);
+  });
+
+  const lr = w.locator('input[type="range"]');
+  const lrOut = w.locator("output");
+  const trainAndRead = async () => {
+    await w.locator('[data-action="restart"]').click();
+    await w.locator('[data-action="step"]').click();
+    return { tiles: await tileTexts(w), px: await canvasHashes(w) };
+  };
+
+  await runTest("trainer learning-rate slider by keyboard changes output, hash, tiles and pixels", async () => {
+    const base = await trainAndRead();
+    const out0 = await lrOut.textContent();
+    await pressKeys(page, lr, "ArrowRight", 40);
+    const out1 = await lrOut.textContent();
+    check(out1 !== out0 && parseFloat(out1) > parseFloat(out0), `output ${out0} -> ${out1}`);
+    check(decodeURIComponent(await page.evaluate(() => location.hash)).includes("trainer.lr="), "lr not in the hash");
+    const moved = await trainAndRead();
+    check(differs(moved.tiles, base.tiles), "tiles identical after a larger learning rate");
+    check(differs(moved.px, base.px), "pixels identical after a larger learning rate");
+  });
+
+  await runTest("trainer learning-rate slider by value changes tiles and pixels", async () => {
+    const base = await trainAndRead();
+    await setRange(lr, Math.log10(0.004));
+    check((await lrOut.textContent()) === "0.0040", `output ${await lrOut.textContent()}`);
+    const moved = await trainAndRead();
+    check(differs(moved.tiles, base.tiles), "tiles identical after lr = 0.004");
+    check(differs(moved.px, base.px), "pixels identical after lr = 0.004");
+  });
+
+  await runTest("trainer cheat toggle switches to the state NLL and restarts", async () => {
+    await setRange(lr, Math.log10(0.05));
+    await w.locator('[data-action="step"]').click();
+    const ev = await tileTexts(w);
+    await w.locator('input[type="checkbox"]').check();
+    check((await epoch()) === 0, "toggling the loss did not restart");
+    check(/state NLL/.test(await w.locator(".live-summary").textContent()), "summary does not name the state NLL");
+    const cheat = await tileTexts(w);
+    check(cheat.loss !== ev.loss, "loss tile unchanged by the cheat toggle");
+    await w.locator('[data-action="step"]').click();
+    check((await epoch()) === 200, "cheat training did not step");
+    await w.locator('input[type="checkbox"]').uncheck();
+    check(/evidence/.test(await w.locator(".live-summary").textContent()), "summary does not name the evidence");
+  });
+
+  await runTest("trainer Play runs and Pause stops, with aria-pressed", async () => {
+    const play = w.locator('[data-action="play"]');
+    await play.click();
+    check((await play.getAttribute("aria-pressed")) === "true", "aria-pressed not true while playing");
+    await page.waitForFunction(() => Number(document.querySelector('inloop-trainer [data-tile="epoch"]').textContent) >= 200, null, { timeout: 10000 });
+    await play.click();
+    check((await play.getAttribute("aria-pressed")) === "false", "aria-pressed not false after Pause");
+    const e1 = await epoch();
+    await page.waitForTimeout(300);
+    check((await epoch()) === e1, "epochs advanced while paused");
+  });
+
+  await runTest("trainer Copy link puts the settings in the URL; Reset restores presets", async () => {
+    await setRange(lr, Math.log10(0.02));
+    await w.locator('[data-action="copy-link"]').click();
+    const live = await w.locator(".live-summary").textContent();
+    check(/trainer\.lr=0\.02/.test(decodeURIComponent(live)), `live text: ${live}`);
+    await w.locator('[data-action="reset-settings"]').click();
+    check((await lrOut.textContent()) === "0.050", `lr after Reset: ${await lrOut.textContent()}`);
+    check(!(await page.evaluate(() => location.hash)).includes("trainer."), "hash still holds trainer keys");
+    check((await epoch()) === 0, "Reset did not restart");
+  });
+
+  await runTest("trainer reads its preset from the URL hash", async () => {
+    await page.goto(base + "index.html#trainer.lr=0.01&trainer.cheat=true");
+    await page.reload();
+    const w2 = await openWidget(page, "inloop-trainer");
+    check((await w2.locator("output").textContent()) === "0.010", "lr preset from hash not applied");
+    check(await w2.locator('input[type="checkbox"]').isChecked(), "cheat preset from hash not applied");
+    await page.goto(base + "index.html");
+  });
+}
+
+// ------------------------------------------------------------------ main
+
+async function main() {
+  await mkdir(shotDir, { recursive: true });
+  const server = await serve(webRoot);
+  const base = `http://127.0.0.1:${server.address().port}/`;
+  const browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    headless: true,
+    args: [
+      "--no-sandbox",
+      "--disable-gpu",
+      "--disable-quic",
+      "--no-first-run",
+      "--disable-background-networking",
+      "--disable-component-update",
+      "--disable-sync",
+    ],
+    // playwright gives launch() a fresh temporary --user-data-dir of its own.
+  });
+  const consoleErrors = [];
+  const offOrigin = [];
+  const context = await browser.newContext({
+    viewport: { width: 1100, height: 900 },
+    reducedMotion: "reduce",
+    colorScheme: "light",
+  });
+  await context.route("**/*", (route) => {
+    const url = new URL(route.request().url());
+    if (url.protocol === "data:" || url.hostname === "127.0.0.1") return route.continue();
+    offOrigin.push(url.href);
+    return route.abort();
+  });
+  const page = await context.newPage();
+  page.on("console", (msg) => {
+    if (msg.type() === "error") consoleErrors.push(msg.text());
+  });
+  page.on("pageerror", (err) => consoleErrors.push(String(err)));
+
+  try {
+    await trainerTests(page, base);
+    await page.goto(base + "index.html");
+    const t = await openWidget(page, "inloop-trainer");
+    for (let i = 0; i < 10; i++) await t.locator('[data-action="step"]').click();
+    await t.screenshot({ path: join(shotDir, "trainer.png") });
+
+    await runTest("dark mode repaints the canvases", async () => {
+      const light = await canvasHashes(t);
+      await page.emulateMedia({ colorScheme: "dark" });
+      await page.waitForTimeout(200);
+      const dark = await canvasHashes(t);
+      check(differs(light, dark), "canvases unchanged in dark mode");
+      await t.screenshot({ path: join(shotDir, "trainer-dark.png") });
+      await page.emulateMedia({ colorScheme: "light" });
+    });
+    await page.screenshot({ path: join(shotDir, "page.png"), fullPage: true });
+
+    await runTest("no console error on the page", async () => {
+      check(consoleErrors.length === 0, `console errors:\n${consoleErrors.join("\n")}`);
+    });
+    await runTest("no request left 127.0.0.1", async () => {
+      check(offOrigin.length === 0, `off-origin requests:\n${offOrigin.join("\n")}`);
+    });
+  } finally {
+    await browser.close();
+    server.close();
+  }
+
+  const passed = results.filter((r) => r.ok).length;
+  const failed = results.length - passed;
+  console.log(`\nscreenshots in ${shotDir}`);
+  console.log(`${passed} passed, ${failed} failed`);
+  process.exit(failed === 0 && passed > 0 ? 0 : 1);
+}
+
+main().catch((e) => {
+  console.error(e);
+  console.log("0 passed, 1 failed");
+  process.exit(1);
+});

@@ -1,0 +1,348 @@
+//! Drawing: view model in, pixels out, with plotters on an HTML canvas.
+//!
+//! Nothing here computes a number the reader is asked to believe; it only places
+//! what a view model already holds. The page sizes each canvas's backing store by
+//! `devicePixelRatio` and passes that ratio here as `dpr`, so strokes and text are
+//! scaled to stay crisp on HiDPI screens.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use web_sys::HtmlCanvasElement;
+
+use crate::error::{WidgetError, WidgetResult};
+use crate::trainer::TrainerVm;
+
+/// Colours of one theme (light or dark, following `prefers-color-scheme`).
+#[derive(Debug, Clone, Copy)]
+pub struct Palette {
+    /// Canvas background.
+    pub bg: RGBColor,
+    /// Axes, labels, text.
+    pub fg: RGBColor,
+    /// Light grid lines.
+    pub grid: RGBColor,
+    /// Ground truth (gray, drawn dashed).
+    pub truth: RGBColor,
+    /// Raw measurements.
+    pub meas: RGBColor,
+    /// The filter mean and the main curve of a plot.
+    pub mean: RGBColor,
+    /// The 95% band (purple) and posterior quantities.
+    pub band: RGBColor,
+    /// A second curve (e.g. q beside r).
+    pub second: RGBColor,
+    /// Map walls.
+    pub wall: RGBColor,
+    /// Particles.
+    pub particle: RGBColor,
+    /// The robot's true pose.
+    pub robot: RGBColor,
+}
+
+/// The palette for a light (`dark = false`) or dark page.
+pub fn palette(dark: bool) -> Palette {
+    if dark {
+        Palette {
+            bg: RGBColor(24, 26, 31),
+            fg: RGBColor(222, 224, 230),
+            grid: RGBColor(60, 64, 72),
+            truth: RGBColor(200, 202, 208),
+            meas: RGBColor(95, 170, 220),
+            mean: RGBColor(245, 170, 70),
+            band: RGBColor(175, 130, 240),
+            second: RGBColor(90, 200, 140),
+            wall: RGBColor(205, 208, 215),
+            particle: RGBColor(240, 110, 110),
+            robot: RGBColor(90, 200, 140),
+        }
+    } else {
+        Palette {
+            bg: RGBColor(255, 255, 255),
+            fg: RGBColor(30, 32, 38),
+            grid: RGBColor(228, 230, 235),
+            truth: RGBColor(70, 70, 78),
+            meas: RGBColor(40, 120, 190),
+            mean: RGBColor(215, 110, 0),
+            band: RGBColor(120, 60, 200),
+            second: RGBColor(20, 140, 80),
+            wall: RGBColor(40, 42, 48),
+            particle: RGBColor(205, 40, 40),
+            robot: RGBColor(20, 140, 80),
+        }
+    }
+}
+
+/// Turns any plotters error into a readable widget error.
+pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> WidgetError {
+    WidgetError::new(format!("drawing failed: {e:?}"))
+}
+
+/// A drawing area over the whole canvas, cleared to the palette's background.
+pub(crate) fn area(
+    canvas: &HtmlCanvasElement,
+    pal: &Palette,
+) -> WidgetResult<DrawingArea<CanvasBackend, Shift>> {
+    if canvas.width() == 0 || canvas.height() == 0 {
+        return Err(WidgetError::new("canvas has zero size"));
+    }
+    let backend = CanvasBackend::with_canvas_object(canvas.clone())
+        .ok_or_else(|| WidgetError::new("canvas has no 2-D context"))?;
+    let root = backend.into_drawing_area();
+    root.fill(&pal.bg).map_err(plot_err)?;
+    Ok(root)
+}
+
+/// Scaled pixel size for the given CSS size.
+pub(crate) fn px(dpr: f64, css: f64) -> u32 {
+    (css * dpr).round().max(1.0) as u32
+}
+
+/// Font of the given CSS size.
+pub(crate) fn font(dpr: f64, css: f64) -> FontDesc<'static> {
+    FontDesc::new(FontFamily::SansSerif, css * dpr, FontStyle::Normal)
+}
+
+/// Range `[lo, hi]` padded by 5% (and widened when flat) so curves do not touch the frame.
+pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
+    let (lo, hi) = if lo.is_finite() && hi.is_finite() && lo <= hi {
+        (lo, hi)
+    } else {
+        (0.0, 1.0)
+    };
+    let span = if hi - lo > 1e-12 {
+        hi - lo
+    } else {
+        lo.abs().max(1.0)
+    };
+    (lo - 0.05 * span, hi + 0.05 * span)
+}
+
+/// How many of the log's first steps the series plot shows (the rest would be a smear).
+pub const TRAINER_VIEW_STEPS: usize = 240;
+
+/// The trainer's time-series plot: truth (gray dashed), measurements, filter mean, 95% band.
+pub fn trainer_series(
+    vm: &TrainerVm,
+    canvas: &HtmlCanvasElement,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let pal = palette(dark);
+    let root = area(canvas, &pal)?;
+    let log = vm.log();
+    let steps = vm.filtered();
+    let n = steps.len().min(TRAINER_VIEW_STEPS).min(log.x.len());
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for ((x, z), step) in log.x.iter().zip(&log.z).zip(steps).take(n) {
+        for v in [*x, *z, step.lo95, step.hi95] {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    let (lo, hi) = padded(lo, hi);
+    let mut chart = ChartBuilder::on(&root)
+        .margin(px(dpr, 8.0))
+        .x_label_area_size(px(dpr, 28.0))
+        .y_label_area_size(px(dpr, 40.0))
+        .caption("state x_t over time", font(dpr, 13.0).color(&pal.fg))
+        .build_cartesian_2d(0f64..n.max(2) as f64, lo..hi)
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(pal.grid)
+        .axis_style(pal.fg)
+        .label_style(font(dpr, 11.0).color(&pal.fg))
+        .x_desc("time step t")
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.1}"))
+        .draw()
+        .map_err(plot_err)?;
+
+    let mut band: Vec<(f64, f64)> = (0..n).map(|t| (t as f64, steps[t].hi95)).collect();
+    band.extend((0..n).rev().map(|t| (t as f64, steps[t].lo95)));
+    chart
+        .draw_series(std::iter::once(Polygon::new(band, pal.band.mix(0.28))))
+        .map_err(plot_err)?
+        .label("95% band")
+        .legend(move |(x, y)| {
+            Rectangle::new([(x, y - 5), (x + 14, y + 5)], pal.band.mix(0.4).filled())
+        });
+    chart
+        .draw_series(LineSeries::new(
+            (0..n).map(|t| (t as f64, steps[t].lo95)),
+            pal.band.stroke_width(px(dpr, 1.0)),
+        ))
+        .map_err(plot_err)?;
+    chart
+        .draw_series(LineSeries::new(
+            (0..n).map(|t| (t as f64, steps[t].hi95)),
+            pal.band.stroke_width(px(dpr, 1.0)),
+        ))
+        .map_err(plot_err)?;
+    let dot = px(dpr, 1.6);
+    chart
+        .draw_series((0..n).map(|t| Circle::new((t as f64, log.z[t]), dot, pal.meas.filled())))
+        .map_err(plot_err)?
+        .label("measurements z")
+        .legend(move |(x, y)| Circle::new((x + 7, y), 3, pal.meas.filled()));
+    chart
+        .draw_series(LineSeries::new(
+            (0..n).map(|t| (t as f64, steps[t].mean)),
+            pal.mean.stroke_width(px(dpr, 2.0)),
+        ))
+        .map_err(plot_err)?
+        .label("filter mean")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], pal.mean));
+    chart
+        .draw_series(DashedLineSeries::new(
+            (0..n).map(|t| (t as f64, log.x[t])),
+            px(dpr, 5.0),
+            px(dpr, 4.0),
+            pal.truth.stroke_width(px(dpr, 2.0)),
+        ))
+        .map_err(plot_err)?
+        .label("truth x (never seen by the evidence)")
+        .legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 14, y)], pal.truth.stroke_width(2))
+        });
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(pal.bg.mix(0.85))
+        .border_style(pal.grid)
+        .label_font(font(dpr, 11.0).color(&pal.fg))
+        .draw()
+        .map_err(plot_err)?;
+    root.present().map_err(plot_err)
+}
+
+/// The loss curve against epochs.
+pub fn trainer_loss(
+    vm: &TrainerVm,
+    canvas: &HtmlCanvasElement,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let pal = palette(dark);
+    let root = area(canvas, &pal)?;
+    let hist = vm.history();
+    let last = hist.last().map_or(1.0, |p| p.epoch.max(1.0));
+    let (lo, hi) = hist
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.loss), hi.max(p.loss))
+        });
+    let (lo, hi) = padded(lo, hi);
+    let title = if vm.config().cheat {
+        "state NLL per step (cheat: uses the truth)"
+    } else {
+        "evidence loss per step (nats)"
+    };
+    let mut chart = ChartBuilder::on(&root)
+        .margin(px(dpr, 8.0))
+        .x_label_area_size(px(dpr, 28.0))
+        .y_label_area_size(px(dpr, 48.0))
+        .caption(title, font(dpr, 13.0).color(&pal.fg))
+        .build_cartesian_2d(0f64..last, lo..hi)
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(pal.grid)
+        .axis_style(pal.fg)
+        .label_style(font(dpr, 11.0).color(&pal.fg))
+        .x_desc("epoch")
+        .x_labels(5)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.3}"))
+        .draw()
+        .map_err(plot_err)?;
+    chart
+        .draw_series(LineSeries::new(
+            hist.iter().map(|p| (p.epoch, p.loss)),
+            pal.mean.stroke_width(px(dpr, 2.0)),
+        ))
+        .map_err(plot_err)?;
+    root.present().map_err(plot_err)
+}
+
+/// r and q against epochs on a log axis, with the true values dashed.
+pub fn trainer_params(
+    vm: &TrainerVm,
+    canvas: &HtmlCanvasElement,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let pal = palette(dark);
+    let root = area(canvas, &pal)?;
+    let hist = vm.history();
+    let cfg = vm.config();
+    let last = hist.last().map_or(1.0, |p| p.epoch.max(1.0));
+    let mut lo = cfg.r0.min(cfg.q0).min(cfg.r_true).min(cfg.q_true);
+    let mut hi = cfg.r0.max(cfg.q0).max(cfg.r_true).max(cfg.q_true);
+    for p in hist {
+        lo = lo.min(p.r).min(p.q);
+        hi = hi.max(p.r).max(p.q);
+    }
+    let mut chart = ChartBuilder::on(&root)
+        .margin(px(dpr, 8.0))
+        .x_label_area_size(px(dpr, 28.0))
+        .y_label_area_size(px(dpr, 48.0))
+        .caption(
+            "r and q against truth (log scale)",
+            font(dpr, 13.0).color(&pal.fg),
+        )
+        .build_cartesian_2d(0f64..last, (lo * 0.7..hi * 1.4).log_scale())
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(pal.grid)
+        .axis_style(pal.fg)
+        .label_style(font(dpr, 11.0).color(&pal.fg))
+        .x_desc("epoch")
+        .x_labels(5)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.3}"))
+        .draw()
+        .map_err(plot_err)?;
+    for (truth, color) in [(cfg.r_true, pal.mean), (cfg.q_true, pal.band)] {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(0.0, truth), (last, truth)],
+                px(dpr, 6.0),
+                px(dpr, 4.0),
+                color.mix(0.7).stroke_width(px(dpr, 1.0)),
+            ))
+            .map_err(plot_err)?;
+    }
+    let start_r = std::iter::once((0.0, cfg.r0));
+    let start_q = std::iter::once((0.0, cfg.q0));
+    chart
+        .draw_series(LineSeries::new(
+            start_r.chain(hist.iter().map(|p| (p.epoch, p.r))),
+            pal.mean.stroke_width(px(dpr, 2.0)),
+        ))
+        .map_err(plot_err)?
+        .label("r (process noise)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], pal.mean));
+    chart
+        .draw_series(LineSeries::new(
+            start_q.chain(hist.iter().map(|p| (p.epoch, p.q))),
+            pal.band.stroke_width(px(dpr, 2.0)),
+        ))
+        .map_err(plot_err)?
+        .label("q (measurement noise)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], pal.band));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(pal.bg.mix(0.85))
+        .border_style(pal.grid)
+        .label_font(font(dpr, 11.0).color(&pal.fg))
+        .draw()
+        .map_err(plot_err)?;
+    root.present().map_err(plot_err)
+}

@@ -1,0 +1,113 @@
+//! The classes and functions JavaScript sees.
+//!
+//! Each handle owns one view model; methods validate, delegate, and convert a
+//! [`WidgetError`](crate::error::WidgetError) into a `JsError` carrying its message.
+
+use wasm_bindgen::prelude::*;
+use web_sys::HtmlCanvasElement;
+
+use crate::draw;
+use crate::error::{WidgetError, WidgetResult};
+use crate::trainer::{TrainerConfig, TrainerVm};
+
+fn js(e: WidgetError) -> JsError {
+    JsError::new(&e.0)
+}
+
+fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
+    value
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&format!("could not pass the result to JavaScript: {e}")))
+}
+
+fn from_js<T: serde::de::DeserializeOwned + Default>(value: JsValue) -> WidgetResult<T> {
+    if value.is_undefined() || value.is_null() {
+        return Ok(T::default());
+    }
+    serde_wasm_bindgen::from_value(value)
+        .map_err(|e| WidgetError::new(format!("invalid configuration: {e}")))
+}
+
+fn check_dpr(dpr: f64) -> WidgetResult<f64> {
+    if dpr.is_finite() && (0.25..=8.0).contains(&dpr) {
+        Ok(dpr)
+    } else {
+        Err(WidgetError::new(format!(
+            "devicePixelRatio = {dpr} is out of range; it must lie in [0.25, 8]"
+        )))
+    }
+}
+
+/// Installs the panic hook, so a bug (never bad input) is logged to the console
+/// with its message instead of an opaque `unreachable`.
+#[wasm_bindgen(start)]
+pub fn start() {
+    console_error_panic_hook::set_once();
+}
+
+/// The Differentiable Filter Trainer (the widget after `train_dkf`, F4-F5).
+#[wasm_bindgen]
+pub struct FilterTrainer {
+    vm: TrainerVm,
+}
+
+#[wasm_bindgen]
+impl FilterTrainer {
+    /// A trainer from a preset object (`{seed, steps, lr, cheat, ...}`; every
+    /// field optional, unknown fields rejected).
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<FilterTrainer, JsError> {
+        let config: TrainerConfig = from_js(config).map_err(js)?;
+        Ok(FilterTrainer {
+            vm: TrainerVm::new(config).map_err(js)?,
+        })
+    }
+
+    /// Runs `epochs` gradient epochs over the whole log.
+    pub fn step(&mut self, epochs: f64) -> Result<(), JsError> {
+        self.vm.step(epochs).map_err(js)
+    }
+
+    /// Back to epoch 0 and the initial (wrong) noises.
+    pub fn reset(&mut self) -> Result<(), JsError> {
+        self.vm.reset().map_err(js)
+    }
+
+    /// Sets the learning rate (per time step).
+    #[wasm_bindgen(js_name = setLr)]
+    pub fn set_lr(&mut self, lr: f64) -> Result<(), JsError> {
+        self.vm.set_lr(lr).map_err(js)
+    }
+
+    /// Trains on the state NLL (`true`, needs the truth) or the evidence (`false`);
+    /// switching restarts the run.
+    #[wasm_bindgen(js_name = setCheat)]
+    pub fn set_cheat(&mut self, cheat: bool) -> Result<(), JsError> {
+        self.vm.set_cheat(cheat).map_err(js)
+    }
+
+    /// The tiles' numbers: epoch, loss, r, q, truths, mean NEES, coverage.
+    pub fn snapshot(&self) -> Result<JsValue, JsError> {
+        to_js(&self.vm.snapshot().map_err(js)?)
+    }
+
+    /// The configuration in use (after defaults were filled in).
+    pub fn config(&self) -> Result<JsValue, JsError> {
+        to_js(self.vm.config())
+    }
+
+    /// Draws the series, loss and parameter plots into three canvases.
+    pub fn draw(
+        &self,
+        series: &HtmlCanvasElement,
+        loss: &HtmlCanvasElement,
+        params: &HtmlCanvasElement,
+        dpr: f64,
+        dark: bool,
+    ) -> Result<(), JsError> {
+        let dpr = check_dpr(dpr).map_err(js)?;
+        draw::trainer_series(&self.vm, series, dpr, dark).map_err(js)?;
+        draw::trainer_loss(&self.vm, loss, dpr, dark).map_err(js)?;
+        draw::trainer_params(&self.vm, params, dpr, dark).map_err(js)
+    }
+}

@@ -1,0 +1,432 @@
+//! The Differentiable Filter Trainer's state machine (the widget after `train_dkf`).
+//!
+//! A logged 1-D trajectory is simulated once from the true noises; the filter starts
+//! with the classic double mistake (process noise r too large, measurement noise q
+//! too small) and gradient descent on the evidence loss (F4, F5) moves θ = (log r,
+//! log q) with no look at the truth. The "cheat" switch trains on the state NLL
+//! instead, which needs ground truth. Every number comes from `inloop_core`.
+
+use inloop_core::{simulate_traj_1d, DiffKf1d, DkfLoss, FilterStep, Rng, TrajLog1d};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
+
+/// Most points kept in the loss and parameter history before it is thinned 2:1.
+const HISTORY_CAP: usize = 4096;
+
+/// The trainer's preset, as the page's attributes or URL hash give it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields, rename_all = "camelCase")]
+pub struct TrainerConfig {
+    /// Seed of the simulated trajectory (a whole number).
+    pub seed: f64,
+    /// Length T of the logged trajectory; the chapter's trainer uses 1500.
+    pub steps: f64,
+    /// State transition a of x_t = a x_{t-1} + b u_t + w_t (F5).
+    pub a: f64,
+    /// Control gain b.
+    pub b: f64,
+    /// True process-noise variance r (chapter: 0.08).
+    pub r_true: f64,
+    /// True measurement-noise variance q (chapter: 0.25).
+    pub q_true: f64,
+    /// Initial r; the chapter starts five times too large (0.4).
+    pub r0: f64,
+    /// Initial q; the chapter starts about twelve times too small (0.02).
+    pub q0: f64,
+    /// Learning rate per time step: each epoch moves θ by `lr / T` times the summed gradient.
+    pub lr: f64,
+    /// Train on the state NLL (needs ground truth) instead of the evidence.
+    pub cheat: bool,
+}
+
+impl Default for TrainerConfig {
+    fn default() -> TrainerConfig {
+        TrainerConfig {
+            seed: 1234.0,
+            steps: 1500.0,
+            a: 1.0,
+            b: 0.05,
+            r_true: 0.08,
+            q_true: 0.25,
+            r0: 0.4,
+            q0: 0.02,
+            lr: 0.05,
+            cheat: false,
+        }
+    }
+}
+
+/// Bounds on the learning rate slider (log scale on the page).
+pub const LR_RANGE: (f64, f64) = (0.001, 0.5);
+
+fn check_variance(what: &str, value: f64) -> WidgetResult<f64> {
+    if !value.is_finite() || !(1e-4..=100.0).contains(&value) {
+        return Err(WidgetError::new(format!(
+            "{what} = {value} is out of range; a variance here must lie in [0.0001, 100]"
+        )));
+    }
+    Ok(value)
+}
+
+/// Rejects a learning rate outside [`LR_RANGE`].
+pub fn check_lr(lr: f64) -> WidgetResult<f64> {
+    if !lr.is_finite() || lr < LR_RANGE.0 || lr > LR_RANGE.1 {
+        return Err(WidgetError::new(format!(
+            "learning rate = {lr} is out of range; it must lie in [{}, {}]",
+            LR_RANGE.0, LR_RANGE.1
+        )));
+    }
+    Ok(lr)
+}
+
+impl TrainerConfig {
+    /// Checks every field, naming the first one at fault.
+    pub fn validate(&self) -> WidgetResult<()> {
+        check_seed(self.seed)?;
+        check_count("steps", self.steps, 10, 5000)?;
+        if !self.a.is_finite() || !(-1.2..=1.2).contains(&self.a) {
+            return Err(WidgetError::new(format!(
+                "a = {} is out of range; it must lie in [-1.2, 1.2]",
+                self.a
+            )));
+        }
+        if !self.b.is_finite() || self.b.abs() > 10.0 {
+            return Err(WidgetError::new(format!(
+                "b = {} is out of range; it must lie in [-10, 10]",
+                self.b
+            )));
+        }
+        check_variance("r_true", self.r_true)?;
+        check_variance("q_true", self.q_true)?;
+        check_variance("r0", self.r0)?;
+        check_variance("q0", self.q0)?;
+        check_lr(self.lr)?;
+        Ok(())
+    }
+}
+
+/// One recorded epoch of the history: the loss it started from and θ after it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HistoryPoint {
+    /// Epoch count after the step.
+    pub epoch: f64,
+    /// Mean loss per time step (nats) at the start of the epoch.
+    pub loss: f64,
+    /// r = exp(log_r) after the step.
+    pub r: f64,
+    /// q = exp(log_q) after the step.
+    pub q: f64,
+}
+
+/// The numbers the tiles, the live summary and the aria labels show.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrainerSnapshot {
+    /// Epochs run since the last reset.
+    pub epoch: f64,
+    /// Mean loss per time step of the current θ, under the active loss.
+    pub loss: f64,
+    /// Which loss trains: "evidence" or "state-nll".
+    pub loss_kind: &'static str,
+    /// Current process-noise variance r.
+    pub r: f64,
+    /// Current measurement-noise variance q.
+    pub q: f64,
+    /// The r the trajectory was simulated with.
+    pub r_true: f64,
+    /// The q the trajectory was simulated with.
+    pub q_true: f64,
+    /// Mean NEES of the filtered state against the truth (1 when consistent).
+    pub mean_nees: f64,
+    /// Fraction of time steps whose truth lies inside the 95% band.
+    pub coverage: f64,
+    /// Mean half-width of the 95% band.
+    pub band_half_width: f64,
+    /// The learning rate in use.
+    pub lr: f64,
+}
+
+/// The trainer widget's state: the log, θ, and the training history.
+#[derive(Debug, Clone)]
+pub struct TrainerVm {
+    config: TrainerConfig,
+    log: TrajLog1d,
+    kf: DiffKf1d,
+    epoch: u64,
+    history: Vec<HistoryPoint>,
+    /// Keep one history point every `stride` epochs.
+    stride: u64,
+    filtered: Vec<FilterStep>,
+}
+
+impl TrainerVm {
+    /// Simulates the log from `config` and sets θ to the deliberately wrong start.
+    pub fn new(config: TrainerConfig) -> WidgetResult<TrainerVm> {
+        config.validate()?;
+        let mut rng = Rng::seed_from_u64(check_seed(config.seed)?);
+        let log = simulate_traj_1d(
+            config.steps as usize,
+            config.a,
+            config.b,
+            config.r_true,
+            config.q_true,
+            &mut rng,
+        );
+        log.validate_for(DkfLoss::StateNll)?;
+        let kf = DiffKf1d {
+            log_r: libm::log(config.r0),
+            log_q: libm::log(config.q0),
+        };
+        let mut vm = TrainerVm {
+            config,
+            log,
+            kf,
+            epoch: 0,
+            history: Vec::new(),
+            stride: 1,
+            filtered: Vec::new(),
+        };
+        vm.refilter()?;
+        Ok(vm)
+    }
+
+    fn loss(&self) -> DkfLoss {
+        if self.config.cheat {
+            DkfLoss::StateNll
+        } else {
+            DkfLoss::Evidence
+        }
+    }
+
+    fn refilter(&mut self) -> WidgetResult<()> {
+        self.filtered = self.kf.filter(&self.log);
+        Ok(())
+    }
+
+    /// The configuration in use.
+    pub fn config(&self) -> &TrainerConfig {
+        &self.config
+    }
+
+    /// The logged trajectory (truth `x`, measurements `z`).
+    pub fn log(&self) -> &TrajLog1d {
+        &self.log
+    }
+
+    /// The filter's output under the current θ, one entry per time step.
+    pub fn filtered(&self) -> &[FilterStep] {
+        &self.filtered
+    }
+
+    /// The training history (thinned to at most [`HISTORY_CAP`] points).
+    pub fn history(&self) -> &[HistoryPoint] {
+        &self.history
+    }
+
+    /// Runs `epochs` epochs of `train_dkf` (gradient steps on the whole log) and
+    /// refilters. If a step would make θ or the loss non-finite, θ stays at its last
+    /// good value and the reader is told to lower the learning rate.
+    pub fn step(&mut self, epochs: f64) -> WidgetResult<()> {
+        let epochs = check_count("epochs", epochs, 1, 1_000_000)?;
+        let t = self.log.z.len() as f64;
+        let rate = self.config.lr / t;
+        let loss = self.loss();
+        for _ in 0..epochs {
+            let before = self.kf;
+            let total = self.kf.sgd_step(&self.log, loss, rate);
+            if !(total.is_finite() && self.kf.log_r.is_finite() && self.kf.log_q.is_finite())
+                || self.kf.log_r.abs() > 30.0
+                || self.kf.log_q.abs() > 30.0
+            {
+                self.kf = before;
+                self.refilter()?;
+                return Err(WidgetError::new(format!(
+                    "training diverged at epoch {} with learning rate {}: lower the rate and reset",
+                    self.epoch, self.config.lr
+                )));
+            }
+            self.epoch += 1;
+            if self.epoch % self.stride == 0 {
+                self.history.push(HistoryPoint {
+                    epoch: self.epoch as f64,
+                    loss: total / t,
+                    r: libm::exp(self.kf.log_r),
+                    q: libm::exp(self.kf.log_q),
+                });
+                if self.history.len() >= HISTORY_CAP {
+                    self.stride *= 2;
+                    let stride = self.stride;
+                    self.history.retain(|p| (p.epoch as u64) % stride == 0);
+                }
+            }
+        }
+        self.refilter()
+    }
+
+    /// Back to epoch 0 and the initial θ, keeping the log, the rate and the loss.
+    pub fn reset(&mut self) -> WidgetResult<()> {
+        self.kf = DiffKf1d {
+            log_r: libm::log(self.config.r0),
+            log_q: libm::log(self.config.q0),
+        };
+        self.epoch = 0;
+        self.history.clear();
+        self.stride = 1;
+        self.refilter()
+    }
+
+    /// Changes the learning rate for the following epochs.
+    pub fn set_lr(&mut self, lr: f64) -> WidgetResult<()> {
+        self.config.lr = check_lr(lr)?;
+        Ok(())
+    }
+
+    /// Switches between the evidence (false) and the state NLL (true). The run
+    /// restarts from the initial θ so that the two losses' curves compare.
+    pub fn set_cheat(&mut self, cheat: bool) -> WidgetResult<()> {
+        if self.config.cheat != cheat {
+            self.config.cheat = cheat;
+            self.reset()?;
+        }
+        Ok(())
+    }
+
+    /// The numbers of the tiles for the current θ.
+    pub fn snapshot(&self) -> WidgetResult<TrainerSnapshot> {
+        let (total, _, _) = self.kf.try_loss_and_grad(&self.log, self.loss())?;
+        let n = self.filtered.len().max(1) as f64;
+        let mut nees = 0.0;
+        let mut inside = 0usize;
+        let mut half = 0.0;
+        for (step, &x) in self.filtered.iter().zip(self.log.x.iter()) {
+            nees += step.nees;
+            if step.lo95 <= x && x <= step.hi95 {
+                inside += 1;
+            }
+            half += 0.5 * (step.hi95 - step.lo95);
+        }
+        Ok(TrainerSnapshot {
+            epoch: self.epoch as f64,
+            loss: total / self.log.z.len() as f64,
+            loss_kind: if self.config.cheat {
+                "state-nll"
+            } else {
+                "evidence"
+            },
+            r: libm::exp(self.kf.log_r),
+            q: libm::exp(self.kf.log_q),
+            r_true: self.config.r_true,
+            q_true: self.config.q_true,
+            mean_nees: nees / n,
+            coverage: inside as f64 / n,
+            band_half_width: half / n,
+            lr: self.config.lr,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    fn small() -> TrainerConfig {
+        TrainerConfig {
+            steps: 300.0,
+            ..TrainerConfig::default()
+        }
+    }
+
+    /// Descent on the evidence lowers the loss and moves both variances toward the
+    /// truth from the chapter's wrong start (r too large, q too small). Early on r
+    /// first grows (the surprised filter widens both), so the check is after 2000.
+    #[test]
+    fn training_lowers_the_loss_and_moves_r_and_q_toward_truth() {
+        let mut vm = TrainerVm::new(small()).unwrap();
+        let start = vm.snapshot().unwrap();
+        vm.step(2000.0).unwrap();
+        let end = vm.snapshot().unwrap();
+        assert!(end.loss < start.loss, "{} !< {}", end.loss, start.loss);
+        let dist = |v: f64, truth: f64| libm::fabs(libm::log(v / truth));
+        assert!(
+            dist(end.r, 0.08) < dist(start.r, 0.08),
+            "r {} -> {}",
+            start.r,
+            end.r
+        );
+        assert!(
+            dist(end.q, 0.25) < dist(start.q, 0.25),
+            "q {} -> {}",
+            start.q,
+            end.q
+        );
+        assert_eq!(end.epoch, 2000.0);
+        assert_eq!(vm.history().len(), 2000);
+    }
+
+    /// The start is overconfident: its 95% band misses the truth far more than 5%
+    /// of the time and NEES is well above one; training widens the band.
+    #[test]
+    fn the_band_breathes_out_as_it_trains() {
+        let mut vm = TrainerVm::new(small()).unwrap();
+        let start = vm.snapshot().unwrap();
+        assert!(start.coverage < 0.9, "start coverage {}", start.coverage);
+        assert!(start.mean_nees > 1.5, "start NEES {}", start.mean_nees);
+        vm.step(600.0).unwrap();
+        let end = vm.snapshot().unwrap();
+        assert!(end.band_half_width > start.band_half_width);
+        assert!(end.coverage > start.coverage);
+    }
+
+    #[test]
+    fn reset_returns_to_the_initial_theta_and_cheat_switches_the_loss() {
+        let mut vm = TrainerVm::new(small()).unwrap();
+        let start = vm.snapshot().unwrap();
+        vm.step(20.0).unwrap();
+        vm.reset().unwrap();
+        assert_eq!(vm.snapshot().unwrap(), start);
+        vm.set_cheat(true).unwrap();
+        let cheat = vm.snapshot().unwrap();
+        assert_eq!(cheat.loss_kind, "state-nll");
+        assert_eq!((cheat.r, cheat.q), (start.r, start.q));
+        assert!(cheat.loss != start.loss);
+    }
+
+    #[test]
+    fn invalid_configs_and_inputs_are_errors_with_a_message() {
+        let bad = TrainerConfig { lr: 3.0, ..small() };
+        let e = TrainerVm::new(bad).unwrap_err();
+        assert!(e.0.contains("learning rate = 3"), "{e}");
+        let bad = TrainerConfig {
+            q0: -1.0,
+            ..small()
+        };
+        assert!(TrainerVm::new(bad).unwrap_err().0.contains("q0"));
+        let bad = TrainerConfig {
+            steps: 2.5,
+            ..small()
+        };
+        assert!(TrainerVm::new(bad).unwrap_err().0.contains("steps"));
+        let mut vm = TrainerVm::new(small()).unwrap();
+        assert!(vm.set_lr(f64::NAN).is_err());
+        assert!(vm.step(0.0).is_err());
+        assert!(vm.step(-3.0).is_err());
+    }
+
+    /// A history longer than the cap is thinned, never grown without bound.
+    #[test]
+    fn history_stays_bounded() {
+        let cfg = TrainerConfig {
+            steps: 10.0,
+            ..TrainerConfig::default()
+        };
+        let mut vm = TrainerVm::new(cfg).unwrap();
+        vm.step(10_000.0).unwrap();
+        assert!(vm.history().len() < HISTORY_CAP);
+        assert!(vm.history().len() > HISTORY_CAP / 4);
+        let last = vm.history().last().unwrap();
+        assert!(last.epoch <= 10_000.0 && last.epoch > 9_000.0);
+    }
+}

@@ -1,0 +1,470 @@
+// inloop: the custom elements of Chapter 25's page.
+//
+// <inloop-trainer>, <inloop-tempering> and <inloop-clinic> share one wasm
+// initialisation, start when they scroll into view, keep their state in the URL
+// hash under their own prefix ("trainer.lr=0.05&clinic.sigma=0.05"), and catch
+// their own errors: a failure shows as a message inside that widget only.
+//
+// Every number shown comes from the wasm module (inloop-core); this file only
+// wires controls, canvases and text.
+
+import init, * as wasm from "./pkg/inloop_wasm.js";
+
+let wasmReady = null;
+/** The wasm module, initialised once for every widget on the page. */
+export function loadWasm() {
+  if (!wasmReady) wasmReady = init().then(() => wasm);
+  return wasmReady;
+}
+
+const reducedMotion = matchMedia("(prefers-reduced-motion: reduce)");
+const darkScheme = matchMedia("(prefers-color-scheme: dark)");
+
+// ------------------------------------------------------------------ URL hash
+
+function readHash() {
+  const map = new Map();
+  const raw = location.hash.replace(/^#/, "");
+  if (!raw) return map;
+  for (const part of raw.split("&")) {
+    const eq = part.indexOf("=");
+    if (eq < 0) continue;
+    map.set(decodeURIComponent(part.slice(0, eq)), decodeURIComponent(part.slice(eq + 1)));
+  }
+  return map;
+}
+
+function writeHash(map) {
+  const parts = [];
+  for (const [k, v] of map) parts.push(`${encodeURIComponent(k)}=${encodeURIComponent(v)}`);
+  const hash = parts.length ? "#" + parts.join("&") : "";
+  history.replaceState(null, "", location.pathname + location.search + hash);
+}
+
+// ------------------------------------------------------------------ DOM helpers
+
+let uid = 0;
+function nextId(prefix) {
+  uid += 1;
+  return `${prefix}-${uid}`;
+}
+
+function el(tag, attrs = {}, children = []) {
+  const node = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (v === undefined || v === null || v === false) continue;
+    if (k === "text") node.textContent = v;
+    else if (k === "class") node.className = v;
+    else node.setAttribute(k, v === true ? "" : String(v));
+  }
+  for (const child of children) node.append(child);
+  return node;
+}
+
+function fmt(value, digits) {
+  if (typeof value !== "number" || !Number.isFinite(value)) return "–";
+  return value.toFixed(digits);
+}
+
+function pct(value, digits = 1) {
+  if (typeof value !== "number" || !Number.isFinite(value)) return "–";
+  return (100 * value).toFixed(digits) + "%";
+}
+
+// ------------------------------------------------------------------ base element
+
+/**
+ * Shared machinery: lazy start on visibility, hash state, HiDPI canvases,
+ * dark mode, the error box, the animation loop, Copy link and Reset.
+ */
+class InloopWidget extends HTMLElement {
+  /** Prefix of this widget's keys in the URL hash. */
+  get ns() {
+    return this.getAttribute("ns") || this.constructor.ns;
+  }
+
+  connectedCallback() {
+    if (this._built) return;
+    this._built = true;
+    this.classList.add("inloop-widget");
+    this.canvases = [];
+    this.playing = false;
+    this.started = false;
+    this.errorBox = el("div", { class: "widget-error", role: "alert", hidden: true });
+    this.live = el("p", { class: "live-summary", "aria-live": "polite" });
+    this.build();
+    this.append(this.errorBox, this.live);
+    this.status = this.live;
+    this.live.textContent = "Loading when this widget scrolls into view…";
+    const io = new IntersectionObserver((entries) => {
+      if (entries.some((e) => e.isIntersecting)) {
+        io.disconnect();
+        this.start();
+      }
+    });
+    io.observe(this);
+    this._onScheme = () => this.redraw();
+    darkScheme.addEventListener("change", this._onScheme);
+    this._resize = new ResizeObserver(() => this.sizeCanvases());
+  }
+
+  disconnectedCallback() {
+    this.pause();
+    darkScheme.removeEventListener("change", this._onScheme);
+    this._resize?.disconnect();
+  }
+
+  /** Preset value: the URL hash first, then the attribute, then the default. */
+  preset(key, fallback) {
+    const fromHash = readHash().get(`${this.ns}.${key}`);
+    if (fromHash !== undefined) return fromHash;
+    const attr = this.getAttribute(key);
+    if (attr !== null) return attr;
+    return fallback;
+  }
+
+  /** Stores this widget's settings in the hash (other widgets' keys are kept). */
+  saveState(entries) {
+    const map = readHash();
+    for (const key of [...map.keys()]) if (key.startsWith(this.ns + ".")) map.delete(key);
+    for (const [k, v] of Object.entries(entries)) map.set(`${this.ns}.${k}`, String(v));
+    writeHash(map);
+  }
+
+  clearState() {
+    const map = readHash();
+    for (const key of [...map.keys()]) if (key.startsWith(this.ns + ".")) map.delete(key);
+    writeHash(map);
+  }
+
+  /** A labelled range slider with its live output. */
+  slider({ key, label, min, max, step, value, format }) {
+    const id = nextId(`${this.ns}-${key}`);
+    const input = el("input", { type: "range", id, min, max, step, value, name: key });
+    const output = el("output", { for: id });
+    const wrap = el("div", { class: "control slider" }, [
+      el("label", { for: id, text: label }),
+      input,
+      output,
+    ]);
+    const show = () => {
+      output.textContent = format(Number(input.value));
+      input.setAttribute("aria-valuetext", output.textContent);
+    };
+    show();
+    input.addEventListener("input", show);
+    return { wrap, input, output, show };
+  }
+
+  button(text, onClick, attrs = {}) {
+    const b = el("button", { type: "button", ...attrs, text });
+    b.addEventListener("click", () => this.guard(onClick));
+    return b;
+  }
+
+  tile(label, key) {
+    const value = el("span", { class: "tile-value", "data-tile": key, text: "–" });
+    const node = el("div", { class: "tile" }, [el("span", { class: "tile-label", text: label }), value]);
+    return { node, value };
+  }
+
+  canvas(label, cls = "") {
+    const c = el("canvas", { role: "img", "aria-label": label, class: cls });
+    this.canvases.push(c);
+    return c;
+  }
+
+  /** Common buttons: Copy link and Reset (to the page's presets). */
+  linkButtons() {
+    const copy = this.button("Copy link", async () => {
+      this.persist();
+      const url = location.href;
+      try {
+        await navigator.clipboard.writeText(url);
+        this.say(`Link copied: ${url}`);
+      } catch {
+        this.say(`Copy this link: ${url}`);
+      }
+    }, { "data-action": "copy-link" });
+    const reset = this.button("Reset", () => {
+      this.pause();
+      this.clearState();
+      this.resetToPresets();
+    }, { "data-action": "reset-settings", title: "Back to this widget's preset settings" });
+    return [copy, reset];
+  }
+
+  say(text) {
+    this.live.textContent = text;
+  }
+
+  showError(e) {
+    const message = e && e.message ? e.message : String(e);
+    this.errorBox.hidden = false;
+    this.errorBox.textContent = `This widget hit a problem: ${message}`;
+    this.pause();
+  }
+
+  clearError() {
+    this.errorBox.hidden = true;
+    this.errorBox.textContent = "";
+  }
+
+  /** Runs `fn`, showing any error inside this widget rather than breaking the page. */
+  guard(fn) {
+    try {
+      const out = fn();
+      if (out && typeof out.catch === "function") out.catch((e) => this.showError(e));
+      return out;
+    } catch (e) {
+      this.showError(e);
+      return undefined;
+    }
+  }
+
+  async start() {
+    if (this.started) return;
+    this.started = true;
+    try {
+      this.wasm = await loadWasm();
+      this.setup();
+      for (const c of this.canvases) this._resize.observe(c);
+      this.sizeCanvases();
+      this.refresh();
+      this.dataset.ready = "true";
+      if (!reducedMotion.matches && this.autoplay()) this.play();
+    } catch (e) {
+      this.showError(e);
+    }
+  }
+
+  autoplay() {
+    return !this.hasAttribute("paused");
+  }
+
+  sizeCanvases() {
+    const dpr = window.devicePixelRatio || 1;
+    let changed = false;
+    for (const c of this.canvases) {
+      const w = Math.max(1, Math.round(c.clientWidth * dpr));
+      const h = Math.max(1, Math.round(c.clientHeight * dpr));
+      if (c.width !== w || c.height !== h) {
+        c.width = w;
+        c.height = h;
+        changed = true;
+      }
+    }
+    if (changed && this.dataset.ready) this.redraw();
+  }
+
+  redraw() {
+    if (!this.handle) return;
+    this.guard(() => this.draw(window.devicePixelRatio || 1, darkScheme.matches));
+  }
+
+  /** Redraws and updates tiles, labels and the live summary. */
+  refresh() {
+    this.redraw();
+    this.guard(() => this.update());
+  }
+
+  play() {
+    if (this.playing) return;
+    this.playing = true;
+    this.playButton?.setAttribute("aria-pressed", "true");
+    if (this.playButton) this.playButton.textContent = "Pause";
+    const frame = () => {
+      if (!this.playing) return;
+      const ok = this.guard(() => {
+        this.tick();
+        return true;
+      });
+      if (!ok) return;
+      this.refresh();
+      this._raf = requestAnimationFrame(frame);
+    };
+    this._raf = requestAnimationFrame(frame);
+  }
+
+  pause() {
+    this.playing = false;
+    if (this._raf) cancelAnimationFrame(this._raf);
+    this._raf = 0;
+    this.playButton?.setAttribute("aria-pressed", "false");
+    if (this.playButton) this.playButton.textContent = "Play";
+  }
+
+  togglePlay() {
+    if (this.playing) this.pause();
+    else this.play();
+  }
+
+  /** Play/Pause, Step and Restart buttons wired to tick() and restart(). */
+  transportButtons(stepLabel = "Step") {
+    this.playButton = this.button("Play", () => this.togglePlay(), {
+      "aria-pressed": "false",
+      "data-action": "play",
+    });
+    const step = this.button(stepLabel, () => {
+      this.pause();
+      this.tick();
+      this.refresh();
+    }, { "data-action": "step" });
+    const restart = this.button("Restart", () => {
+      this.clearError();
+      this.restart();
+      this.refresh();
+    }, { "data-action": "restart" });
+    return [this.playButton, step, restart];
+  }
+}
+
+// ------------------------------------------------------------------ trainer
+
+const LR_MIN = 0.001;
+const LR_MAX = 0.5;
+
+/** The Differentiable Filter Trainer: evidence descent on (log r, log q). */
+class InloopTrainer extends InloopWidget {
+  static ns = "trainer";
+
+  build() {
+    const lr = Number(this.preset("lr", "0.05"));
+    this.epochsPerFrame = Number(this.getAttribute("epochs-per-frame") || 40);
+    this.budget = Number(this.getAttribute("epochs") || 12000);
+    this.lrSlider = this.slider({
+      key: "lr",
+      label: "learning rate",
+      min: Math.log10(LR_MIN),
+      max: Math.log10(LR_MAX),
+      step: 0.01,
+      value: Math.log10(Number.isFinite(lr) && lr > 0 ? lr : 0.05),
+      format: (v) => (10 ** v).toPrecision(2),
+    });
+    this.lrSlider.input.addEventListener("input", () => this.guard(() => this.applyLr()));
+    const cheatId = nextId("trainer-cheat");
+    this.cheatBox = el("input", { type: "checkbox", id: cheatId, name: "cheat" });
+    this.cheatBox.checked = this.preset("cheat", "false") === "true";
+    this.cheatBox.addEventListener("change", () => this.guard(() => this.applyCheat()));
+    const cheat = el("div", { class: "control toggle" }, [
+      this.cheatBox,
+      el("label", { for: cheatId, text: "cheat: train on the state NLL (uses the truth)" }),
+    ]);
+    this.tiles = {
+      epoch: this.tile("epoch", "epoch"),
+      loss: this.tile("loss per step", "loss"),
+      r: this.tile("r (true 0.08)", "r"),
+      q: this.tile("q (true 0.25)", "q"),
+      nees: this.tile("mean NEES", "nees"),
+      coverage: this.tile("95% band coverage", "coverage"),
+    };
+    this.seriesCanvas = this.canvas("Filter plot", "wide");
+    this.lossCanvas = this.canvas("Loss curve");
+    this.paramsCanvas = this.canvas("r and q against truth");
+    this.append(
+      el("div", { class: "controls" }, [
+        ...this.transportButtons(`Step ${this.epochsPerFrame * 5}`),
+        this.lrSlider.wrap,
+        cheat,
+        ...this.linkButtons(),
+      ]),
+      el("div", { class: "tiles" }, Object.values(this.tiles).map((t) => t.node)),
+      this.seriesCanvas,
+      el("div", { class: "pair" }, [this.lossCanvas, this.paramsCanvas]),
+    );
+  }
+
+  config() {
+    const seed = Number(this.preset("seed", "1234"));
+    const steps = Number(this.getAttribute("steps") || 1500);
+    return {
+      seed,
+      steps,
+      lr: 10 ** Number(this.lrSlider.input.value),
+      cheat: this.cheatBox.checked,
+    };
+  }
+
+  setup() {
+    this.handle = new this.wasm.FilterTrainer(this.config());
+  }
+
+  applyLr() {
+    if (!this.handle) return;
+    this.handle.setLr(10 ** Number(this.lrSlider.input.value));
+    this.persist();
+    this.update();
+  }
+
+  applyCheat() {
+    if (!this.handle) return;
+    this.clearError();
+    this.handle.setCheat(this.cheatBox.checked);
+    this.persist();
+    this.refresh();
+  }
+
+  persist() {
+    const c = this.config();
+    this.saveState({ lr: c.lr.toPrecision(3), cheat: c.cheat, seed: c.seed });
+  }
+
+  tick(n) {
+    const epochs = n ?? (this.playing ? this.epochsPerFrame : this.epochsPerFrame * 5);
+    this.handle.step(epochs);
+    const snap = this.handle.snapshot();
+    if (this.playing && snap.epoch >= this.budget) {
+      this.budget += 12000;
+      this.pause();
+    }
+  }
+
+  restart() {
+    this.pause();
+    this.handle.reset();
+  }
+
+  resetToPresets() {
+    this.clearError();
+    const lr = Number(this.getAttribute("lr") || 0.05);
+    this.lrSlider.input.value = String(Math.log10(lr));
+    this.lrSlider.show();
+    this.cheatBox.checked = this.getAttribute("cheat") === "true";
+    this.setup();
+    this.refresh();
+  }
+
+  draw(dpr, dark) {
+    this.handle.draw(this.seriesCanvas, this.lossCanvas, this.paramsCanvas, dpr, dark);
+  }
+
+  update() {
+    const s = this.handle.snapshot();
+    this.snap = s;
+    const t = this.tiles;
+    t.epoch.value.textContent = String(s.epoch);
+    t.loss.value.textContent = fmt(s.loss, 4);
+    t.r.value.textContent = fmt(s.r, 4);
+    t.q.value.textContent = fmt(s.q, 4);
+    t.nees.value.textContent = fmt(s.mean_nees, 2);
+    t.coverage.value.textContent = pct(s.coverage);
+    const lossName = s.loss_kind === "evidence" ? "evidence loss" : "state NLL";
+    this.seriesCanvas.setAttribute(
+      "aria-label",
+      `Filter plot: truth, measurements, filter mean and 95% band; the band covers ${pct(s.coverage)} of the true states, mean NEES ${fmt(s.mean_nees, 2)}.`,
+    );
+    this.lossCanvas.setAttribute("aria-label", `Loss curve: ${lossName} ${fmt(s.loss, 4)} nats per step after ${s.epoch} epochs.`);
+    this.paramsCanvas.setAttribute(
+      "aria-label",
+      `r = ${fmt(s.r, 4)} (true ${s.r_true}) and q = ${fmt(s.q, 4)} (true ${s.q_true}) after ${s.epoch} epochs.`,
+    );
+    this.say(
+      `Epoch ${s.epoch}, training on the ${lossName}: r = ${fmt(s.r, 4)} (true ${s.r_true}), q = ${fmt(s.q, 4)} (true ${s.q_true}); ` +
+        `band coverage ${pct(s.coverage)}, mean NEES ${fmt(s.mean_nees, 2)}.`,
+    );
+  }
+}
+
+customElements.define("inloop-trainer", InloopTrainer);
+
+export { InloopWidget, InloopTrainer, el, fmt, pct, readHash };
