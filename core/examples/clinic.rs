@@ -5,13 +5,14 @@
 //!
 //! Flags: `--seed N` (default: the book seed), `--seeds N` (robustness seeds, default 20),
 //! `--sweep` (the opening slider's curve), `--json` (the whole report as JSON, schema in the
-//! README), `--svg DIR` (reliability diagram and PIT histogram of each row).
+//! README), `--markdown` (the README's generated block), `--svg DIR` (reliability diagram and PIT histogram of each row).
 
 use std::process::ExitCode;
 
 use inloop_core::{
-    claim_stats, claims, clinic_report_json, default_sweep_sigmas, robustness_seeds, run_clinic,
-    run_clinic_on, CalibrationReport, ClinicConfig, ClinicResult, ClinicScene, BOOK_SEED, N_BINS,
+    claim_stats, claims, clinic_report_json, default_sweep_sigmas, readme_block, robustness_seeds,
+    run_clinic, run_clinic_on, CalibrationReport, ClinicConfig, ClinicResult, ClinicScene,
+    BOOK_SEED, N_BINS,
 };
 
 struct Args {
@@ -19,10 +20,12 @@ struct Args {
     seeds: usize,
     sweep: bool,
     json: bool,
+    markdown: bool,
     svg: Option<String>,
 }
 
-const USAGE: &str = "usage: clinic [--seed N] [--seeds N] [--sweep] [--json] [--svg DIR]";
+const USAGE: &str =
+    "usage: clinic [--seed N] [--seeds N] [--sweep] [--json] [--markdown] [--svg DIR]";
 
 fn parse_args() -> Result<Args, String> {
     let mut args = Args {
@@ -30,6 +33,7 @@ fn parse_args() -> Result<Args, String> {
         seeds: 20,
         sweep: false,
         json: false,
+        markdown: false,
         svg: None,
     };
     let mut it = std::env::args().skip(1);
@@ -57,6 +61,7 @@ fn parse_args() -> Result<Args, String> {
             }
             "--sweep" => args.sweep = true,
             "--json" => args.json = true,
+            "--markdown" => args.markdown = true,
             "--svg" => args.svg = Some(value("--svg")?),
             "-h" | "--help" => return Err(USAGE.to_string()),
             other => return Err(format!("unknown argument '{other}'\n{USAGE}")),
@@ -289,6 +294,13 @@ fn write_svgs(dir: &str, r: &ClinicResult) -> Result<(), String> {
 fn run() -> Result<(), String> {
     let args = parse_args()?;
     let config = ClinicConfig::book().with_seed(args.seed);
+    if args.markdown {
+        println!(
+            "{}",
+            readme_block(&config, args.seeds).map_err(|e| e.to_string())?
+        );
+        return Ok(());
+    }
     if args.json {
         let json = clinic_report_json(&config, args.seeds).map_err(|e| e.to_string())?;
         println!("{json}");
