@@ -60,6 +60,54 @@ pub fn ess_from_log_weights(log_w: &[f64]) -> Result<f64> {
     Ok(sum_w * sum_w / sum_w2)
 }
 
+/// ESS = (sum w)^2 / sum w^2 from plain weights, for a cloud whose weights are already
+/// exponentiated (F3, Step 3): no `exp` per particle, which makes it the cheap check
+/// before every resample.
+///
+/// One pass validates and sums; only if the squares overflowed or underflowed (weights
+/// beyond about 1e154 or below 1e-140) is the sum redone with the weights divided by
+/// their largest. Errors: empty, NaN or infinite, negative, all zero.
+pub fn ess_from_weights(weights: &[f64]) -> Result<f64> {
+    if weights.is_empty() {
+        return Err(Error::Empty { what: "weights" });
+    }
+    let (mut sum_w, mut sum_w2) = (0.0, 0.0);
+    for &w in weights {
+        if !(0.0..=f64::MAX).contains(&w) {
+            return Err(if w.is_finite() {
+                Error::OutOfRange {
+                    what: "weight",
+                    value: w,
+                    min: 0.0,
+                    max: f64::INFINITY,
+                }
+            } else {
+                Error::NonFinite { what: "weights" }
+            });
+        }
+        sum_w += w;
+        sum_w2 += w * w;
+    }
+    if sum_w == 0.0 {
+        return Err(Error::Invalid {
+            what: "weights",
+            why: "every weight is zero, so the effective sample size is undefined".into(),
+        });
+    }
+    if !(sum_w.is_finite() && sum_w2.is_finite() && sum_w2 >= 1e-280) {
+        let max = weights.iter().copied().fold(0.0, f64::max);
+        let inv_max = 1.0 / max;
+        (sum_w, sum_w2) = (0.0, 0.0);
+        for &w in weights {
+            let scaled = w * inv_max;
+            sum_w += scaled;
+            sum_w2 += scaled * scaled;
+        }
+    }
+    // sum_w * (sum_w / sum_w2) rather than sum_w^2 / sum_w2: no overflow of the square.
+    Ok(sum_w * (sum_w / sum_w2))
+}
+
 /// ESS / M: the fraction of the cloud still doing work after the update, in (0, 1]
 /// (F3, Step 3: the left-hand side of the lemma).
 pub fn ess_fraction_from_log_weights(log_w: &[f64]) -> Result<f64> {
@@ -149,6 +197,28 @@ mod tests {
         for (x, y) in wa.iter().zip(&wb) {
             assert!((x - y).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn ess_from_weights_agrees_with_the_log_route() {
+        let mut rng = Rng::seed_from_u64(12);
+        let log_w: Vec<f64> = (0..500).map(|_| rng.gaussian(0.0, 1.5)).collect();
+        let w: Vec<f64> = log_w.iter().map(|&l| libm::exp(l)).collect();
+        let a = ess_from_log_weights(&log_w).unwrap();
+        let b = ess_from_weights(&w).unwrap();
+        assert!((a - b).abs() < 1e-10 * a, "{a} vs {b}");
+        // Scale-free, even where squares would overflow or underflow: (1, 1, 2) times
+        // 1e200 and times 1e-200.
+        for scale in [1e200, 1e-200, 1.0] {
+            let ess = ess_from_weights(&[scale, scale, 2.0 * scale]).unwrap();
+            assert!((ess - 16.0 / 6.0).abs() < 1e-12, "{scale}: {ess}");
+        }
+        assert!(ess_from_weights(&[f64::MAX, f64::MAX]).is_ok());
+        assert!(ess_from_weights(&[1.0, f64::NAN]).is_err());
+        assert!(ess_from_weights(&[1.0, f64::INFINITY]).is_err());
+        assert!(ess_from_weights(&[1.0, -1.0]).is_err());
+        assert!(ess_from_weights(&[0.0, 0.0]).is_err());
+        assert!(ess_from_weights(&[]).is_err());
     }
 
     #[test]
