@@ -12,6 +12,7 @@
 //! can never be picked; and the walk never passes the last particle with positive
 //! mass, so rounding in the running sum cannot push it past the end.
 
+use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::error::{Error, Result};
@@ -27,31 +28,46 @@ pub struct Particle<S> {
     pub weight: f64,
 }
 
-/// Validates a weight vector and returns it normalized to sum 1 (F6, `soft_resample`
-/// line 1). Rejects an empty set, NaN or infinite weights, negative weights, and an
-/// all-zero set.
-fn normalized_weights(weights: impl Iterator<Item = f64>) -> Result<Vec<f64>> {
-    let mut w: Vec<f64> = Vec::new();
-    let mut total = 0.0;
-    for weight in weights {
-        if !weight.is_finite() {
-            return Err(Error::NonFinite {
-                what: "particle weights",
-            });
-        }
-        if weight < 0.0 {
-            return Err(Error::OutOfRange {
-                what: "particle weight",
-                value: weight,
-                min: 0.0,
-                max: f64::INFINITY,
-            });
-        }
-        total += weight;
-        w.push(weight);
-    }
-    if w.is_empty() {
+/// Validates the weights (F6, `soft_resample` line 1) and returns their running sums
+/// `W_i = w_0 + ... + w_i` (unnormalized; the total is the last) and the last index
+/// with positive weight. Rejects an empty set, NaN or infinite weights, negative
+/// weights, and an all-zero set.
+///
+/// Storing the running sums lets the comb compute every normalized cumulative mass
+/// independently of the one before, instead of re-adding them one by one.
+fn cumulative_weights<T>(items: &[T], weight_of: impl Fn(&T) -> f64) -> Result<(Vec<f64>, usize)> {
+    if items.is_empty() {
         return Err(Error::Empty { what: "particles" });
+    }
+    // One pass builds the running sums and notes, without branching, whether any weight
+    // is bad; only then is the set searched for the first offender, to name it.
+    let (mut total, mut all_valid) = (0.0, true);
+    let cumulative: Vec<f64> = items
+        .iter()
+        .map(|item| {
+            let weight = weight_of(item);
+            all_valid &= (0.0..=f64::MAX).contains(&weight);
+            total += weight;
+            total
+        })
+        .collect();
+    if !all_valid {
+        for item in items {
+            let weight = weight_of(item);
+            if !weight.is_finite() {
+                return Err(Error::NonFinite {
+                    what: "particle weights",
+                });
+            }
+            if weight < 0.0 {
+                return Err(Error::OutOfRange {
+                    what: "particle weight",
+                    value: weight,
+                    min: 0.0,
+                    max: f64::INFINITY,
+                });
+            }
+        }
     }
     if total <= 0.0 {
         return Err(Error::Invalid {
@@ -64,35 +80,52 @@ fn normalized_weights(weights: impl Iterator<Item = f64>) -> Result<Vec<f64>> {
             what: "sum of particle weights",
         });
     }
-    for wi in w.iter_mut() {
-        *wi /= total;
-    }
-    Ok(w)
+    // The last positive weight, searched from the end (usually found at once).
+    let last_positive = items
+        .iter()
+        .rposition(|item| weight_of(item) > 0.0)
+        .unwrap_or(0);
+    Ok((cumulative, last_positive))
 }
 
-/// The comb of Thrun's Table 4.4 through the proposal `q` (which sums to 1 up to
-/// rounding): returns the `M = q.len()` selected indices, in increasing order.
+/// The comb of Thrun's Table 4.4 through a proposal over `0..m` given by its
+/// cumulative mass `cumulative(i) = q(0) + ... + q(i)` (non-decreasing, ending at 1 up
+/// to rounding): returns, for each of the `m` teeth `u_k = r + k/m` in order, the
+/// first index whose cumulative mass reaches the tooth (Table 4.4's `while U > c`).
+/// `last` is the last index with positive mass; no tooth goes past it, whatever
+/// rounding does to the cumulative sum.
 ///
-/// `q` must be non-negative with at least one positive entry (callers guarantee it).
-fn comb_indices(q: &[f64], rng: &mut Rng) -> Vec<usize> {
-    let m = q.len();
-    let step = 1.0 / m as f64;
-    // The last index with positive mass: the walk stops there whatever rounding does.
-    let last = q.iter().rposition(|&qi| qi > 0.0).unwrap_or(0);
+/// Rather than walking teeth and indices together (a data-dependent branch per tooth,
+/// which the processor mispredicts about once per particle), it counts how many teeth
+/// each index's cumulative mass `c_i` covers, `n_i = floor((c_i - r) m) + 1`, tallies
+/// those counts, and reads tooth `k`'s index off the running tally: the number of
+/// indices with `n_i <= k`. The same selection, without unpredictable branches.
+fn comb_indices(
+    m: usize,
+    last: usize,
+    cumulative: impl Fn(usize) -> f64,
+    rng: &mut Rng,
+) -> Vec<usize> {
+    let teeth = m as f64;
     // r in (0, 1/M]: every tooth is strictly positive, so a zero-mass index at the
     // start of the walk is always stepped over.
-    let r = (1.0 - rng.next_f64()) * step;
-    let mut picked = Vec::with_capacity(m);
-    let (mut i, mut c) = (0usize, q[0]);
-    for tooth in 0..m {
-        let u = r + tooth as f64 * step;
-        while u > c && i < last {
-            i += 1;
-            c += q[i];
-        }
-        picked.push(i);
+    let r = (1.0 - rng.next_f64()) / teeth;
+    // tally[k]: how many indices cover exactly k teeth.
+    let mut tally: Vec<usize> = vec![0; m + 1];
+    for i in 0..m {
+        let x = (cumulative(i) - r) * teeth;
+        // `as` truncates toward zero, which is floor here since x >= 0.
+        let covered = if x < 0.0 { 0 } else { (x as usize + 1).min(m) };
+        tally[covered] += 1;
     }
-    picked
+    // In place: the running tally up to tooth k is tooth k's index.
+    let mut passed = 0usize;
+    for slot in tally.iter_mut() {
+        passed += *slot;
+        *slot = passed.min(last);
+    }
+    tally.truncate(m);
+    tally
 }
 
 /// Thrun's Table 4.4 low-variance sampler; afterwards all weights are 1/M.
@@ -104,12 +137,16 @@ pub fn low_variance_resample<S: Clone>(
     particles: &mut Vec<Particle<S>>,
     rng: &mut Rng,
 ) -> Result<()> {
-    let w = normalized_weights(particles.iter().map(|p| p.weight))?;
-    let uniform = 1.0 / w.len() as f64;
-    let survivors: Vec<Particle<S>> = comb_indices(&w, rng)
-        .into_iter()
-        .map(|i| Particle {
-            state: particles[i].state.clone(),
+    let (cumulative, last) = cumulative_weights(particles, |p| p.weight)?;
+    let m = cumulative.len();
+    let inv_total = 1.0 / cumulative[m - 1];
+    let uniform = 1.0 / m as f64;
+    let picked = comb_indices(m, last, |i| cumulative[i] * inv_total, rng);
+    let source: &[Particle<S>] = particles;
+    let survivors = picked
+        .iter()
+        .map(|&i| Particle {
+            state: source[i].state.clone(),
             weight: uniform,
         })
         .collect();
@@ -125,34 +162,40 @@ pub fn low_variance_resample<S: Clone>(
 /// expectation and `(1/M) sum_j w'_j f(x_j)` is an unbiased estimate of the
 /// pre-resampling `sum_i w_i f(x_i)` (F6, Step 3). The returned transmission is the
 /// mean of `d log w' / d log w` over survivors, whose expectation is `1 - lambda`
-/// (F6, Step 4). `lambda = 1` is the classical sampler with importance weights of 1;
-/// `lambda = 0` keeps every particle once with weight `M w_i`.
+/// (F6, Step 4). `lambda = 1` is the classical sampler with importance weights of 1
+/// (up to rounding); `lambda = 0` keeps every particle once with weight `M w_i`.
 /// Errors: lambda outside [0, 1] or non-finite; empty set; non-finite or negative
-/// weights; all weights zero.
+/// weights; all weights zero. On error the set is left unchanged.
 pub fn soft_resample<S: Clone>(
     particles: &mut Vec<Particle<S>>,
     lambda: f64,
     rng: &mut Rng,
 ) -> Result<f64> {
     crate::error::check_range("lambda", lambda, 0.0, 1.0)?;
-    let w = normalized_weights(particles.iter().map(|p| p.weight))?;
-    let m = w.len();
-    // F6 Step 3: the defensive mixture of the weights and the uniform.
+    let (cumulative, last_positive) = cumulative_weights(particles, |p| p.weight)?;
+    let m = cumulative.len();
+    let inv_total = 1.0 / cumulative[m - 1];
+    // F6 Step 3: the defensive mixture of the weights and the uniform. With
+    // lambda < 1 every index has mass; with lambda = 1 only the positive weights do.
     let floor = (1.0 - lambda) / m as f64;
-    let q: Vec<f64> = w.iter().map(|&wi| lambda * wi + floor).collect();
+    let last = if floor > 0.0 { m - 1 } else { last_positive };
+    // q(0) + ... + q(i) = lambda W_i / total + (i + 1) (1 - lambda) / M.
+    let q_cumulative = |i: usize| lambda * (cumulative[i] * inv_total) + (i + 1) as f64 * floor;
+    let picked = comb_indices(m, last, q_cumulative, rng);
 
-    let mut transmission = 0.0;
-    let survivors: Vec<Particle<S>> = comb_indices(&q, rng)
-        .into_iter()
-        .map(|i| {
-            // q(i) > 0 here: the comb never stops on a zero-mass index.
-            transmission += floor / q[i];
-            Particle {
-                state: particles[i].state.clone(),
-                weight: w[i] / q[i],
-            }
+    let source: &[Particle<S>] = particles;
+    let w = |i: usize| source[i].weight * inv_total;
+    // q(i) > 0 for every picked index: the comb never stops on a zero-mass index.
+    let q = |i: usize| lambda * w(i) + floor;
+    let survivors = picked
+        .iter()
+        .map(|&i| Particle {
+            state: source[i].state.clone(),
+            weight: w(i) / q(i),
         })
         .collect();
+    // A separate pass: an accumulator inside the gather above would live in memory.
+    let transmission: f64 = picked.iter().map(|&i| floor / q(i)).sum();
     *particles = survivors;
     Ok(transmission / m as f64)
 }
@@ -169,8 +212,9 @@ pub fn weighted_mean(values: &[f64], weights: &[f64]) -> Result<f64> {
             found: weights.len(),
         });
     }
-    let w = normalized_weights(weights.iter().copied())?;
-    Ok(w.iter().zip(values).map(|(wi, vi)| wi * vi).sum())
+    let (cumulative, _) = cumulative_weights(weights, |&w| w)?;
+    let total = cumulative[cumulative.len() - 1];
+    Ok(weights.iter().zip(values).map(|(w, v)| w * v).sum::<f64>() / total)
 }
 
 #[cfg(test)]
@@ -179,7 +223,6 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use alloc::vec;
 
     /// A deliberately skewed cloud: states x_i = i, weights growing like i^4 plus two
     /// exact zeros, so most of the mass sits on a few particles at the top.
