@@ -93,6 +93,49 @@ pub struct FilterStep {
     pub hi95: f64,
 }
 
+/// A running sum of natural logarithms of positive numbers, kept as a product of
+/// mantissas and a binary exponent, so a whole trajectory's `sum_t ln S_t` (F4 Step 4)
+/// costs one `libm::log` instead of one per step (the log is most of a step's cost).
+///
+/// Each factor in [1e-150, 1e150] multiplies a mantissa in [0.5, 1), which therefore
+/// never overflows or underflows; its binary exponent is moved aside exactly. Factors
+/// outside that range (or NaN, 0, negative) take the direct route, so NaN and -inf
+/// propagate as a plain sum of logs would.
+#[derive(Debug, Clone, Copy)]
+struct LogSum {
+    mantissa: f64,
+    exponent: i64,
+    direct: f64,
+}
+
+impl LogSum {
+    fn new() -> LogSum {
+        LogSum {
+            mantissa: 1.0,
+            exponent: 0,
+            direct: 0.0,
+        }
+    }
+
+    fn add_log_of(&mut self, x: f64) {
+        if (1e-150..=1e150).contains(&x) {
+            // The product is a positive normal number: split it into a mantissa in
+            // [0.5, 1) and a power of two by rewriting its exponent field (exact, as
+            // `frexp` does, without its subnormal handling).
+            let bits = (self.mantissa * x).to_bits();
+            let biased = ((bits >> 52) & 0x7ff) as i64;
+            self.exponent += biased - 1022;
+            self.mantissa = f64::from_bits((bits & !(0x7ff << 52)) | (1022 << 52));
+        } else {
+            self.direct += libm::log(x);
+        }
+    }
+
+    fn value(&self) -> f64 {
+        libm::log(self.mantissa) + self.exponent as f64 * core::f64::consts::LN_2 + self.direct
+    }
+}
+
 /// A number together with its partial derivatives with respect to (log r, log q):
 /// the unit of forward-mode differentiation (F5, "sensitivities carried forward").
 #[derive(Debug, Clone, Copy)]
@@ -110,6 +153,8 @@ const LOG_Q: usize = 1;
 struct Step {
     nu: Tangent,
     s: Tangent,
+    /// 1 / S, computed once per step and shared by the gain and the loss.
+    inv_s: f64,
     mu: Tangent,
     sigma2: Tangent,
 }
@@ -199,13 +244,14 @@ impl DiffKf1d {
 
             // F5 Step 3, the gain K = sigma_bar^2 / S by the quotient rule:
             // dK = (d sigma_bar^2 - K dS) / S.
-            let k_value = sigma2_bar.value / s.value;
+            let inv_s = 1.0 / s.value;
+            let k_value = sigma2_bar.value * inv_s;
             let mut k = Tangent {
                 value: k_value,
                 d: [0.0; 2],
             };
             for p in [LOG_R, LOG_Q] {
-                k.d[p] = (sigma2_bar.d[p] - k_value * s.d[p]) / s.value;
+                k.d[p] = (sigma2_bar.d[p] - k_value * s.d[p]) * inv_s;
             }
 
             // F5 Step 4, the update and its derivative: mu = mu_bar + K nu, sigma^2 =
@@ -228,6 +274,7 @@ impl DiffKf1d {
                 &Step {
                     nu,
                     s,
+                    inv_s,
                     mu: mu_post,
                     sigma2: sigma2_post,
                 },
@@ -244,19 +291,24 @@ impl DiffKf1d {
     /// is NaN rather than a panic. Use [`DiffKf1d::try_loss_and_grad`] for checked
     /// input.
     pub fn loss_and_grad(&self, log: &TrajLog1d, loss: DkfLoss) -> (f64, f64, f64) {
+        // total = sum_t 0.5 (ln 2 pi + surprise_t); the 0.5 sum_t ln(variance_t) part
+        // is accumulated in `log_variances` and added at the end.
         let mut total = 0.0;
+        let mut log_variances = LogSum::new();
         let mut grad = [0.0; 2];
         match loss {
             DkfLoss::Evidence => self.run(log, |_, step| {
                 // F4 Step 4: one Gaussian term per measurement, N(z; mu_bar, S).
-                let (nu, s) = (step.nu.value, step.s.value);
-                let surprise = nu * nu / s;
-                total += 0.5 * (LN_2PI + libm::log(s) + surprise);
-                // F5 Step 5: negative when nu^2 > S, so descent widens a surprised
-                // filter; the set point is E[nu^2] = S, Chapter 11's NIS criterion.
+                let (nu, inv_s) = (step.nu.value, step.inv_s);
+                let surprise = nu * nu * inv_s;
+                total += 0.5 * (LN_2PI + surprise);
+                log_variances.add_log_of(step.s.value);
+                // F5 Step 5: 0.5 [(1 - nu^2/S) dS/S + 2 nu dnu/S]. Negative when
+                // nu^2 > S, so descent widens a surprised filter; the set point is
+                // E[nu^2] = S, Chapter 11's NIS criterion.
                 for p in [LOG_R, LOG_Q] {
                     grad[p] +=
-                        0.5 * ((1.0 - surprise) * step.s.d[p] / s + 2.0 * nu * step.nu.d[p] / s);
+                        0.5 * inv_s * ((1.0 - surprise) * step.s.d[p] + 2.0 * nu * step.nu.d[p]);
                 }
             }),
             DkfLoss::StateNll => self.run(log, |t, step| {
@@ -265,16 +317,23 @@ impl DiffKf1d {
                 let x = log.x.get(t).copied().unwrap_or(f64::NAN);
                 let (mu, sigma2) = (step.mu.value, step.sigma2.value);
                 let e = x - mu;
-                let surprise = e * e / sigma2;
-                total += 0.5 * (LN_2PI + libm::log(sigma2) + surprise);
+                let inv_sigma2 = 1.0 / sigma2;
+                let surprise = e * e * inv_sigma2;
+                total += 0.5 * (LN_2PI + surprise);
+                log_variances.add_log_of(sigma2);
+                // The same shape as F5 Step 5, with (e, sigma^2) for (nu, S).
                 for p in [LOG_R, LOG_Q] {
                     grad[p] += 0.5
-                        * ((1.0 - surprise) * step.sigma2.d[p] / sigma2
-                            - 2.0 * e * step.mu.d[p] / sigma2);
+                        * inv_sigma2
+                        * ((1.0 - surprise) * step.sigma2.d[p] - 2.0 * e * step.mu.d[p]);
                 }
             }),
         }
-        (total, grad[LOG_R], grad[LOG_Q])
+        (
+            total + 0.5 * log_variances.value(),
+            grad[LOG_R],
+            grad[LOG_Q],
+        )
     }
 
     /// [`DiffKf1d::loss_and_grad`] after validating the log and the parameters.
@@ -477,6 +536,33 @@ mod tests {
             .count();
         let coverage = inside as f64 / steps.len() as f64;
         assert!((coverage - 0.95).abs() < 0.015, "coverage {coverage}");
+    }
+
+    #[test]
+    fn log_sum_equals_the_sum_of_logs() {
+        // The product-of-mantissas route must agree with summing libm::log term by term,
+        // including factors outside [1e-150, 1e150] and a long run that would overflow
+        // a plain product.
+        let mut rng = Rng::seed_from_u64(4);
+        let mut sum = LogSum::new();
+        let mut direct = 0.0;
+        for i in 0..5000 {
+            let x = if i % 997 == 0 {
+                1e-200
+            } else {
+                libm::exp(rng.gaussian(3.0, 4.0))
+            };
+            sum.add_log_of(x);
+            direct += libm::log(x);
+        }
+        assert!(
+            (sum.value() - direct).abs() < 1e-9 * direct.abs(),
+            "{} vs {direct}",
+            sum.value()
+        );
+        let mut nan = LogSum::new();
+        nan.add_log_of(f64::NAN);
+        assert!(nan.value().is_nan());
     }
 
     #[test]
