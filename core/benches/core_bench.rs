@@ -1,0 +1,149 @@
+//! Timings of the engine's hot paths (`cargo bench -p inloop-core`).
+//!
+//! Dependency-free on purpose: `std::time::Instant`, a warm-up, then many batches of
+//! many calls; each batch gives a per-call time and the table reports the median
+//! batch, which is robust to the odd scheduler hiccup on a shared machine. Targets are
+//! the engine's budgets (the chapter's comparisons: statsmodels' gradient ~2.0 ms, the
+//! `particles` library ~2.2 ms, numpy/scipy calibration ~350 us).
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use inloop_core::{
+    ess_from_log_weights, ess_from_weights, normalized_weights_from_log, simulate_traj_1d,
+    soft_resample, DiffKf1d, DkfLoss, Particle, Rng,
+};
+
+/// One benchmark's result.
+struct Timing {
+    name: &'static str,
+    median: Duration,
+    min: Duration,
+    target: Option<Duration>,
+}
+
+/// Median over `batches` of the mean time per call within a batch of `reps` calls.
+fn measure(
+    name: &'static str,
+    target: Option<Duration>,
+    batches: usize,
+    reps: usize,
+    mut call: impl FnMut(),
+) -> Timing {
+    for _ in 0..reps.max(3) {
+        call();
+    }
+    let mut per_call: Vec<Duration> = (0..batches)
+        .map(|_| {
+            let start = Instant::now();
+            for _ in 0..reps {
+                call();
+            }
+            start.elapsed() / reps as u32
+        })
+        .collect();
+    per_call.sort();
+    Timing {
+        name,
+        median: per_call[batches / 2],
+        min: per_call[0],
+        target,
+    }
+}
+
+fn micros(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e6
+}
+
+fn main() {
+    let mut timings = Vec::new();
+    let us = |n: u64| Some(Duration::from_micros(n));
+
+    // F5: the exact gradient over a 1500-step log (the trainer's inner loop, once per
+    // epoch).
+    let log = simulate_traj_1d(1500, 1.0, 0.05, 0.08, 0.25, &mut Rng::seed_from_u64(1234));
+    let kf = DiffKf1d {
+        log_r: libm::log(0.4),
+        log_q: libm::log(0.02),
+    };
+    for (name, loss) in [
+        ("loss_and_grad, evidence, T = 1500", DkfLoss::Evidence),
+        ("loss_and_grad, state NLL, T = 1500", DkfLoss::StateNll),
+    ] {
+        timings.push(measure(name, us(20), 51, 200, || {
+            black_box(black_box(&kf).loss_and_grad(black_box(&log), loss));
+        }));
+    }
+
+    // F3 + F6 at N = 1e5: the check-then-resample step of a particle filter whose
+    // weights are already exponentiated (ESS from weights, then a soft resample at
+    // lambda = 0.5). Each call first restores the weights; the states are whatever the
+    // last resample left, which does not change the work. The weights come from
+    // log-likelihoods of spread 2 nats. The log-weight route is timed on its own: it
+    // pays one libm exp per particle.
+    let n = 100_000;
+    let mut rng = Rng::seed_from_u64(7);
+    let log_w: Vec<f64> = (0..n).map(|_| rng.gaussian(-3000.0, 2.0)).collect();
+    let weights = normalized_weights_from_log(&log_w).expect("finite log-weights");
+    let mut particles: Vec<Particle<f64>> = weights
+        .iter()
+        .enumerate()
+        .map(|(i, &weight)| Particle {
+            state: i as f64,
+            weight,
+        })
+        .collect();
+    let restore = |particles: &mut Vec<Particle<f64>>| {
+        for (p, &w) in particles.iter_mut().zip(&weights) {
+            p.weight = w;
+        }
+    };
+    timings.push(measure(
+        "ESS + soft_resample, N = 1e5",
+        us(400),
+        31,
+        20,
+        || {
+            restore(&mut particles);
+            black_box(ess_from_weights(black_box(&weights)).expect("valid weights"));
+            black_box(soft_resample(&mut particles, 0.5, &mut rng).expect("valid weights"));
+        },
+    ));
+    timings.push(measure("  soft_resample alone", None, 31, 20, || {
+        restore(&mut particles);
+        black_box(soft_resample(&mut particles, 0.5, &mut rng).expect("valid weights"));
+    }));
+    timings.push(measure("  ESS from weights", None, 31, 20, || {
+        black_box(ess_from_weights(black_box(&weights)).expect("valid weights"));
+    }));
+    timings.push(measure(
+        "  ESS from log-weights (1e5 exp)",
+        None,
+        31,
+        20,
+        || {
+            black_box(ess_from_log_weights(black_box(&log_w)).expect("finite"));
+        },
+    ));
+
+    println!(
+        "{:<40} {:>11} {:>11} {:>11}  met",
+        "benchmark", "median us", "min us", "target us"
+    );
+    for t in &timings {
+        let (target, met) = match t.target {
+            Some(target) => (
+                format!("{:.1}", micros(target)),
+                if t.median <= target { "yes" } else { "NO" },
+            ),
+            None => (String::from("-"), ""),
+        };
+        println!(
+            "{:<40} {:>11.2} {:>11.2} {:>11}  {met}",
+            t.name,
+            micros(t.median),
+            micros(t.min),
+            target
+        );
+    }
+}
