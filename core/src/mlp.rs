@@ -15,7 +15,10 @@
 use alloc::format;
 use alloc::vec::Vec;
 
-use crate::error::{Error, Result};
+use crate::beam::{BeamModel, BEAM_PARAM_MAX, BEAM_PARAM_MIN};
+use crate::calib::{BeamScore, ObservationModel};
+use crate::error::{check_range, Error, Result};
+use crate::temperature::ScaleFamily;
 
 /// Number of network outputs: four mixture logits and one log width.
 pub const BEAM_NET_OUTPUTS: usize = 5;
@@ -91,7 +94,8 @@ impl BeamNet {
                 why: "a BeamNet needs at least one hidden unit".into(),
             });
         }
-        crate::error::check_range("max_range", max_range, f64::MIN_POSITIVE, f64::MAX)?;
+        // The range a BeamModel accepts, so every net can become a learned beam model.
+        check_range("max_range", max_range, BEAM_PARAM_MIN, BEAM_PARAM_MAX)?;
         let expected = Self::flat_len(hidden);
         if params.len() != expected {
             return Err(Error::Shape {
@@ -212,6 +216,90 @@ impl BeamNet {
             z_max: weight(logits[2]),
             z_rand: weight(logits[3]),
             sigma_hit: libm::exp(out[4].min(MAX_LOG_SIGMA)) + SIGMA_HIT_MIN,
+        }
+    }
+}
+
+/// The learned per-beam density: at each z_star the net picks the mixture; the
+/// component shapes are the beam model's (learned_beam.rs; "The learned model").
+///
+/// `lambda_short` is a fixed hyperparameter of the learned model (the net has five
+/// outputs, none for the short rate); `scale` is the fitted temperature multiplying
+/// the net's sigma_hit (1.0 = none; F3, fit_temperature).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LearnedBeamModel {
+    /// The network that maps an expected range to mixture weights and hit width.
+    pub net: BeamNet,
+    /// Rate of the short exponential, 1/metres (fixed, not learned).
+    pub lambda_short: f64,
+    /// Temperature: sigma_hit is multiplied by it (F3, fit_temperature line 2).
+    pub scale: f64,
+}
+
+impl LearnedBeamModel {
+    /// A learned model with no temperature (`scale = 1`). Rejects a `lambda_short`
+    /// outside the beam model's admissible `[BEAM_PARAM_MIN, BEAM_PARAM_MAX]`.
+    pub fn new(net: BeamNet, lambda_short: f64) -> Result<LearnedBeamModel> {
+        check_range("lambda_short", lambda_short, BEAM_PARAM_MIN, BEAM_PARAM_MAX)?;
+        Ok(LearnedBeamModel {
+            net,
+            lambda_short,
+            scale: 1.0,
+        })
+    }
+
+    /// The beam mixture the model states at expected range `z_star`: the net's weights,
+    /// its sigma_hit times the temperature (clamped into the beam model's admissible
+    /// range, as `BeamModel::with_sigma_scale` does), this model's `lambda_short` and
+    /// the net's `max_range`.
+    pub fn beam_at(&self, z_star: f64) -> BeamModel {
+        let mix = self.net.mixture(z_star);
+        let sigma = mix.sigma_hit * self.scale;
+        let sigma_hit = if sigma.is_nan() {
+            mix.sigma_hit.clamp(BEAM_PARAM_MIN, BEAM_PARAM_MAX)
+        } else {
+            sigma.clamp(BEAM_PARAM_MIN, BEAM_PARAM_MAX)
+        };
+        BeamModel {
+            z_hit: mix.z_hit,
+            z_short: mix.z_short,
+            z_max: mix.z_max,
+            z_rand: mix.z_rand,
+            sigma_hit,
+            lambda_short: self.lambda_short,
+            max_range: self.net.max_range,
+        }
+    }
+}
+
+/// Every per-beam question is answered by the beam model the net states at `z_star`.
+impl ObservationModel for LearnedBeamModel {
+    fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
+        self.beam_at(z_star).beam_log_density(z, z_star)
+    }
+
+    fn beam_cdf(&self, z: f64, z_star: f64) -> f64 {
+        self.beam_at(z_star).beam_cdf(z, z_star)
+    }
+
+    fn beam_atom(&self, z: f64, z_star: f64) -> f64 {
+        self.beam_at(z_star).beam_atom(z, z_star)
+    }
+
+    /// One forward pass for all three (calibrate's loop).
+    fn beam_score(&self, z: f64, z_star: f64) -> BeamScore {
+        self.beam_at(z_star).beam_score(z, z_star)
+    }
+}
+
+impl ScaleFamily for LearnedBeamModel {
+    /// The same model with its temperature multiplied by `s` (a NaN `s` leaves it
+    /// unchanged); the width is clamped where [`LearnedBeamModel::beam_at`] builds it.
+    fn scaled(&self, s: f64) -> LearnedBeamModel {
+        let scale = self.scale * s;
+        LearnedBeamModel {
+            scale: if scale.is_nan() { self.scale } else { scale },
+            ..self.clone()
         }
     }
 }
@@ -353,7 +441,103 @@ mod tests {
         assert!(message.contains("entry 28 (b2[4]) is inf"), "{message}");
         assert!(BeamNet::from_flat(0, &params[..5], 8.0).is_err());
         assert!(BeamNet::from_flat(3, &params, 0.0).is_err());
+        assert!(BeamNet::from_flat(3, &params, 1e12).is_err());
         assert!(BeamNet::from_flat(3, &params, f64::NAN).is_err());
+    }
+
+    /// A hidden = 3 net whose mixture does change with the range (every row of w2
+    /// differs), for the density checks.
+    fn varying_fixture() -> BeamNet {
+        let (mut params, _) = fixture();
+        let w2 = [
+            [0.5, -1.0, 2.0],
+            [1.0, 0.0, -1.0],
+            [-0.5, 0.3, 0.0],
+            [0.0, 0.0, 0.7],
+            [0.4, -0.2, 0.1],
+        ];
+        for (k, row) in w2.iter().enumerate() {
+            params[9 + 3 * k..12 + 3 * k].copy_from_slice(row);
+        }
+        BeamNet::from_flat(3, &params, 8.0).unwrap()
+    }
+
+    /// Composite Simpson on [a, b] with n (even) intervals.
+    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+        let h = (b - a) / n as f64;
+        let inner: f64 = (1..n)
+            .map(|i| f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 })
+            .sum();
+        (f(a) + inner + f(b)) * h / 3.0
+    }
+
+    #[test]
+    fn learned_model_is_a_proper_density() {
+        let model = LearnedBeamModel::new(varying_fixture(), 0.7).unwrap();
+        let max_range = model.net.max_range();
+        let density = |z: f64, z_star: f64| libm::exp(model.beam_log_density(z, z_star));
+        let mut sigmas = Vec::new();
+        for z_star in [0.5, 3.0, 7.9] {
+            let beam = model.beam_at(z_star);
+            sigmas.push(beam.sigma_hit);
+            let weights = beam.z_hit + beam.z_short + beam.z_max + beam.z_rand;
+            assert!((weights - 1.0).abs() < 1e-12);
+            // The continuous part integrates (piecewise: the short component stops at
+            // z_star, so the upper piece starts just above it) with the atom at
+            // max_range to one.
+            let below = simpson(|z| density(z, z_star), 0.0, z_star, 4000);
+            let above = simpson(
+                |z| density(z, z_star),
+                z_star * (1.0 + 1e-12),
+                max_range * (1.0 - 1e-12),
+                4000,
+            );
+            let atom = model.beam_atom(max_range, z_star);
+            assert!((atom - beam.z_max).abs() < 1e-15 && atom > 0.0);
+            assert!(
+                (below + above + atom - 1.0).abs() < 1e-9,
+                "z* = {z_star}: {}",
+                below + above + atom
+            );
+            // The CDF is that integral: 0 at 0, the continuous mass just below max_range,
+            // 1 at max_range, and matches the integral at z_star.
+            assert_eq!(model.beam_cdf(0.0, z_star), 0.0);
+            assert!(
+                (model.beam_cdf(max_range * (1.0 - 1e-12), z_star) - (1.0 - atom)).abs() < 1e-6
+            );
+            assert_eq!(model.beam_cdf(max_range, z_star), 1.0);
+            assert!((model.beam_cdf(z_star, z_star) - below).abs() < 1e-9);
+            // beam_score is the three separate answers.
+            let score = model.beam_score(2.0, z_star);
+            assert_eq!(score.cdf, model.beam_cdf(2.0, z_star));
+            assert_eq!(score.log_density, model.beam_log_density(2.0, z_star));
+        }
+        // The fixture really is range-dependent.
+        assert!((sigmas[0] - sigmas[2]).abs() > 1e-3, "{sigmas:?}");
+    }
+
+    #[test]
+    fn temperature_scales_sigma_hit_only() {
+        let model = LearnedBeamModel::new(varying_fixture(), 0.7).unwrap();
+        let hot = model.scaled(2.0).scaled(1.5);
+        assert_eq!(hot.scale, 3.0);
+        for z_star in [1.0, 6.0] {
+            let (a, b) = (model.beam_at(z_star), hot.beam_at(z_star));
+            assert!((b.sigma_hit - 3.0 * a.sigma_hit).abs() < 1e-15);
+            assert_eq!(
+                (a.z_hit, a.z_short, a.z_max, a.z_rand),
+                (b.z_hit, b.z_short, b.z_max, b.z_rand)
+            );
+            let mix = model.net.mixture(z_star);
+            assert_eq!(a.sigma_hit, mix.sigma_hit);
+        }
+        assert_eq!(model.scaled(f64::NAN).scale, 1.0);
+        // A scale that drives the width out of range is clamped, never NaN.
+        let frozen = model.scaled(0.0).beam_at(2.0);
+        assert_eq!(frozen.sigma_hit, BEAM_PARAM_MIN);
+        assert!(model.scaled(0.0).beam_log_density(2.0, 2.0).is_finite());
+        assert!(LearnedBeamModel::new(varying_fixture(), 0.0).is_err());
+        assert!(LearnedBeamModel::new(varying_fixture(), f64::NAN).is_err());
     }
 
     #[test]
