@@ -287,13 +287,14 @@ impl LikelihoodFieldTable {
     #[inline]
     pub fn endpoint_log_likelihood_at(&self, x: f64, y: f64) -> f64 {
         let r = self.field.resolution();
-        let (fx, fy) = (libm::floor(x / r), libm::floor(y / r));
-        if fx >= 0.0
-            && fy >= 0.0
-            && fx < self.field.width() as f64
-            && fy < self.field.height() as f64
+        let (gx, gy) = (x / r, y / r);
+        // Inside the grid `gx, gy >= 0`, where truncation is the floor.
+        if gx >= 0.0
+            && gy >= 0.0
+            && gx < self.field.width() as f64
+            && gy < self.field.height() as f64
         {
-            self.log_p[fy as usize * self.field.width() + fx as usize]
+            self.log_p[gy as usize * self.field.width() + gx as usize]
         } else {
             self.model
                 .endpoint_log_likelihood(self.field.distance_at(x, y))
