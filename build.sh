@@ -94,17 +94,28 @@ wasm_size() {
       raw, raw / 1024, gz, gz / 1024 }'
 }
 
+# Release settings for the wasm builds only (the native release profile is untouched):
+# fat LTO, one codegen unit and stripped symbols (the name section alone is ~65 KB).
+# wasm-opt stays off (see wasm/Cargo.toml), so this is where the size comes from.
+wasm_pack_release() {
+  CARGO_PROFILE_RELEASE_OPT_LEVEL=3 \
+    CARGO_PROFILE_RELEASE_LTO=true \
+    CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 \
+    CARGO_PROFILE_RELEASE_STRIP=symbols \
+    wasm-pack build wasm --release --no-typescript "$@" </dev/null
+}
+
 build_web() {
   ensure_rust_tools
   say "building the wasm for the page (web/pkg)"
-  wasm-pack build wasm --target web --release --out-dir ../web/pkg --no-typescript </dev/null
+  wasm_pack_release --target web --out-dir ../web/pkg
   rm -f web/pkg/.gitignore web/pkg/package.json web/pkg/README.md
   wasm_size
 }
 
 build_node_pkg() {
   ensure_rust_tools
-  wasm-pack build wasm --target nodejs --release --out-dir "$WORK/pkg-node" --no-typescript </dev/null
+  wasm_pack_release --target nodejs --out-dir "$WORK/pkg-node"
 }
 
 # ---------------------------------------------------------------- commands

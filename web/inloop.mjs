@@ -467,4 +467,312 @@ class InloopTrainer extends InloopWidget {
 
 customElements.define("inloop-trainer", InloopTrainer);
 
-export { InloopWidget, InloopTrainer, el, fmt, pct, readHash };
+// ------------------------------------------------------------------ tempering lab
+
+const KAPPA_MIN = 0.1;
+const KAPPA_MAX = 5;
+
+/** The Tempering Lab: MCL with p(z|x)^kappa, kidnapped at intervals. */
+class InloopTempering extends InloopWidget {
+  static ns = "tempering";
+
+  build() {
+    const kappa = Number(this.preset("kappa", "1"));
+    this.stepsPerFrame = Number(this.getAttribute("steps-per-frame") || 1);
+    this.kappaSlider = this.slider({
+      key: "kappa",
+      label: "tempering exponent κ",
+      min: Math.log10(KAPPA_MIN),
+      max: Math.log10(KAPPA_MAX),
+      step: 0.01,
+      value: Math.log10(Number.isFinite(kappa) && kappa > 0 ? kappa : 1),
+      format: (v) => (10 ** v).toFixed(2),
+    });
+    this.kappaSlider.input.addEventListener("input", () => this.guard(() => this.applyKappa()));
+    this.tiles = {
+      step: this.tile("step (kidnaps)", "step"),
+      recovery: this.tile("kidnap recovery", "recovery"),
+      tracking: this.tile("tracking error", "tracking"),
+      ess: this.tile("observed ESS / M", "ess"),
+      predicted: this.tile("predicted exp(−κ²s²)", "predicted"),
+      spread: this.tile("spread s (nats)", "spread"),
+    };
+    this.mapCanvas = this.canvas("Apartment map with particles", "map");
+    this.essCanvas = this.canvas("Effective sample size over time");
+    this.append(
+      el("div", { class: "controls" }, [
+        ...this.transportButtons("Step"),
+        this.kappaSlider.wrap,
+        ...this.linkButtons(),
+      ]),
+      el("div", { class: "tiles" }, Object.values(this.tiles).map((t) => t.node)),
+      el("div", { class: "pair" }, [this.mapCanvas, this.essCanvas]),
+    );
+  }
+
+  kappa() {
+    return 10 ** Number(this.kappaSlider.input.value);
+  }
+
+  config() {
+    return {
+      seed: Number(this.preset("seed", "7")),
+      nParticles: Number(this.getAttribute("particles") || 1000),
+      kappa: this.kappa(),
+    };
+  }
+
+  setup() {
+    this.handle = new this.wasm.TemperingLab(this.config());
+  }
+
+  applyKappa() {
+    if (!this.handle) return;
+    this.handle.setKappa(this.kappa());
+    this.persist();
+    this.refresh();
+  }
+
+  persist() {
+    const c = this.config();
+    this.saveState({ kappa: c.kappa.toFixed(2), seed: c.seed });
+  }
+
+  tick() {
+    this.handle.step(this.stepsPerFrame);
+  }
+
+  restart() {
+    this.pause();
+    this.handle.reset();
+  }
+
+  resetToPresets() {
+    this.clearError();
+    const kappa = Number(this.getAttribute("kappa") || 1);
+    this.kappaSlider.input.value = String(Math.log10(kappa));
+    this.kappaSlider.show();
+    this.setup();
+    this.refresh();
+  }
+
+  draw(dpr, dark) {
+    this.handle.draw(this.mapCanvas, this.essCanvas, dpr, dark);
+  }
+
+  update() {
+    const s = this.handle.snapshot();
+    this.snap = s;
+    const t = this.tiles;
+    t.step.value.textContent = `${s.step} (${s.kidnaps})`;
+    t.recovery.value.textContent = s.kidnaps > 0 ? `${pct(s.recovery_fraction, 0)} of ${s.kidnaps}` : "no kidnap yet";
+    t.tracking.value.textContent = Number.isFinite(s.tracking_error) ? `${fmt(s.tracking_error, 3)} m` : "–";
+    t.ess.value.textContent = pct(s.ess_fraction);
+    t.predicted.value.textContent = pct(s.predicted_ess_fraction);
+    t.spread.value.textContent = fmt(s.spread, 2);
+    this.mapCanvas.setAttribute(
+      "aria-label",
+      `Apartment map at step ${s.step}: ${s.n_particles} particles, estimate ${fmt(s.estimate_error, 2)} m from the true robot; κ = ${fmt(s.kappa, 2)}.`,
+    );
+    this.essCanvas.setAttribute(
+      "aria-label",
+      `Effective sample size: observed ${pct(s.ess_fraction)} of the particles, predicted ${pct(s.predicted_ess_fraction)} from spread ${fmt(s.spread, 2)} nats.`,
+    );
+    this.say(
+      `Step ${s.step}, κ = ${fmt(s.kappa, 2)}: ${s.kidnaps} kidnaps, ${s.recoveries} recovered; tracking error ${fmt(s.tracking_error, 3)} m; ` +
+        `observed ESS ${pct(s.ess_fraction)} against predicted ${pct(s.predicted_ess_fraction)} (spread ${fmt(s.spread, 2)}).`,
+    );
+  }
+}
+
+customElements.define("inloop-tempering", InloopTempering);
+
+// ------------------------------------------------------------------ clinic
+
+const CLINIC_ROWS = [
+  ["hand_tuned", "hand-tuned"],
+  ["em", "EM"],
+  ["best_nll_width", "best NLL width"],
+  ["temperature_nll", "temperature (NLL)"],
+  ["temperature_ece", "temperature (calibration)"],
+  ["true_sensor", "true sensor"],
+];
+
+/** The Calibration Clinic: the opening slider, the PIT instrument and the table. */
+class InloopClinic extends InloopWidget {
+  static ns = "clinic";
+
+  build() {
+    const sigma = Number(this.preset("sigma", this.getAttribute("sigma-hit") || "0.05"));
+    this.sigmaSlider = this.slider({
+      key: "sigma",
+      label: "claimed σ_hit",
+      min: 1,
+      max: 30,
+      step: 0.5,
+      value: Number.isFinite(sigma) ? Math.min(30, Math.max(1, sigma * 100)) : 5,
+      format: (v) => `${v.toFixed(1)} cm`,
+    });
+    this.sigmaSlider.input.addEventListener("input", () => this.guard(() => this.applySigma()));
+    this.rowButtons = CLINIC_ROWS.map(([id, label]) =>
+      this.button(label, () => this.loadRow(id), { "data-row": id, "aria-pressed": "false" }),
+    );
+    this.tiles = {
+      sigma: this.tile("claimed σ_hit", "sigma"),
+      nll: this.tile("held-out NLL", "nll"),
+      ece: this.tile("ECE", "ece"),
+      chi2: this.tile("PIT χ² (14 d.o.f.)", "chi2"),
+      ess: this.tile("ESS after one update", "ess"),
+      error: this.tile("posterior error", "error"),
+    };
+    this.relCanvas = this.canvas("Reliability curve");
+    this.pitCanvas = this.canvas("PIT histogram");
+    this.mapCanvas = this.canvas("Particle clouds before and after weighting", "map");
+    this.tableBody = el("tbody");
+    this.table = el("table", { class: "clinic" }, [
+      el("caption", { class: "caption", text: "The clinic table, computed in this page (same code as the clinic example)." }),
+      el("thead", {}, [
+        el("tr", {}, ["model", "claimed σ_hit", "held-out NLL", "ECE", "ESS after update", "posterior error"].map(
+          (h) => el("th", { scope: "col", text: h }),
+        )),
+      ]),
+      this.tableBody,
+    ]);
+    this.append(
+      el("div", { class: "controls" }, [this.sigmaSlider.wrap, ...this.linkButtons()]),
+      el("div", { class: "controls", role: "group", "aria-label": "load a row of the clinic table" }, [
+        el("span", { class: "caption", text: "rows:" }),
+        ...this.rowButtons,
+      ]),
+      el("div", { class: "tiles" }, Object.values(this.tiles).map((t) => t.node)),
+      el("div", { class: "pair" }, [this.relCanvas, this.pitCanvas]),
+      this.mapCanvas,
+      this.table,
+    );
+  }
+
+  autoplay() {
+    return false;
+  }
+
+  sigma() {
+    return Number(this.sigmaSlider.input.value) / 100;
+  }
+
+  seed() {
+    const s = this.preset("seed", null);
+    return s === null ? this.wasm.bookSeed() : Number(s);
+  }
+
+  setup() {
+    this.say("Building the clinic scene (readings and ray casts)…");
+    this.handle = new this.wasm.Clinic(this.seed(), this.sigma());
+    const row = this.preset("row", null);
+    // The table needs EM and three fits: computed just after the first paint.
+    setTimeout(() => this.guard(() => {
+      this.handle.computeTable();
+      this.fillTable();
+      if (row) this.loadRow(row);
+      this.dataset.table = "true";
+    }), 0);
+  }
+
+  applySigma() {
+    if (!this.handle) return;
+    this.handle.setSigmaHit(this.sigma());
+    this.persist();
+    this.refresh();
+  }
+
+  loadRow(id) {
+    if (!this.handle) return;
+    this.clearError();
+    this.handle.loadRow(id);
+    const snap = this.handle.snapshot();
+    this.sigmaSlider.input.value = String(Math.min(30, Math.max(1, Math.round(snap.claimed_sigma_hit * 200) / 2)));
+    this.sigmaSlider.show();
+    this.fillTable();
+    this.persist();
+    this.refresh();
+  }
+
+  persist() {
+    const entries = { sigma: this.sigma().toFixed(3) };
+    const shown = this.snap?.shown;
+    if (this.handle) {
+      const now = this.handle.snapshot().shown;
+      if (now !== "slider") entries.row = now;
+    } else if (shown && shown !== "slider") entries.row = shown;
+    const s = this.preset("seed", null);
+    if (s !== null) entries.seed = s;
+    this.saveState(entries);
+  }
+
+  resetToPresets() {
+    this.clearError();
+    const sigma = Number(this.getAttribute("sigma-hit") || 0.05);
+    this.sigmaSlider.input.value = String(sigma * 100);
+    this.sigmaSlider.show();
+    this.handle.setSigmaHit(this.sigma());
+    this.fillTable();
+    this.refresh();
+  }
+
+  fillTable() {
+    const rows = this.handle.table();
+    const shown = this.handle.snapshot().shown;
+    this.tableBody.replaceChildren(
+      ...rows.map((r) => {
+        const tr = el("tr", { "data-row": r.id, class: r.id === shown ? "active" : "" }, [
+          el("th", { scope: "row", text: r.label }),
+          el("td", { text: `${fmt(r.claimed_sigma_hit, 3)} m` }),
+          el("td", { text: fmt(r.nll, 3) }),
+          el("td", { text: fmt(r.ece, 4) }),
+          el("td", { text: `${fmt(r.ess_percent, 2)}%` }),
+          el("td", { text: `${fmt(r.posterior_error, 3)} m` }),
+        ]);
+        return tr;
+      }),
+    );
+  }
+
+  draw(dpr, dark) {
+    this.handle.draw(this.relCanvas, this.pitCanvas, this.mapCanvas, dpr, dark);
+  }
+
+  update() {
+    const s = this.handle.snapshot();
+    this.snap = s;
+    const t = this.tiles;
+    t.sigma.value.textContent = `${fmt(s.claimed_sigma_hit, 3)} m`;
+    t.nll.value.textContent = fmt(s.nll, 3);
+    t.ece.value.textContent = fmt(s.ece, 4);
+    t.chi2.value.textContent = fmt(s.pit_chi2, 1);
+    t.ess.value.textContent = `${fmt(s.ess_percent, 2)}%`;
+    t.error.value.textContent = `${fmt(s.posterior_error, 3)} m`;
+    for (const b of this.rowButtons) b.setAttribute("aria-pressed", String(b.dataset.row === s.shown));
+    for (const tr of this.tableBody.querySelectorAll("tr")) tr.classList.toggle("active", tr.dataset.row === s.shown);
+    const shape = s.pit_chi2 < 23.7 ? "close to flat" : "far from flat";
+    this.relCanvas.setAttribute(
+      "aria-label",
+      `Reliability curve for ${s.label}: expected calibration error ${fmt(s.ece, 4)}; the diagonal is perfect calibration.`,
+    );
+    this.pitCanvas.setAttribute(
+      "aria-label",
+      `PIT histogram of ${s.n} held-out readings for ${s.label}: chi-squared ${fmt(s.pit_chi2, 1)} on 14 degrees of freedom, ${shape}.`,
+    );
+    this.mapCanvas.setAttribute(
+      "aria-label",
+      `Twelve particle clouds in the Apartment before and after one weighting step: ESS ${fmt(s.ess_percent, 2)}% of the particles, ` +
+        `posterior error ${fmt(s.posterior_error, 3)} m against a prior error of ${fmt(s.prior_error, 3)} m.`,
+    );
+    this.say(
+      `${s.label}: claimed σ_hit ${fmt(s.claimed_sigma_hit, 3)} m, held-out NLL ${fmt(s.nll, 3)}, ECE ${fmt(s.ece, 4)}, ` +
+        `PIT χ² ${fmt(s.pit_chi2, 1)}; after one update the ESS is ${fmt(s.ess_percent, 2)}% and the posterior error ${fmt(s.posterior_error, 3)} m.`,
+    );
+  }
+}
+
+customElements.define("inloop-clinic", InloopClinic);
+
+export { InloopWidget, InloopTrainer, InloopTempering, InloopClinic, el, fmt, pct, readHash };

@@ -5,12 +5,15 @@
 //! `devicePixelRatio` and passes that ratio here as `dpr`, so strokes and text are
 //! scaled to stay crisp on HiDPI screens.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 use web_sys::HtmlCanvasElement;
 
+use crate::clinic::{ClinicSnapshot, CloudView};
 use crate::error::{WidgetError, WidgetResult};
+use crate::map::MapRects;
 use crate::trainer::TrainerVm;
 
 /// Colours of one theme (light or dark, following `prefers-color-scheme`).
@@ -344,5 +347,232 @@ pub fn trainer_params(
         .label_font(font(dpr, 11.0).color(&pal.fg))
         .draw()
         .map_err(plot_err)?;
+    root.present().map_err(plot_err)
+}
+
+/// The reliability diagram: empirical against nominal coverage, with the diagonal.
+pub fn clinic_reliability(
+    snap: &ClinicSnapshot,
+    canvas: &HtmlCanvasElement,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let pal = palette(dark);
+    let root = area(canvas, &pal)?;
+    let mut chart = ChartBuilder::on(&root)
+        .margin(px(dpr, 8.0))
+        .x_label_area_size(px(dpr, 30.0))
+        .y_label_area_size(px(dpr, 40.0))
+        .caption(
+            format!("reliability (ECE {:.4})", snap.ece),
+            font(dpr, 13.0).color(&pal.fg),
+        )
+        .build_cartesian_2d(0f64..1f64, 0f64..1f64)
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(pal.grid)
+        .axis_style(pal.fg)
+        .label_style(font(dpr, 11.0).color(&pal.fg))
+        .x_desc("claimed coverage b/B")
+        .y_desc("observed")
+        .x_labels(6)
+        .y_labels(6)
+        .x_label_formatter(&|v| format!("{v:.1}"))
+        .y_label_formatter(&|v| format!("{v:.1}"))
+        .draw()
+        .map_err(plot_err)?;
+    chart
+        .draw_series(DashedLineSeries::new(
+            [(0.0, 0.0), (1.0, 1.0)],
+            px(dpr, 6.0),
+            px(dpr, 4.0),
+            pal.truth.stroke_width(px(dpr, 1.5)),
+        ))
+        .map_err(plot_err)?;
+    let curve: Vec<(f64, f64)> = std::iter::once((0.0, 0.0))
+        .chain(snap.reliability.iter().copied())
+        .collect();
+    let mut gap = curve.clone();
+    gap.extend(curve.iter().rev().map(|&(x, _)| (x, x)));
+    chart
+        .draw_series(std::iter::once(Polygon::new(gap, pal.band.mix(0.18))))
+        .map_err(plot_err)?;
+    chart
+        .draw_series(LineSeries::new(
+            curve.iter().copied(),
+            pal.band.stroke_width(px(dpr, 2.5)),
+        ))
+        .map_err(plot_err)?;
+    chart
+        .draw_series(
+            curve
+                .iter()
+                .skip(1)
+                .map(|&p| Circle::new(p, px(dpr, 3.0), pal.band.filled())),
+        )
+        .map_err(plot_err)?;
+    root.present().map_err(plot_err)
+}
+
+/// The PIT histogram with the uniform expectation and its chi2.
+pub fn clinic_pit(
+    snap: &ClinicSnapshot,
+    canvas: &HtmlCanvasElement,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let pal = palette(dark);
+    let root = area(canvas, &pal)?;
+    let bins = snap.pit_histogram.len().max(1);
+    let expected = snap.n as f64 / bins as f64;
+    let top = snap
+        .pit_histogram
+        .iter()
+        .map(|&c| c as f64)
+        .fold(expected, f64::max)
+        * 1.12;
+    let mut chart = ChartBuilder::on(&root)
+        .margin(px(dpr, 8.0))
+        .x_label_area_size(px(dpr, 30.0))
+        .y_label_area_size(px(dpr, 44.0))
+        .caption(
+            format!("PIT histogram (chi2 {:.1}, 14 d.o.f.)", snap.pit_chi2),
+            font(dpr, 13.0).color(&pal.fg),
+        )
+        .build_cartesian_2d(0f64..1f64, 0f64..top.max(1.0))
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(pal.grid)
+        .axis_style(pal.fg)
+        .label_style(font(dpr, 11.0).color(&pal.fg))
+        .x_desc("PIT value v")
+        .y_desc("readings")
+        .x_labels(6)
+        .x_label_formatter(&|v| format!("{v:.1}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .draw()
+        .map_err(plot_err)?;
+    let width = 1.0 / bins as f64;
+    chart
+        .draw_series(snap.pit_histogram.iter().enumerate().map(|(b, &c)| {
+            let x0 = b as f64 * width;
+            Rectangle::new(
+                [(x0 + 0.08 * width, 0.0), (x0 + 0.92 * width, c as f64)],
+                pal.meas.mix(0.75).filled(),
+            )
+        }))
+        .map_err(plot_err)?;
+    chart
+        .draw_series(DashedLineSeries::new(
+            [(0.0, expected), (1.0, expected)],
+            px(dpr, 6.0),
+            px(dpr, 4.0),
+            pal.truth.stroke_width(px(dpr, 1.5)),
+        ))
+        .map_err(plot_err)?;
+    root.present().map_err(plot_err)
+}
+
+/// Draws the walls of `map` into one panel of a map view.
+fn walls<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    map: &MapRects,
+    pal: &Palette,
+) -> WidgetResult<()> {
+    chart
+        .draw_series(
+            map.rects
+                .iter()
+                .map(|&(x0, y0, x1, y1)| Rectangle::new([(x0, y0), (x1, y1)], pal.wall.filled())),
+        )
+        .map_err(plot_err)?;
+    Ok(())
+}
+
+/// A square-cell chart of the whole map in `area`, captioned.
+fn map_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    map: &MapRects,
+    caption: &str,
+    dpr: f64,
+    pal: &Palette,
+) -> WidgetResult<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
+    // Keep metres square: pad the shorter axis so the aspect ratio matches the area's.
+    let (w, h) = area.dim_in_pixel();
+    let title = px(dpr, 22.0) as f64;
+    let margin = px(dpr, 6.0) as f64;
+    let avail_w = (w as f64 - 2.0 * margin).max(1.0);
+    let avail_h = (h as f64 - 2.0 * margin - title).max(1.0);
+    let scale = (avail_w / map.size_x).min(avail_h / map.size_y);
+    let (span_x, span_y) = (avail_w / scale, avail_h / scale);
+    let (ox, oy) = ((span_x - map.size_x) / 2.0, (span_y - map.size_y) / 2.0);
+    ChartBuilder::on(area)
+        .margin(margin as u32)
+        .caption(caption, font(dpr, 13.0).color(&pal.fg))
+        .build_cartesian_2d(-ox..map.size_x + ox, -oy..map.size_y + oy)
+        .map_err(plot_err)
+}
+
+/// The twelve clouds before (left) and after (right) one weighting step; the dot
+/// area of a particle on the right is proportional to its weight.
+pub fn clinic_map(
+    map: &MapRects,
+    clouds: &[CloudView<'_>],
+    canvas: &HtmlCanvasElement,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let pal = palette(dark);
+    let root = area(canvas, &pal)?;
+    let (left, right) = root.split_horizontally(root.dim_in_pixel().0 / 2);
+    let mut before = map_chart(&left, map, "clouds before the update", dpr, &pal)?;
+    walls(&mut before, map, &pal)?;
+    let dot = px(dpr, 1.3);
+    for c in clouds {
+        before
+            .draw_series(
+                c.particles
+                    .iter()
+                    .map(|p| Circle::new((p.x, p.y), dot, pal.particle.mix(0.45).filled())),
+            )
+            .map_err(plot_err)?;
+    }
+    let mut after = map_chart(&right, map, "after weighting by one scan", dpr, &pal)?;
+    walls(&mut after, map, &pal)?;
+    for c in clouds {
+        let m = c.weights.len().max(1) as f64;
+        after
+            .draw_series(c.particles.iter().zip(&c.weights).filter_map(|(p, &w)| {
+                // Radius grows with the square root of w M: area proportional to weight.
+                let r = 1.3 * libm::sqrt(w * m);
+                (r >= 0.35).then(|| {
+                    Circle::new((p.x, p.y), px(dpr, r.min(9.0)), pal.band.mix(0.55).filled())
+                })
+            }))
+            .map_err(plot_err)?;
+        let (mut mx, mut my) = (0.0, 0.0);
+        for (p, &w) in c.particles.iter().zip(&c.weights) {
+            mx += w * p.x;
+            my += w * p.y;
+        }
+        after
+            .draw_series(std::iter::once(Cross::new(
+                (mx, my),
+                px(dpr, 4.0),
+                pal.mean.stroke_width(px(dpr, 2.0)),
+            )))
+            .map_err(plot_err)?;
+    }
+    for chart in [&mut before, &mut after] {
+        chart
+            .draw_series(clouds.iter().map(|c| {
+                TriangleMarker::new((c.truth.x, c.truth.y), px(dpr, 5.0), pal.robot.filled())
+            }))
+            .map_err(plot_err)?;
+    }
     root.present().map_err(plot_err)
 }

@@ -6,6 +6,7 @@
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
+use crate::clinic::{report_json, ClinicVm};
 use crate::draw;
 use crate::error::{WidgetError, WidgetResult};
 use crate::trainer::{TrainerConfig, TrainerVm};
@@ -110,4 +111,87 @@ impl FilterTrainer {
         draw::trainer_loss(&self.vm, loss, dpr, dark).map_err(js)?;
         draw::trainer_params(&self.vm, params, dpr, dark).map_err(js)
     }
+}
+
+/// The Calibration Clinic: the opening slider and the clinic table.
+#[wasm_bindgen]
+pub struct Clinic {
+    vm: ClinicVm,
+}
+
+#[wasm_bindgen]
+impl Clinic {
+    /// Builds the scene for `seed` (readings and ray casts: the slow part) and shows
+    /// the hand-tuned family at `sigma_hit` metres.
+    #[wasm_bindgen(constructor)]
+    pub fn new(seed: f64, sigma_hit: f64) -> Result<Clinic, JsError> {
+        Ok(Clinic {
+            vm: ClinicVm::new(seed, sigma_hit).map_err(js)?,
+        })
+    }
+
+    /// Re-scores the hand-tuned family at a new claimed width (metres, 0.01-0.30).
+    #[wasm_bindgen(js_name = setSigmaHit)]
+    pub fn set_sigma_hit(&mut self, sigma_hit: f64) -> Result<(), JsError> {
+        self.vm.set_sigma_hit(sigma_hit).map_err(js)
+    }
+
+    /// Computes the six rows of the table (EM and the fits), once.
+    #[wasm_bindgen(js_name = computeTable)]
+    pub fn compute_table(&mut self) -> Result<(), JsError> {
+        self.vm.compute_table().map_err(js)
+    }
+
+    /// Shows one table row by id (`hand_tuned`, `em`, `best_nll_width`,
+    /// `temperature_nll`, `temperature_ece`, `true_sensor`).
+    #[wasm_bindgen(js_name = loadRow)]
+    pub fn load_row(&mut self, id: &str) -> Result<(), JsError> {
+        self.vm.load_row(id).map_err(js)
+    }
+
+    /// The tiles' and plots' numbers for what is on show.
+    pub fn snapshot(&self) -> Result<JsValue, JsError> {
+        to_js(&self.vm.snapshot())
+    }
+
+    /// The table's rows (empty until `computeTable`).
+    pub fn table(&self) -> Result<JsValue, JsError> {
+        to_js(&self.vm.table())
+    }
+
+    /// Draws the reliability diagram, the PIT histogram and the map of clouds.
+    pub fn draw(
+        &self,
+        reliability: &HtmlCanvasElement,
+        pit: &HtmlCanvasElement,
+        map: &HtmlCanvasElement,
+        dpr: f64,
+        dark: bool,
+    ) -> Result<(), JsError> {
+        let dpr = check_dpr(dpr).map_err(js)?;
+        let snap = self.vm.snapshot();
+        draw::clinic_reliability(&snap, reliability, dpr, dark).map_err(js)?;
+        draw::clinic_pit(&snap, pit, dpr, dark).map_err(js)?;
+        let clouds = self.vm.clouds().map_err(js)?;
+        draw::clinic_map(self.vm.map(), &clouds, map, dpr, dark).map_err(js)
+    }
+}
+
+/// The seed of the chapter's table (the clinic example's default).
+#[wasm_bindgen(js_name = bookSeed)]
+pub fn book_seed() -> f64 {
+    inloop_core::BOOK_SEED as f64
+}
+
+/// The clinic example's `--json` report for `seed`, with the example's default
+/// 20 robustness seeds: byte-identical to the native run (the determinism check).
+#[wasm_bindgen]
+pub fn clinic_json(seed: f64) -> Result<String, JsError> {
+    report_json(seed, 20.0).map_err(js)
+}
+
+/// [`clinic_json`] with a chosen number of robustness seeds.
+#[wasm_bindgen(js_name = clinicJsonSeeds)]
+pub fn clinic_json_seeds(seed: f64, extra_seeds: f64) -> Result<String, JsError> {
+    report_json(seed, extra_seeds).map_err(js)
 }

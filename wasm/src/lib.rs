@@ -16,9 +16,11 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod clinic;
 pub mod draw;
 pub mod error;
 pub mod handles;
+pub mod map;
 pub mod trainer;
 
 pub use handles::*;

@@ -1,0 +1,345 @@
+//! The Calibration Clinic's state machine (the opening slider and the clinic table).
+//!
+//! The scene (reading sets, twelve clouds, every ray cast) is built once; a slider
+//! move re-scores the hand-tuned family at the new sigma_hit on that cached scene,
+//! and a row button shows one of the table's fitted models. The table is the same
+//! `run_clinic_on` computation the `clinic` example prints.
+
+use inloop_core::world::Se2;
+use inloop_core::{
+    clinic_report_json, run_clinic_on, BeamModel, ClinicConfig, ClinicResult, ClinicRow,
+    ClinicScene, RowEval,
+};
+use serde::Serialize;
+
+use crate::error::{check_seed, WidgetError, WidgetResult};
+use crate::map::MapRects;
+
+/// Range of the opening slider: 1 cm to 30 cm.
+pub const SIGMA_HIT_RANGE: (f64, f64) = (0.01, 0.30);
+
+/// Rejects a claimed width outside [`SIGMA_HIT_RANGE`].
+pub fn check_sigma_hit(sigma_hit: f64) -> WidgetResult<f64> {
+    if !sigma_hit.is_finite() || sigma_hit < SIGMA_HIT_RANGE.0 || sigma_hit > SIGMA_HIT_RANGE.1 {
+        return Err(WidgetError::new(format!(
+            "sigma_hit = {sigma_hit} m is out of range; the slider spans [{}, {}] m",
+            SIGMA_HIT_RANGE.0, SIGMA_HIT_RANGE.1
+        )));
+    }
+    Ok(sigma_hit)
+}
+
+/// What is on show: the hand-tuned family at a slider width, or one table row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shown {
+    /// The hand-tuned family with this sigma_hit (m).
+    Slider(f64),
+    /// One row of the clinic table.
+    Row(ClinicRow),
+}
+
+/// The numbers of the tiles and the two calibration plots.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClinicSnapshot {
+    /// Row id (`hand_tuned`, `em`, ...) or `slider`.
+    pub shown: &'static str,
+    /// Human label of what is shown.
+    pub label: String,
+    /// Claimed sigma_hit (m).
+    pub claimed_sigma_hit: f64,
+    /// Held-out NLL (nats per beam).
+    pub nll: f64,
+    /// Expected calibration error over 15 bins.
+    pub ece: f64,
+    /// Pearson chi2 of the PIT histogram (14 d.o.f.).
+    pub pit_chi2: f64,
+    /// ESS after one update, % of particles (mean over clouds).
+    pub ess_percent: f64,
+    /// ESS after one update, in particles.
+    pub ess_particles: f64,
+    /// Mean distance of the weighted mean to the truth (m).
+    pub posterior_error: f64,
+    /// Mean distance of the unweighted cloud mean to the truth (m).
+    pub prior_error: f64,
+    /// Reliability curve: (nominal, empirical) per bin.
+    pub reliability: Vec<(f64, f64)>,
+    /// PIT histogram counts per bin.
+    pub pit_histogram: Vec<usize>,
+    /// Number of held-out readings graded.
+    pub n: usize,
+}
+
+/// One line of the clinic table, as the page shows it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TableRow {
+    /// Stable id.
+    pub id: &'static str,
+    /// Label.
+    pub label: &'static str,
+    /// Claimed sigma_hit (m).
+    pub claimed_sigma_hit: f64,
+    /// Held-out NLL.
+    pub nll: f64,
+    /// ECE.
+    pub ece: f64,
+    /// ESS after one update (%).
+    pub ess_percent: f64,
+    /// Posterior error (m).
+    pub posterior_error: f64,
+}
+
+/// One cloud on the map: particles, their weights after the update, the truth.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CloudView<'a> {
+    /// Particle poses.
+    pub particles: &'a [Se2],
+    /// Normalized weights after one update with the shown model.
+    pub weights: Vec<f64>,
+    /// The true pose.
+    pub truth: Se2,
+}
+
+/// The clinic widget's state.
+#[derive(Debug, Clone)]
+pub struct ClinicVm {
+    scene: ClinicScene,
+    result: Option<ClinicResult>,
+    shown: Shown,
+    model: BeamModel,
+    eval: RowEval,
+    prior_error: f64,
+    map: MapRects,
+}
+
+impl ClinicVm {
+    /// Builds the scene for `seed` (the slow part: data and ray casts) and shows the
+    /// hand-tuned family at `sigma_hit`.
+    pub fn new(seed: f64, sigma_hit: f64) -> WidgetResult<ClinicVm> {
+        let seed = check_seed(seed)?;
+        let sigma_hit = check_sigma_hit(sigma_hit)?;
+        let config = ClinicConfig::book().with_seed(seed);
+        let scene = ClinicScene::build(&config)?;
+        let model = scene.hand_tuned(sigma_hit)?;
+        let eval = scene.evaluate(&model, sigma_hit)?;
+        let prior_error = scene.prior_error();
+        let map = MapRects::from_grid(&scene.grid);
+        Ok(ClinicVm {
+            scene,
+            result: None,
+            shown: Shown::Slider(sigma_hit),
+            model,
+            eval,
+            prior_error,
+            map,
+        })
+    }
+
+    /// Shows the hand-tuned family at a new claimed width (the opening slider).
+    pub fn set_sigma_hit(&mut self, sigma_hit: f64) -> WidgetResult<()> {
+        let sigma_hit = check_sigma_hit(sigma_hit)?;
+        let model = self.scene.hand_tuned(sigma_hit)?;
+        self.eval = self.scene.evaluate(&model, sigma_hit)?;
+        self.model = model;
+        self.shown = Shown::Slider(sigma_hit);
+        Ok(())
+    }
+
+    /// Computes the whole table (EM, the width and temperature fits, the six rows),
+    /// once; later calls return at once.
+    pub fn compute_table(&mut self) -> WidgetResult<()> {
+        if self.result.is_none() {
+            self.result = Some(run_clinic_on(&self.scene)?);
+        }
+        Ok(())
+    }
+
+    /// Whether [`ClinicVm::compute_table`] has run.
+    pub fn has_table(&self) -> bool {
+        self.result.is_some()
+    }
+
+    /// Shows one row of the table, by id (`hand_tuned`, `em`, `best_nll_width`,
+    /// `temperature_nll`, `temperature_ece`, `true_sensor`).
+    pub fn load_row(&mut self, id: &str) -> WidgetResult<()> {
+        let row = ClinicRow::from_id(id)?;
+        self.compute_table()?;
+        let result = self
+            .result
+            .as_ref()
+            .ok_or_else(|| WidgetError::new("the clinic table is not available"))?;
+        let r = result.row(row);
+        self.model = r.model;
+        self.eval = r.eval.clone();
+        self.shown = Shown::Row(row);
+        Ok(())
+    }
+
+    /// What is on show.
+    pub fn shown(&self) -> Shown {
+        self.shown
+    }
+
+    /// The Apartment's walls as rectangles.
+    pub fn map(&self) -> &MapRects {
+        &self.map
+    }
+
+    /// The table's rows, once computed (empty before).
+    pub fn table(&self) -> Vec<TableRow> {
+        self.result
+            .as_ref()
+            .map(|r| {
+                r.rows
+                    .iter()
+                    .map(|row| TableRow {
+                        id: row.row.id(),
+                        label: row.row.label(),
+                        claimed_sigma_hit: row.eval.claimed_sigma_hit,
+                        nll: row.eval.report.mean_nll,
+                        ece: row.eval.report.ece,
+                        ess_percent: row.eval.ess_percent,
+                        posterior_error: row.eval.posterior_error,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    /// The tiles' and plots' numbers for what is on show.
+    pub fn snapshot(&self) -> ClinicSnapshot {
+        let report = &self.eval.report;
+        let (shown, label) = match self.shown {
+            Shown::Slider(s) => (
+                "slider",
+                format!("hand-tuned family, sigma_hit = {:.0} cm", s * 100.0),
+            ),
+            Shown::Row(row) => (row.id(), row.label().to_string()),
+        };
+        ClinicSnapshot {
+            shown,
+            label,
+            claimed_sigma_hit: self.eval.claimed_sigma_hit,
+            nll: report.mean_nll,
+            ece: report.ece,
+            pit_chi2: report.pit_chi2,
+            ess_percent: self.eval.ess_percent,
+            ess_particles: self.eval.ess_particles,
+            posterior_error: self.eval.posterior_error,
+            prior_error: self.prior_error,
+            reliability: report
+                .bins
+                .iter()
+                .map(|b| (b.nominal, b.empirical))
+                .collect(),
+            pit_histogram: report.pit_histogram.to_vec(),
+            n: report.n,
+        }
+    }
+
+    /// Every cloud with its weights under the shown model (for the map).
+    pub fn clouds(&self) -> WidgetResult<Vec<CloudView<'_>>> {
+        (0..self.scene.clouds.len())
+            .map(|i| {
+                let c = &self.scene.clouds[i];
+                Ok(CloudView {
+                    particles: c.scene.particles(),
+                    weights: self.scene.cloud_weights(&self.model, i)?,
+                    truth: c.scene.truth(),
+                })
+            })
+            .collect()
+    }
+}
+
+/// The clinic example's `--json` report for `seed`, computed here (for the
+/// native-versus-wasm32 determinism check): the same call, so the same bytes.
+pub fn report_json(seed: f64, extra_seeds: f64) -> WidgetResult<String> {
+    let seed = check_seed(seed)?;
+    let extra = crate::error::check_count("extra seeds", extra_seeds, 0, 1000)?;
+    Ok(clinic_report_json(
+        &ClinicConfig::book().with_seed(seed),
+        extra,
+    )?)
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    /// One scene for the whole module (building it is the slow part).
+    fn vm() -> ClinicVm {
+        ClinicVm::new(inloop_core::BOOK_SEED as f64, 0.05).unwrap()
+    }
+
+    /// The slider re-scores the same scene: a narrower claim is less calibrated
+    /// (F3 / the opening: at 5 cm the model is badly overconfident, at the true
+    /// 11 cm it is close), and the snapshot's tiles are the core's RowEval numbers.
+    #[test]
+    fn slider_moves_rescore_and_validate() {
+        let mut vm = vm();
+        let narrow = vm.snapshot();
+        assert_eq!(narrow.shown, "slider");
+        assert_eq!(narrow.reliability.len(), 15);
+        assert_eq!(narrow.pit_histogram.iter().sum::<usize>(), narrow.n);
+        vm.set_sigma_hit(0.11).unwrap();
+        let near_truth = vm.snapshot();
+        assert!(
+            near_truth.ece < narrow.ece,
+            "{} !< {}",
+            near_truth.ece,
+            narrow.ece
+        );
+        assert!(near_truth.pit_chi2 < narrow.pit_chi2);
+        assert!(near_truth.ess_percent > narrow.ess_percent);
+        let clouds = vm.clouds().unwrap();
+        assert_eq!(clouds.len(), 12);
+        for c in &clouds {
+            let total: f64 = c.weights.iter().sum();
+            assert!((total - 1.0).abs() < 1e-9);
+            assert_eq!(c.weights.len(), c.particles.len());
+        }
+        let e = vm.set_sigma_hit(0.5).unwrap_err();
+        assert!(e.0.contains("sigma_hit = 0.5"), "{e}");
+        assert!(vm.set_sigma_hit(f64::NAN).is_err());
+        assert!(vm.load_row("no_such_row").is_err());
+        assert!(ClinicVm::new(-1.0, 0.05).is_err());
+        // A failed move leaves the last good state on show.
+        assert_eq!(vm.snapshot(), near_truth);
+    }
+
+    /// Loading a row shows exactly that row of `run_clinic_on`, and the table lists
+    /// the six rows in the chapter's order.
+    #[test]
+    fn rows_load_the_table_numbers() {
+        let mut vm = vm();
+        assert!(vm.table().is_empty());
+        vm.load_row("em").unwrap();
+        let table = vm.table();
+        let ids: Vec<&str> = table.iter().map(|r| r.id).collect();
+        assert_eq!(
+            ids,
+            [
+                "hand_tuned",
+                "em",
+                "best_nll_width",
+                "temperature_nll",
+                "temperature_ece",
+                "true_sensor"
+            ]
+        );
+        let s = vm.snapshot();
+        assert_eq!(s.shown, "em");
+        assert_eq!(s.nll, table[1].nll);
+        assert_eq!(s.ece, table[1].ece);
+        assert_eq!(s.posterior_error, table[1].posterior_error);
+        // The hand-tuned row is the slider at the engineer's 5 cm.
+        vm.load_row("hand_tuned").unwrap();
+        let row = vm.snapshot();
+        vm.set_sigma_hit(row.claimed_sigma_hit).unwrap();
+        let slider = vm.snapshot();
+        assert_eq!((slider.ece, slider.nll), (row.ece, row.nll));
+    }
+}
