@@ -678,15 +678,25 @@ mod tests {
 
     #[test]
     fn score_matches_the_separate_calls_bit_for_bit() {
-        let model = true_sensor();
+        // With and without a short component (z_short = 0 skips its normalizer).
+        let hand_tuned = BeamModel::new(0.92, 0.0, 0.03, 0.05, 0.05, 1.0, 8.0).unwrap();
         let mut rng = Rng::seed_from_u64(2503);
-        for _ in 0..2000 {
-            let z_star = rng.uniform(-1.0, 10.0);
-            let z = rng.uniform(-0.5, 9.0);
-            let s = model.beam_score(z, z_star);
-            assert_eq!(s.cdf, model.beam_cdf(z, z_star));
-            assert_eq!(s.atom, model.beam_atom(z, z_star));
-            assert_eq!(s.log_density, model.beam_log_density(z, z_star));
+        for model in [true_sensor(), hand_tuned] {
+            for _ in 0..2000 {
+                let z_star = rng.uniform(-1.0, 10.0);
+                let z = rng.uniform(-0.5, 9.0);
+                let s = model.beam_score(z, z_star);
+                assert_eq!(s.cdf, model.beam_cdf(z, z_star));
+                assert_eq!(s.atom, model.beam_atom(z, z_star));
+                assert_eq!(s.log_density, model.beam_log_density(z, z_star));
+                // EM weights the components itself and must see the same density.
+                let c = model.components(z, z_star);
+                let weighted =
+                    model.z_hit * c.hit + model.z_short * c.short + model.z_rand * c.rand;
+                assert_eq!(weighted, model.density(z, z_star));
+                assert_eq!(c.hit, model.p_hit(z, z_star));
+                assert_eq!(c.short, model.p_short(z, z_star));
+            }
         }
     }
 
