@@ -26,15 +26,33 @@ pub struct OccGrid {
 /// Largest number of cells a grid may hold (keeps a typo from allocating gigabytes).
 pub const MAX_CELLS: usize = 16_000_000;
 
+/// Checks a grid's dimensions and resolution; returns its number of cells.
+fn check_shape(width: usize, height: usize, resolution: f64) -> Result<usize> {
+    if width == 0 {
+        return Err(Error::Empty { what: "grid width" });
+    }
+    if height == 0 {
+        return Err(Error::Empty {
+            what: "grid height",
+        });
+    }
+    let cells = width
+        .checked_mul(height)
+        .filter(|&n| n <= MAX_CELLS)
+        .ok_or_else(|| Error::Invalid {
+            what: "grid size",
+            why: format!("{width} x {height} cells exceeds the limit of {MAX_CELLS}"),
+        })?;
+    check_range("grid resolution", resolution, 1e-4, 10.0)?;
+    Ok(cells)
+}
+
 impl OccGrid {
     /// An all-free grid of `width x height` cells of side `resolution` metres.
     pub fn new(width: usize, height: usize, resolution: f64) -> Result<OccGrid> {
-        OccGrid::from_cells(
-            width,
-            height,
-            resolution,
-            vec![false; width.saturating_mul(height)],
-        )
+        // Validate before allocating: an absurd size must be an error, not an abort.
+        let cells = check_shape(width, height, resolution)?;
+        OccGrid::from_cells(width, height, resolution, vec![false; cells])
     }
 
     /// A grid from explicit row-major occupancy flags (`occupied[iy * width + ix]`).
@@ -44,22 +62,7 @@ impl OccGrid {
         resolution: f64,
         occupied: Vec<bool>,
     ) -> Result<OccGrid> {
-        if width == 0 {
-            return Err(Error::Empty { what: "grid width" });
-        }
-        if height == 0 {
-            return Err(Error::Empty {
-                what: "grid height",
-            });
-        }
-        let cells = width
-            .checked_mul(height)
-            .filter(|&n| n <= MAX_CELLS)
-            .ok_or_else(|| Error::Invalid {
-                what: "grid size",
-                why: format!("{width} x {height} cells exceeds the limit of {MAX_CELLS}"),
-            })?;
-        check_range("grid resolution", resolution, 1e-4, 10.0)?;
+        let cells = check_shape(width, height, resolution)?;
         if occupied.len() != cells {
             return Err(Error::Shape {
                 what: "occupancy flags",
