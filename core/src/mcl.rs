@@ -14,6 +14,15 @@
 //! filter being told. Every step reports the estimate error, the observed ESS/M, the
 //! predicted `exp(-kappa^2 s^2)` and the spread `s` of the log-likelihoods; the summary
 //! reports how often the filter recovered from a kidnap and how well it tracked between.
+//!
+//! **Recovery criterion.** After a kidnap at step `k`, the cycle counts as recovered if
+//! the estimate's position error stays below `recovery_radius` (0.5 m) for
+//! `recovery_hold` (5) consecutive steps, all within `recovery_window` (75) steps of `k`;
+//! otherwise it counts as lost when the window closes. **Tracking error** is the estimate
+//! error averaged over the steps in [`LabPhase::Tracking`]: before the first kidnap, and
+//! from a confirmed recovery (or a late re-acquisition) up to the next kidnap. Recovery
+//! windows and lost stretches are excluded; a spontaneous loss of track while tracking is
+//! not, and [`LabSummary::tracking_lost_fraction`] reports how much of it there was.
 
 use alloc::vec::Vec;
 
