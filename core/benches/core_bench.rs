@@ -10,8 +10,8 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use inloop_core::{
-    ess_from_log_weights, ess_from_weights, normalized_weights_from_log, simulate_traj_1d,
-    soft_resample, DiffKf1d, DkfLoss, Particle, Rng,
+    calibrate, ess_from_log_weights, ess_from_weights, normalized_weights_from_log,
+    simulate_traj_1d, soft_resample, BeamModel, DiffKf1d, DkfLoss, Particle, Rng,
 };
 
 /// One benchmark's result.
@@ -123,6 +123,30 @@ fn main() {
         20,
         || {
             black_box(ess_from_log_weights(black_box(&log_w)).expect("finite"));
+        },
+    ));
+
+    // The calibrate box on 1200 held-out beams graded under the clinic's true sensor
+    // (z_hit 0.82, z_short 0.08, z_max 0.04, z_rand 0.06, sigma_hit 0.11 m, 8 m):
+    // expected ranges uniform on [0.3, 7.5] m, readings drawn from the model itself.
+    let sensor = BeamModel::new(0.82, 0.08, 0.04, 0.06, 0.11, 1.0, 8.0).expect("valid sensor");
+    let mut data_rng = Rng::seed_from_u64(25);
+    let eval: Vec<(f64, f64)> = (0..1200)
+        .map(|_| {
+            let z_star = data_rng.uniform(0.3, 7.5);
+            (z_star, sensor.sample(z_star, &mut data_rng))
+        })
+        .collect();
+    timings.push(measure(
+        "calibrate, 1200 beams, BeamModel",
+        us(30),
+        51,
+        50,
+        || {
+            let mut pit_rng = Rng::seed_from_u64(3);
+            black_box(
+                calibrate(black_box(&sensor), black_box(&eval), &mut pit_rng).expect("valid"),
+            );
         },
     ));
 

@@ -96,10 +96,11 @@ fn cumulative_weights<T>(items: &[T], weight_of: impl Fn(&T) -> f64) -> Result<(
 /// rounding does to the cumulative sum.
 ///
 /// Rather than walking teeth and indices together (a data-dependent branch per tooth,
-/// which the processor mispredicts about once per particle), it counts how many teeth
-/// each index's cumulative mass `c_i` covers, `n_i = floor((c_i - r) m) + 1`, tallies
-/// those counts, and reads tooth `k`'s index off the running tally: the number of
-/// indices with `n_i <= k`. The same selection, without unpredictable branches.
+/// which the processor mispredicts about once per particle), it computes how many
+/// teeth each index's cumulative mass `c_i` covers, `n_i = floor((c_i - r) m) + 1`
+/// (non-decreasing in `i`), tallies those counts, and reads tooth `k`'s index off the
+/// running tally: the first index with `n_i > k` is the number of indices with
+/// `n_i <= k`. The same selection, without unpredictable branches.
 fn comb_indices(
     m: usize,
     last: usize,
@@ -110,12 +111,17 @@ fn comb_indices(
     // r in (0, 1/M]: every tooth is strictly positive, so a zero-mass index at the
     // start of the walk is always stepped over.
     let r = (1.0 - rng.next_f64()) / teeth;
-    // tally[k]: how many indices cover exactly k teeth.
+    // tally[n]: how many indices cover exactly n teeth.
     let mut tally: Vec<usize> = vec![0; m + 1];
     for i in 0..m {
         let x = (cumulative(i) - r) * teeth;
-        // `as` truncates toward zero, which is floor here since x >= 0.
-        let covered = if x < 0.0 { 0 } else { (x as usize + 1).min(m) };
+        // `as` truncates toward zero, which is floor here since x >= 0; x is at most
+        // about m, far inside i64.
+        let covered = if x < 0.0 {
+            0
+        } else {
+            ((x as i64) as usize + 1).min(m)
+        };
         tally[covered] += 1;
     }
     // In place: the running tally up to tooth k is tooth k's index.
@@ -126,6 +132,23 @@ fn comb_indices(
     }
     tally.truncate(m);
     tally
+}
+
+/// The sum of `value(item)` over `items` in four interleaved lanes, combined as
+/// `(l0 + l1) + (l2 + l3)`: a fixed order (the same bits on every platform), with four
+/// independent chains of additions instead of one.
+fn lane_sum<T>(items: &[T], value: impl Fn(&T) -> f64) -> f64 {
+    let mut lanes = [0.0; 4];
+    let mut chunks = items.chunks_exact(4);
+    for chunk in &mut chunks {
+        for (lane, item) in lanes.iter_mut().zip(chunk) {
+            *lane += value(item);
+        }
+    }
+    for (lane, item) in lanes.iter_mut().zip(chunks.remainder()) {
+        *lane += value(item);
+    }
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3])
 }
 
 /// Thrun's Table 4.4 low-variance sampler; afterwards all weights are 1/M.
@@ -187,17 +210,21 @@ pub fn soft_resample<S: Clone>(
     let w = |i: usize| source[i].weight * inv_total;
     // q(i) > 0 for every picked index: the comb never stops on a zero-mass index.
     let q = |i: usize| lambda * w(i) + floor;
-    let survivors = picked
+    let survivors: Vec<Particle<S>> = picked
         .iter()
         .map(|&i| Particle {
             state: source[i].state.clone(),
             weight: w(i) / q(i),
         })
         .collect();
-    // A separate pass: an accumulator inside the gather above would live in memory.
-    let transmission: f64 = picked.iter().map(|&i| floor / q(i)).sum();
+    // Each survivor passes ((1 - lambda)/M) / q(i) = 1 - lambda w_i / q(i) = 1 - lambda w'
+    // (F6 Step 4), so the mean transmission is 1 - lambda mean(w'), with no second
+    // division per survivor. Exactly 1 at lambda = 0 and exactly 0 at lambda = 1, where
+    // every w' is w / w = 1.
+    let mean_weight = lane_sum(&survivors, |p| p.weight) / m as f64;
+    let transmission = 1.0 - lambda * mean_weight;
     *particles = survivors;
-    Ok(transmission / m as f64)
+    Ok(transmission)
 }
 
 /// The self-normalized weighted mean `sum w_i v_i / sum w_i` (a small helper for
