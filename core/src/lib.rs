@@ -61,6 +61,7 @@ pub use particles::*;
 pub use rng::Rng;
 pub use temperature::*;
 pub use tempering::*;
+pub use world::*;
 pub use mcl::*;
 pub use sensor::*;
 pub use clinic::*;
