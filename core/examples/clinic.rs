@@ -227,6 +227,7 @@ fn print_sweep(scene: &ClinicScene) -> Result<(), String> {
     Ok(())
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 fn write_svgs(dir: &str, r: &ClinicResult) -> Result<(), String> {
     use plotters::prelude::*;
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {dir}: {e}"))?;
@@ -289,6 +290,12 @@ fn write_svgs(dir: &str, r: &ClinicResult) -> Result<(), String> {
         .map_err(|e| format!("writing {path}: {e}"))?;
     println!("\nwrote {} SVG files to {dir}", r.rows.len() + 1);
     Ok(())
+}
+
+/// plotters is a native-only dev-dependency; the example still compiles for wasm32 tests.
+#[cfg(target_arch = "wasm32")]
+fn write_svgs(_dir: &str, _r: &ClinicResult) -> Result<(), String> {
+    Err("--svg is available in native builds only".to_string())
 }
 
 fn run() -> Result<(), String> {
