@@ -1,0 +1,107 @@
+//! The table's orderings on the book seed, asserted from the rows themselves (not from
+//! the claims code), and the README's honesty: its errata list exactly the claims that
+//! fail, and its generated table is the one the engine computes today.
+
+use inloop_core::{claims, readme_block, run_clinic, ClinicConfig, ClinicResult, ClinicRow};
+
+/// Claims of the chapter that fail in our computation on the book seed. Each has an entry
+/// in the README's "Errata" section giving the numbers and the reason.
+const ERRATA: &[&str] = &[
+    "hand_chi2",
+    "em_ll_end",
+    "em_ece",
+    "true_ece",
+    "cal_lowest_ece",
+    "cal_largest_ess",
+    "cal_lowest_error",
+    "nll_gap",
+    "cal_ess_gain",
+    "cal_error_gain",
+    "hand_ece_ratio",
+    "hand_correction",
+    "sweep_3cm_one_particle",
+    "sweep_ess_collapses",
+];
+
+fn book() -> ClinicResult {
+    run_clinic(&ClinicConfig::book()).expect("the book configuration runs")
+}
+
+#[test]
+fn orderings_the_chapter_states_hold_on_the_book_seed() {
+    let r = book();
+    let nll = |row| r.row(row).eval.report.mean_nll;
+    let ece = |row| r.row(row).eval.report.ece;
+    use ClinicRow::*;
+    let fitted = [Em, BestNllWidth, TemperatureNll, TemperatureEce];
+
+    // EM fits the weights as well as the width, so it wins the NLL column among fitted rows.
+    for other in [BestNllWidth, TemperatureNll, TemperatureEce] {
+        assert!(
+            nll(Em) < nll(other),
+            "EM {} vs {:?} {}",
+            nll(Em),
+            other,
+            nll(other)
+        );
+    }
+    // The true sensor scores best of all; no temperature closes the gap.
+    for other in ClinicRow::ALL.into_iter().filter(|&o| o != TrueSensor) {
+        assert!(nll(TrueSensor) < nll(other), "{other:?}");
+    }
+    // The hand-tuned model is the worst calibrated by far, and its PIT is a U.
+    for other in fitted {
+        assert!(ece(HandTuned) > 2.0 * ece(other), "{other:?}");
+    }
+    let h = &r.row(HandTuned).eval.report.pit_histogram;
+    let middle = h[5..10].iter().sum::<usize>() as f64 / 5.0;
+    assert!(
+        h[0] as f64 > 2.0 * middle && h[14] as f64 > 2.0 * middle,
+        "{h:?}"
+    );
+    // EM's zero-weight trap: z_short starts at 0 and stays exactly 0; z_rand absorbs it.
+    assert_eq!(r.em.model.z_short, 0.0);
+    assert!(r.em.model.z_rand > r.config.hand_tuned.z_rand);
+    // EM widens sigma_hit toward the truth, and is still worse calibrated than the truth.
+    assert!((r.em.model.sigma_hit - r.config.true_sensor.sigma_hit).abs() < 0.015);
+    assert!(ece(Em) > ece(TrueSensor));
+    // Every temperature widens the Tuesday model.
+    for fit in [&r.best_width, &r.temperature_nll, &r.temperature_ece] {
+        assert!(fit.scale > 1.5, "{fit:?}");
+    }
+}
+
+#[test]
+fn failing_claims_are_exactly_the_documented_errata() {
+    let r = book();
+    let failing: Vec<&str> = claims(&r)
+        .iter()
+        .filter(|c| !c.pass)
+        .map(|c| c.id)
+        .collect();
+    assert_eq!(
+        failing, ERRATA,
+        "update the README's errata and this list together"
+    );
+    let readme = include_str!("../../README.md");
+    let errata = readme
+        .split("## Errata")
+        .nth(1)
+        .expect("the README has an Errata section");
+    for id in ERRATA {
+        assert!(
+            errata.contains(&format!("`{id}`")),
+            "the errata do not explain `{id}`"
+        );
+    }
+}
+
+#[test]
+fn the_readme_shows_the_table_the_engine_computes() {
+    let block = readme_block(&ClinicConfig::book(), 20).expect("runs");
+    let readme = include_str!("../../README.md");
+    assert!(
+        readme.contains(&block),
+        "README.md's generated block is stale: regenerate it with\n  cargo run --release --example clinic -- --markdown\nand paste it between the markers"
+    );
+}
