@@ -498,7 +498,7 @@ class InloopTempering extends InloopWidget {
       spread: this.tile("spread s (nats)", "spread"),
     };
     this.mapCanvas = this.canvas("Apartment map with particles", "map");
-    this.essCanvas = this.canvas("Effective sample size over time");
+    this.essCanvas = this.canvas("Effective sample size over time", "map");
     this.append(
       el("div", { class: "controls" }, [
         ...this.transportButtons("Step"),
@@ -565,7 +565,8 @@ class InloopTempering extends InloopWidget {
     this.snap = s;
     const t = this.tiles;
     t.step.value.textContent = `${s.step} (${s.kidnaps})`;
-    t.recovery.value.textContent = s.kidnaps > 0 ? `${pct(s.recovery_fraction, 0)} of ${s.kidnaps}` : "no kidnap yet";
+    t.recovery.value.textContent =
+      s.cycles_decided > 0 ? `${pct(s.recovery_fraction, 0)} (${s.recoveries}/${s.cycles_decided})` : s.kidnaps > 0 ? "pending" : "no kidnap yet";
     t.tracking.value.textContent = Number.isFinite(s.tracking_error) ? `${fmt(s.tracking_error, 3)} m` : "–";
     t.ess.value.textContent = pct(s.ess_fraction);
     t.predicted.value.textContent = pct(s.predicted_ess_fraction);
@@ -579,7 +580,8 @@ class InloopTempering extends InloopWidget {
       `Effective sample size: observed ${pct(s.ess_fraction)} of the particles, predicted ${pct(s.predicted_ess_fraction)} from spread ${fmt(s.spread, 2)} nats.`,
     );
     this.say(
-      `Step ${s.step}, κ = ${fmt(s.kappa, 2)}: ${s.kidnaps} kidnaps, ${s.recoveries} recovered; tracking error ${fmt(s.tracking_error, 3)} m; ` +
+      `Step ${s.step}, κ = ${fmt(s.kappa, 2)}: ${s.kidnaps} kidnaps, ${s.recoveries} of ${s.cycles_decided} decided cycles recovered; ` +
+        `tracking error between kidnaps ${fmt(s.tracking_error, 3)} m; ` +
         `observed ESS ${pct(s.ess_fraction)} against predicted ${pct(s.predicted_ess_fraction)} (spread ${fmt(s.spread, 2)}).`,
     );
   }

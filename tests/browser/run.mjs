@@ -139,6 +139,15 @@ async function pressKeys(page, input, key, times) {
   for (let i = 0; i < times; i++) await page.keyboard.press(key);
 }
 
+/** Clicks a widget's Copy link button and returns the link it reports. */
+async function copyLink(widget) {
+  await widget.locator('[data-action="copy-link"]').click();
+  const live = widget.locator(".live-summary");
+  await live.filter({ hasText: /Link copied|Copy this link/ }).waitFor({ timeout: 5000 });
+  const text = await live.textContent();
+  return decodeURIComponent(text.replace(/^.*?(https?:\/\/\S+).*$/s, "$1"));
+}
+
 async function openWidget(page, tag) {
   const widget = page.locator(tag);
   await widget.scrollIntoViewIfNeeded();
@@ -241,9 +250,8 @@ async function trainerTests(page, base) {
 
   await runTest("trainer Copy link puts the settings in the URL; Reset restores presets", async () => {
     await setRange(lr, Math.log10(0.02));
-    await w.locator('[data-action="copy-link"]').click();
-    const live = await w.locator(".live-summary").textContent();
-    check(/trainer\.lr=0\.02/.test(decodeURIComponent(live)), `live text: ${live}`);
+    const link = await copyLink(w);
+    check(/trainer\.lr=0\.02/.test(link), `link: ${link}`);
     await w.locator('[data-action="reset-settings"]').click();
     check((await lrOut.textContent()) === "0.050", `lr after Reset: ${await lrOut.textContent()}`);
     check(!(await page.evaluate(() => location.hash)).includes("trainer."), "hash still holds trainer keys");
@@ -257,6 +265,221 @@ async function trainerTests(page, base) {
     check((await w2.locator("output").textContent()) === "0.010", "lr preset from hash not applied");
     check(await w2.locator('input[type="checkbox"]').isChecked(), "cheat preset from hash not applied");
     await page.goto(base + "index.html");
+  });
+}
+
+// ------------------------------------------------------------------ tests: tempering lab
+
+async function temperingTests(page, base) {
+  await page.goto(base + "index.html");
+  const w = await openWidget(page, "inloop-tempering");
+  const stepTile = async () => parseInt(await w.locator('[data-tile="step"]').textContent(), 10);
+  const stepBtn = w.locator('[data-action="step"]');
+  const restart = w.locator('[data-action="restart"]');
+  const kappa = w.locator('input[type="range"]');
+  const kappaOut = w.locator("output");
+  const runFor = async (n) => {
+    await restart.click();
+    for (let i = 0; i < n; i++) await stepBtn.click();
+    return { tiles: await tileTexts(w), px: await canvasHashes(w) };
+  };
+
+  await runTest("tempering renders its map and ESS plot; no autoplay under reduced motion", async () => {
+    check((await stepTile()) === 0, "a reduced-motion page must not autoplay");
+    const canvases = w.locator("canvas");
+    check((await canvases.count()) === 2, "expected 2 canvases");
+    await assertPainted(canvases.nth(0), "tempering map");
+    await stepBtn.click();
+    for (let i = 0; i < 2; i++) await assertPainted(canvases.nth(i), `tempering canvas ${i}`);
+    check(/\d/.test(await canvases.nth(0).getAttribute("aria-label")), "map aria-label without numbers");
+  });
+
+  await runTest("tempering Step advances one step and repaints; Restart returns to 0", async () => {
+    const a = await runFor(3);
+    check((await stepTile()) === 3, `step tile ${await stepTile()} after 3 steps`);
+    await stepBtn.click();
+    check((await stepTile()) === 4, "Step did not advance");
+    check(differs(await canvasHashes(w), a.px), "pixels unchanged by a step");
+    await restart.click();
+    check((await stepTile()) === 0, "Restart did not return to step 0");
+  });
+
+  await runTest("tempering kappa slider by keyboard changes output, hash, tiles and pixels", async () => {
+    const base0 = await runFor(6);
+    const out0 = await kappaOut.textContent();
+    await pressKeys(page, kappa, "ArrowRight", 30);
+    const out1 = await kappaOut.textContent();
+    check(parseFloat(out1) > parseFloat(out0), `output ${out0} -> ${out1}`);
+    check(decodeURIComponent(await page.evaluate(() => location.hash)).includes("tempering.kappa="), "kappa not in the hash");
+    const moved = await runFor(6);
+    check(differs(moved.tiles, base0.tiles), "tiles identical after a larger kappa");
+    check(differs(moved.px, base0.px), "pixels identical after a larger kappa");
+  });
+
+  await runTest("tempering kappa slider by value changes tiles and pixels", async () => {
+    await setRange(kappa, 0);
+    const base0 = await runFor(6);
+    await setRange(kappa, 0.5);
+    check((await kappaOut.textContent()) === "3.16", `output ${await kappaOut.textContent()}`);
+    const moved = await runFor(6);
+    check(differs(moved.tiles, base0.tiles), "tiles identical at kappa 3");
+    check(differs(moved.px, base0.px), "pixels identical at kappa 3");
+    const s = await w.locator(".live-summary").textContent();
+    check(/κ = 3\.16/.test(s), `summary does not state kappa: ${s}`);
+  });
+
+  await runTest("tempering Play runs and Pause stops", async () => {
+    const play = w.locator('[data-action="play"]');
+    await restart.click();
+    await play.click();
+    check((await play.getAttribute("aria-pressed")) === "true", "aria-pressed not true while playing");
+    await page.waitForFunction(() => parseInt(document.querySelector('inloop-tempering [data-tile="step"]').textContent, 10) >= 5, null, { timeout: 10000 });
+    await play.click();
+    const s1 = await stepTile();
+    await page.waitForTimeout(300);
+    check((await stepTile()) === s1, "steps advanced while paused");
+  });
+
+  await runTest("tempering Copy link and Reset", async () => {
+    await setRange(kappa, Math.log10(2));
+    const link = await copyLink(w);
+    check(/tempering\.kappa=2\.00/.test(link), `link lacks kappa: ${link}`);
+    await w.locator('[data-action="reset-settings"]').click();
+    check((await kappaOut.textContent()) === "1.00", `kappa after Reset: ${await kappaOut.textContent()}`);
+    check((await stepTile()) === 0, "Reset did not restart the lab");
+  });
+
+  await runTest("tempering runs through a kidnap: the recovery tile fills in", async () => {
+    await restart.click();
+    await w.evaluate((node) => node.handle.step(230));
+    await w.evaluate((node) => node.refresh());
+    const t = await tileTexts(w);
+    check(/\(1\)/.test(t.step), `step tile ${t.step} shows no kidnap`);
+    check(t.recovery !== "no kidnap yet", `recovery tile: ${t.recovery}`);
+    await w.screenshot({ path: join(shotDir, "tempering.png") });
+  });
+}
+
+// ------------------------------------------------------------------ tests: clinic
+
+const CLINIC_IDS = ["hand_tuned", "em", "best_nll_width", "temperature_nll", "temperature_ece", "true_sensor"];
+
+async function clinicTests(page, base, clinicJson) {
+  await page.goto(base + "index.html");
+  const w = await openWidget(page, "inloop-clinic");
+  await page.waitForSelector('inloop-clinic[data-table="true"]', { timeout: 60000 });
+  const sigma = w.locator('input[type="range"]');
+  const sigmaOut = w.locator("output");
+
+  await runTest("clinic renders reliability, PIT and cloud map, and fills the table", async () => {
+    const canvases = w.locator("canvas");
+    check((await canvases.count()) === 3, "expected 3 canvases");
+    for (let i = 0; i < 3; i++) await assertPainted(canvases.nth(i), `clinic canvas ${i}`);
+    check((await w.locator("tbody tr").count()) === 6, "the table does not have six rows");
+    check(/chi-squared \d/.test(await canvases.nth(1).getAttribute("aria-label")), "PIT aria-label without chi2");
+    await w.screenshot({ path: join(shotDir, "clinic.png") });
+  });
+
+  await runTest("clinic sigma slider by keyboard changes output, hash, tiles and pixels", async () => {
+    const t0 = await tileTexts(w);
+    const p0 = await canvasHashes(w);
+    await pressKeys(page, sigma, "ArrowRight", 4);
+    check((await sigmaOut.textContent()) === "7.0 cm", `output ${await sigmaOut.textContent()}`);
+    check(decodeURIComponent(await page.evaluate(() => location.hash)).includes("clinic.sigma=0.070"), "sigma not in the hash");
+    check(differs(await tileTexts(w), t0), "tiles unchanged by the keyboard");
+    check(differs(await canvasHashes(w), p0), "pixels unchanged by the keyboard");
+  });
+
+  await runTest("clinic sigma slider by value changes tiles and pixels", async () => {
+    const t0 = await tileTexts(w);
+    const p0 = await canvasHashes(w);
+    await setRange(sigma, 11);
+    check((await sigmaOut.textContent()) === "11.0 cm", `output ${await sigmaOut.textContent()}`);
+    const t1 = await tileTexts(w);
+    check(t1.sigma === "0.110 m", `sigma tile ${t1.sigma}`);
+    check(differs(t1, t0), "tiles unchanged");
+    check(differs(await canvasHashes(w), p0), "pixels unchanged");
+    check(parseFloat(t1.ece) < parseFloat(t0.ece), `ECE did not drop from 7 cm to 11 cm: ${t0.ece} -> ${t1.ece}`);
+  });
+
+  const rows = clinicJson ? clinicJson.book_run.rows : [];
+  for (const id of CLINIC_IDS) {
+    await runTest(`clinic row ${id}: tiles and table equal the clinic example's JSON`, async () => {
+      check(clinicJson, "no clinic JSON to compare with (set CLINIC_JSON)");
+      const row = rows.find((r) => r.id === id);
+      check(row, `row ${id} missing from the JSON`);
+      const button = w.locator(`button[data-row="${id}"]`);
+      await button.click();
+      check((await button.getAttribute("aria-pressed")) === "true", "row button not pressed");
+      const t = await tileTexts(w);
+      const want = {
+        sigma: `${row.claimed_sigma_hit.toFixed(3)} m`,
+        nll: row.nll.toFixed(3),
+        ece: row.ece.toFixed(4),
+        chi2: row.pit_chi2.toFixed(1),
+        ess: `${row.ess_percent.toFixed(2)}%`,
+        error: `${row.posterior_error.toFixed(3)} m`,
+      };
+      for (const [k, v] of Object.entries(want)) check(t[k] === v, `${id} ${k}: page ${t[k]}, example ${v}`);
+      const cells = await w.locator(`tbody tr[data-row="${id}"] td`).allTextContents();
+      const wantCells = [want.sigma, want.nll, want.ece, want.ess, want.error];
+      check(JSON.stringify(cells) === JSON.stringify(wantCells), `table row ${id}: ${cells} vs ${wantCells}`);
+      check(decodeURIComponent(await page.evaluate(() => location.hash)).includes(`clinic.row=${id}`), "row not in the hash");
+    });
+  }
+
+  await runTest("clinic Copy link and Reset; a hash preset is applied on load", async () => {
+    await setRange(sigma, 20);
+    const link = await copyLink(w);
+    check(/clinic\.sigma=0\.200/.test(link), `link lacks sigma: ${link}`);
+    await w.locator('[data-action="reset-settings"]').click();
+    check((await sigmaOut.textContent()) === "5.0 cm", `after Reset: ${await sigmaOut.textContent()}`);
+    check((await tileTexts(w)).sigma === "0.050 m", "tiles not back at 5 cm");
+    await page.goto(base + "index.html#clinic.sigma=0.11");
+    await page.reload();
+    const w2 = await openWidget(page, "inloop-clinic");
+    check((await w2.locator("output").textContent()) === "11.0 cm", "sigma preset from hash not applied");
+    check((await tileTexts(w2)).sigma === "0.110 m", "tiles not computed at the hash preset");
+  });
+}
+
+// ------------------------------------------------------------------ tests: isolation, bench
+
+async function isolationTest(page, base) {
+  await runTest("a widget with bad input shows its own error and the others keep running", async () => {
+    await page.goto(base + "index.html");
+    await page.evaluate(() => {
+      const bad = document.createElement("inloop-tempering");
+      bad.id = "bad";
+      bad.setAttribute("particles", "3");
+      document.querySelector("main").prepend(bad);
+    });
+    const bad = page.locator("#bad");
+    await bad.scrollIntoViewIfNeeded();
+    await page.waitForFunction(() => !document.querySelector("#bad .widget-error").hidden, null, { timeout: 30000 });
+    const msg = await bad.locator(".widget-error").textContent();
+    check(/particles = 3/.test(msg), `error message: ${msg}`);
+    const t = await openWidget(page, "inloop-trainer");
+    await t.locator('[data-action="step"]').click();
+    check((await t.locator('[data-tile="epoch"]').textContent()) === "200", "the trainer stopped working");
+  });
+}
+
+async function benchTest(page, base) {
+  await runTest("timing page runs and reports (numbers printed, not asserted)", async () => {
+    await page.goto(base + "bench.html");
+    await page.waitForFunction(() => document.body.dataset.done, null, { timeout: 120000 });
+    const done = await page.evaluate(() => document.body.dataset.done);
+    check(done === "true", `timing page failed: ${await page.locator("#results").textContent()}`);
+    const r = await page.evaluate(() => window.benchResults);
+    const f = (v) => v.toFixed(2);
+    console.log(
+      `     timing: clinic slider move p95 ${f(r.clinic_slider_move.p95_ms)} ms (mean ${f(r.clinic_slider_move.mean_ms)}; ` +
+        `compute p95 ${f(r.clinic_slider_compute_only.p95_ms)}, draw p95 ${f(r.clinic_slider_draw_only.p95_ms)}; target <= 8), ` +
+        `tempering step (1000 particles) mean ${f(r.tempering_step_1000_particles.mean_ms)} ms, p95 ${f(r.tempering_step_1000_particles.p95_ms)} ms (target <= 1), ` +
+        `trainer 12000 epochs ${f(r.trainer_12000_epochs_ms)} ms (target <= 1000); ` +
+        `clinic scene build ${f(r.clinic_scene_build_ms)} ms, table ${f(r.clinic_table_ms)} ms`,
+    );
   });
 }
 
@@ -299,7 +522,10 @@ async function main() {
   });
   page.on("pageerror", (err) => consoleErrors.push(String(err)));
 
+  const clinicJson = process.env.CLINIC_JSON ? JSON.parse(await readFile(process.env.CLINIC_JSON, "utf8")) : null;
   try {
+    await clinicTests(page, base, clinicJson);
+    await temperingTests(page, base);
     await trainerTests(page, base);
     await page.goto(base + "index.html");
     const t = await openWidget(page, "inloop-trainer");
@@ -315,7 +541,11 @@ async function main() {
       await t.screenshot({ path: join(shotDir, "trainer-dark.png") });
       await page.emulateMedia({ colorScheme: "light" });
     });
+    await page.goto(base + "index.html");
+    for (const tag of ["inloop-clinic", "inloop-tempering", "inloop-trainer"]) await openWidget(page, tag);
     await page.screenshot({ path: join(shotDir, "page.png"), fullPage: true });
+    await isolationTest(page, base);
+    await benchTest(page, base);
 
     await runTest("no console error on the page", async () => {
       check(consoleErrors.length === 0, `console errors:\n${consoleErrors.join("\n")}`);

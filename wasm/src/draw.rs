@@ -5,7 +5,6 @@
 //! `devicePixelRatio` and passes that ratio here as `dpr`, so strokes and text are
 //! scaled to stay crisp on HiDPI screens.
 
-use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
@@ -14,6 +13,8 @@ use web_sys::HtmlCanvasElement;
 use crate::clinic::{ClinicSnapshot, CloudView};
 use crate::error::{WidgetError, WidgetResult};
 use crate::map::MapRects;
+use crate::paint;
+use crate::tempering::TemperingVm;
 use crate::trainer::TrainerVm;
 
 /// Colours of one theme (light or dark, following `prefers-color-scheme`).
@@ -477,48 +478,9 @@ pub fn clinic_pit(
     root.present().map_err(plot_err)
 }
 
-/// Draws the walls of `map` into one panel of a map view.
-fn walls<DB: DrawingBackend>(
-    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
-    map: &MapRects,
-    pal: &Palette,
-) -> WidgetResult<()> {
-    chart
-        .draw_series(
-            map.rects
-                .iter()
-                .map(|&(x0, y0, x1, y1)| Rectangle::new([(x0, y0), (x1, y1)], pal.wall.filled())),
-        )
-        .map_err(plot_err)?;
-    Ok(())
-}
-
-/// A square-cell chart of the whole map in `area`, captioned.
-fn map_chart<'a, DB: DrawingBackend>(
-    area: &'a DrawingArea<DB, Shift>,
-    map: &MapRects,
-    caption: &str,
-    dpr: f64,
-    pal: &Palette,
-) -> WidgetResult<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
-    // Keep metres square: pad the shorter axis so the aspect ratio matches the area's.
-    let (w, h) = area.dim_in_pixel();
-    let title = px(dpr, 22.0) as f64;
-    let margin = px(dpr, 6.0) as f64;
-    let avail_w = (w as f64 - 2.0 * margin).max(1.0);
-    let avail_h = (h as f64 - 2.0 * margin - title).max(1.0);
-    let scale = (avail_w / map.size_x).min(avail_h / map.size_y);
-    let (span_x, span_y) = (avail_w / scale, avail_h / scale);
-    let (ox, oy) = ((span_x - map.size_x) / 2.0, (span_y - map.size_y) / 2.0);
-    ChartBuilder::on(area)
-        .margin(margin as u32)
-        .caption(caption, font(dpr, 13.0).color(&pal.fg))
-        .build_cartesian_2d(-ox..map.size_x + ox, -oy..map.size_y + oy)
-        .map_err(plot_err)
-}
-
 /// The twelve clouds before (left) and after (right) one weighting step; the dot
-/// area of a particle on the right is proportional to its weight.
+/// area of a particle on the right is proportional to its weight, and the cross is
+/// the weighted mean. Painted directly ([`crate::paint`]) for speed.
 pub fn clinic_map(
     map: &MapRects,
     clouds: &[CloudView<'_>],
@@ -527,52 +489,197 @@ pub fn clinic_map(
     dark: bool,
 ) -> WidgetResult<()> {
     let pal = palette(dark);
-    let root = area(canvas, &pal)?;
-    let (left, right) = root.split_horizontally(root.dim_in_pixel().0 / 2);
-    let mut before = map_chart(&left, map, "clouds before the update", dpr, &pal)?;
-    walls(&mut before, map, &pal)?;
-    let dot = px(dpr, 1.3);
-    for c in clouds {
-        before
-            .draw_series(
-                c.particles
-                    .iter()
-                    .map(|p| Circle::new((p.x, p.y), dot, pal.particle.mix(0.45).filled())),
-            )
-            .map_err(plot_err)?;
+    let ctx = paint::context(canvas)?;
+    paint::clear(&ctx, canvas, pal.bg);
+    let (w, h) = (canvas.width() as f64, canvas.height() as f64);
+    let (title, margin) = (22.0 * dpr, 6.0 * dpr);
+    let left = paint::MapPanel::fit(map, 0.0, 0.0, w / 2.0, h, title, margin);
+    let right = paint::MapPanel::fit(map, w / 2.0, 0.0, w / 2.0, h, title, margin);
+    let dot = 1.3 * dpr;
+    let truth_color = paint::css(pal.robot, 1.0);
+    for (panel, text) in [
+        (&left, "clouds before the update"),
+        (&right, "after weighting by one scan"),
+    ] {
+        paint::walls(&ctx, panel, map, pal.wall);
+        paint::title(&ctx, panel, text, 13.0 * dpr, pal.fg)?;
     }
-    let mut after = map_chart(&right, map, "after weighting by one scan", dpr, &pal)?;
-    walls(&mut after, map, &pal)?;
-    for c in clouds {
-        let m = c.weights.len().max(1) as f64;
-        after
-            .draw_series(c.particles.iter().zip(&c.weights).filter_map(|(p, &w)| {
-                // Radius grows with the square root of w M: area proportional to weight.
-                let r = 1.3 * libm::sqrt(w * m);
-                (r >= 0.35).then(|| {
-                    Circle::new((p.x, p.y), px(dpr, r.min(9.0)), pal.band.mix(0.55).filled())
+    paint::dots(
+        &ctx,
+        &left,
+        clouds
+            .iter()
+            .flat_map(|c| c.particles.iter().map(move |p| (p.x, p.y, dot))),
+        &paint::css(pal.particle, 0.45),
+    )?;
+    // Radius grows with the square root of w M, so dot area is proportional to weight.
+    paint::dots(
+        &ctx,
+        &right,
+        clouds.iter().flat_map(|c| {
+            let m = c.weights.len().max(1) as f64;
+            c.particles
+                .iter()
+                .zip(&c.weights)
+                .filter_map(move |(p, &w)| {
+                    let r = 1.3 * libm::sqrt(w * m);
+                    (r >= 0.35).then_some((p.x, p.y, r.min(9.0) * dpr))
                 })
-            }))
-            .map_err(plot_err)?;
+        }),
+        &paint::css(pal.band, 0.55),
+    )?;
+    let mean_color = paint::css(pal.mean, 1.0);
+    for c in clouds {
         let (mut mx, mut my) = (0.0, 0.0);
         for (p, &w) in c.particles.iter().zip(&c.weights) {
             mx += w * p.x;
             my += w * p.y;
         }
-        after
-            .draw_series(std::iter::once(Cross::new(
-                (mx, my),
-                px(dpr, 4.0),
-                pal.mean.stroke_width(px(dpr, 2.0)),
-            )))
-            .map_err(plot_err)?;
+        paint::cross(&ctx, &right, mx, my, 4.0 * dpr, 2.0 * dpr, &mean_color);
     }
-    for chart in [&mut before, &mut after] {
-        chart
-            .draw_series(clouds.iter().map(|c| {
-                TriangleMarker::new((c.truth.x, c.truth.y), px(dpr, 5.0), pal.robot.filled())
-            }))
-            .map_err(plot_err)?;
+    for panel in [&left, &right] {
+        paint::triangles(
+            &ctx,
+            panel,
+            clouds.iter().map(|c| (c.truth.x, c.truth.y)),
+            5.0 * dpr,
+            &truth_color,
+        );
     }
+    Ok(())
+}
+
+/// The Tempering Lab's map: walls, the particles, the estimate (cross) and the true
+/// robot (disc with a heading tick). Painted directly ([`crate::paint`]).
+pub fn tempering_map(
+    vm: &TemperingVm,
+    canvas: &HtmlCanvasElement,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let pal = palette(dark);
+    let ctx = paint::context(canvas)?;
+    paint::clear(&ctx, canvas, pal.bg);
+    let map = vm.map();
+    let (w, h) = (canvas.width() as f64, canvas.height() as f64);
+    let panel = paint::MapPanel::fit(map, 0.0, 0.0, w, h, 22.0 * dpr, 6.0 * dpr);
+    let text = match vm.last() {
+        Some(r) => format!(
+            "step {}: estimate {:.2} m from the robot{}",
+            r.step,
+            r.error,
+            if r.kidnapped { " (kidnapped!)" } else { "" }
+        ),
+        None => "step 0: the cloud starts around the robot".to_string(),
+    };
+    paint::walls(&ctx, &panel, map, pal.wall);
+    paint::title(&ctx, &panel, &text, 13.0 * dpr, pal.fg)?;
+    let dot = 1.4 * dpr;
+    paint::dots(
+        &ctx,
+        &panel,
+        vm.lab()
+            .particles()
+            .iter()
+            .map(|p| (p.state.x, p.state.y, dot)),
+        &paint::css(pal.particle, 0.5),
+    )?;
+    if let Some(r) = vm.last() {
+        let color = paint::css(pal.mean, 1.0);
+        paint::cross(
+            &ctx,
+            &panel,
+            r.estimate.x,
+            r.estimate.y,
+            6.0 * dpr,
+            2.5 * dpr,
+            &color,
+        );
+    }
+    let truth = vm.lab().truth();
+    let robot = paint::css(pal.robot, 1.0);
+    paint::dots(
+        &ctx,
+        &panel,
+        std::iter::once((truth.x, truth.y, 5.0 * dpr)),
+        &robot,
+    )?;
+    let heading = 0.35;
+    let tip = (
+        truth.x + heading * libm::cos(truth.theta),
+        truth.y + heading * libm::sin(truth.theta),
+    );
+    paint::segment(&ctx, &panel, (truth.x, truth.y), tip, 2.5 * dpr, &robot);
+    Ok(())
+}
+
+/// Observed ESS / M against F3's exp(-kappa^2 s^2) over the recent steps (log axis),
+/// with the kidnaps marked.
+pub fn tempering_ess(
+    vm: &TemperingVm,
+    canvas: &HtmlCanvasElement,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let pal = palette(dark);
+    let root = area(canvas, &pal)?;
+    let hist = vm.history();
+    const FLOOR: f64 = 1e-4;
+    let first = hist.front().map_or(0.0, |p| p.step);
+    let last = hist.back().map_or(1.0, |p| p.step).max(first + 1.0);
+    let mut chart = ChartBuilder::on(&root)
+        .margin(px(dpr, 8.0))
+        .x_label_area_size(px(dpr, 28.0))
+        .y_label_area_size(px(dpr, 48.0))
+        .caption(
+            "ESS / M: observed vs exp(-k^2 s^2)",
+            font(dpr, 13.0).color(&pal.fg),
+        )
+        .build_cartesian_2d(first..last, (FLOOR..1.5).log_scale())
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(pal.grid)
+        .axis_style(pal.fg)
+        .label_style(font(dpr, 11.0).color(&pal.fg))
+        .x_desc("step")
+        .x_labels(5)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .draw()
+        .map_err(plot_err)?;
+    chart
+        .draw_series(hist.iter().filter(|p| p.kidnapped).map(|p| {
+            PathElement::new(
+                vec![(p.step, FLOOR), (p.step, 1.5)],
+                pal.particle.stroke_width(px(dpr, 1.5)),
+            )
+        }))
+        .map_err(plot_err)?;
+    chart
+        .draw_series(LineSeries::new(
+            hist.iter().map(|p| (p.step, p.predicted.max(FLOOR))),
+            pal.band.stroke_width(px(dpr, 2.0)),
+        ))
+        .map_err(plot_err)?
+        .label("predicted exp(-k^2 s^2)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], pal.band));
+    chart
+        .draw_series(LineSeries::new(
+            hist.iter().map(|p| (p.step, p.observed.max(FLOOR))),
+            pal.mean.stroke_width(px(dpr, 2.0)),
+        ))
+        .map_err(plot_err)?
+        .label("observed ESS / M")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], pal.mean));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerLeft)
+        .background_style(pal.bg.mix(0.85))
+        .border_style(pal.grid)
+        .label_font(font(dpr, 11.0).color(&pal.fg))
+        .draw()
+        .map_err(plot_err)?;
     root.present().map_err(plot_err)
 }

@@ -9,6 +9,7 @@ use web_sys::HtmlCanvasElement;
 use crate::clinic::{report_json, ClinicVm};
 use crate::draw;
 use crate::error::{WidgetError, WidgetResult};
+use crate::tempering::{TemperingConfig, TemperingVm};
 use crate::trainer::{TrainerConfig, TrainerVm};
 
 fn js(e: WidgetError) -> JsError {
@@ -194,4 +195,56 @@ pub fn clinic_json(seed: f64) -> Result<String, JsError> {
 #[wasm_bindgen(js_name = clinicJsonSeeds)]
 pub fn clinic_json_seeds(seed: f64, extra_seeds: f64) -> Result<String, JsError> {
     report_json(seed, extra_seeds).map_err(js)
+}
+
+/// The Tempering Lab (F3): MCL with p(z|x)^kappa on a kidnapped robot.
+#[wasm_bindgen(js_name = TemperingLab)]
+pub struct TemperingHandle {
+    vm: TemperingVm,
+}
+
+#[wasm_bindgen(js_class = TemperingLab)]
+impl TemperingHandle {
+    /// A lab from a preset object (`{seed, nParticles, kappa}`; every field optional).
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<TemperingHandle, JsError> {
+        let config: TemperingConfig = from_js(config).map_err(js)?;
+        Ok(TemperingHandle {
+            vm: TemperingVm::new(config).map_err(js)?,
+        })
+    }
+
+    /// Runs `steps` steps (drive, kidnap when due, weight, resample).
+    pub fn step(&mut self, steps: f64) -> Result<(), JsError> {
+        self.vm.step(steps).map_err(js)
+    }
+
+    /// Back to step 0 with the same seed, keeping kappa.
+    pub fn reset(&mut self) {
+        self.vm.reset();
+    }
+
+    /// Sets kappa (0.1-5) from the next step on.
+    #[wasm_bindgen(js_name = setKappa)]
+    pub fn set_kappa(&mut self, kappa: f64) -> Result<(), JsError> {
+        self.vm.set_kappa(kappa).map_err(js)
+    }
+
+    /// The tiles' numbers.
+    pub fn snapshot(&self) -> Result<JsValue, JsError> {
+        to_js(&self.vm.snapshot())
+    }
+
+    /// Draws the map with the particles and the ESS history.
+    pub fn draw(
+        &self,
+        map: &HtmlCanvasElement,
+        ess: &HtmlCanvasElement,
+        dpr: f64,
+        dark: bool,
+    ) -> Result<(), JsError> {
+        let dpr = check_dpr(dpr).map_err(js)?;
+        draw::tempering_map(&self.vm, map, dpr, dark).map_err(js)?;
+        draw::tempering_ess(&self.vm, ess, dpr, dark).map_err(js)
+    }
 }

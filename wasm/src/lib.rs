@@ -7,7 +7,8 @@
 //! The crate does no mathematics of its own. Each widget is split in two:
 //! - a *view model* (`trainer`, ...): plain Rust state with numbers, which calls
 //!   core, validates every input and is unit-tested under Node on wasm32;
-//! - `draw`: takes a view model and a canvas and places pixels.
+//! - `draw`: takes a view model and a canvas and places pixels (plotters for the
+//!   charts, `paint` for the batched map views).
 //!
 //! `handles` holds the exported classes; every exported function returns
 //! `Result<_, JsError>` with a readable message, so one widget's bad input or
@@ -21,6 +22,8 @@ pub mod draw;
 pub mod error;
 pub mod handles;
 pub mod map;
+pub mod paint;
+pub mod tempering;
 pub mod trainer;
 
 pub use handles::*;

@@ -1,0 +1,219 @@
+//! Map panels painted straight onto the canvas's 2-D context, one path per colour.
+//!
+//! The Apartment views hold a few hundred wall rectangles and up to a few thousand
+//! particle dots. Drawn as separate plotters elements each costs a style change and a
+//! fill; batched into one path per colour the whole map is a handful of canvas calls,
+//! which is what keeps a Clinic slider move inside its frame budget. The charts stay
+//! with plotters ([`crate::draw`]).
+
+use plotters::style::RGBColor;
+use wasm_bindgen::JsCast;
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
+
+use crate::error::{WidgetError, WidgetResult};
+use crate::map::MapRects;
+
+/// The canvas's 2-D context.
+pub fn context(canvas: &HtmlCanvasElement) -> WidgetResult<CanvasRenderingContext2d> {
+    canvas
+        .get_context("2d")
+        .ok()
+        .flatten()
+        .and_then(|c| c.dyn_into::<CanvasRenderingContext2d>().ok())
+        .ok_or_else(|| WidgetError::new("canvas has no 2-D context"))
+}
+
+/// CSS colour string of `color` at opacity `alpha`.
+pub fn css(color: RGBColor, alpha: f64) -> String {
+    format!("rgba({},{},{},{alpha})", color.0, color.1, color.2)
+}
+
+/// Where a map sits on the canvas: metres to backing-store pixels, y up, square cells.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapPanel {
+    left: f64,
+    bottom: f64,
+    scale: f64,
+    /// Centre of the panel, for the title.
+    pub centre_x: f64,
+    /// Top of the panel, for the title.
+    pub top: f64,
+}
+
+impl MapPanel {
+    /// The largest square-celled placement of `map` inside the pixel rectangle
+    /// `(x, y, w, h)` below a title band of height `title`, centred.
+    pub fn fit(
+        map: &MapRects,
+        x: f64,
+        y: f64,
+        w: f64,
+        h: f64,
+        title: f64,
+        margin: f64,
+    ) -> MapPanel {
+        let avail_w = (w - 2.0 * margin).max(1.0);
+        let avail_h = (h - 2.0 * margin - title).max(1.0);
+        let scale = (avail_w / map.size_x).min(avail_h / map.size_y);
+        let left = x + margin + (avail_w - scale * map.size_x) / 2.0;
+        let top_of_map = y + margin + title + (avail_h - scale * map.size_y) / 2.0;
+        MapPanel {
+            left,
+            bottom: top_of_map + scale * map.size_y,
+            scale,
+            centre_x: x + w / 2.0,
+            top: y + margin,
+        }
+    }
+
+    /// Pixel position of the world point `(x, y)`.
+    pub fn to_px(&self, x: f64, y: f64) -> (f64, f64) {
+        (self.left + x * self.scale, self.bottom - y * self.scale)
+    }
+
+    /// Pixels per metre.
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+}
+
+/// Clears the whole canvas to `bg`.
+pub fn clear(ctx: &CanvasRenderingContext2d, canvas: &HtmlCanvasElement, bg: RGBColor) {
+    ctx.set_fill_style_str(&css(bg, 1.0));
+    ctx.fill_rect(0.0, 0.0, canvas.width() as f64, canvas.height() as f64);
+}
+
+/// The walls of `map` in one fill.
+pub fn walls(ctx: &CanvasRenderingContext2d, panel: &MapPanel, map: &MapRects, color: RGBColor) {
+    ctx.begin_path();
+    for &(x0, y0, x1, y1) in &map.rects {
+        let (px0, py1) = panel.to_px(x0, y1);
+        let (px1, py0) = panel.to_px(x1, y0);
+        ctx.rect(px0, py1, px1 - px0, py0 - py1);
+    }
+    ctx.set_fill_style_str(&css(color, 1.0));
+    ctx.fill();
+}
+
+/// Filled dots at world points with pixel radii, in one fill.
+pub fn dots(
+    ctx: &CanvasRenderingContext2d,
+    panel: &MapPanel,
+    points: impl Iterator<Item = (f64, f64, f64)>,
+    color: &str,
+) -> WidgetResult<()> {
+    ctx.begin_path();
+    for (x, y, r) in points {
+        let (px, py) = panel.to_px(x, y);
+        ctx.move_to(px + r, py);
+        ctx.arc(px, py, r, 0.0, core::f64::consts::TAU)
+            .map_err(|_| WidgetError::new("canvas arc failed"))?;
+    }
+    ctx.set_fill_style_str(color);
+    ctx.fill();
+    Ok(())
+}
+
+/// An x-shaped cross of half-size `r` pixels at a world point.
+pub fn cross(
+    ctx: &CanvasRenderingContext2d,
+    panel: &MapPanel,
+    x: f64,
+    y: f64,
+    r: f64,
+    width: f64,
+    color: &str,
+) {
+    let (px, py) = panel.to_px(x, y);
+    ctx.begin_path();
+    ctx.move_to(px - r, py - r);
+    ctx.line_to(px + r, py + r);
+    ctx.move_to(px - r, py + r);
+    ctx.line_to(px + r, py - r);
+    ctx.set_line_width(width);
+    ctx.set_stroke_style_str(color);
+    ctx.stroke();
+}
+
+/// A line segment between two world points.
+pub fn segment(
+    ctx: &CanvasRenderingContext2d,
+    panel: &MapPanel,
+    a: (f64, f64),
+    b: (f64, f64),
+    width: f64,
+    color: &str,
+) {
+    let (ax, ay) = panel.to_px(a.0, a.1);
+    let (bx, by) = panel.to_px(b.0, b.1);
+    ctx.begin_path();
+    ctx.move_to(ax, ay);
+    ctx.line_to(bx, by);
+    ctx.set_line_width(width);
+    ctx.set_stroke_style_str(color);
+    ctx.stroke();
+}
+
+/// Upward triangles of half-size `r` pixels at world points, in one fill.
+pub fn triangles(
+    ctx: &CanvasRenderingContext2d,
+    panel: &MapPanel,
+    points: impl Iterator<Item = (f64, f64)>,
+    r: f64,
+    color: &str,
+) {
+    ctx.begin_path();
+    for (x, y) in points {
+        let (px, py) = panel.to_px(x, y);
+        ctx.move_to(px, py - r);
+        ctx.line_to(px + r, py + r * 0.8);
+        ctx.line_to(px - r, py + r * 0.8);
+        ctx.close_path();
+    }
+    ctx.set_fill_style_str(color);
+    ctx.fill();
+}
+
+/// A centred title line at the top of a panel.
+pub fn title(
+    ctx: &CanvasRenderingContext2d,
+    panel: &MapPanel,
+    text: &str,
+    px_size: f64,
+    color: RGBColor,
+) -> WidgetResult<()> {
+    ctx.set_font(&format!("{px_size:.0}px sans-serif"));
+    ctx.set_text_align("center");
+    ctx.set_text_baseline("top");
+    ctx.set_fill_style_str(&css(color, 1.0));
+    ctx.fill_text(text, panel.centre_x, panel.top)
+        .map_err(|_| WidgetError::new("canvas text failed"))
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    /// The map fills the limiting dimension, keeps metres square, and its corners
+    /// land inside the panel (y pointing up on the map, down on the canvas).
+    #[test]
+    fn panels_keep_cells_square_and_inside() {
+        let map = MapRects {
+            size_x: 10.0,
+            size_y: 8.0,
+            rects: Vec::new(),
+        };
+        let p = MapPanel::fit(&map, 100.0, 0.0, 400.0, 300.0, 20.0, 5.0);
+        // Height limits: (300 - 10 - 20) / 8 = 33.75 px per metre < (400 - 10) / 10.
+        assert!((p.scale() - 33.75).abs() < 1e-12);
+        let (x0, y0) = p.to_px(0.0, 0.0);
+        let (x1, y1) = p.to_px(10.0, 8.0);
+        assert!((x1 - x0 - 337.5).abs() < 1e-9 && (y0 - y1 - 270.0).abs() < 1e-9);
+        assert!(x0 >= 105.0 && x1 <= 495.0 && y1 >= 25.0 && y0 <= 295.0);
+        // Centred horizontally within the panel.
+        assert!(((x0 - 100.0) - (500.0 - x1)).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,295 @@
+//! The Tempering Lab's state machine (F3, Exercises 3-4).
+//!
+//! A running MCL in the Apartment whose likelihood is raised to the power kappa; the
+//! robot drives the patrol loop and is kidnapped at intervals. This module keeps the
+//! lab, the recent history for the ESS plot, and the numbers of the tiles; every one
+//! of them comes from `inloop_core::TemperingLab`.
+
+use std::collections::VecDeque;
+
+use inloop_core::{LabPhase, StepReport, TemperingLab, TemperingLabConfig};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
+use crate::map::MapRects;
+
+/// Range of the kappa slider (log scale on the page).
+pub const KAPPA_RANGE: (f64, f64) = (0.1, 5.0);
+
+/// Steps of history the ESS plot shows.
+pub const HISTORY_STEPS: usize = 300;
+
+/// Rejects a kappa outside [`KAPPA_RANGE`].
+pub fn check_kappa(kappa: f64) -> WidgetResult<f64> {
+    if !kappa.is_finite() || kappa < KAPPA_RANGE.0 || kappa > KAPPA_RANGE.1 {
+        return Err(WidgetError::new(format!(
+            "kappa = {kappa} is out of range; the slider spans [{}, {}]",
+            KAPPA_RANGE.0, KAPPA_RANGE.1
+        )));
+    }
+    Ok(kappa)
+}
+
+/// The lab's preset, as the page's attributes or URL hash give it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields, rename_all = "camelCase")]
+pub struct TemperingConfig {
+    /// Seed of the run (robot, scans, kidnaps and the filter's draws).
+    pub seed: f64,
+    /// Particles M.
+    pub n_particles: f64,
+    /// Tempering exponent kappa.
+    pub kappa: f64,
+}
+
+impl Default for TemperingConfig {
+    fn default() -> TemperingConfig {
+        TemperingConfig {
+            seed: 7.0,
+            n_particles: 1000.0,
+            kappa: 1.0,
+        }
+    }
+}
+
+/// One step of the ESS plot.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EssPoint {
+    /// Step number.
+    pub step: f64,
+    /// Observed ESS / M.
+    pub observed: f64,
+    /// F3's exp(-kappa^2 s^2).
+    pub predicted: f64,
+    /// Whether the robot was kidnapped at this step.
+    pub kidnapped: bool,
+}
+
+/// The numbers of the tiles, the live summary and the aria labels.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TemperingSnapshot {
+    /// Steps run since the last reset.
+    pub step: f64,
+    /// The exponent in force.
+    pub kappa: f64,
+    /// Particles M.
+    pub n_particles: f64,
+    /// Kidnaps so far.
+    pub kidnaps: f64,
+    /// Kidnap cycles whose outcome is known.
+    pub cycles_decided: f64,
+    /// Cycles recovered within the window.
+    pub recoveries: f64,
+    /// recoveries / cycles_decided (NaN before any cycle is decided).
+    pub recovery_fraction: f64,
+    /// Mean estimate error between kidnaps (m; NaN before any tracking step).
+    pub tracking_error: f64,
+    /// Last step's observed ESS / M (NaN before the first step).
+    pub ess_fraction: f64,
+    /// Last step's predicted exp(-kappa^2 s^2).
+    pub predicted_ess_fraction: f64,
+    /// Last step's spread s of the per-particle log-likelihoods (nats).
+    pub spread: f64,
+    /// Last step's estimate error (m).
+    pub estimate_error: f64,
+    /// Mean observed ESS / M over all steps.
+    pub mean_ess_fraction: f64,
+    /// Mean predicted ESS / M over all steps.
+    pub mean_predicted_ess_fraction: f64,
+    /// "tracking", "recovering" or "lost".
+    pub phase: &'static str,
+}
+
+/// The lab widget's state.
+#[derive(Debug, Clone)]
+pub struct TemperingVm {
+    lab: TemperingLab,
+    last: Option<StepReport>,
+    history: VecDeque<EssPoint>,
+    map: MapRects,
+}
+
+impl TemperingVm {
+    /// Builds the lab for `config` (map, likelihood table, free space, first cloud).
+    pub fn new(config: TemperingConfig) -> WidgetResult<TemperingVm> {
+        let seed = check_seed(config.seed)?;
+        let n_particles = check_count("particles", config.n_particles, 10, 20_000)?;
+        let kappa = check_kappa(config.kappa)?;
+        let lab_config = TemperingLabConfig {
+            n_particles,
+            kappa,
+            ..TemperingLabConfig::default()
+        };
+        let lab = TemperingLab::new(lab_config, seed)?;
+        let map = MapRects::from_grid(lab.grid());
+        Ok(TemperingVm {
+            lab,
+            last: None,
+            history: VecDeque::with_capacity(HISTORY_STEPS + 1),
+            map,
+        })
+    }
+
+    /// Runs `steps` steps of the lab.
+    pub fn step(&mut self, steps: f64) -> WidgetResult<()> {
+        let steps = check_count("steps", steps, 1, 100_000)?;
+        for _ in 0..steps {
+            let report = self.lab.step();
+            self.history.push_back(EssPoint {
+                step: report.step as f64,
+                observed: report.ess_fraction,
+                predicted: report.predicted_ess_fraction,
+                kidnapped: report.kidnapped,
+            });
+            if self.history.len() > HISTORY_STEPS {
+                self.history.pop_front();
+            }
+            self.last = Some(report);
+        }
+        Ok(())
+    }
+
+    /// Back to step 0 (same seed, same robot and kidnaps), keeping kappa.
+    pub fn reset(&mut self) {
+        self.lab.reset();
+        self.last = None;
+        self.history.clear();
+    }
+
+    /// A slider move: the new kappa applies from the next step.
+    pub fn set_kappa(&mut self, kappa: f64) -> WidgetResult<()> {
+        let kappa = check_kappa(kappa)?;
+        self.lab.set_kappa(kappa)?;
+        Ok(())
+    }
+
+    /// The lab (particles, truth, grid).
+    pub fn lab(&self) -> &TemperingLab {
+        &self.lab
+    }
+
+    /// The last step's report, if any step has run.
+    pub fn last(&self) -> Option<&StepReport> {
+        self.last.as_ref()
+    }
+
+    /// The ESS history (at most [`HISTORY_STEPS`] steps).
+    pub fn history(&self) -> &VecDeque<EssPoint> {
+        &self.history
+    }
+
+    /// The Apartment's walls as rectangles.
+    pub fn map(&self) -> &MapRects {
+        &self.map
+    }
+
+    /// The tiles' numbers.
+    pub fn snapshot(&self) -> TemperingSnapshot {
+        let s = self.lab.summary();
+        let (ess, predicted, spread, error) = self
+            .last
+            .map_or((f64::NAN, f64::NAN, f64::NAN, f64::NAN), |r| {
+                (r.ess_fraction, r.predicted_ess_fraction, r.spread, r.error)
+            });
+        let phase = match self.last.map(|r| r.phase) {
+            None | Some(LabPhase::Tracking) => "tracking",
+            Some(LabPhase::Recovering { .. }) => "recovering",
+            Some(LabPhase::Lost { .. }) => "lost",
+        };
+        TemperingSnapshot {
+            step: s.steps as f64,
+            kappa: self.lab.config().kappa,
+            n_particles: self.lab.config().n_particles as f64,
+            kidnaps: s.kidnaps as f64,
+            cycles_decided: s.cycles_decided as f64,
+            recoveries: s.recoveries as f64,
+            recovery_fraction: if s.cycles_decided > 0 {
+                s.recovery_percent / 100.0
+            } else {
+                f64::NAN
+            },
+            tracking_error: if s.tracking_steps > 0 {
+                s.tracking_error
+            } else {
+                f64::NAN
+            },
+            ess_fraction: ess,
+            predicted_ess_fraction: predicted,
+            spread,
+            estimate_error: error,
+            mean_ess_fraction: s.mean_ess_fraction,
+            mean_predicted_ess_fraction: s.mean_predicted_ess_fraction,
+            phase,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    fn small(kappa: f64) -> TemperingConfig {
+        TemperingConfig {
+            n_particles: 200.0,
+            kappa,
+            ..TemperingConfig::default()
+        }
+    }
+
+    #[test]
+    fn kappa_outside_the_slider_range_is_an_error_with_a_message() {
+        for bad in [0.05, 5.5, f64::NAN, f64::INFINITY, -1.0] {
+            let e = TemperingVm::new(small(bad)).unwrap_err();
+            assert!(e.0.contains("kappa"), "{e}");
+        }
+        let mut vm = TemperingVm::new(small(1.0)).unwrap();
+        assert!(vm.set_kappa(0.09).is_err());
+        assert_eq!(vm.snapshot().kappa, 1.0);
+        vm.set_kappa(2.5).unwrap();
+        assert_eq!(vm.snapshot().kappa, 2.5);
+        assert!(vm.step(0.0).is_err());
+        let bad = TemperingConfig {
+            n_particles: 1.5,
+            ..small(1.0)
+        };
+        assert!(TemperingVm::new(bad).unwrap_err().0.contains("particles"));
+    }
+
+    /// Stepping advances the count and fills the ESS history with fractions in
+    /// (0, 1]; the predicted tile is F3's exp(-kappa^2 s^2) of the reported spread.
+    #[test]
+    fn steps_fill_the_history_and_the_tiles() {
+        let mut vm = TemperingVm::new(small(1.0)).unwrap();
+        assert!(vm.snapshot().ess_fraction.is_nan());
+        vm.step(20.0).unwrap();
+        let s = vm.snapshot();
+        assert_eq!(s.step, 20.0);
+        assert_eq!(vm.history().len(), 20);
+        assert!(s.ess_fraction > 0.0 && s.ess_fraction <= 1.0);
+        let kappa_s = s.kappa * s.spread;
+        let f3 = libm::exp(-kappa_s * kappa_s);
+        assert!((s.predicted_ess_fraction - f3).abs() <= 1e-12 * f3.max(1e-300));
+        assert_eq!(s.kidnaps, 0.0);
+        assert!(s.recovery_fraction.is_nan());
+        vm.reset();
+        assert_eq!(vm.snapshot().step, 0.0);
+        assert!(vm.history().is_empty());
+    }
+
+    /// The history window stays bounded however long the lab runs.
+    #[test]
+    fn history_is_bounded() {
+        let cfg = TemperingConfig {
+            n_particles: 20.0,
+            ..TemperingConfig::default()
+        };
+        let mut vm = TemperingVm::new(cfg).unwrap();
+        vm.step((HISTORY_STEPS + 40) as f64).unwrap();
+        assert_eq!(vm.history().len(), HISTORY_STEPS);
+        assert_eq!(vm.history()[0].step, 41.0);
+        assert!(vm.snapshot().kidnaps >= 1.0);
+    }
+}
