@@ -5,6 +5,8 @@
 #   ./build.sh build              install what is missing and build the wasm into web/pkg
 #   ./build.sh weights [ARGS...]  run the native trainer (inloop-train) with ARGS
 #   ./build.sh test               every check, in order, failing fast; ends with "N passed, N failed"
+#   ./build.sh test --only a,b    only the named stages (fmt, clippy, cargo-test, wasm-test-core,
+#                                 wasm-test-wasm, determinism, browser): a developer's shortcut
 #
 # Needs no standard input and may be run any number of times.
 set -euo pipefail
@@ -207,8 +209,14 @@ stage_browser() {
   CHROMIUM="$CHROMIUM" CLINIC_JSON="$WORK/clinic-native.json" node tests/browser/run.mjs
 }
 
+ONLY=""
 run_stage() {
   local name="$1" fn="$2" start end
+  if [ -n "$ONLY" ] && [[ ",$ONLY," != *",${name// /-},"* ]]; then
+    STAGES+=("$name")
+    RESULTS+=("skipped (--only)")
+    return 0
+  fi
   STAGES+=("$name")
   say "stage: $name"
   start=$(date +%s)
@@ -234,7 +242,11 @@ print_table() {
   for i in "${!total[@]}"; do
     if [ "$i" -lt "${#RESULTS[@]}" ]; then
       printf '%-18s %s\n' "${total[$i]}" "${RESULTS[$i]}"
-      case "${RESULTS[$i]}" in passed*) passed=$((passed + 1)) ;; *) failed=$((failed + 1)) ;; esac
+      case "${RESULTS[$i]}" in
+        passed*) passed=$((passed + 1)) ;;
+        skipped*) ;;
+        *) failed=$((failed + 1)) ;;
+      esac
     else
       printf '%-18s %s\n' "${total[$i]}" "not run"
     fi
@@ -244,6 +256,13 @@ print_table() {
 }
 
 cmd_test() {
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --only) ONLY="${2:?--only needs stage names}"; shift 2 ;;
+      --only=*) ONLY="${1#--only=}"; shift ;;
+      *) die "test: unknown argument '$1'" ;;
+    esac
+  done
   export CI="${CI:-true}"
   ensure_rust_tools
   ensure_node
@@ -263,7 +282,7 @@ cmd_test() {
 }
 
 usage() {
-  sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
 }
 
 cmd="${1:-}"

@@ -465,6 +465,51 @@ async function isolationTest(page, base) {
   });
 }
 
+async function hidpiAutoplayTest(browser, base, consoleErrors, offOrigin) {
+  await runTest("HiDPI backing stores and autoplay without reduced motion", async () => {
+    const context = await browser.newContext({
+      viewport: { width: 900, height: 800 },
+      deviceScaleFactor: 2,
+      reducedMotion: "no-preference",
+    });
+    await context.route("**/*", (route) => {
+      const url = new URL(route.request().url());
+      if (url.protocol === "data:" || url.hostname === "127.0.0.1") return route.continue();
+      offOrigin.push(url.href);
+      return route.abort();
+    });
+    const page = await context.newPage();
+    page.on("console", (msg) => {
+      if (msg.type() === "error") consoleErrors.push(msg.text());
+    });
+    page.on("pageerror", (err) => consoleErrors.push(String(err)));
+    try {
+      await page.goto(base + "index.html");
+      const w = await openWidget(page, "inloop-trainer");
+      await page.waitForFunction(
+        () => Number(document.querySelector('inloop-trainer [data-tile="epoch"]').textContent) > 0,
+        null,
+        { timeout: 10000 },
+      );
+      const sizes = await w.locator("canvas").evaluateAll((cs) =>
+        cs.map((c) => [c.width, c.height, c.clientWidth, c.clientHeight]),
+      );
+      for (const [bw, bh, cw, ch] of sizes) {
+        check(bw === Math.round(cw * 2) && bh === Math.round(ch * 2), `backing ${bw}x${bh} for css ${cw}x${ch} at dpr 2`);
+      }
+      await w.locator('[data-action="play"]').click(); // pause
+      await page.setViewportSize({ width: 700, height: 800 });
+      await page.waitForTimeout(300);
+      const after = await w.locator("canvas").first().evaluate((c) => [c.width, c.clientWidth]);
+      check(after[0] === Math.round(after[1] * 2), `after resize: backing ${after[0]} for css ${after[1]}`);
+      await assertPainted(w.locator("canvas").first(), "trainer canvas after resize");
+      await w.screenshot({ path: join(shotDir, "trainer-hidpi.png") });
+    } finally {
+      await context.close();
+    }
+  });
+}
+
 async function benchTest(page, base) {
   await runTest("timing page runs and reports (numbers printed, not asserted)", async () => {
     await page.goto(base + "bench.html");
@@ -545,6 +590,7 @@ async function main() {
     for (const tag of ["inloop-clinic", "inloop-tempering", "inloop-trainer"]) await openWidget(page, tag);
     await page.screenshot({ path: join(shotDir, "page.png"), fullPage: true });
     await isolationTest(page, base);
+    await hidpiAutoplayTest(browser, base, consoleErrors, offOrigin);
     await benchTest(page, base);
 
     await runTest("no console error on the page", async () => {
