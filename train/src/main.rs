@@ -1,0 +1,144 @@
+//! The `inloop-train` command line.
+//!
+//! ```text
+//! inloop-train [bake] [--out-dir DIR] [--quiet]
+//!     learn both sensors' models, print their reports and the comparison, and
+//!     write core/src/weights/{clinic_sensor,range_sensor}.rs (what `./build.sh weights` runs)
+//! inloop-train export --sensor clinic|range --out FILE.json
+//!     write a baked model as an inloop-beamnet-v1 JSON weights file
+//! inloop-train import FILE.json [--sensor clinic|range]
+//!     validate a JSON weights file and grade it on that sensor's test split
+//! ```
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use inloop_core::CalibrationReport;
+use inloop_train::bake::{default_weights_dir, module_source, write_module};
+use inloop_train::compare::{check_claims, compare, format_table};
+use inloop_train::data::SensorChoice;
+use inloop_train::learn::{learn_observation_model, LearnConfig, Learned};
+
+/// How far above the true sensor's ECE the learned model's may sit and still count
+/// as "calibrated" in the printed check (fixed before any run).
+const ECE_MARGIN: f64 = 0.01;
+
+fn usage() -> &'static str {
+    "usage:\n  inloop-train [bake] [--out-dir DIR] [--quiet]\n  inloop-train export --sensor clinic|range --out FILE.json\n  inloop-train import FILE.json [--sensor clinic|range]"
+}
+
+fn print_report(title: &str, r: &CalibrationReport) {
+    println!(
+        "  {title:<22} NLL {:>9.5}  ECE {:.5}  max gap {:.5}  PIT chi2 {:>7.2}  (n = {})",
+        r.mean_nll, r.ece, r.max_calibration_error, r.pit_chi2, r.n
+    );
+    let hist: Vec<String> = r.pit_histogram.iter().map(|c| c.to_string()).collect();
+    println!("  {:<22} PIT histogram [{}]", "", hist.join(" "));
+}
+
+fn print_learned(learned: &Learned) {
+    println!("== {} ({:.1} s)", learned.which.describe(), learned.seconds);
+    for t in &learned.trials {
+        println!(
+            "  lambda_short {:<5} train NLL {:>9.5}  validation NLL {:>9.5}",
+            t.lambda_short, t.train_nll, t.validation_nll
+        );
+    }
+    println!(
+        "  kept lambda_short {}; temperature s = {:.6} ({} evaluations, validation NLL {:.5})",
+        learned.model.lambda_short,
+        learned.temperature.scale,
+        learned.temperature.evaluations,
+        learned.temperature.objective
+    );
+    println!("  calibration report on the test split:");
+    print_report("before temperature", &learned.test_before);
+    print_report("after temperature", &learned.test_after);
+    println!(
+        "  parity: candle test NLL {:.15} vs core {:.15} (diff {:.1e})",
+        learned.candle_test_nll,
+        learned.test_before.mean_nll,
+        (learned.candle_test_nll - learned.test_before.mean_nll).abs()
+    );
+}
+
+fn bake(args: &[String]) -> Result<(), String> {
+    let mut out_dir = default_weights_dir();
+    let mut quiet = false;
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "--out-dir" => {
+                out_dir = PathBuf::from(args.get(i + 1).ok_or("--out-dir needs a directory")?);
+                i += 1;
+            }
+            "--quiet" => quiet = true,
+            other => return Err(format!("unknown argument '{other}'\n{}", usage())),
+        }
+        i += 1;
+    }
+    let passed: Vec<String> = std::env::args().skip(1).collect();
+    let command = if passed.is_empty() {
+        "cargo run --release -p inloop-train".to_string()
+    } else {
+        format!(
+            "cargo run --release -p inloop-train -- {}",
+            passed.join(" ")
+        )
+    };
+    let start = std::time::Instant::now();
+    let report_every = if quiet { 0 } else { 25 };
+    let mut learned_all = Vec::new();
+    for which in SensorChoice::ALL {
+        let learned = learn_observation_model(which, &LearnConfig::committed(which), report_every)?;
+        print_learned(&learned);
+        learned_all.push(learned);
+    }
+    let training_seconds = start.elapsed().as_secs_f64();
+    for learned in &learned_all {
+        let rows = compare(learned)?;
+        println!(
+            "\n== {}: every model on the same test split",
+            learned.which.name()
+        );
+        print!("{}", format_table(&rows));
+        if learned.which == SensorChoice::RangeDependent {
+            for (line, ok) in check_claims(&rows, ECE_MARGIN) {
+                println!("  [{}] {line}", if ok { "PASS" } else { "FAIL" });
+            }
+        }
+        let source = module_source(learned, &command, &rows);
+        let path = write_module(&out_dir, learned.which.module_file(), &source)
+            .map_err(|e| e.to_string())?;
+        println!("  wrote {}", path.display());
+    }
+    println!(
+        "\nlearning both models took {training_seconds:.1} s (total {:.1} s)",
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    // One thread: the machine's two cores are shared, and a fixed thread count keeps
+    // the arithmetic the same from run to run.
+    std::env::set_var("RAYON_NUM_THREADS", "1");
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("-h" | "--help" | "help") => {
+            println!("{}", usage());
+            Ok(())
+        }
+        None => bake(&args),
+        Some("bake") => bake(&args[1..]),
+        Some(a) if a.starts_with("--") => bake(&args),
+        Some(other) => Err(format!("unknown command '{other}'\n{}", usage())),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("inloop-train: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
