@@ -13,10 +13,12 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use inloop_core::CalibrationReport;
+use inloop_core::weights::{format_checksum_hex, BakedSensor, WeightsFile};
+use inloop_core::{calibrate, CalibrationReport, LearnedBeamModel, Rng};
 use inloop_train::bake::{default_weights_dir, module_source, write_module};
 use inloop_train::compare::{check_claims, compare, format_table};
-use inloop_train::data::SensorChoice;
+use inloop_train::data::{sample_sensor_splits, SensorChoice};
+use inloop_train::json::{model_from_json, to_json};
 use inloop_train::learn::{learn_observation_model, LearnConfig, Learned};
 
 /// How far above the true sensor's ECE the learned model's may sit and still count
@@ -119,6 +121,87 @@ fn bake(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
+/// The value following `flag` in `args`, if the flag is present.
+fn flag_value<'a>(args: &'a [String], flag: &str) -> Result<Option<&'a str>, String> {
+    match args.iter().position(|a| a == flag) {
+        None => Ok(None),
+        Some(i) => args
+            .get(i + 1)
+            .map(|v| Some(v.as_str()))
+            .ok_or_else(|| format!("{flag} needs a value\n{}", usage())),
+    }
+}
+
+fn parse_sensor(name: &str) -> Result<SensorChoice, String> {
+    SensorChoice::parse(name).ok_or_else(|| format!("unknown sensor '{name}': use clinic or range"))
+}
+
+fn baked_of(which: SensorChoice) -> BakedSensor {
+    match which {
+        SensorChoice::Clinic => BakedSensor::Clinic,
+        SensorChoice::RangeDependent => BakedSensor::RangeDependent,
+    }
+}
+
+fn export(args: &[String]) -> Result<(), String> {
+    let which =
+        parse_sensor(flag_value(args, "--sensor")?.ok_or("export needs --sensor clinic|range")?)?;
+    let out = flag_value(args, "--out")?.ok_or("export needs --out FILE.json")?;
+    let file = WeightsFile::baked(baked_of(which));
+    std::fs::write(out, to_json(&file) + "\n").map_err(|e| format!("cannot write {out}: {e}"))?;
+    println!(
+        "wrote {out}: the baked {} model, hidden {}, {} parameters, checksum {}",
+        which.name(),
+        file.hidden,
+        file.params.len(),
+        format_checksum_hex(file.checksum)
+    );
+    Ok(())
+}
+
+fn import(args: &[String]) -> Result<(), String> {
+    let path = args
+        .first()
+        .filter(|a| !a.starts_with("--"))
+        .ok_or("import needs a FILE.json")?;
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?;
+    let (file, model) = model_from_json(&text).map_err(|e| format!("{path}: {e}"))?;
+    let which = match flag_value(args, "--sensor")? {
+        Some(name) => parse_sensor(name)?,
+        None => SensorChoice::ALL
+            .into_iter()
+            .find(|&w| baked_of(w).metadata().checksum == file.checksum)
+            .ok_or("these weights are not a baked model's: say which sensor to grade them on with --sensor clinic|range")?,
+    };
+    println!(
+        "{path}: valid inloop-beamnet-v1 file; hidden {}, max_range {}, lambda_short {}, temperature {}, checksum {}",
+        file.hidden,
+        file.max_range,
+        file.lambda_short,
+        file.temperature,
+        format_checksum_hex(file.checksum)
+    );
+    let config = LearnConfig::committed(which);
+    let splits = sample_sensor_splits(which, &config.data);
+    let grade = |m: &LearnedBeamModel| {
+        calibrate(m, &splits.test, &mut Rng::seed_from_u64(config.pit_seed))
+            .map_err(|e| e.to_string())
+    };
+    println!(
+        "calibration report on the {} sensor's test split:",
+        which.name()
+    );
+    print_report(
+        "without temperature",
+        &grade(&LearnedBeamModel {
+            scale: 1.0,
+            ..model.clone()
+        })?,
+    );
+    print_report("with the file's", &grade(&model)?);
+    Ok(())
+}
+
 fn main() -> ExitCode {
     // One thread: the machine's two cores are shared, and a fixed thread count keeps
     // the arithmetic the same from run to run.
@@ -131,6 +214,8 @@ fn main() -> ExitCode {
         }
         None => bake(&args),
         Some("bake") => bake(&args[1..]),
+        Some("export") => export(&args[1..]),
+        Some("import") => import(&args[1..]),
         Some(a) if a.starts_with("--") => bake(&args),
         Some(other) => Err(format!("unknown command '{other}'\n{}", usage())),
     };

@@ -1,0 +1,95 @@
+//! JSON weights files: the exported file round-trips bit for bit, and malformed
+//! files (wrong length, NaN, bad checksum, wrong format tag, ...) are rejected with
+//! a message that says what is wrong.
+
+use inloop_core::weights::{BakedSensor, WeightsFile};
+use inloop_core::LearnedBeamModel;
+use inloop_train::json::{model_from_json, to_json};
+use serde_json::Value;
+
+fn exported() -> Value {
+    serde_json::from_str(&to_json(&WeightsFile::baked(BakedSensor::RangeDependent))).unwrap()
+}
+
+fn error_of(value: &Value) -> String {
+    match model_from_json(&value.to_string()) {
+        Ok(_) => panic!("a malformed file was accepted"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn export_then_import_is_exact() {
+    for which in BakedSensor::ALL {
+        let file = WeightsFile::baked(which);
+        let (back, model) = model_from_json(&to_json(&file)).unwrap();
+        assert_eq!(back, file);
+        let bits = |v: &[f64]| v.iter().map(|p| p.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&back.params), bits(which.params()));
+        assert_eq!(model.scale, which.metadata().temperature);
+        assert_eq!(model.net, LearnedBeamModel::baked(which).net);
+    }
+}
+
+#[test]
+fn malformed_files_are_rejected_with_messages() {
+    let mut v = exported();
+    v["params"].as_array_mut().unwrap().pop();
+    let e = error_of(&v);
+    assert!(e.contains("516 values where 517 are needed"), "{e}");
+
+    // JSON has no NaN: the literal is a syntax error, and null is not a number.
+    let text = exported()
+        .to_string()
+        .replacen("\"params\":[", "\"params\":[NaN,", 1);
+    let e = model_from_json(&text).err().unwrap();
+    assert!(e.contains("not valid"), "{e}");
+    let mut v = exported();
+    v["params"][3] = Value::Null;
+    let e = error_of(&v);
+    assert!(e.contains("not valid") && e.contains("null"), "{e}");
+    // A number too large for an f64 parses as infinity in no JSON reader; 1e999 is rejected.
+    let text = exported()
+        .to_string()
+        .replacen("\"params\":[", "\"params\":[1e999,", 1);
+    assert!(model_from_json(&text).is_err());
+
+    let mut v = exported();
+    let p = v["params"][10].as_f64().unwrap();
+    v["params"][10] = serde_json::json!(p * (1.0 + 1e-15));
+    let e = error_of(&v);
+    assert!(
+        e.contains("checksum is invalid") && e.contains("altered"),
+        "{e}"
+    );
+
+    let mut v = exported();
+    v["checksum"] = serde_json::json!("0123456789abcdeg");
+    let e = error_of(&v);
+    assert!(e.contains("not 16 hexadecimal digits"), "{e}");
+
+    let mut v = exported();
+    v["format"] = serde_json::json!("inloop-beamnet-v0");
+    let e = error_of(&v);
+    assert!(e.contains("format tag is \"inloop-beamnet-v0\""), "{e}");
+
+    let mut v = exported();
+    v["hidden"] = serde_json::json!(32);
+    let e = error_of(&v);
+    assert!(e.contains("517 values where 261 are needed"), "{e}");
+
+    let mut v = exported();
+    v.as_object_mut().unwrap().remove("lambda_short");
+    let e = error_of(&v);
+    assert!(e.contains("missing field `lambda_short`"), "{e}");
+
+    let mut v = exported();
+    v["sigma_hit"] = serde_json::json!(0.1);
+    let e = error_of(&v);
+    assert!(e.contains("unknown field `sigma_hit`"), "{e}");
+
+    let mut v = exported();
+    v["temperature"] = serde_json::json!(-1.0);
+    let e = error_of(&v);
+    assert!(e.starts_with("temperature = -1 is out of range"), "{e}");
+}
