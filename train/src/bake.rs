@@ -12,11 +12,12 @@ use crate::learn::Learned;
 
 /// core/src/weights/ of this workspace.
 pub fn default_weights_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("..")
         .join("core")
         .join("src")
-        .join("weights")
+        .join("weights");
+    dir.canonicalize().unwrap_or(dir)
 }
 
 /// Appends `//! line` for every line of `text`.

@@ -33,8 +33,9 @@ pub struct LearnConfig {
 
 impl LearnConfig {
     /// The committed configuration of a baked model. Chosen before any test-split
-    /// number was seen; the descent's settings (steps, batch, learning rate) were
-    /// compared on the clinic sensor's validation split only.
+    /// number was seen: the descent's settings (steps, batch, learning rate) were
+    /// compared by validation NLL on a separate clinic-sensor data set, and the
+    /// test splits are only ever graded.
     ///
     /// - Data: 1200 / 400 / 400 poses (train / validation / test) in the Apartment,
     ///   16 beams each (19 200 / 6 400 / 6 400 readings), clearance 0.3 m.
