@@ -341,7 +341,12 @@ class InloopTrainer extends InloopWidget {
       value: Math.log10(Number.isFinite(lr) && lr > 0 ? lr : 0.05),
       format: (v) => (10 ** v).toPrecision(2),
     });
-    this.lrSlider.input.addEventListener("input", () => this.guard(() => this.applyLr()));
+    // A preset keeps its exact value until the slider is moved (the slider snaps to 0.01 in log10).
+    this.lrExact = Number.isFinite(lr) ? lr : null;
+    this.lrSlider.input.addEventListener("input", () => {
+      this.lrExact = null;
+      this.guard(() => this.applyLr());
+    });
     const cheatId = nextId("trainer-cheat");
     this.cheatBox = el("input", { type: "checkbox", id: cheatId, name: "cheat" });
     this.cheatBox.checked = this.preset("cheat", "false") === "true";
@@ -380,7 +385,7 @@ class InloopTrainer extends InloopWidget {
     return {
       seed,
       steps,
-      lr: 10 ** Number(this.lrSlider.input.value),
+      lr: this.lr(),
       cheat: this.cheatBox.checked,
     };
   }
@@ -389,9 +394,13 @@ class InloopTrainer extends InloopWidget {
     this.handle = new this.wasm.FilterTrainer(this.config());
   }
 
+  lr() {
+    return this.lrExact ?? 10 ** Number(this.lrSlider.input.value);
+  }
+
   applyLr() {
     if (!this.handle) return;
-    this.handle.setLr(10 ** Number(this.lrSlider.input.value));
+    this.handle.setLr(this.lr());
     this.persist();
     this.update();
   }
@@ -427,6 +436,7 @@ class InloopTrainer extends InloopWidget {
   resetToPresets() {
     this.clearError();
     const lr = Number(this.getAttribute("lr") || 0.05);
+    this.lrExact = lr;
     this.lrSlider.input.value = String(Math.log10(lr));
     this.lrSlider.show();
     this.cheatBox.checked = this.getAttribute("cheat") === "true";
@@ -488,7 +498,11 @@ class InloopTempering extends InloopWidget {
       value: Math.log10(Number.isFinite(kappa) && kappa > 0 ? kappa : 1),
       format: (v) => (10 ** v).toFixed(2),
     });
-    this.kappaSlider.input.addEventListener("input", () => this.guard(() => this.applyKappa()));
+    this.kappaExact = Number.isFinite(kappa) ? kappa : null;
+    this.kappaSlider.input.addEventListener("input", () => {
+      this.kappaExact = null;
+      this.guard(() => this.applyKappa());
+    });
     this.tiles = {
       step: this.tile("step (kidnaps)", "step"),
       recovery: this.tile("kidnap recovery", "recovery"),
@@ -511,12 +525,12 @@ class InloopTempering extends InloopWidget {
   }
 
   kappa() {
-    return 10 ** Number(this.kappaSlider.input.value);
+    return this.kappaExact ?? 10 ** Number(this.kappaSlider.input.value);
   }
 
   config() {
     return {
-      seed: Number(this.preset("seed", "7")),
+      seed: Number(this.preset("seed", "25")),
       nParticles: Number(this.getAttribute("particles") || 1000),
       kappa: this.kappa(),
     };
@@ -550,6 +564,7 @@ class InloopTempering extends InloopWidget {
   resetToPresets() {
     this.clearError();
     const kappa = Number(this.getAttribute("kappa") || 1);
+    this.kappaExact = kappa;
     this.kappaSlider.input.value = String(Math.log10(kappa));
     this.kappaSlider.show();
     this.setup();
@@ -615,7 +630,11 @@ class InloopClinic extends InloopWidget {
       value: Number.isFinite(sigma) ? Math.min(30, Math.max(1, sigma * 100)) : 5,
       format: (v) => `${v.toFixed(1)} cm`,
     });
-    this.sigmaSlider.input.addEventListener("input", () => this.guard(() => this.applySigma()));
+    this.sigmaExact = Number.isFinite(sigma) ? sigma : null;
+    this.sigmaSlider.input.addEventListener("input", () => {
+      this.sigmaExact = null;
+      this.guard(() => this.applySigma());
+    });
     this.rowButtons = CLINIC_ROWS.map(([id, label]) =>
       this.button(label, () => this.loadRow(id), { "data-row": id, "aria-pressed": "false" }),
     );
@@ -658,7 +677,7 @@ class InloopClinic extends InloopWidget {
   }
 
   sigma() {
-    return Number(this.sigmaSlider.input.value) / 100;
+    return this.sigmaExact ?? Number(this.sigmaSlider.input.value) / 100;
   }
 
   seed() {
@@ -691,8 +710,11 @@ class InloopClinic extends InloopWidget {
     this.clearError();
     this.handle.loadRow(id);
     const snap = this.handle.snapshot();
+    this.sigmaExact = snap.claimed_sigma_hit;
     this.sigmaSlider.input.value = String(Math.min(30, Math.max(1, Math.round(snap.claimed_sigma_hit * 200) / 2)));
     this.sigmaSlider.show();
+    this.sigmaSlider.output.textContent = `${(100 * snap.claimed_sigma_hit).toFixed(1)} cm`;
+    this.sigmaSlider.input.setAttribute("aria-valuetext", this.sigmaSlider.output.textContent);
     this.fillTable();
     this.persist();
     this.refresh();
@@ -713,6 +735,7 @@ class InloopClinic extends InloopWidget {
   resetToPresets() {
     this.clearError();
     const sigma = Number(this.getAttribute("sigma-hit") || 0.05);
+    this.sigmaExact = sigma;
     this.sigmaSlider.input.value = String(sigma * 100);
     this.sigmaSlider.show();
     this.handle.setSigmaHit(this.sigma());

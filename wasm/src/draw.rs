@@ -107,6 +107,11 @@ pub(crate) fn font(dpr: f64, css: f64) -> FontDesc<'static> {
     FontDesc::new(FontFamily::SansSerif, css * dpr, FontStyle::Normal)
 }
 
+/// Legend glyph sizes in backing pixels: line length, half height, stroke width.
+pub(crate) fn legend_sizes(dpr: f64) -> (i32, i32, u32) {
+    (px(dpr, 14.0) as i32, px(dpr, 5.0) as i32, px(dpr, 2.0))
+}
+
 /// Range `[lo, hi]` padded by 5% (and widened when flat) so curves do not touch the frame.
 pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
     let (lo, hi) = if lo.is_finite() && hi.is_finite() && lo <= hi {
@@ -134,6 +139,7 @@ pub fn trainer_series(
 ) -> WidgetResult<()> {
     let pal = palette(dark);
     let root = area(canvas, &pal)?;
+    let (lw, lh, ls) = legend_sizes(dpr);
     let log = vm.log();
     let steps = vm.filtered();
     let n = steps.len().min(TRAINER_VIEW_STEPS).min(log.x.len());
@@ -171,7 +177,7 @@ pub fn trainer_series(
         .map_err(plot_err)?
         .label("95% band")
         .legend(move |(x, y)| {
-            Rectangle::new([(x, y - 5), (x + 14, y + 5)], pal.band.mix(0.4).filled())
+            Rectangle::new([(x, y - lh), (x + lw, y + lh)], pal.band.mix(0.4).filled())
         });
     chart
         .draw_series(LineSeries::new(
@@ -190,7 +196,9 @@ pub fn trainer_series(
         .draw_series((0..n).map(|t| Circle::new((t as f64, log.z[t]), dot, pal.meas.filled())))
         .map_err(plot_err)?
         .label("measurements z")
-        .legend(move |(x, y)| Circle::new((x + 7, y), 3, pal.meas.filled()));
+        .legend(move |(x, y)| {
+            Circle::new((x + lw / 2, y), lh.max(2) as u32 / 2 + 1, pal.meas.filled())
+        });
     chart
         .draw_series(LineSeries::new(
             (0..n).map(|t| (t as f64, steps[t].mean)),
@@ -198,7 +206,9 @@ pub fn trainer_series(
         ))
         .map_err(plot_err)?
         .label("filter mean")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], pal.mean));
+        .legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + lw, y)], pal.mean.stroke_width(ls))
+        });
     chart
         .draw_series(DashedLineSeries::new(
             (0..n).map(|t| (t as f64, log.x[t])),
@@ -209,7 +219,7 @@ pub fn trainer_series(
         .map_err(plot_err)?
         .label("truth x (never seen by the evidence)")
         .legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 14, y)], pal.truth.stroke_width(2))
+            PathElement::new(vec![(x, y), (x + lw, y)], pal.truth.stroke_width(ls))
         });
     chart
         .configure_series_labels()
@@ -281,6 +291,7 @@ pub fn trainer_params(
 ) -> WidgetResult<()> {
     let pal = palette(dark);
     let root = area(canvas, &pal)?;
+    let (lw, _, ls) = legend_sizes(dpr);
     let hist = vm.history();
     let cfg = vm.config();
     let last = hist.last().map_or(1.0, |p| p.epoch.max(1.0));
@@ -331,7 +342,9 @@ pub fn trainer_params(
         ))
         .map_err(plot_err)?
         .label("r (process noise)")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], pal.mean));
+        .legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + lw, y)], pal.mean.stroke_width(ls))
+        });
     chart
         .draw_series(LineSeries::new(
             start_q.chain(hist.iter().map(|p| (p.epoch, p.q))),
@@ -339,7 +352,9 @@ pub fn trainer_params(
         ))
         .map_err(plot_err)?
         .label("q (measurement noise)")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], pal.band));
+        .legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + lw, y)], pal.band.stroke_width(ls))
+        });
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
@@ -623,6 +638,7 @@ pub fn tempering_ess(
 ) -> WidgetResult<()> {
     let pal = palette(dark);
     let root = area(canvas, &pal)?;
+    let (lw, _, ls) = legend_sizes(dpr);
     let hist = vm.history();
     const FLOOR: f64 = 1e-4;
     let first = hist.front().map_or(0.0, |p| p.step);
@@ -664,7 +680,9 @@ pub fn tempering_ess(
         ))
         .map_err(plot_err)?
         .label("predicted exp(-k^2 s^2)")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], pal.band));
+        .legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + lw, y)], pal.band.stroke_width(ls))
+        });
     chart
         .draw_series(LineSeries::new(
             hist.iter().map(|p| (p.step, p.observed.max(FLOOR))),
@@ -672,7 +690,9 @@ pub fn tempering_ess(
         ))
         .map_err(plot_err)?
         .label("observed ESS / M")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], pal.mean));
+        .legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + lw, y)], pal.mean.stroke_width(ls))
+        });
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::LowerLeft)

@@ -45,7 +45,7 @@ pub struct TemperingConfig {
 impl Default for TemperingConfig {
     fn default() -> TemperingConfig {
         TemperingConfig {
-            seed: 7.0,
+            seed: 25.0,
             n_particles: 1000.0,
             kappa: 1.0,
         }
