@@ -68,6 +68,8 @@ function fmt(value, digits) {
 
 function pct(value, digits = 1) {
   if (typeof value !== "number" || !Number.isFinite(value)) return "–";
+  // F3's predicted fractions reach 1e-5 and below: keep them readable, not "0.0%".
+  if (value > 0 && 100 * value < 0.05) return (100 * value).toExponential(1) + "%";
   return (100 * value).toFixed(digits) + "%";
 }
 
