@@ -614,6 +614,8 @@ const CLINIC_ROWS = [
   ["best_nll_width", "best NLL width"],
   ["temperature_nll", "temperature (NLL)"],
   ["temperature_ece", "temperature (calibration)"],
+  ["learned", "learned MLP"],
+  ["learned_temperature", "learned MLP + temperature"],
   ["true_sensor", "true sensor"],
 ];
 

@@ -10,9 +10,8 @@
 use std::process::ExitCode;
 
 use inloop_core::{
-    claim_stats, claims, clinic_report_json, default_sweep_sigmas, readme_block, robustness_seeds,
-    run_clinic, run_clinic_on, CalibrationReport, ClinicConfig, ClinicResult, ClinicScene,
-    BOOK_SEED, N_BINS,
+    claims, claims_over_seeds, clinic_report_json, default_sweep_sigmas, readme_block, run_clinic,
+    run_clinic_on, CalibrationReport, ClinicConfig, ClinicResult, ClinicScene, BOOK_SEED, N_BINS,
 };
 
 struct Args {
@@ -71,30 +70,51 @@ fn parse_args() -> Result<Args, String> {
 }
 
 fn print_table(r: &ClinicResult) {
+    let show_book = r.config.is_book_sensor();
     println!(
-        "The clinic table (seed {}), ours beside the chapter's [book]:\n",
-        r.config.seed
+        "The clinic table, {} (seed {}){}:\n",
+        r.config.true_sensor.id(),
+        r.config.seed,
+        if show_book {
+            ", ours beside the chapter's [book]"
+        } else {
+            ""
+        }
     );
     println!(
         "{:<42} {:>16} {:>16} {:>18} {:>18} {:>18}",
         "model", "claimed sigma", "held-out NLL", "ECE", "ESS after update", "posterior error"
     );
     for row in &r.rows {
-        let b = row.row.book();
         let e = &row.eval;
+        let book = row.row.book().filter(|_| show_book);
+        let cell = |ours: String, book: Option<String>| match book {
+            Some(b) => format!("{ours} [{b}]"),
+            None => ours,
+        };
         println!(
-            "{:<42} {:>7.3} [{:.3}] {:>7.3} [{:.3}] {:>7.4} [{:.4}] {:>7.2}% [{:.2}%] {:>7.3} [{:.3}]",
+            "{:<42} {:>16} {:>16} {:>18} {:>18} {:>18}",
             row.row.label(),
-            e.claimed_sigma_hit,
-            b.sigma_hit,
-            e.report.mean_nll,
-            b.nll,
-            e.report.ece,
-            b.ece,
-            e.ess_percent,
-            b.ess_percent,
-            e.posterior_error,
-            b.posterior_error
+            cell(
+                format!("{:.3}", e.claimed_sigma_hit),
+                book.map(|b| format!("{:.3}", b.sigma_hit))
+            ),
+            cell(
+                format!("{:.3}", e.report.mean_nll),
+                book.map(|b| format!("{:.3}", b.nll))
+            ),
+            cell(
+                format!("{:.4}", e.report.ece),
+                book.map(|b| format!("{:.4}", b.ece))
+            ),
+            cell(
+                format!("{:.2}%", e.ess_percent),
+                book.map(|b| format!("{:.2}%", b.ess_percent))
+            ),
+            cell(
+                format!("{:.3}", e.posterior_error),
+                book.map(|b| format!("{:.3}", b.posterior_error))
+            ),
         );
     }
     println!(
@@ -132,12 +152,7 @@ fn print_claims(r: &ClinicResult, seeds: usize) -> Result<(), String> {
         "\nClaims report (PASS/FAIL on seed {}; 'about' means within 20%):\n",
         r.config.seed
     );
-    let per_seed: Vec<_> = robustness_seeds(seeds)
-        .into_iter()
-        .map(|s| run_clinic(&r.config.with_seed(s)).map(|x| claims(&x)))
-        .collect::<Result<_, _>>()
-        .map_err(|e| e.to_string())?;
-    let stats = claim_stats(&per_seed);
+    let stats = claims_over_seeds(&r.config, seeds).map_err(|e| e.to_string())?;
     let (mut pass, mut fail) = (0, 0);
     for (i, c) in book.iter().enumerate() {
         if c.pass {
@@ -318,6 +333,14 @@ fn run() -> Result<(), String> {
     print_table(&result);
     print_claims(&result, args.seeds)?;
     print_lf(&result);
+    let range = run_clinic(&ClinicConfig {
+        true_sensor: ClinicConfig::range_dependent().true_sensor,
+        ..config.clone()
+    })
+    .map_err(|e| e.to_string())?;
+    println!();
+    print_table(&range);
+    print_claims(&range, args.seeds)?;
     if args.sweep {
         print_sweep(&scene)?;
     }

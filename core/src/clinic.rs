@@ -18,10 +18,11 @@ use crate::json::JsonWriter;
 use crate::rng::Rng;
 use crate::temperature::{fit_temperature, ScaleFamily, TemperatureFit, TemperatureObjective};
 use crate::tempering::{ess_fraction_from_log_weights, normalized_weights_from_log};
+use crate::weights::{baked_temperature, BakedSensor};
 use crate::world::{
     apartment, beam_angles, sample_free_pose, LikelihoodField, OccGrid, Scene, Se2,
 };
-use crate::{sample_readings, BeamModel};
+use crate::{sample_readings, BeamModel, LearnedBeamModel, RangeDependentSensor, RangeSensor};
 
 /// The seed of the book's table. Chapter 25, so 25.
 pub const BOOK_SEED: u64 = 25;
@@ -33,13 +34,108 @@ pub const ABOUT_REL_TOL: f64 = 0.20;
 /// rounding of the mean over thousands of readings, not decreases.
 pub const EM_ROUNDING: f64 = 1e-12;
 
+/// The chapter's true sensor: sigma_hit 0.11 m and z_short 0.08 are the chapter's; z_hit
+/// 0.82, z_max 0.04, z_rand 0.06 and lambda_short 1 / m are ours (README).
+pub const BOOK_TRUE_SENSOR: BeamModel = BeamModel {
+    z_hit: 0.82,
+    z_short: 0.08,
+    z_max: 0.04,
+    z_rand: 0.06,
+    sigma_hit: 0.11,
+    lambda_short: 1.0,
+    max_range: 8.0,
+};
+
+/// The engineer's Tuesday-afternoon model: the datasheet's 5 cm, a small dropout spike, a
+/// thin floor, no z_short.
+pub const BOOK_HAND_TUNED: BeamModel = BeamModel {
+    z_hit: 0.92,
+    z_short: 0.0,
+    z_max: 0.03,
+    z_rand: 0.05,
+    sigma_hit: 0.05,
+    lambda_short: 1.0,
+    max_range: 8.0,
+};
+
+/// The sensor that generates a clinic's readings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ClinicSensor {
+    /// One beam mixture for every range (the chapter's setup).
+    Beam(BeamModel),
+    /// The range-dependent LiDAR of `sensor.rs`: its mixture changes with z*.
+    RangeDependent(RangeDependentSensor),
+}
+
+impl ClinicSensor {
+    /// The sensor's maximum range (m).
+    pub fn max_range(&self) -> f64 {
+        match self {
+            ClinicSensor::Beam(m) => m.max_range,
+            ClinicSensor::RangeDependent(m) => m.max_range(),
+        }
+    }
+
+    /// The baked learned model trained on this kind of sensor.
+    pub fn baked(&self) -> BakedSensor {
+        match self {
+            ClinicSensor::Beam(_) => BakedSensor::Clinic,
+            ClinicSensor::RangeDependent(_) => BakedSensor::RangeDependent,
+        }
+    }
+
+    /// A stable identifier for reports.
+    pub fn id(&self) -> &'static str {
+        match self {
+            ClinicSensor::Beam(_) => "clinic_sensor",
+            ClinicSensor::RangeDependent(_) => "range_dependent",
+        }
+    }
+}
+
+impl ObservationModel for ClinicSensor {
+    fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
+        match self {
+            ClinicSensor::Beam(m) => m.beam_log_density(z, z_star),
+            ClinicSensor::RangeDependent(m) => m.beam_log_density(z, z_star),
+        }
+    }
+    fn beam_cdf(&self, z: f64, z_star: f64) -> f64 {
+        match self {
+            ClinicSensor::Beam(m) => m.beam_cdf(z, z_star),
+            ClinicSensor::RangeDependent(m) => m.beam_cdf(z, z_star),
+        }
+    }
+    fn beam_atom(&self, z: f64, z_star: f64) -> f64 {
+        match self {
+            ClinicSensor::Beam(m) => m.beam_atom(z, z_star),
+            ClinicSensor::RangeDependent(m) => m.beam_atom(z, z_star),
+        }
+    }
+    fn beam_score(&self, z: f64, z_star: f64) -> crate::calib::BeamScore {
+        match self {
+            ClinicSensor::Beam(m) => m.beam_score(z, z_star),
+            ClinicSensor::RangeDependent(m) => m.beam_score(z, z_star),
+        }
+    }
+}
+
+impl RangeSensor for ClinicSensor {
+    fn sample(&self, z_star: f64, rng: &mut Rng) -> f64 {
+        match self {
+            ClinicSensor::Beam(m) => m.sample(z_star, rng),
+            ClinicSensor::RangeDependent(m) => RangeSensor::sample(m, z_star, rng),
+        }
+    }
+}
+
 /// Everything that defines one clinic run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClinicConfig {
     /// Seeds every random draw of the run.
     pub seed: u64,
-    /// The sensor that generates the readings (sigma_hit 0.11 m, z_short 0.08).
-    pub true_sensor: BeamModel,
+    /// The sensor that generates the readings.
+    pub true_sensor: ClinicSensor,
     /// The engineer's Tuesday-afternoon model (sigma_hit 0.05 m, no z_short, z_rand 0.05).
     pub hand_tuned: BeamModel,
     /// Readings taken at each random pose (evenly spaced, random heading).
@@ -72,29 +168,10 @@ impl ClinicConfig {
     /// The book's setup with the book's seed. The chapter fixes sigma_hit = 0.11 m and
     /// z_short = 0.08 for the true sensor and the hand-tuned guess; the rest is ours.
     pub fn book() -> ClinicConfig {
-        let max_range = 8.0;
         ClinicConfig {
             seed: BOOK_SEED,
-            // z_hit 0.82, z_short 0.08, z_max 0.04, z_rand 0.06, lambda_short 1 / m.
-            true_sensor: BeamModel {
-                z_hit: 0.82,
-                z_short: 0.08,
-                z_max: 0.04,
-                z_rand: 0.06,
-                sigma_hit: 0.11,
-                lambda_short: 1.0,
-                max_range,
-            },
-            // The datasheet's 5 cm, a small dropout spike, a thin floor, no z_short.
-            hand_tuned: BeamModel {
-                z_hit: 0.92,
-                z_short: 0.0,
-                z_max: 0.03,
-                z_rand: 0.05,
-                sigma_hit: 0.05,
-                lambda_short: 1.0,
-                max_range,
-            },
+            true_sensor: ClinicSensor::Beam(BOOK_TRUE_SENSOR),
+            hand_tuned: BOOK_HAND_TUNED,
             beams_per_pose: 8,
             train_poses: 500,
             validation_poses: 100,
@@ -108,6 +185,20 @@ impl ClinicConfig {
             scan_beams: 16,
             clearance: 0.3,
         }
+    }
+
+    /// The same clinic with the range-dependent LiDAR as the true sensor, so the learned
+    /// model has something to learn. The chapter prints no numbers for it.
+    pub fn range_dependent() -> ClinicConfig {
+        ClinicConfig {
+            true_sensor: ClinicSensor::RangeDependent(RangeDependentSensor::lidar()),
+            ..ClinicConfig::book()
+        }
+    }
+
+    /// Whether this is the chapter's own sensor, the one its printed claims are about.
+    pub fn is_book_sensor(&self) -> bool {
+        self.true_sensor == ClinicSensor::Beam(BOOK_TRUE_SENSOR)
     }
 
     /// The book's setup with another seed.
@@ -139,7 +230,11 @@ impl ClinicConfig {
                 });
             }
         }
-        for sensor in [&self.true_sensor, &self.hand_tuned] {
+        let mut beams = alloc::vec![self.hand_tuned];
+        if let ClinicSensor::Beam(m) = self.true_sensor {
+            beams.push(m);
+        }
+        for sensor in &beams {
             BeamModel::new(
                 sensor.z_hit,
                 sensor.z_short,
@@ -201,7 +296,7 @@ pub struct RowEval {
     pub posterior_error: f64,
 }
 
-/// The rows of the chapter's table.
+/// The rows of the chapter's table, and the learned model's two.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ClinicRow {
     /// The Tuesday afternoon.
@@ -214,6 +309,10 @@ pub enum ClinicRow {
     TemperatureNll,
     /// The hand-tuned family with a temperature fitted on validation by ECE.
     TemperatureEce,
+    /// The baked BeamNet trained by `learn_observation_model` on this sensor.
+    Learned,
+    /// The baked BeamNet with the temperature the trainer fitted on its validation set.
+    LearnedTemperature,
     /// The sensor that generated the data.
     TrueSensor,
 }
@@ -234,13 +333,15 @@ pub struct BookRow {
 }
 
 impl ClinicRow {
-    /// Every row, in the chapter's order.
-    pub const ALL: [ClinicRow; 6] = [
+    /// Every row, in the table's order (the chapter's six, the learned two before the truth).
+    pub const ALL: [ClinicRow; 8] = [
         ClinicRow::HandTuned,
         ClinicRow::Em,
         ClinicRow::BestNllWidth,
         ClinicRow::TemperatureNll,
         ClinicRow::TemperatureEce,
+        ClinicRow::Learned,
+        ClinicRow::LearnedTemperature,
         ClinicRow::TrueSensor,
     ];
 
@@ -252,6 +353,8 @@ impl ClinicRow {
             ClinicRow::BestNllWidth => "best_nll_width",
             ClinicRow::TemperatureNll => "temperature_nll",
             ClinicRow::TemperatureEce => "temperature_ece",
+            ClinicRow::Learned => "learned",
+            ClinicRow::LearnedTemperature => "learned_temperature",
             ClinicRow::TrueSensor => "true_sensor",
         }
     }
@@ -264,6 +367,8 @@ impl ClinicRow {
             ClinicRow::BestNllWidth => "best held-out NLL, width only",
             ClinicRow::TemperatureNll => "+ fitted temperature (held-out NLL)",
             ClinicRow::TemperatureEce => "+ temperature fitted for calibration",
+            ClinicRow::Learned => "learned MLP (BeamNet, baked)",
+            ClinicRow::LearnedTemperature => "learned MLP + temperature",
             ClinicRow::TrueSensor => "the true sensor (unavailable in practice)",
         }
     }
@@ -273,18 +378,14 @@ impl ClinicRow {
         ClinicRow::ALL.iter().copied().find(|r| r.id() == id).ok_or_else(|| Error::Invalid {
             what: "clinic row",
             why: alloc::format!(
-                "'{id}' is not a row; the rows are hand_tuned, em, best_nll_width, temperature_nll, temperature_ece, true_sensor"
+                "'{id}' is not a row; the rows are hand_tuned, em, best_nll_width, temperature_nll, temperature_ece, learned, learned_temperature, true_sensor"
             ),
         })
     }
 
-    /// Whether this row is fitted from data (the rows the chapter compares).
-    pub fn is_fitted(self) -> bool {
-        !matches!(self, ClinicRow::HandTuned | ClinicRow::TrueSensor)
-    }
-
-    /// The chapter's printed numbers for this row.
-    pub fn book(self) -> BookRow {
+    /// The chapter's printed numbers for this row (none for the learned rows: the chapter's
+    /// table has no learned row).
+    pub fn book(self) -> Option<BookRow> {
         let (sigma_hit, nll, ece, ess_percent, posterior_error) = match self {
             ClinicRow::HandTuned => (0.050, 0.937, 0.107, 0.99, 0.292),
             ClinicRow::Em => (0.112, 0.290, 0.028, 1.20, 0.170),
@@ -292,13 +393,82 @@ impl ClinicRow {
             ClinicRow::TemperatureNll => (0.115, 0.352, 0.022, 1.23, 0.171),
             ClinicRow::TemperatureEce => (0.142, 0.381, 0.0143, 1.62, 0.162),
             ClinicRow::TrueSensor => (0.110, 0.223, 0.0209, 1.18, 0.157),
+            ClinicRow::Learned | ClinicRow::LearnedTemperature => return None,
         };
-        BookRow {
+        Some(BookRow {
             sigma_hit,
             nll,
             ece,
             ess_percent,
             posterior_error,
+        })
+    }
+}
+
+/// The model a row grades: a beam mixture, the learned net, or the true sensor.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RowModel {
+    /// A constant-parameter beam mixture.
+    Beam(BeamModel),
+    /// The learned BeamNet (with its temperature in `scale`).
+    Learned(LearnedBeamModel),
+    /// The sensor that generated the data.
+    Sensor(ClinicSensor),
+}
+
+impl RowModel {
+    /// The sigma_hit the model claims; for a model whose width depends on z*, its mean over
+    /// the readings' z*.
+    pub fn claimed_sigma_hit(&self, readings: &[(f64, f64)]) -> f64 {
+        let mean_over = |at: &dyn Fn(f64) -> f64| {
+            readings.iter().map(|&(z_star, _)| at(z_star)).sum::<f64>()
+                / readings.len().max(1) as f64
+        };
+        match self {
+            RowModel::Beam(m) | RowModel::Sensor(ClinicSensor::Beam(m)) => m.sigma_hit,
+            RowModel::Learned(m) => mean_over(&|z_star| m.beam_at(z_star).sigma_hit),
+            RowModel::Sensor(ClinicSensor::RangeDependent(m)) => {
+                mean_over(&|z_star| m.at(z_star).sigma_hit)
+            }
+        }
+    }
+
+    /// The beam mixture, if this row is one (what the opening slider can start from).
+    pub fn as_beam(&self) -> Option<&BeamModel> {
+        match self {
+            RowModel::Beam(m) | RowModel::Sensor(ClinicSensor::Beam(m)) => Some(m),
+            _ => None,
+        }
+    }
+}
+
+impl ObservationModel for RowModel {
+    fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
+        match self {
+            RowModel::Beam(m) => m.beam_log_density(z, z_star),
+            RowModel::Learned(m) => m.beam_log_density(z, z_star),
+            RowModel::Sensor(m) => m.beam_log_density(z, z_star),
+        }
+    }
+    fn beam_cdf(&self, z: f64, z_star: f64) -> f64 {
+        match self {
+            RowModel::Beam(m) => m.beam_cdf(z, z_star),
+            RowModel::Learned(m) => m.beam_cdf(z, z_star),
+            RowModel::Sensor(m) => m.beam_cdf(z, z_star),
+        }
+    }
+    fn beam_atom(&self, z: f64, z_star: f64) -> f64 {
+        match self {
+            RowModel::Beam(m) => m.beam_atom(z, z_star),
+            RowModel::Learned(m) => m.beam_atom(z, z_star),
+            RowModel::Sensor(m) => m.beam_atom(z, z_star),
+        }
+    }
+    fn beam_score(&self, z: f64, z_star: f64) -> crate::calib::BeamScore {
+        match self {
+            RowModel::Beam(m) => m.beam_score(z, z_star),
+            RowModel::Learned(m) => m.beam_score(z, z_star),
+            RowModel::Sensor(m) => m.beam_score(z, z_star),
         }
     }
 }
@@ -327,7 +497,7 @@ impl ClinicScene {
     pub fn build(config: &ClinicConfig) -> Result<ClinicScene> {
         config.validate()?;
         let grid = apartment();
-        let max_range = config.true_sensor.max_range;
+        let max_range = config.true_sensor.max_range();
         let angles = beam_angles(config.beams_per_pose);
         let mut rng = Rng::seed_from_u64(config.seed);
         let sensor = &config.true_sensor;
@@ -535,7 +705,7 @@ pub struct ClinicRowResult {
     /// Which row.
     pub row: ClinicRow,
     /// The model the row grades.
-    pub model: BeamModel,
+    pub model: RowModel,
     /// Its numbers.
     pub eval: RowEval,
 }
@@ -550,6 +720,11 @@ pub struct LikelihoodFieldGrade {
     /// Bins whose count exceeds the uniform expectation by more than three standard deviations.
     pub bulges: Vec<usize>,
 }
+
+/// Exercise 6's likelihood field: z_hit (a proportion of the mixture).
+pub const LF_Z_HIT: f64 = 0.9;
+/// Exercise 6's likelihood field: z_rand; its width is the true sensor's 0.11 m.
+pub const LF_Z_RAND: f64 = 0.1;
 
 /// Everything one clinic run computes.
 #[derive(Debug, Clone, PartialEq)]
@@ -612,25 +787,32 @@ pub fn run_clinic_on(scene: &ClinicScene) -> Result<ClinicResult> {
     let temperature_ece =
         fit_temperature(&hand, &scene.validation, TemperatureObjective::Ece, seed)?;
 
+    let baked = config.true_sensor.baked();
+    let learned = LearnedBeamModel::baked(baked);
+
     let mut rows = Vec::with_capacity(ClinicRow::ALL.len());
     for row in ClinicRow::ALL {
         let model = match row {
-            ClinicRow::HandTuned => hand,
-            ClinicRow::Em => em.model,
-            ClinicRow::BestNllWidth => hand.scaled(best_width.scale),
-            ClinicRow::TemperatureNll => hand.scaled(temperature_nll.scale),
-            ClinicRow::TemperatureEce => hand.scaled(temperature_ece.scale),
-            ClinicRow::TrueSensor => config.true_sensor,
+            ClinicRow::HandTuned => RowModel::Beam(hand),
+            ClinicRow::Em => RowModel::Beam(em.model),
+            ClinicRow::BestNllWidth => RowModel::Beam(hand.scaled(best_width.scale)),
+            ClinicRow::TemperatureNll => RowModel::Beam(hand.scaled(temperature_nll.scale)),
+            ClinicRow::TemperatureEce => RowModel::Beam(hand.scaled(temperature_ece.scale)),
+            ClinicRow::Learned => RowModel::Learned(learned.clone()),
+            ClinicRow::LearnedTemperature => {
+                RowModel::Learned(learned.scaled(baked_temperature(baked)))
+            }
+            ClinicRow::TrueSensor => RowModel::Sensor(config.true_sensor),
         };
-        let eval = scene.evaluate(&model, model.sigma_hit)?;
+        let eval = scene.evaluate(&model, model.claimed_sigma_hit(&scene.evaluation))?;
         rows.push(ClinicRowResult { row, model, eval });
     }
 
     let lf_model = LikelihoodField::new(
-        0.9,
-        0.1,
-        config.true_sensor.sigma_hit,
-        config.true_sensor.max_range,
+        LF_Z_HIT,
+        LF_Z_RAND,
+        BOOK_TRUE_SENSOR.sigma_hit,
+        config.true_sensor.max_range(),
     )?;
     let lf_report = scene.calibration(&lf_model)?;
     let expected = lf_report.n as f64 / N_BINS as f64;
@@ -675,8 +857,84 @@ fn about(ours: f64, book: f64) -> bool {
     (ours - book).abs() <= ABOUT_REL_TOL * book.abs()
 }
 
-/// Every quantitative claim the chapter makes about this setup, checked on `r`.
+/// Every claim checked on `r`: the chapter's own claims when `r` ran the chapter's sensor,
+/// and the learned model's claims on every sensor.
 pub fn claims(r: &ClinicResult) -> Vec<Claim> {
+    let mut out = if r.config.is_book_sensor() {
+        chapter_claims(r)
+    } else {
+        Vec::new()
+    };
+    out.extend(learned_claims(r));
+    out
+}
+
+/// How close to the true sensor's ECE "calibrated" means for the learned model (fixed
+/// before any model was trained).
+pub const LEARNED_ECE_MARGIN: f64 = 0.01;
+
+/// The learned model's claims: the chapter's closing point (the largest improvement comes
+/// from the model family: the learned NLL is below EM's), and that it beats every
+/// constant-parameter row while staying calibrated.
+pub fn learned_claims(r: &ClinicResult) -> Vec<Claim> {
+    use ClinicRow::*;
+    let e = |row| &r.row(row).eval;
+    let nll = |row| e(row).report.mean_nll;
+    let constant = [HandTuned, Em, BestNllWidth, TemperatureNll, TemperatureEce];
+    let best_constant = constant
+        .iter()
+        .map(|&o| nll(o))
+        .fold(f64::INFINITY, f64::min);
+    let mut out = Vec::new();
+    let ids = [
+        (
+            Learned,
+            [
+                "learned_beats_em",
+                "learned_beats_constant",
+                "learned_calibrated",
+            ],
+        ),
+        (
+            LearnedTemperature,
+            [
+                "learned_temperature_beats_em",
+                "learned_temperature_beats_constant",
+                "learned_temperature_calibrated",
+            ],
+        ),
+    ];
+    for (row, [beats_em, beats_constant, calibrated]) in ids {
+        let margin = nll(row) - nll(Em);
+        out.push(Claim {
+            id: beats_em,
+            text: "the learned model's NLL is below EM's (margin): the family matters most",
+            book: "< 0",
+            ours: margin,
+            pass: margin < 0.0,
+        });
+        let margin = nll(row) - best_constant;
+        out.push(Claim {
+            id: beats_constant,
+            text: "the learned model's NLL is below every constant-parameter row's (margin)",
+            book: "< 0",
+            ours: margin,
+            pass: margin < 0.0,
+        });
+        let gap = e(row).report.ece - e(TrueSensor).report.ece;
+        out.push(Claim {
+            id: calibrated,
+            text: "the learned model's ECE minus the true sensor's",
+            book: "<= 0.01",
+            ours: gap,
+            pass: gap <= LEARNED_ECE_MARGIN,
+        });
+    }
+    out
+}
+
+/// The chapter's quantitative claims about its clinic, checked on `r`.
+pub fn chapter_claims(r: &ClinicResult) -> Vec<Claim> {
     use ClinicRow::*;
     let e = |row| &r.row(row).eval;
     let fitted = [Em, BestNllWidth, TemperatureNll, TemperatureEce];
@@ -716,7 +974,7 @@ pub fn claims(r: &ClinicResult) -> Vec<Claim> {
         .fold(f64::NEG_INFINITY, f64::max);
     let all_min_nll_other = ClinicRow::ALL
         .iter()
-        .filter(|&&o| o != TrueSensor)
+        .filter(|&&o| o != TrueSensor && o.book().is_some())
         .map(|&o| nll(e(o)))
         .fold(f64::INFINITY, f64::min);
     let evals = [r.temperature_nll.evaluations, r.temperature_ece.evaluations];
@@ -998,6 +1256,25 @@ fn write_model(w: &mut JsonWriter, key: &str, m: &BeamModel) {
     w.end_object();
 }
 
+fn write_row_model(w: &mut JsonWriter, m: &RowModel) {
+    match m {
+        RowModel::Beam(b) | RowModel::Sensor(ClinicSensor::Beam(b)) => write_model(w, "model", b),
+        RowModel::Learned(l) => {
+            w.key("model").begin_object();
+            w.field_string("kind", "learned_beam_net")
+                .field_integer("hidden", l.net.hidden() as u64)
+                .field_number("lambda_short", l.lambda_short)
+                .field_number("scale", l.scale);
+            w.end_object();
+        }
+        RowModel::Sensor(ClinicSensor::RangeDependent(_)) => {
+            w.key("model").begin_object();
+            w.field_string("kind", "range_dependent_lidar");
+            w.end_object();
+        }
+    }
+}
+
 fn write_report(w: &mut JsonWriter, r: &CalibrationReport) {
     w.field_number("nll", r.mean_nll)
         .field_number("ece", r.ece)
@@ -1058,7 +1335,8 @@ impl ClinicResult {
     pub fn write_json(&self, w: &mut JsonWriter) {
         w.begin_object();
         w.field_string("schema", "inloop-clinic-run-v1")
-            .field_integer("seed", self.config.seed);
+            .field_integer("seed", self.config.seed)
+            .field_string("sensor", self.config.true_sensor.id());
         w.field_number("prior_error", self.prior_error);
         w.field_number("hand_tuned_half_coverage", self.hand_tuned_half_coverage);
         w.key("rows").begin_array();
@@ -1072,14 +1350,22 @@ impl ClinicResult {
                 .field_number("ess_particles", r.eval.ess_particles)
                 .field_number("posterior_error", r.eval.posterior_error);
             write_report(w, &r.eval.report);
-            write_model(w, "model", &r.model);
-            w.key("book").begin_object();
-            w.field_number("sigma_hit", book.sigma_hit)
-                .field_number("nll", book.nll)
-                .field_number("ece", book.ece)
-                .field_number("ess_percent", book.ess_percent)
-                .field_number("posterior_error", book.posterior_error);
-            w.end_object();
+            write_row_model(w, &r.model);
+            w.key("book");
+            match book {
+                Some(book) => {
+                    w.begin_object();
+                    w.field_number("sigma_hit", book.sigma_hit)
+                        .field_number("nll", book.nll)
+                        .field_number("ece", book.ece)
+                        .field_number("ess_percent", book.ess_percent)
+                        .field_number("posterior_error", book.posterior_error);
+                    w.end_object();
+                }
+                None => {
+                    w.null();
+                }
+            }
             w.end_object();
         }
         w.end_array();
@@ -1117,30 +1403,20 @@ impl ClinicResult {
     }
 }
 
-/// The full report the example prints with `--json` and the widget can reproduce: the
-/// book-seed run, the full sweep, and the claims over `extra_seeds` further seeds.
-/// Schema `inloop-clinic-v1` (README).
-pub fn clinic_report_json(config: &ClinicConfig, extra_seeds: usize) -> Result<String> {
-    let scene = ClinicScene::build(config)?;
-    let book = run_clinic_on(&scene)?;
-    let sweep = scene.sweep(&default_sweep_sigmas())?;
-    let per_seed = robustness_seeds(extra_seeds)
+/// Runs the clinic on the robustness seeds 1 to `n` and aggregates every claim.
+pub fn claims_over_seeds(config: &ClinicConfig, n: usize) -> Result<Vec<ClaimStats>> {
+    let per_seed = robustness_seeds(n)
         .into_iter()
         .map(|seed| run_clinic(&config.with_seed(seed)).map(|r| claims(&r)))
         .collect::<Result<Vec<_>>>()?;
-    let mut w = JsonWriter::new();
-    w.begin_object().field_string("schema", "inloop-clinic-v1");
-    w.key("book_run");
-    book.write_json(&mut w);
-    w.key("sweep").begin_array();
-    for p in &sweep {
-        write_sweep_point(&mut w, p);
-    }
-    w.end_array();
-    w.key("seeds").begin_object();
-    w.field_integer("count", extra_seeds as u64);
+    Ok(claim_stats(&per_seed))
+}
+
+fn write_claim_stats(w: &mut JsonWriter, key: &str, count: usize, stats: &[ClaimStats]) {
+    w.key(key).begin_object();
+    w.field_integer("count", count as u64);
     w.key("claims").begin_array();
-    for s in claim_stats(&per_seed) {
+    for s in stats {
         w.begin_object()
             .field_string("id", s.id)
             .field_number("mean", s.mean)
@@ -1151,11 +1427,42 @@ pub fn clinic_report_json(config: &ClinicConfig, extra_seeds: usize) -> Result<S
     }
     w.end_array();
     w.end_object();
+}
+
+/// The full report the example prints with `--json` and the widget can reproduce: the
+/// run on `config`, its full sweep and the claims over `extra_seeds` further seeds, then the
+/// same clinic with the range-dependent LiDAR. Schema `inloop-clinic-v1` (README).
+pub fn clinic_report_json(config: &ClinicConfig, extra_seeds: usize) -> Result<String> {
+    let scene = ClinicScene::build(config)?;
+    let book = run_clinic_on(&scene)?;
+    let sweep = scene.sweep(&default_sweep_sigmas())?;
+    let book_stats = claims_over_seeds(config, extra_seeds)?;
+    let range_config = ClinicConfig {
+        true_sensor: ClinicConfig::range_dependent().true_sensor,
+        ..config.clone()
+    };
+    let range = run_clinic(&range_config)?;
+    let range_stats = claims_over_seeds(&range_config, extra_seeds)?;
+
+    let mut w = JsonWriter::new();
+    w.begin_object().field_string("schema", "inloop-clinic-v1");
+    w.key("book_run");
+    book.write_json(&mut w);
+    w.key("sweep").begin_array();
+    for p in &sweep {
+        write_sweep_point(&mut w, p);
+    }
+    w.end_array();
+    write_claim_stats(&mut w, "seeds", extra_seeds, &book_stats);
+    w.key("range_dependent_run");
+    range.write_json(&mut w);
+    write_claim_stats(&mut w, "range_dependent_seeds", extra_seeds, &range_stats);
     w.end_object();
     Ok(w.finish())
 }
 
-/// The table as Markdown, ours beside the book's, exactly as the README shows it.
+/// The table as Markdown, ours beside the book's (in parentheses, for the chapter's own
+/// sensor and rows), exactly as the README shows it.
 pub fn markdown_table(r: &ClinicResult) -> String {
     use core::fmt::Write;
     let mut s = String::new();
@@ -1164,23 +1471,29 @@ pub fn markdown_table(r: &ClinicResult) -> String {
         "| model | claimed σ_hit | held-out NLL | ECE | ESS after one update | posterior error |"
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let show_book = r.config.is_book_sensor();
     for row in &r.rows {
-        let (b, e) = (row.row.book(), &row.eval);
-        let _ = writeln!(
-            s,
-            "| {} | {:.3} m (book {:.3}) | {:.3} ({:.3}) | {:.4} ({:.4}) | {:.2}% ({:.2}%) | {:.3} m ({:.3}) |",
-            row.row.label(),
-            e.claimed_sigma_hit,
-            b.sigma_hit,
-            e.report.mean_nll,
-            b.nll,
-            e.report.ece,
-            b.ece,
-            e.ess_percent,
-            b.ess_percent,
-            e.posterior_error,
-            b.posterior_error
-        );
+        let e = &row.eval;
+        let mut cells = [
+            alloc::format!("{:.3} m", e.claimed_sigma_hit),
+            alloc::format!("{:.3}", e.report.mean_nll),
+            alloc::format!("{:.4}", e.report.ece),
+            alloc::format!("{:.2}%", e.ess_percent),
+            alloc::format!("{:.3} m", e.posterior_error),
+        ];
+        if let (true, Some(b)) = (show_book, row.row.book()) {
+            let book = [
+                alloc::format!(" (book {:.3})", b.sigma_hit),
+                alloc::format!(" ({:.3})", b.nll),
+                alloc::format!(" ({:.4})", b.ece),
+                alloc::format!(" ({:.2}%)", b.ess_percent),
+                alloc::format!(" ({:.3})", b.posterior_error),
+            ];
+            for (cell, b) in cells.iter_mut().zip(book) {
+                cell.push_str(&b);
+            }
+        }
+        let _ = writeln!(s, "| {} | {} |", row.row.label(), cells.join(" | "));
     }
     s
 }
@@ -1213,23 +1526,28 @@ pub fn markdown_claims(seed: u64, book: &[Claim], stats: &[ClaimStats]) -> Strin
     s
 }
 
-/// The README's generated block: the table and the claims report for `config` and
-/// `extra_seeds` robustness seeds, between markers a test compares against the README.
+/// The README's generated block: for the chapter's sensor and for the range-dependent
+/// LiDAR, the table and the claims report on `config`'s seed and `extra_seeds` robustness
+/// seeds, between markers a test compares against the README.
 pub fn readme_block(config: &ClinicConfig, extra_seeds: usize) -> Result<String> {
-    let book = run_clinic(config)?;
-    let per_seed = robustness_seeds(extra_seeds)
-        .into_iter()
-        .map(|seed| run_clinic(&config.with_seed(seed)).map(|r| claims(&r)))
-        .collect::<Result<Vec<_>>>()?;
     let mut s = String::from(README_BEGIN);
-    s.push_str("\n\n");
-    s.push_str(&markdown_table(&book));
-    s.push('\n');
-    s.push_str(&markdown_claims(
-        config.seed,
-        &claims(&book),
-        &claim_stats(&per_seed),
-    ));
+    let range_config = ClinicConfig {
+        true_sensor: ClinicConfig::range_dependent().true_sensor,
+        ..config.clone()
+    };
+    for (title, cfg) in [
+        ("The chapter's sensor (book numbers in parentheses)", config),
+        ("The range-dependent LiDAR (`RangeDependentSensor::lidar()`; the chapter prints no numbers for it)", &range_config),
+    ] {
+        let run = run_clinic(cfg)?;
+        let stats = claims_over_seeds(cfg, extra_seeds)?;
+        s.push_str("\n\n**");
+        s.push_str(title);
+        s.push_str("**\n\n");
+        s.push_str(&markdown_table(&run));
+        s.push('\n');
+        s.push_str(&markdown_claims(cfg.seed, &claims(&run), &stats));
+    }
     s.push('\n');
     s.push_str(README_END);
     Ok(s)

@@ -120,6 +120,14 @@ impl JsonWriter {
         self
     }
 
+    /// `null`.
+    pub fn null(&mut self) -> &mut Self {
+        self.separate();
+        self.out.push_str("null");
+        self.after_value();
+        self
+    }
+
     /// A boolean.
     pub fn boolean(&mut self, value: bool) -> &mut Self {
         self.separate();
@@ -188,7 +196,10 @@ mod tests {
             .field_numbers("v", &[1.0, -2.5e-8])
             .key("rows")
             .begin_array();
-        w.begin_object().field_integer("n", 3).field_bool("ok", true).end_object();
+        w.begin_object()
+            .field_integer("n", 3)
+            .field_bool("ok", true)
+            .end_object();
         w.begin_object().end_object();
         w.end_array().end_object();
         assert_eq!(

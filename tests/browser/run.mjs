@@ -362,7 +362,16 @@ async function temperingTests(page, base) {
 
 // ------------------------------------------------------------------ tests: clinic
 
-const CLINIC_IDS = ["hand_tuned", "em", "best_nll_width", "temperature_nll", "temperature_ece", "true_sensor"];
+const CLINIC_IDS = [
+  "hand_tuned",
+  "em",
+  "best_nll_width",
+  "temperature_nll",
+  "temperature_ece",
+  "learned",
+  "learned_temperature",
+  "true_sensor",
+];
 
 async function clinicTests(page, base, clinicJson) {
   await page.goto(base + "index.html");
@@ -375,7 +384,10 @@ async function clinicTests(page, base, clinicJson) {
     const canvases = w.locator("canvas");
     check((await canvases.count()) === 3, "expected 3 canvases");
     for (let i = 0; i < 3; i++) await assertPainted(canvases.nth(i), `clinic canvas ${i}`);
-    check((await w.locator("tbody tr").count()) === 6, "the table does not have six rows");
+    check(
+      (await w.locator("tbody tr").count()) === CLINIC_IDS.length,
+      `the table does not have ${CLINIC_IDS.length} rows`,
+    );
     check(/chi-squared \d/.test(await canvases.nth(1).getAttribute("aria-label")), "PIT aria-label without chi2");
     await w.screenshot({ path: join(shotDir, "clinic.png") });
   });

@@ -3,7 +3,7 @@
 
 use inloop_core::world::{apartment, beam_angles};
 use inloop_core::{
-    sample_readings, BeamModel, ClinicConfig, RangeDependentSensor, RangeSensor, Rng,
+    sample_readings, BeamModel, RangeDependentSensor, RangeSensor, Rng, BOOK_TRUE_SENSOR,
 };
 
 /// Which simulated sensor a model is learned from.
@@ -63,9 +63,10 @@ impl SensorChoice {
     }
 }
 
-/// The clinic's true sensor (one source of truth: core's `ClinicConfig::book()`).
+/// The clinic's true sensor (one source of truth: core's `BOOK_TRUE_SENSOR`, which
+/// `ClinicConfig::book()` uses).
 pub fn clinic_sensor() -> BeamModel {
-    ClinicConfig::book().true_sensor
+    BOOK_TRUE_SENSOR
 }
 
 /// How a sensor's data set is drawn: poses in the Apartment, split by pose.

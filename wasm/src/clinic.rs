@@ -7,8 +7,8 @@
 
 use inloop_core::world::Se2;
 use inloop_core::{
-    clinic_report_json, run_clinic_on, BeamModel, ClinicConfig, ClinicResult, ClinicRow,
-    ClinicScene, RowEval,
+    clinic_report_json, run_clinic_on, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, RowEval,
+    RowModel,
 };
 use serde::Serialize;
 
@@ -105,7 +105,7 @@ pub struct ClinicVm {
     scene: ClinicScene,
     result: Option<ClinicResult>,
     shown: Shown,
-    model: BeamModel,
+    model: RowModel,
     eval: RowEval,
     prior_error: f64,
     map: MapRects,
@@ -119,7 +119,7 @@ impl ClinicVm {
         let sigma_hit = check_sigma_hit(sigma_hit)?;
         let config = ClinicConfig::book().with_seed(seed);
         let scene = ClinicScene::build(&config)?;
-        let model = scene.hand_tuned(sigma_hit)?;
+        let model = RowModel::Beam(scene.hand_tuned(sigma_hit)?);
         let eval = scene.evaluate(&model, sigma_hit)?;
         let prior_error = scene.prior_error();
         let map = MapRects::from_grid(&scene.grid);
@@ -137,14 +137,14 @@ impl ClinicVm {
     /// Shows the hand-tuned family at a new claimed width (the opening slider).
     pub fn set_sigma_hit(&mut self, sigma_hit: f64) -> WidgetResult<()> {
         let sigma_hit = check_sigma_hit(sigma_hit)?;
-        let model = self.scene.hand_tuned(sigma_hit)?;
+        let model = RowModel::Beam(self.scene.hand_tuned(sigma_hit)?);
         self.eval = self.scene.evaluate(&model, sigma_hit)?;
         self.model = model;
         self.shown = Shown::Slider(sigma_hit);
         Ok(())
     }
 
-    /// Computes the whole table (EM, the width and temperature fits, the six rows),
+    /// Computes the whole table (EM, the width and temperature fits, every row),
     /// once; later calls return at once.
     pub fn compute_table(&mut self) -> WidgetResult<()> {
         if self.result.is_none() {
@@ -159,7 +159,8 @@ impl ClinicVm {
     }
 
     /// Shows one row of the table, by id (`hand_tuned`, `em`, `best_nll_width`,
-    /// `temperature_nll`, `temperature_ece`, `true_sensor`).
+    /// `temperature_nll`, `temperature_ece`, `learned`, `learned_temperature`,
+    /// `true_sensor`).
     pub fn load_row(&mut self, id: &str) -> WidgetResult<()> {
         let row = ClinicRow::from_id(id)?;
         self.compute_table()?;
@@ -168,7 +169,7 @@ impl ClinicVm {
             .as_ref()
             .ok_or_else(|| WidgetError::new("the clinic table is not available"))?;
         let r = result.row(row);
-        self.model = r.model;
+        self.model = r.model.clone();
         self.eval = r.eval.clone();
         self.shown = Shown::Row(row);
         Ok(())

@@ -139,7 +139,7 @@ pub fn load_weights(file: &WeightsFile) -> Result<LearnedBeamModel> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BakedSensor {
     /// Learned from the clinic's true sensor (sigma_hit 0.11 m, z_short 0.08;
-    /// `ClinicConfig::book().true_sensor`): [`clinic_sensor`].
+    /// `BOOK_TRUE_SENSOR`, `ClinicConfig::book()`'s): [`clinic_sensor`].
     Clinic,
     /// Learned from the range-dependent LiDAR (`RangeDependentSensor::lidar()`),
     /// whose mixture changes with z*: [`range_sensor`].
