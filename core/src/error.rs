@@ -52,11 +52,25 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Empty { what } => write!(f, "{what} is empty; at least one value is needed"),
-            Error::NonFinite { what } => write!(f, "{what} must be a finite number (got NaN or infinity)"),
-            Error::OutOfRange { what, value, min, max } => {
-                write!(f, "{what} = {value} is out of range; it must lie in [{min}, {max}]")
+            Error::NonFinite { what } => {
+                write!(f, "{what} must be a finite number (got NaN or infinity)")
             }
-            Error::Shape { what, expected, found } => {
+            Error::OutOfRange {
+                what,
+                value,
+                min,
+                max,
+            } => {
+                write!(
+                    f,
+                    "{what} = {value} is out of range; it must lie in [{min}, {max}]"
+                )
+            }
+            Error::Shape {
+                what,
+                expected,
+                found,
+            } => {
                 write!(f, "{what} has {found} values where {expected} are needed")
             }
             Error::Invalid { what, why } => write!(f, "{what} is invalid: {why}"),
@@ -80,7 +94,12 @@ pub fn check_finite(what: &'static str, value: f64) -> Result<f64> {
 pub fn check_range(what: &'static str, value: f64, min: f64, max: f64) -> Result<f64> {
     check_finite(what, value)?;
     if value < min || value > max {
-        Err(Error::OutOfRange { what, value, min, max })
+        Err(Error::OutOfRange {
+            what,
+            value,
+            min,
+            max,
+        })
     } else {
         Ok(value)
     }
@@ -115,6 +134,9 @@ mod tests {
         );
         let e = check_all_finite("ranges", &[1.0, f64::NAN]).unwrap_err();
         assert!(e.to_string().starts_with("ranges must be a finite number"));
-        assert_eq!(check_all_finite("ranges", &[]), Err(Error::Empty { what: "ranges" }));
+        assert_eq!(
+            check_all_finite("ranges", &[]),
+            Err(Error::Empty { what: "ranges" })
+        );
     }
 }

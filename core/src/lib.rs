@@ -31,37 +31,39 @@ extern crate alloc;
 extern crate std;
 
 pub mod error;
+pub mod json;
 pub mod rng;
 
+// The instrument and the models it grades.
 pub mod beam;
 pub mod calib;
 pub mod em;
-pub mod temperature;
-
-pub mod diff_kf;
 pub mod mlp;
+pub mod sensor;
+pub mod temperature;
+pub mod weights;
+
+// The filters.
+pub mod diff_kf;
+pub mod mcl;
 pub mod particles;
 pub mod tempering;
 
-pub mod world;
-pub mod mcl;
-pub mod sensor;
-pub mod weights;
-
+// The Apartment and the benchmark.
 pub mod clinic;
-pub mod json;
+pub mod world;
 
 pub use beam::*;
 pub use calib::*;
+pub use clinic::*;
 pub use diff_kf::*;
 pub use em::*;
 pub use error::{Error, Result};
+pub use mcl::*;
 pub use mlp::*;
 pub use particles::*;
 pub use rng::Rng;
+pub use sensor::*;
 pub use temperature::*;
 pub use tempering::*;
 pub use world::*;
-pub use mcl::*;
-pub use sensor::*;
-pub use clinic::*;
