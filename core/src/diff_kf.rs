@@ -203,6 +203,27 @@ impl TrajLog1d {
 }
 
 impl DiffKf1d {
+    /// The filter with process variance `r` and measurement variance `q` (both > 0),
+    /// stored as theta = (log r, log q) (F5: positivity lives in the parameterization).
+    pub fn from_variances(r: f64, q: f64) -> Result<DiffKf1d> {
+        crate::error::check_range("r", r, f64::MIN_POSITIVE, f64::MAX)?;
+        crate::error::check_range("q", q, f64::MIN_POSITIVE, f64::MAX)?;
+        Ok(DiffKf1d {
+            log_r: libm::log(r),
+            log_q: libm::log(q),
+        })
+    }
+
+    /// The process-noise variance r = exp(log r).
+    pub fn r(&self) -> f64 {
+        libm::exp(self.log_r)
+    }
+
+    /// The measurement-noise variance q = exp(log q).
+    pub fn q(&self) -> f64 {
+        libm::exp(self.log_q)
+    }
+
     /// Runs the filter over the log, handing each step's values and sensitivities to
     /// `visit` (F5: the recursion shared by the loss, its gradient and the plot).
     fn run(&self, log: &TrajLog1d, mut visit: impl FnMut(usize, &Step)) {

@@ -312,7 +312,7 @@ mod tests {
     }
 
     /// Loading a row shows exactly that row of `run_clinic_on`, and the table lists
-    /// the six rows in the chapter's order.
+    /// the chapter's six rows and the learned two in the table's order.
     #[test]
     fn rows_load_the_table_numbers() {
         let mut vm = vm();
@@ -328,6 +328,8 @@ mod tests {
                 "best_nll_width",
                 "temperature_nll",
                 "temperature_ece",
+                "learned",
+                "learned_temperature",
                 "true_sensor"
             ]
         );

@@ -173,10 +173,7 @@ impl TrainerVm {
             &mut rng,
         );
         log.validate_for(DkfLoss::StateNll)?;
-        let kf = DiffKf1d {
-            log_r: libm::log(config.r0),
-            log_q: libm::log(config.q0),
-        };
+        let kf = DiffKf1d::from_variances(config.r0, config.q0)?;
         let mut vm = TrainerVm {
             config,
             log,
@@ -250,8 +247,8 @@ impl TrainerVm {
                 self.history.push(HistoryPoint {
                     epoch: self.epoch as f64,
                     loss: total / t,
-                    r: libm::exp(self.kf.log_r),
-                    q: libm::exp(self.kf.log_q),
+                    r: self.kf.r(),
+                    q: self.kf.q(),
                 });
                 if self.history.len() >= HISTORY_CAP {
                     self.stride *= 2;
@@ -265,10 +262,7 @@ impl TrainerVm {
 
     /// Back to epoch 0 and the initial θ, keeping the log, the rate and the loss.
     pub fn reset(&mut self) -> WidgetResult<()> {
-        self.kf = DiffKf1d {
-            log_r: libm::log(self.config.r0),
-            log_q: libm::log(self.config.q0),
-        };
+        self.kf = DiffKf1d::from_variances(self.config.r0, self.config.q0)?;
         self.epoch = 0;
         self.history.clear();
         self.stride = 1;
@@ -313,8 +307,8 @@ impl TrainerVm {
             } else {
                 "evidence"
             },
-            r: libm::exp(self.kf.log_r),
-            q: libm::exp(self.kf.log_q),
+            r: self.kf.r(),
+            q: self.kf.q(),
             r_true: self.config.r_true,
             q_true: self.config.q_true,
             mean_nees: nees / n,
