@@ -203,8 +203,8 @@ stage_browser() {
   ensure_node
   ensure_chromium
   build_web
-  [ -s "$WORK/clinic-native.json" ] ||
-    cargo run --release -p inloop-core --example clinic -- --json >"$WORK/clinic-native.json"
+  # Always fresh: the page is compared with what the engine computes now.
+  cargo run --release -p inloop-core --example clinic -- --json >"$WORK/clinic-native.json"
   (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error </dev/null)
   CHROMIUM="$CHROMIUM" CLINIC_JSON="$WORK/clinic-native.json" node tests/browser/run.mjs
 }

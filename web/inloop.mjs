@@ -642,6 +642,13 @@ class InloopClinic extends InloopWidget {
     this.rowButtons = CLINIC_ROWS.map(([id, label]) =>
       this.button(label, () => this.loadRow(id), { "data-row": id, "aria-pressed": "false" }),
     );
+    // Other weights: any file `inloop-train export` writes (or the baked one, edited).
+    this.weightsInput = el("input", { type: "file", accept: ".json,application/json", "data-weights": "file" });
+    this.weightsInput.addEventListener("change", () => this.guard(() => this.loadWeightsFile()));
+    this.weightsControls = el("div", { class: "controls", role: "group", "aria-label": "learned model weights" }, [
+      el("label", {}, ["load weights (JSON) ", this.weightsInput]),
+      this.button("download the baked weights", () => this.downloadBaked(), { "data-weights": "download" }),
+    ]);
     this.tiles = {
       sigma: this.tile("claimed σ_hit", "sigma"),
       nll: this.tile("held-out NLL", "nll"),
@@ -669,6 +676,7 @@ class InloopClinic extends InloopWidget {
         el("span", { class: "caption", text: "rows:" }),
         ...this.rowButtons,
       ]),
+      this.weightsControls,
       el("div", { class: "tiles" }, Object.values(this.tiles).map((t) => t.node)),
       el("div", { class: "pair" }, [this.relCanvas, this.pitCanvas]),
       this.mapCanvas,
@@ -724,13 +732,42 @@ class InloopClinic extends InloopWidget {
     this.refresh();
   }
 
+  /** Reads the chosen file, parses it and shows its model; core names any fault. */
+  async loadWeightsFile() {
+    const file = this.weightsInput.files && this.weightsInput.files[0];
+    if (!file || !this.handle) return;
+    this.clearError();
+    const text = await file.text();
+    let parsed;
+    try {
+      parsed = JSON.parse(text);
+    } catch (e) {
+      throw new Error(`${file.name} is not JSON: ${e.message}`);
+    }
+    this.handle.loadWeights(parsed);
+    this.dataset.weights = file.name;
+    this.fillTable();
+    this.persist();
+    this.refresh();
+  }
+
+  /** Offers the baked clinic weights as a file (a local blob: no request leaves the page). */
+  downloadBaked() {
+    const weights = this.wasm.Clinic.bakedWeights("clinic");
+    const blob = new Blob([JSON.stringify(weights, null, 1)], { type: "application/json" });
+    const a = el("a", { href: URL.createObjectURL(blob), download: "inloop-clinic-weights.json" });
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(a.href), 0);
+  }
+
   persist() {
     const entries = { sigma: this.sigma().toFixed(3) };
     const shown = this.snap?.shown;
     if (this.handle) {
       const now = this.handle.snapshot().shown;
-      if (now !== "slider") entries.row = now;
-    } else if (shown && shown !== "slider") entries.row = shown;
+      // A loaded weights file cannot live in a URL; the link keeps the slider's width.
+      if (now !== "slider" && now !== "weights") entries.row = now;
+    } else if (shown && shown !== "slider" && shown !== "weights") entries.row = shown;
     const s = this.preset("seed", null);
     if (s !== null) entries.seed = s;
     this.saveState(entries);

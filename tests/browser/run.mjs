@@ -107,6 +107,21 @@ async function assertPainted(locator, what) {
   return p;
 }
 
+/** The clinic's tiles must show `row` of the example's JSON at the printed precision. */
+async function expectTiles(widget, row, what) {
+  const t = await tileTexts(widget);
+  const want = {
+    sigma: `${row.claimed_sigma_hit.toFixed(3)} m`,
+    nll: row.nll.toFixed(3),
+    ece: row.ece.toFixed(4),
+    chi2: row.pit_chi2.toFixed(1),
+    ess: `${row.ess_percent.toFixed(2)}%`,
+    error: `${row.posterior_error.toFixed(3)} m`,
+  };
+  for (const [k, v] of Object.entries(want)) check(t[k] === v, `${what} ${k}: page ${t[k]}, example ${v}`);
+  return want;
+}
+
 async function tileTexts(widget) {
   return widget.locator("[data-tile]").evaluateAll((nodes) =>
     Object.fromEntries(nodes.map((n) => [n.dataset.tile, n.textContent])),
@@ -423,22 +438,41 @@ async function clinicTests(page, base, clinicJson) {
       const button = w.locator(`button[data-row="${id}"]`);
       await button.click();
       check((await button.getAttribute("aria-pressed")) === "true", "row button not pressed");
-      const t = await tileTexts(w);
-      const want = {
-        sigma: `${row.claimed_sigma_hit.toFixed(3)} m`,
-        nll: row.nll.toFixed(3),
-        ece: row.ece.toFixed(4),
-        chi2: row.pit_chi2.toFixed(1),
-        ess: `${row.ess_percent.toFixed(2)}%`,
-        error: `${row.posterior_error.toFixed(3)} m`,
-      };
-      for (const [k, v] of Object.entries(want)) check(t[k] === v, `${id} ${k}: page ${t[k]}, example ${v}`);
+      const want = await expectTiles(w, row, id);
       const cells = await w.locator(`tbody tr[data-row="${id}"] td`).allTextContents();
       const wantCells = [want.sigma, want.nll, want.ece, want.ess, want.error];
       check(JSON.stringify(cells) === JSON.stringify(wantCells), `table row ${id}: ${cells} vs ${wantCells}`);
       check(decodeURIComponent(await page.evaluate(() => location.hash)).includes(`clinic.row=${id}`), "row not in the hash");
     });
   }
+
+  await runTest("clinic downloads the baked weights and loads them back; a damaged file is refused", async () => {
+    const [download] = await Promise.all([
+      page.waitForEvent("download"),
+      w.locator('button[data-weights="download"]').click(),
+    ]);
+    const text = await readFile(await download.path(), "utf8");
+    const weights = JSON.parse(text);
+    check(weights.format === "inloop-beamnet-v1" && weights.params.length === 8 * weights.hidden + 5, "downloaded file shape");
+    const input = w.locator('input[data-weights="file"]');
+    await input.setInputFiles({ name: "baked.json", mimeType: "application/json", buffer: Buffer.from(text) });
+    await page.waitForSelector('inloop-clinic[data-weights="baked.json"]', { timeout: 10000 });
+    // The file carries the trainer's temperature: it is the "learned MLP + temperature" row.
+    const row = rows.find((r) => r.id === "learned_temperature");
+    check(row, "learned_temperature missing from the JSON");
+    await expectTiles(w, row, "loaded weights");
+    const before = await tileTexts(w);
+    const damaged = { ...weights, params: weights.params.map((p, i) => (i === 7 ? p + 1e-9 : p)) };
+    await input.setInputFiles({ name: "damaged.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify(damaged)) });
+    const box = w.locator(".widget-error");
+    await box.waitFor({ state: "visible", timeout: 10000 });
+    check(/checksum/.test(await box.textContent()), `error box says: ${await box.textContent()}`);
+    check(!differs(await tileTexts(w), before), "a refused file changed the tiles");
+    await input.setInputFiles({ name: "junk.json", mimeType: "application/json", buffer: Buffer.from("{not json") });
+    await page.waitForFunction(() => /not JSON/.test(document.querySelector("inloop-clinic .widget-error")?.textContent || ""));
+    await w.locator('button[data-row="hand_tuned"]').click();
+    check(await box.isHidden(), "the error box did not clear after a good action");
+  });
 
   await runTest("clinic Copy link and Reset; a hash preset is applied on load", async () => {
     await setRange(sigma, 20);

@@ -5,6 +5,7 @@
 //! and a row button shows one of the table's fitted models. The table is the same
 //! `run_clinic_on` computation the `clinic` example prints.
 
+use inloop_core::weights::{load_weights, WeightsFile};
 use inloop_core::world::Se2;
 use inloop_core::{
     clinic_report_json, run_clinic_on, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, RowEval,
@@ -36,6 +37,8 @@ pub enum Shown {
     Slider(f64),
     /// One row of the clinic table.
     Row(ClinicRow),
+    /// A learned model loaded from a weights file.
+    Weights,
 }
 
 /// The numbers of the tiles and the two calibration plots.
@@ -175,6 +178,19 @@ impl ClinicVm {
         Ok(())
     }
 
+    /// Shows a learned model read from a weights file (validated by core's
+    /// `load_weights`: shapes, finiteness, ranges, checksum). On error nothing changes.
+    pub fn load_weights(&mut self, file: &WeightsFile) -> WidgetResult<()> {
+        let model = RowModel::Learned(load_weights(file)?);
+        let eval = self
+            .scene
+            .evaluate(&model, model.claimed_sigma_hit(&self.scene.evaluation))?;
+        self.model = model;
+        self.eval = eval;
+        self.shown = Shown::Weights;
+        Ok(())
+    }
+
     /// What is on show.
     pub fn shown(&self) -> Shown {
         self.shown
@@ -215,6 +231,7 @@ impl ClinicVm {
                 format!("hand-tuned family, sigma_hit = {:.0} cm", s * 100.0),
             ),
             Shown::Row(row) => (row.id(), row.label().to_string()),
+            Shown::Weights => ("weights", "learned model from a weights file".to_string()),
         };
         ClinicSnapshot {
             shown,

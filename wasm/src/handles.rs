@@ -11,6 +11,7 @@ use crate::draw;
 use crate::error::{WidgetError, WidgetResult};
 use crate::tempering::{TemperingConfig, TemperingVm};
 use crate::trainer::{TrainerConfig, TrainerVm};
+use crate::weights::JsonWeights;
 
 fn js(e: WidgetError) -> JsError {
     JsError::new(&e.0)
@@ -137,17 +138,34 @@ impl Clinic {
         self.vm.set_sigma_hit(sigma_hit).map_err(js)
     }
 
-    /// Computes the six rows of the table (EM and the fits), once.
+    /// Computes every row of the table (EM and the fits), once.
     #[wasm_bindgen(js_name = computeTable)]
     pub fn compute_table(&mut self) -> Result<(), JsError> {
         self.vm.compute_table().map_err(js)
     }
 
     /// Shows one table row by id (`hand_tuned`, `em`, `best_nll_width`,
-    /// `temperature_nll`, `temperature_ece`, `true_sensor`).
+    /// `temperature_nll`, `temperature_ece`, `learned`, `learned_temperature`,
+    /// `true_sensor`).
     #[wasm_bindgen(js_name = loadRow)]
     pub fn load_row(&mut self, id: &str) -> Result<(), JsError> {
         self.vm.load_row(id).map_err(js)
+    }
+
+    /// Shows a learned model from a weights file (the object `JSON.parse` makes of
+    /// `inloop-train export`'s output). A malformed file is an error naming the fault.
+    #[wasm_bindgen(js_name = loadWeights)]
+    pub fn load_weights(&mut self, file: JsValue) -> Result<(), JsError> {
+        let json: JsonWeights = serde_wasm_bindgen::from_value(file)
+            .map_err(|e| JsError::new(&format!("weights file is not valid: {e}")))?;
+        let file = json.to_file().map_err(js)?;
+        self.vm.load_weights(&file).map_err(js)
+    }
+
+    /// A baked model (`"clinic"` or `"range"`) as a weights-file object, for download.
+    #[wasm_bindgen(js_name = bakedWeights)]
+    pub fn baked_weights(which: &str) -> Result<JsValue, JsError> {
+        to_js(&crate::weights::baked(which).map_err(js)?)
     }
 
     /// The tiles' and plots' numbers for what is on show.

@@ -25,5 +25,6 @@ pub mod map;
 pub mod paint;
 pub mod tempering;
 pub mod trainer;
+pub mod weights;
 
 pub use handles::*;
