@@ -14,18 +14,40 @@ use std::time::Instant;
 
 use inloop_core::{LabPhase, TemperingLab, TemperingLabConfig};
 
-fn arg(args: &[String], name: &str, default: u64) -> u64 {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
+const USAGE: &str = "usage: tempering [--seed N] [--cycles N (1 to 1000)]";
+
+/// Parses `--seed N` and `--cycles N`; anything else, or a value that is not a whole
+/// number in range, is an error with the usage line (never a silent default).
+fn parse_args() -> Result<(u64, usize), String> {
+    let (mut seed, mut cycles) = (25u64, 6usize);
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let value = it
+            .next()
+            .ok_or_else(|| format!("{flag} needs a value\n{USAGE}"))?;
+        match flag.as_str() {
+            "--seed" => {
+                seed = value
+                    .parse()
+                    .map_err(|_| format!("--seed takes a whole number, not '{value}'"))?
+            }
+            "--cycles" => {
+                cycles = value
+                    .parse()
+                    .ok()
+                    .filter(|n| (1..=1000).contains(n))
+                    .ok_or_else(|| {
+                        format!("--cycles takes a whole number from 1 to 1000, not '{value}'")
+                    })?
+            }
+            other => return Err(format!("unknown argument '{other}'\n{USAGE}")),
+        }
+    }
+    Ok((seed, cycles))
 }
 
-fn main() -> Result<(), String> {
-    let args: Vec<String> = std::env::args().collect();
-    let seed = arg(&args, "--seed", 25);
-    let cycles = arg(&args, "--cycles", 6) as usize;
+fn run() -> Result<(), String> {
+    let (seed, cycles) = parse_args()?;
     let base = TemperingLabConfig::default();
     let steps = base.kidnap_every * cycles + base.recovery_window;
 
@@ -106,4 +128,14 @@ fn main() -> Result<(), String> {
     let s_max = (-(0.05f64).ln()).sqrt();
     println!("Exercise 3: ESS/M >= 5% at kappa = 1 needs s <= sqrt(ln 20) = {s_max:.3} nats");
     Ok(())
+}
+
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("tempering: {message}");
+            std::process::ExitCode::FAILURE
+        }
+    }
 }
