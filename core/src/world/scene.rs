@@ -121,9 +121,7 @@ impl Scene {
         model: &M,
         scan: &[f64],
     ) -> Vec<f64> {
-        (0..self.particles.len())
-            .map(|i| model.scan_log_likelihood(scan, self.particle_z_star(i)))
-            .collect()
+        model.scan_log_likelihoods(scan, &self.z_star, self.angles.len())
     }
 
     /// [`Scene::log_likelihoods`] after checking that `scan` has one finite reading per beam.
