@@ -34,10 +34,11 @@
 //! tiny positive lower limit keeps the short component a proper (very narrow) density on
 //! `[0, z_star]` instead of the undefined `0/0` at `z_star = 0`.
 
-use crate::calib::{BeamScore, ObservationModel, DENSITY_FLOOR, LOG_DENSITY_FLOOR};
+use crate::calib::{BeamScore, LogDensitySum, ObservationModel, DENSITY_FLOOR, LOG_DENSITY_FLOOR};
 use crate::error::{check_range, Error, Result};
 use crate::rng::Rng;
 use crate::temperature::ScaleFamily;
+use alloc::vec::Vec;
 
 /// Smallest admissible `sigma_hit`, `lambda_short` and `max_range` (metres or 1/metres):
 /// below it the densities stop being representable in `f64`.
@@ -96,9 +97,24 @@ pub struct BeamModel {
     pub max_range: f64,
 }
 
+/// What the model alone fixes for every beam, computed once per model so that a loop over
+/// beams (a scan, an evaluation set) repeats none of these divisions.
+#[derive(Debug, Clone, Copy)]
+struct BeamConstants {
+    /// 1 / (sigma sqrt 2).
+    inv_sigma_sqrt2: f64,
+    /// 1 / max_range.
+    inv_max_range: f64,
+    /// p_hit's peak when both truncation erfs are exactly 1 (hit_norm2 = 2, an expected range
+    /// at least 6 sigma sqrt 2 from both ends): 2 / (sigma sqrt(2 pi) 2), written as
+    /// [`BeamModel::geometry`] writes it so the two agree bit for bit.
+    saturated_hit_peak: f64,
+}
+
 /// What one expected range fixes for all readings of that beam: the clamped `z_star` and
-/// the two truncation normalizers, computed once and shared by density and CDF (stored as
-/// reciprocals so the per-reading work has no division).
+/// the hit truncation normalizer, computed once and shared by density and CDF (stored as
+/// reciprocals so the per-reading work has no division). The short normalizer is left to
+/// [`BeamModel::short_terms`], which needs it only for a reading at or before `z_star`.
 #[derive(Debug, Clone, Copy)]
 struct BeamGeometry {
     /// `z_star` clamped into its admissible range.
@@ -111,10 +127,6 @@ struct BeamGeometry {
     inv_hit_norm2: f64,
     /// p_hit at its peak z = z_star: 2 / (sigma sqrt(2 pi) hit_norm2).
     hit_peak: f64,
-    /// 1 - e^{-lambda z_star}: the short normalizer (1 when not needed).
-    short_norm: f64,
-    /// Its reciprocal.
-    inv_short_norm: f64,
     /// 1 / max_range.
     inv_max_range: f64,
 }
@@ -183,37 +195,55 @@ impl BeamModel {
         }
     }
 
-    /// The per-beam normalizers; the short one only when `with_short` (it costs a libm call
-    /// and is unused when `z_short = 0`; it is then set to 1).
-    fn geometry(&self, z_star: f64, with_short: bool) -> BeamGeometry {
-        let z_star = self.effective_z_star(z_star);
-        let inv_sigma_sqrt2 = core::f64::consts::FRAC_1_SQRT_2 / self.sigma_hit;
-        let erf_below = erf_sat(z_star * inv_sigma_sqrt2);
-        let erf_above = erf_sat((self.max_range - z_star) * inv_sigma_sqrt2);
-        // Both terms are >= 0 and not both zero, so the sum has no cancellation.
-        let hit_norm2 = (erf_below + erf_above).max(f64::MIN_POSITIVE);
-        let short_norm = if with_short {
-            exp_neg_pair(self.lambda_short * z_star)
-                .1
-                .max(f64::MIN_POSITIVE)
-        } else {
-            1.0
-        };
-        BeamGeometry {
-            z_star,
-            inv_sigma_sqrt2,
-            erf_below,
-            inv_hit_norm2: 1.0 / hit_norm2,
-            hit_peak: 2.0 * FRAC_1_SQRT_2PI / (self.sigma_hit * hit_norm2),
-            short_norm,
-            inv_short_norm: 1.0 / short_norm,
+    /// The model's per-beam constants (see [`BeamConstants`]).
+    fn constants(&self) -> BeamConstants {
+        BeamConstants {
+            inv_sigma_sqrt2: core::f64::consts::FRAC_1_SQRT_2 / self.sigma_hit,
             inv_max_range: 1.0 / self.max_range,
+            saturated_hit_peak: 2.0 * FRAC_1_SQRT_2PI / (self.sigma_hit * 2.0),
         }
     }
 
-    /// The geometry the mixture needs.
-    fn mixture_geometry(&self, z_star: f64) -> BeamGeometry {
-        self.geometry(z_star, self.z_short > 0.0)
+    /// The hit normalizers of one expected range. Far from both ends of `[0, max_range]`
+    /// both erfs are exactly 1, and the normalizers are the model's constants (the same
+    /// arithmetic on the same values, so the shortcut changes no bit).
+    #[inline]
+    fn geometry(&self, c: &BeamConstants, z_star: f64) -> BeamGeometry {
+        let z_star = self.effective_z_star(z_star);
+        let erf_below = erf_sat(z_star * c.inv_sigma_sqrt2);
+        let erf_above = erf_sat((self.max_range - z_star) * c.inv_sigma_sqrt2);
+        let (inv_hit_norm2, hit_peak) = if erf_below == 1.0 && erf_above == 1.0 {
+            // hit_norm2 = 1 + 1 = 2 and 1 / 2 = 0.5, both exact.
+            (0.5, c.saturated_hit_peak)
+        } else {
+            // Both terms are >= 0 and not both zero, so the sum has no cancellation.
+            let hit_norm2 = (erf_below + erf_above).max(f64::MIN_POSITIVE);
+            (
+                1.0 / hit_norm2,
+                2.0 * FRAC_1_SQRT_2PI / (self.sigma_hit * hit_norm2),
+            )
+        };
+        BeamGeometry {
+            z_star,
+            inv_sigma_sqrt2: c.inv_sigma_sqrt2,
+            erf_below,
+            inv_hit_norm2,
+            hit_peak,
+            inv_max_range: c.inv_max_range,
+        }
+    }
+
+    /// The geometry of one expected range, the model's constants computed on the spot
+    /// (for the one-beam methods).
+    fn geometry_of(&self, z_star: f64) -> BeamGeometry {
+        self.geometry(&self.constants(), z_star)
+    }
+
+    /// The short normalizer `1 - e^{-lambda z_star}` for a clamped `z_star`.
+    fn short_norm(&self, z_star: f64) -> f64 {
+        exp_neg_pair(self.lambda_short * z_star)
+            .1
+            .max(f64::MIN_POSITIVE)
     }
 
     fn hit_density(&self, g: &BeamGeometry, z: f64) -> f64 {
@@ -241,20 +271,41 @@ impl BeamModel {
         ((erf_sat(d) + g.erf_below) * g.inv_hit_norm2).clamp(0.0, 1.0)
     }
 
-    /// Density and CDF of the short component at `z`, from one exponential.
+    /// Density and CDF of the short component at `z`. Past `z_star` they are 0 and 1
+    /// whatever the normalizer, so its exponential is paid only at or before `z_star`.
     fn short_terms(&self, g: &BeamGeometry, z: f64) -> (f64, f64) {
+        self.short_terms_from(g.z_star, z, || self.short_exp(z))
+    }
+
+    /// `(e^{-lambda z}, 1 - e^{-lambda z})`: the short component's one reading-dependent
+    /// exponential, which depends on the reading alone (not on `z_star`).
+    fn short_exp(&self, z: f64) -> (f64, f64) {
+        exp_neg_pair(self.lambda_short * z)
+    }
+
+    /// [`BeamModel::short_terms`] for the clamped expected range `z_star`, with the
+    /// reading's exponential supplied by `short_exp` (called only if needed), so a scan
+    /// scored against many particles computes it once per beam.
+    #[inline(always)]
+    fn short_terms_from(
+        &self,
+        z_star: f64,
+        z: f64,
+        short_exp: impl FnOnce() -> (f64, f64),
+    ) -> (f64, f64) {
         if z.is_nan() || z < 0.0 {
             return (0.0, 0.0);
         }
-        if z > g.z_star {
+        if z > z_star {
             return (0.0, 1.0);
         }
-        let (e, one_minus_e) = exp_neg_pair(self.lambda_short * z);
-        let density = self.lambda_short * e * g.inv_short_norm;
-        let cdf = if z >= g.z_star {
+        let inv_short_norm = 1.0 / self.short_norm(z_star);
+        let (e, one_minus_e) = short_exp();
+        let density = self.lambda_short * e * inv_short_norm;
+        let cdf = if z >= z_star {
             1.0
         } else {
-            (one_minus_e * g.inv_short_norm).clamp(0.0, 1.0)
+            (one_minus_e * inv_short_norm).clamp(0.0, 1.0)
         };
         (density, cdf)
     }
@@ -262,12 +313,12 @@ impl BeamModel {
     /// The hit density: `N(z; z_star, sigma_hit^2)` renormalized on `[0, max_range]`, zero
     /// outside (Chapter 10's p_hit, F1's mixture).
     pub fn p_hit(&self, z: f64, z_star: f64) -> f64 {
-        self.hit_density(&self.geometry(z_star, false), z)
+        self.hit_density(&self.geometry_of(z_star), z)
     }
 
     /// The short density: `lambda e^{-lambda z}` renormalized on `[0, z_star]`, zero outside.
     pub fn p_short(&self, z: f64, z_star: f64) -> f64 {
-        self.short_terms(&self.geometry(z_star, true), z).0
+        self.short_terms(&self.geometry_of(z_star), z).0
     }
 
     /// The uniform floor: `1 / max_range` on `[0, max_range)`, zero elsewhere.
@@ -291,7 +342,7 @@ impl BeamModel {
                 rand: 0.0,
             };
         }
-        let g = self.geometry(z_star, true);
+        let g = self.geometry_of(z_star);
         BeamComponents {
             hit: self.hit_density(&g, z),
             short: self.short_terms(&g, z).0,
@@ -309,8 +360,21 @@ impl BeamModel {
         want_density: bool,
         want_cdf: bool,
     ) -> (f64, f64) {
+        self.continuous_from(g, z, || self.short_exp(z), want_density, want_cdf)
+    }
+
+    /// [`BeamModel::continuous`] with the short exponential of the reading supplied.
+    #[inline(always)]
+    fn continuous_from(
+        &self,
+        g: &BeamGeometry,
+        z: f64,
+        short_exp: impl FnOnce() -> (f64, f64),
+        want_density: bool,
+        want_cdf: bool,
+    ) -> (f64, f64) {
         let (short_density, short_cdf) = if self.z_short > 0.0 {
-            self.short_terms(g, z)
+            self.short_terms_from(g.z_star, z, short_exp)
         } else {
             (0.0, 0.0)
         };
@@ -338,8 +402,93 @@ impl BeamModel {
         if !(z >= 0.0 && z < self.max_range) {
             return 0.0;
         }
-        self.continuous(&self.mixture_geometry(z_star), z, true, false)
+        self.continuous(&self.geometry_of(z_star), z, true, false).0
+    }
+
+    /// The density `beam_log_density` takes the log of: the atom `z_max` for a max-range
+    /// reading, the continuous mixture on `[0, max_range)`, nothing (the floor) below 0 or
+    /// for NaN; floored at `DENSITY_FLOOR`. One body for the one-beam and whole-scan paths.
+    #[inline(always)]
+    fn floored_density(
+        &self,
+        c: &BeamConstants,
+        z: f64,
+        z_star: f64,
+        short_exp: impl FnOnce() -> (f64, f64),
+    ) -> f64 {
+        if z >= self.max_range {
+            return self.z_max.max(DENSITY_FLOOR);
+        }
+        if z.is_nan() || z < 0.0 {
+            return DENSITY_FLOOR;
+        }
+        self.continuous_from(&self.geometry(c, z_star), z, short_exp, true, false)
             .0
+            .max(DENSITY_FLOOR)
+    }
+
+    /// The `half_x2 = (z - z_star)^2 / (2 sigma^2)` beyond which the hit term of a reading
+    /// whose short exponential is `short_e` cannot change the rounded mixture sum, for an
+    /// expected range at least `6 sigma sqrt 2` below `max_range` (`+inf` if there is no
+    /// such point). Used by [`BeamModel::scan_density`].
+    ///
+    /// Why it is exact: the sum is `(H + S) + R` with `H = z_hit p_hit`, `S = z_short
+    /// p_short`, `R = z_rand / max_range`. If `S > 0`, `H <= 2^-54 S` gives `H + S = S`
+    /// after rounding (2^-54 S is below half an ulp of S); if `S = 0`, `H <= 2^-54 R` gives
+    /// `H + R = R`. Either way the sum equals the sum with `H = 0`. Bounds: erf_above = 1
+    /// makes the hit normalizer at least 1, so `H <= P e^{-half_x2}` with
+    /// `P = z_hit 2 / (sigma sqrt(2 pi))`; a positive `S` is at least `z_short lambda
+    /// short_e` (the short normalizer is at most 1). So `half_x2 > ln(P / min(R, S_low)) +
+    /// 54 ln 2` suffices; one extra nat covers every rounding in `H`, in the bounds and in
+    /// the log itself (they are all of relative size 1e-15).
+    fn hit_negligible_beyond(&self, c: &BeamConstants, short_e: f64) -> f64 {
+        let peak_bound = self.z_hit * (2.0 * FRAC_1_SQRT_2PI / self.sigma_hit);
+        let rand_term = self.z_rand * c.inv_max_range;
+        let smallest_other = if self.z_short > 0.0 {
+            rand_term.min(self.z_short * self.lambda_short * short_e)
+        } else {
+            rand_term
+        };
+        if smallest_other.is_nan() || smallest_other <= 0.0 {
+            // With nothing else in the sum, the hit term always counts.
+            return f64::INFINITY;
+        }
+        libm::log(peak_bound / smallest_other) + 54.0 * core::f64::consts::LN_2 + 1.0
+    }
+
+    /// [`BeamModel::floored_density`] for a reading `z` in `[0, max_range)`, as the scan
+    /// path computes it: where the hit term provably cannot change the rounded sum
+    /// (`half_x2 > hit_negligible`, from [`BeamModel::hit_negligible_beyond`]), its
+    /// exponential and its normalizer (up to two erfs) are skipped and the same sum is
+    /// taken with the term at 0. Bit-identical to `floored_density`.
+    #[inline(always)]
+    fn scan_density(
+        &self,
+        c: &BeamConstants,
+        z: f64,
+        z_star: f64,
+        short_exp: (f64, f64),
+        hit_negligible: f64,
+    ) -> f64 {
+        let z_star = self.effective_z_star(z_star);
+        // hit_density's d and half_x2, computed the same way.
+        let d = (z - z_star) * c.inv_sigma_sqrt2;
+        let erf_above_is_one = (self.max_range - z_star) * c.inv_sigma_sqrt2 >= ERF_SATURATES;
+        if d * d > hit_negligible && erf_above_is_one {
+            let short_density = if self.z_short > 0.0 {
+                self.short_terms_from(z_star, z, || short_exp).0
+            } else {
+                0.0
+            };
+            let hit = 0.0;
+            // continuous()'s sum, term for term.
+            (self.z_hit * hit + self.z_short * short_density + self.z_rand * c.inv_max_range)
+                .max(DENSITY_FLOOR)
+        } else {
+            self.continuous_from(&self.geometry(c, z_star), z, || short_exp, true, false)
+                .0
+                .max(DENSITY_FLOOR)
+        }
     }
 
     /// Draws one reading: first the component by its weight, then the range from it
@@ -347,7 +496,7 @@ impl BeamModel {
     /// and rand draws always lie in `[0, max_range)`. Exact, not approximate: truncated
     /// draws use rejection or the inverse CDF.
     pub fn sample(&self, z_star: f64, rng: &mut Rng) -> f64 {
-        let g = self.geometry(z_star, true);
+        let g = self.geometry_of(z_star);
         let m = self.max_range;
         let u = rng.next_f64();
         // Rounding may leave the weights summing just under 1; the remainder goes to the
@@ -374,13 +523,17 @@ impl BeamModel {
             0 => self.sample_hit(&g, rng),
             // Inverse CDF of the exponential truncated to [0, z_star]; a draw that rounds
             // onto max_range (z_star = max_range, probability zero) is redrawn.
-            1 => loop {
-                let v = rng.next_f64();
-                let z = (-libm::log1p(-v * g.short_norm) / self.lambda_short).clamp(0.0, g.z_star);
-                if z < m {
-                    break z;
+            1 => {
+                let short_norm = self.short_norm(g.z_star);
+                loop {
+                    let v = rng.next_f64();
+                    let z =
+                        (-libm::log1p(-v * short_norm) / self.lambda_short).clamp(0.0, g.z_star);
+                    if z < m {
+                        break z;
+                    }
                 }
-            },
+            }
             2 => m,
             _ => loop {
                 let z = rng.uniform(0.0, m);
@@ -439,10 +592,59 @@ impl ObservationModel for BeamModel {
         if z.is_nan() || z < 0.0 {
             return LOG_DENSITY_FLOOR;
         }
-        let density = self
-            .continuous(&self.mixture_geometry(z_star), z, true, false)
-            .0;
+        let density = self.continuous(&self.geometry_of(z_star), z, true, false).0;
         libm::log(density.max(DENSITY_FLOOR))
+    }
+
+    /// The sum of [`ObservationModel::beam_log_density`] over the beams, taken as one log
+    /// of the product of the floored densities ([`LogDensitySum`]): equal to the sum of
+    /// logs up to rounding, at one `libm::log` per scan instead of one per beam.
+    fn scan_log_likelihood(&self, z: &[f64], z_star: &[f64]) -> f64 {
+        let c = self.constants();
+        let mut log_sum = LogDensitySum::new();
+        for (&z_k, &z_star_k) in z.iter().zip(z_star) {
+            log_sum.add_density(self.floored_density(&c, z_k, z_star_k, || self.short_exp(z_k)));
+        }
+        log_sum.value()
+    }
+
+    /// One scan against many particles: the model's constants and each reading's short
+    /// exponential are computed once for all rows, and the work runs beam by beam across
+    /// the particles (whose expected ranges for one beam are alike, so the branches on
+    /// them are predictable), each particle's product kept in its own [`LogDensitySum`]
+    /// in beam order: the same arithmetic in the same order as
+    /// [`BeamModel::scan_log_likelihood`] on each row, so the same bits.
+    fn scan_log_likelihoods(&self, scan: &[f64], z_star: &[f64], n_beams: usize) -> Vec<f64> {
+        if n_beams == 0 {
+            return Vec::new();
+        }
+        let c = self.constants();
+        let beams = scan.len().min(n_beams);
+        let mut sums = alloc::vec![LogDensitySum::new(); z_star.len() / n_beams];
+        for (k, &z_k) in scan[..beams].iter().enumerate() {
+            // Column k of the row-major table: particle i's expected range of beam k.
+            let column = z_star.iter().skip(k).step_by(n_beams);
+            if z_k >= self.max_range || z_k.is_nan() || z_k < 0.0 {
+                // The particle's z_star plays no part (floored_density's first branches).
+                let density = self.floored_density(&c, z_k, 0.0, || (0.0, 0.0));
+                for sum in sums.iter_mut() {
+                    sum.add_density(density);
+                }
+                continue;
+            }
+            // Asked for only by a model with a short component, for a reading at or
+            // before z_star.
+            let short_exp = if self.z_short > 0.0 {
+                self.short_exp(z_k)
+            } else {
+                (0.0, 0.0)
+            };
+            let hit_negligible = self.hit_negligible_beyond(&c, short_exp.0);
+            for (sum, &z_star_k) in sums.iter_mut().zip(column) {
+                sum.add_density(self.scan_density(&c, z_k, z_star_k, short_exp, hit_negligible));
+            }
+        }
+        sums.iter().map(LogDensitySum::value).collect()
     }
 
     /// Closed form: `z_hit H + z_short S + z_rand z / max_range` below `max_range`, 1 from
@@ -454,8 +656,7 @@ impl ObservationModel for BeamModel {
         if z.is_nan() || z <= 0.0 {
             return 0.0;
         }
-        self.continuous(&self.mixture_geometry(z_star), z, false, true)
-            .1
+        self.continuous(&self.geometry_of(z_star), z, false, true).1
     }
 
     /// `z_max` for a max-range reading (`z >= max_range`), zero elsewhere.
@@ -484,7 +685,7 @@ impl ObservationModel for BeamModel {
                 log_density: LOG_DENSITY_FLOOR,
             };
         }
-        let (density, cdf) = self.continuous(&self.mixture_geometry(z_star), z, true, true);
+        let (density, cdf) = self.continuous(&self.geometry_of(z_star), z, true, true);
         // z = 0 exactly: the CDF is 0 there (no atom at zero), as beam_cdf says.
         let cdf = if z > 0.0 { cdf } else { 0.0 };
         BeamScore {
@@ -772,5 +973,209 @@ mod tests {
         assert!(sharp.beam_log_density(3.0, 3.0).is_finite());
         assert_eq!(model.with_sigma_scale(f64::NAN), model);
         assert_eq!(model.scaled(2.0).sigma_hit, 0.22);
+    }
+
+    /// libm facts the shortcuts rely on, read from libm's source (erf: `|x| >= 6` returns
+    /// `1 - 2^-1022`, which rounds to 1; exp: `x < -745.1332...` returns 0) and checked on a
+    /// log-spaced sweep of arguments up to 1e300 and at the thresholds themselves.
+    #[test]
+    fn libm_saturates_where_the_shortcuts_say() {
+        let mut x = ERF_SATURATES;
+        while x < 1e300 {
+            assert_eq!(libm::erf(x), 1.0, "erf({x})");
+            assert_eq!(libm::erf(-x), -1.0, "erf(-{x})");
+            assert_eq!(erf_sat(x), libm::erf(x));
+            assert_eq!(erf_sat(-x), libm::erf(-x));
+            x *= 1.0 + 1.0 / 64.0;
+        }
+        assert_eq!(libm::erf(f64::INFINITY), 1.0);
+        let mut x = 746.0;
+        while x < 1e300 {
+            assert_eq!(libm::exp(-x), 0.0, "exp(-{x})");
+            x *= 1.0 + 1.0 / 64.0;
+        }
+        // Just inside the thresholds the functions are not yet saturated, so the shortcuts
+        // are not vacuous: erf(5.8) < 1 and exp(-745) > 0.
+        assert!(libm::erf(5.8) < 1.0 && libm::exp(-745.0) > 0.0);
+    }
+
+    /// Models that reach every branch of the scan path: the clinic's two; one without a
+    /// floor (z_rand = 0, so without a short term the hit term always counts); one whose
+    /// hit Gaussian is wider than the range (its erfs never saturate); one with a steep
+    /// short exponential and a narrow hit.
+    fn scan_test_models() -> [BeamModel; 5] {
+        [
+            true_sensor(),
+            BeamModel::new(0.92, 0.0, 0.03, 0.05, 0.05, 1.0, 8.0).unwrap(),
+            BeamModel::new(0.85, 0.1, 0.05, 0.0, 0.2, 0.7, 8.0).unwrap(),
+            BeamModel::new(0.7, 0.1, 0.1, 0.1, 12.0, 1.0, 8.0).unwrap(),
+            BeamModel::new(0.6, 0.3, 0.0, 0.1, 0.02, 6.0, 5.0).unwrap(),
+        ]
+    }
+
+    #[test]
+    fn scan_path_is_the_one_beam_path_bit_for_bit() {
+        // Every density of scan_log_likelihoods (shared short exponential, skipped
+        // negligible hit terms, beam-major order) must equal floored_density's, so every
+        // row equals scan_log_likelihood's bit for bit; and the one-log product must agree
+        // with the sum of beam_log_density's logs to rounding.
+        let mut rng = Rng::seed_from_u64(2505);
+        let mut skipped = 0usize;
+        for model in scan_test_models() {
+            let m = model.max_range;
+            let c = model.constants();
+            for trial in 0..24 {
+                let n_beams = 1 + trial % 16;
+                let scan: Vec<f64> = (0..n_beams)
+                    .map(|k| match k % 11 {
+                        0 => m,
+                        1 => m + 1.0,
+                        2 => -0.5,
+                        3 => 0.0,
+                        _ => rng.uniform(0.0, m),
+                    })
+                    .collect();
+                let rows = 25;
+                let z_star: Vec<f64> = (0..rows * n_beams)
+                    .map(|j| match rng.below(12) {
+                        0 => rng.uniform(0.0, 0.3),
+                        1 => rng.uniform(m - 0.3, m),
+                        2 => m,
+                        3 => m + 3.0,
+                        4 => f64::INFINITY,
+                        5 => f64::NAN,
+                        6 | 7 => scan[j % n_beams].abs() + rng.gaussian(0.0, 0.2),
+                        _ => rng.uniform(0.0, m),
+                    })
+                    .collect();
+                // A trailing partial row is ignored.
+                let mut with_tail = z_star.clone();
+                with_tail.extend(core::iter::repeat_n(1.0, n_beams - 1));
+                let batch = model.scan_log_likelihoods(&scan, &with_tail, n_beams);
+                assert_eq!(batch.len(), rows);
+                for (i, row) in z_star.chunks_exact(n_beams).enumerate() {
+                    let one_row = model.scan_log_likelihood(&scan, row);
+                    assert_eq!(batch[i].to_bits(), one_row.to_bits(), "row {i}");
+                    let sum_of_logs: f64 = scan
+                        .iter()
+                        .zip(row)
+                        .map(|(&z, &zs)| model.beam_log_density(z, zs))
+                        .sum();
+                    assert!((one_row - sum_of_logs).abs() < 1e-12 * (1.0 + sum_of_logs.abs()));
+                    for (&z, &zs) in scan.iter().zip(row) {
+                        if !(0.0..m).contains(&z) {
+                            continue;
+                        }
+                        let e = model.short_exp(z);
+                        let t = model.hit_negligible_beyond(&c, e.0);
+                        let fast = model.scan_density(&c, z, zs, e, t);
+                        let plain = model.floored_density(&c, z, zs, || model.short_exp(z));
+                        assert_eq!(fast.to_bits(), plain.to_bits(), "z={z} z*={zs}");
+                        let zc = model.effective_z_star(zs);
+                        let d = (z - zc) * c.inv_sigma_sqrt2;
+                        if d * d > t && d * d <= 746.0 {
+                            skipped += 1;
+                        }
+                    }
+                }
+            }
+        }
+        // The shortcut really ran (and not only where exp underflows anyway).
+        assert!(skipped > 500, "{skipped}");
+    }
+
+    #[test]
+    fn negligible_hit_bound_is_tight_but_safe() {
+        // The bound holds without its one-nat margin (a hit term past T - 0.9 still moves
+        // no bit), and it is not vacuous: a few nats inside it, adding the hit term does
+        // change the rounded sum in most cases. Forcing the shortcut is done by handing
+        // scan_density a lower threshold.
+        let mut rng = Rng::seed_from_u64(2506);
+        let (mut inside, mut moved) = (0usize, 0usize);
+        for model in scan_test_models() {
+            let m = model.max_range;
+            let c = model.constants();
+            let root2_sigma = core::f64::consts::SQRT_2 * model.sigma_hit;
+            for _ in 0..400 {
+                let z_star = rng.uniform(0.2 * m, 0.7 * m);
+                // Readings before z_star (short term present) and after it (absent).
+                for side in [-1.0, 1.0] {
+                    let probe = if side < 0.0 {
+                        0.5 * z_star
+                    } else {
+                        z_star + 0.5
+                    };
+                    let e = model.short_exp(probe);
+                    let t = model.hit_negligible_beyond(&c, e.0);
+                    if !t.is_finite() || t - 8.0 < 0.0 {
+                        continue;
+                    }
+                    let at = |half_x2: f64| z_star + side * libm::sqrt(half_x2) * root2_sigma;
+                    // Past T - 0.9: identical.
+                    let z = at(t - 0.9 + rng.uniform(0.0, 0.5));
+                    if (0.0..m).contains(&z) && (z < z_star) == (side < 0.0) {
+                        let e = model.short_exp(z);
+                        let t_z = model.hit_negligible_beyond(&c, e.0);
+                        let forced = model.scan_density(&c, z, z_star, e, t_z - 0.9);
+                        let plain = model.floored_density(&c, z, z_star, || e);
+                        assert_eq!(forced.to_bits(), plain.to_bits());
+                    }
+                    // Between T - 8 and T - 4: the hit term is 20 to 3000 times 2^-54 of
+                    // the rest, so dropping it should usually change the last bits.
+                    let z = at(t - rng.uniform(4.0, 8.0));
+                    if (0.0..m).contains(&z) && (z < z_star) == (side < 0.0) {
+                        let e = model.short_exp(z);
+                        let forced = model.scan_density(&c, z, z_star, e, -1.0);
+                        let plain = model.floored_density(&c, z, z_star, || e);
+                        inside += 1;
+                        if forced != plain {
+                            moved += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(inside > 1000 && moved * 2 > inside, "{moved} of {inside}");
+    }
+
+    /// The beam model graded through the trait's default methods only (one log per beam).
+    struct ThreeMethods(BeamModel);
+    impl ObservationModel for ThreeMethods {
+        fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
+            self.0.beam_log_density(z, z_star)
+        }
+        fn beam_cdf(&self, z: f64, z_star: f64) -> f64 {
+            self.0.beam_cdf(z, z_star)
+        }
+        fn beam_atom(&self, z: f64, z_star: f64) -> f64 {
+            self.0.beam_atom(z, z_star)
+        }
+    }
+
+    #[test]
+    fn calibrate_and_scans_equal_the_plain_definitions() {
+        let mut rng = Rng::seed_from_u64(2507);
+        for model in scan_test_models() {
+            let z_star = z_star_values(3000, &mut rng);
+            let mut eval: Vec<(f64, f64)> = z_star
+                .iter()
+                .map(|&zs| (zs, model.sample(zs, &mut rng)))
+                .collect();
+            // Readings the model cannot produce: below 0 (the floor) and at 0.
+            eval.push((3.0, -0.25));
+            eval.push((3.0, 0.0));
+            let fast = calibrate(&model, &eval, &mut Rng::seed_from_u64(9)).unwrap();
+            let plain = calibrate(&ThreeMethods(model), &eval, &mut Rng::seed_from_u64(9)).unwrap();
+            assert_eq!(fast.bins, plain.bins);
+            assert_eq!(fast.pit_histogram, plain.pit_histogram);
+            // Bit for bit, the NLL included: calibrate sums beam_score's logs, and the
+            // golden report pins them.
+            assert_eq!(fast, plain);
+            let scan: Vec<f64> = eval.iter().map(|p| p.1).collect();
+            let rows: Vec<f64> = eval.iter().map(|p| p.0).collect();
+            let default = ThreeMethods(model).scan_log_likelihood(&scan, &rows);
+            let one_log = model.scan_log_likelihood(&scan, &rows);
+            assert!((one_log - default).abs() < 1e-12 * default.abs());
+        }
     }
 }
