@@ -10,8 +10,9 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use inloop_core::{
-    calibrate, ess_from_log_weights, ess_from_weights, normalized_weights_from_log,
-    simulate_traj_1d, soft_resample, BeamModel, DiffKf1d, DkfLoss, Particle, Rng,
+    calibrate, ess_from_log_weights, ess_from_weights, normalized_weights_from_log, run_clinic,
+    simulate_traj_1d, soft_resample, BeamModel, ClinicConfig, ClinicScene, DiffKf1d, DkfLoss,
+    Particle, Rng,
 };
 
 /// One benchmark's result.
@@ -147,6 +148,54 @@ fn main() {
             black_box(
                 calibrate(black_box(&sensor), black_box(&eval), &mut pit_rng).expect("valid"),
             );
+        },
+    ));
+
+    // Re-scoring one sensor model on the clinic's cached scene (a slider move): calibrate
+    // on the 1200 held-out beams, then 12 clouds x 150 particles x 16 beams of
+    // beam_log_density, ESS and weighted means. The true sensor is the costly case (its
+    // short component needs exponentials the hand-tuned family, z_short = 0, skips); the
+    // hand-tuned model at the slider's 11 cm is timed on its own.
+    let config = ClinicConfig::book();
+    let scene = ClinicScene::build(&config).expect("the book's scene builds");
+    let true_sensor = sensor;
+    timings.push(measure(
+        "ClinicScene::evaluate, true sensor",
+        us(1000),
+        31,
+        20,
+        || {
+            black_box(
+                black_box(&scene)
+                    .evaluate(black_box(&true_sensor), true_sensor.sigma_hit)
+                    .expect("valid"),
+            );
+        },
+    ));
+    let slider = scene.hand_tuned(0.11).expect("valid width");
+    timings.push(measure(
+        "  evaluate, hand-tuned at 11 cm",
+        None,
+        31,
+        20,
+        || {
+            black_box(
+                black_box(&scene)
+                    .evaluate(black_box(&slider), slider.sigma_hit)
+                    .expect("valid"),
+            );
+        },
+    ));
+
+    // The whole clinic: build the scene (sampling, every ray cast), EM, three temperature
+    // fits, six rows, the sweep points and the likelihood field's grade.
+    timings.push(measure(
+        "run_clinic(book), whole table",
+        Some(Duration::from_secs(1)),
+        7,
+        1,
+        || {
+            black_box(run_clinic(black_box(&config)).expect("the book's clinic runs"));
         },
     ));
 
