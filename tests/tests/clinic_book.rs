@@ -45,8 +45,13 @@ fn orderings_the_chapter_states_hold_on_the_book_seed() {
             nll(other)
         );
     }
-    // The true sensor scores best of all; no temperature closes the gap.
-    for other in ClinicRow::ALL.into_iter().filter(|&o| o != TrueSensor) {
+    // The true sensor scores best of the chapter's rows; no temperature closes the gap.
+    // (The learned model, trained on this very sensor, may tie it: it is not in the
+    // chapter's table.)
+    for other in ClinicRow::ALL
+        .into_iter()
+        .filter(|&o| o != TrueSensor && o.book().is_some())
+    {
         assert!(nll(TrueSensor) < nll(other), "{other:?}");
     }
     // The hand-tuned model is the worst calibrated by far, and its PIT is a U.
@@ -63,7 +68,7 @@ fn orderings_the_chapter_states_hold_on_the_book_seed() {
     assert_eq!(r.em.model.z_short, 0.0);
     assert!(r.em.model.z_rand > r.config.hand_tuned.z_rand);
     // EM widens sigma_hit toward the truth, and is still worse calibrated than the truth.
-    assert!((r.em.model.sigma_hit - r.config.true_sensor.sigma_hit).abs() < 0.015);
+    assert!((r.em.model.sigma_hit - inloop_core::BOOK_TRUE_SENSOR.sigma_hit).abs() < 0.015);
     assert!(ece(Em) > ece(TrueSensor));
     // Every temperature widens the Tuesday model.
     for fit in [&r.best_width, &r.temperature_nll, &r.temperature_ece] {
