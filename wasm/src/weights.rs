@@ -13,6 +13,10 @@ use serde::{Deserialize, Serialize};
 use crate::error::{WidgetError, WidgetResult};
 
 /// A weights file as JSON sees it. A misspelt or extra field is an error, never ignored.
+///
+/// Its twin is `inloop_train::json::JsonWeights`: the two crates cannot share one serde
+/// struct (core carries no serde, and the wasm crate must not pull in the trainer), so
+/// both stay field-for-field the same and leave every check to core.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JsonWeights {
