@@ -89,32 +89,27 @@ fn cumulative_weights<T>(items: &[T], weight_of: impl Fn(&T) -> f64) -> Result<(
 }
 
 /// The comb of Thrun's Table 4.4 through a proposal over `0..m` given by its
-/// cumulative mass `cumulative(i) = q(0) + ... + q(i)` (non-decreasing, ending at 1 up
-/// to rounding): returns, for each of the `m` teeth `u_k = r + k/m` in order, the
-/// first index whose cumulative mass reaches the tooth (Table 4.4's `while U > c`).
-/// `last` is the last index with positive mass; no tooth goes past it, whatever
-/// rounding does to the cumulative sum.
+/// cumulative masses `c_i = q(0) + ... + q(i)`, yielded in index order by `cumulative`
+/// (non-decreasing, ending at 1 up to rounding). With teeth `u_k = r + k/m`, tooth `k`
+/// goes to the first index whose cumulative mass reaches it (Table 4.4's `while U > c`).
 ///
 /// Rather than walking teeth and indices together (a data-dependent branch per tooth,
 /// which the processor mispredicts about once per particle), it computes how many
-/// teeth each index's cumulative mass `c_i` covers, `n_i = floor((c_i - r) m) + 1`
-/// (non-decreasing in `i`), tallies those counts, and reads tooth `k`'s index off the
-/// running tally: the first index with `n_i > k` is the number of indices with
-/// `n_i <= k`. The same selection, without unpredictable branches.
-fn comb_indices(
-    m: usize,
-    last: usize,
-    cumulative: impl Fn(usize) -> f64,
-    rng: &mut Rng,
-) -> Vec<usize> {
+/// teeth each index's cumulative mass covers, `n_i = floor((c_i - r) m) + 1`
+/// (non-decreasing in `i`), and returns the tally `t[n]` of indices covering exactly
+/// `n` teeth (`m + 1` entries). Tooth `k`'s index is then the running tally
+/// `t[0] + ... + t[k]`: the first index with `n_i > k` is the number of indices with
+/// `n_i <= k` ([`gather_survivors`] reads it off). The same selection as the walk,
+/// without unpredictable branches.
+fn comb_tally(m: usize, cumulative: impl Iterator<Item = f64>, rng: &mut Rng) -> Vec<usize> {
     let teeth = m as f64;
     // r in (0, 1/M]: every tooth is strictly positive, so a zero-mass index at the
     // start of the walk is always stepped over.
     let r = (1.0 - rng.next_f64()) / teeth;
     // tally[n]: how many indices cover exactly n teeth.
     let mut tally: Vec<usize> = vec![0; m + 1];
-    for i in 0..m {
-        let x = (cumulative(i) - r) * teeth;
+    for c in cumulative.take(m) {
+        let x = (c - r) * teeth;
         // `as` truncates toward zero, which is floor here since x >= 0; x is at most
         // about m, far inside i64.
         let covered = if x < 0.0 {
@@ -124,31 +119,47 @@ fn comb_indices(
         };
         tally[covered] += 1;
     }
-    // In place: the running tally up to tooth k is tooth k's index.
-    let mut passed = 0usize;
-    for slot in tally.iter_mut() {
-        passed += *slot;
-        *slot = passed.min(last);
-    }
-    tally.truncate(m);
     tally
 }
 
-/// The sum of `value(item)` over `items` in four interleaved lanes, combined as
-/// `(l0 + l1) + (l2 + l3)`: a fixed order (the same bits on every platform), with four
-/// independent chains of additions instead of one.
-fn lane_sum<T>(items: &[T], value: impl Fn(&T) -> f64) -> f64 {
+/// The survivors of a comb: tooth `k` takes particle `min(t[0] + ... + t[k], last)` from
+/// [`comb_tally`]'s tally, where `last` is the last index with positive mass (no tooth
+/// goes past it, whatever rounding does to the cumulative sum), as a copy of its state
+/// with weight `weight_of(its weight)`. Returns them in tooth order with the sum of their
+/// weights, taken in the same pass in four interleaved lanes (survivor `k` into lane
+/// `k mod 4`) combined as `(l0 + l1) + (l2 + l3)`: a fixed order, with four independent
+/// chains of additions instead of one.
+fn gather_survivors<S: Clone>(
+    source: &[Particle<S>],
+    tally: &[usize],
+    last: usize,
+    weight_of: impl Fn(f64) -> f64,
+) -> (Vec<Particle<S>>, f64) {
+    let m = source.len();
+    let mut survivors = Vec::with_capacity(m);
     let mut lanes = [0.0; 4];
-    let mut chunks = items.chunks_exact(4);
+    let mut passed = 0usize;
+    let mut take = |lane: &mut f64, count: usize| {
+        passed += count;
+        let p = &source[passed.min(last)];
+        let weight = weight_of(p.weight);
+        *lane += weight;
+        survivors.push(Particle {
+            state: p.state.clone(),
+            weight,
+        });
+    };
+    let teeth = &tally[..m.min(tally.len())];
+    let mut chunks = teeth.chunks_exact(4);
     for chunk in &mut chunks {
-        for (lane, item) in lanes.iter_mut().zip(chunk) {
-            *lane += value(item);
+        for (lane, &count) in lanes.iter_mut().zip(chunk) {
+            take(lane, count);
         }
     }
-    for (lane, item) in lanes.iter_mut().zip(chunks.remainder()) {
-        *lane += value(item);
+    for (lane, &count) in lanes.iter_mut().zip(chunks.remainder()) {
+        take(lane, count);
     }
-    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3])
+    (survivors, (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]))
 }
 
 /// Thrun's Table 4.4 low-variance sampler; afterwards all weights are 1/M.
@@ -164,16 +175,9 @@ pub fn low_variance_resample<S: Clone>(
     let m = cumulative.len();
     let inv_total = 1.0 / cumulative[m - 1];
     let uniform = 1.0 / m as f64;
-    let picked = comb_indices(m, last, |i| cumulative[i] * inv_total, rng);
-    let source: &[Particle<S>] = particles;
-    let survivors = picked
-        .iter()
-        .map(|&i| Particle {
-            state: source[i].state.clone(),
-            weight: uniform,
-        })
-        .collect();
-    *particles = survivors;
+    let tally = comb_tally(m, cumulative.iter().map(|&c| c * inv_total), rng);
+    drop(cumulative);
+    *particles = gather_survivors(particles, &tally, last, |_| uniform).0;
     Ok(())
 }
 
@@ -202,27 +206,27 @@ pub fn soft_resample<S: Clone>(
     // lambda < 1 every index has mass; with lambda = 1 only the positive weights do.
     let floor = (1.0 - lambda) / m as f64;
     let last = if floor > 0.0 { m - 1 } else { last_positive };
-    // q(0) + ... + q(i) = lambda W_i / total + (i + 1) (1 - lambda) / M.
-    let q_cumulative = |i: usize| lambda * (cumulative[i] * inv_total) + (i + 1) as f64 * floor;
-    let picked = comb_indices(m, last, q_cumulative, rng);
+    // q(0) + ... + q(i) = lambda W_i / total + (i + 1) (1 - lambda) / M, with i + 1
+    // counted in floating point (exact: every count is far below 2^53).
+    let mut count = 0.0;
+    let q_cumulative = cumulative.iter().map(|&c| {
+        count += 1.0;
+        lambda * (c * inv_total) + count * floor
+    });
+    let tally = comb_tally(m, q_cumulative, rng);
+    drop(cumulative);
 
-    let source: &[Particle<S>] = particles;
-    let w = |i: usize| source[i].weight * inv_total;
-    // q(i) > 0 for every picked index: the comb never stops on a zero-mass index.
-    let q = |i: usize| lambda * w(i) + floor;
-    let survivors: Vec<Particle<S>> = picked
-        .iter()
-        .map(|&i| Particle {
-            state: source[i].state.clone(),
-            weight: w(i) / q(i),
-        })
-        .collect();
+    // w' = w / q(i) with w = weight / total; q(i) > 0 for every picked index: the comb
+    // never stops on a zero-mass index.
+    let (survivors, weight_sum) = gather_survivors(particles, &tally, last, |weight| {
+        let w = weight * inv_total;
+        w / (lambda * w + floor)
+    });
     // Each survivor passes ((1 - lambda)/M) / q(i) = 1 - lambda w_i / q(i) = 1 - lambda w'
     // (F6 Step 4), so the mean transmission is 1 - lambda mean(w'), with no second
     // division per survivor. Exactly 1 at lambda = 0 and exactly 0 at lambda = 1, where
     // every w' is w / w = 1.
-    let mean_weight = lane_sum(&survivors, |p| p.weight) / m as f64;
-    let transmission = 1.0 - lambda * mean_weight;
+    let transmission = 1.0 - lambda * (weight_sum / m as f64);
     *particles = survivors;
     Ok(transmission)
 }
@@ -276,6 +280,95 @@ mod tests {
     fn target(cloud: &[Particle<f64>]) -> f64 {
         let total: f64 = cloud.iter().map(|p| p.weight).sum();
         cloud.iter().map(|p| p.weight / total * f(p.state)).sum()
+    }
+
+    /// Table 4.4 as a walk: the comb's teeth taken one by one, each advancing the index
+    /// while the tooth is beyond it, with the same covered-teeth arithmetic as the
+    /// resamplers; survivors built one at a time and their weights summed in lanes of 4.
+    fn walked_comb(
+        cloud: &[Particle<usize>],
+        lambda: f64,
+        seed: u64,
+    ) -> (Vec<Particle<usize>>, f64) {
+        let m = cloud.len();
+        let mut total = 0.0;
+        let cumulative: Vec<f64> = cloud
+            .iter()
+            .map(|p| {
+                total += p.weight;
+                total
+            })
+            .collect();
+        let inv_total = 1.0 / total;
+        let floor = (1.0 - lambda) / m as f64;
+        let last_positive = cloud.iter().rposition(|p| p.weight > 0.0).unwrap();
+        let last = if floor > 0.0 { m - 1 } else { last_positive };
+        let teeth = m as f64;
+        let r = (1.0 - Rng::seed_from_u64(seed).next_f64()) / teeth;
+        let covered = |i: usize| {
+            let c = lambda * (cumulative[i] * inv_total) + (i + 1) as f64 * floor;
+            let x = (c - r) * teeth;
+            if x < 0.0 {
+                0
+            } else {
+                (libm::floor(x) as usize + 1).min(m)
+            }
+        };
+        let mut survivors = Vec::new();
+        let mut lanes = [0.0; 4];
+        let mut i = 0;
+        for k in 0..m {
+            while i < m && covered(i) <= k {
+                i += 1;
+            }
+            let source = &cloud[i.min(last)];
+            let w = source.weight * inv_total;
+            let weight = w / (lambda * w + floor);
+            lanes[k % 4] += weight;
+            survivors.push(Particle {
+                state: source.state,
+                weight,
+            });
+        }
+        let transmission = 1.0 - lambda * (((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) / teeth);
+        (survivors, transmission)
+    }
+
+    #[test]
+    fn tally_and_gather_equal_the_walked_comb_bit_for_bit() {
+        let mut rng = Rng::seed_from_u64(404);
+        for trial in 0..300 {
+            let m = 1 + rng.below(if trial % 10 == 0 { 3000 } else { 50 });
+            let cloud: Vec<Particle<usize>> = (0..m)
+                .map(|i| Particle {
+                    state: i,
+                    weight: match rng.below(5) {
+                        0 => 0.0,
+                        1 => 1e-3 * rng.next_f64(),
+                        _ => libm::exp(rng.gaussian(0.0, 2.0)),
+                    },
+                })
+                .collect();
+            if cloud.iter().all(|p| p.weight == 0.0) {
+                continue;
+            }
+            for lambda in [0.0, 0.3, 0.5, 1.0] {
+                let seed = rng.next_u64();
+                let mut out = cloud.clone();
+                let t = soft_resample(&mut out, lambda, &mut Rng::seed_from_u64(seed)).unwrap();
+                let (walked, t_walked) = walked_comb(&cloud, lambda, seed);
+                assert_eq!(out, walked, "m = {m}, lambda = {lambda}");
+                assert_eq!(t.to_bits(), t_walked.to_bits());
+            }
+            // Low variance: the lambda = 1 comb with every weight 1/M.
+            let seed = rng.next_u64();
+            let mut out = cloud.clone();
+            low_variance_resample(&mut out, &mut Rng::seed_from_u64(seed)).unwrap();
+            let (walked, _) = walked_comb(&cloud, 1.0, seed);
+            let states: Vec<usize> = walked.iter().map(|p| p.state).collect();
+            assert_eq!(out.iter().map(|p| p.state).collect::<Vec<_>>(), states);
+            assert!(out.iter().all(|p| p.weight == 1.0 / m as f64));
+        }
     }
 
     fn mean_and_standard_error(samples: &[f64]) -> (f64, f64) {
