@@ -66,27 +66,29 @@ pub fn ess_from_log_weights(log_w: &[f64]) -> Result<f64> {
 ///
 /// One pass validates and sums; only if the squares overflowed or underflowed (weights
 /// beyond about 1e154 or below 1e-140) is the sum redone with the weights divided by
-/// their largest. Errors: empty, NaN or infinite, negative, all zero.
+/// their largest. Errors: empty, NaN or infinite, negative, all zero (for a set with
+/// several bad weights, the first one names the error).
 pub fn ess_from_weights(weights: &[f64]) -> Result<f64> {
     if weights.is_empty() {
         return Err(Error::Empty { what: "weights" });
     }
-    let (mut sum_w, mut sum_w2) = (0.0, 0.0);
-    for &w in weights {
-        if !(0.0..=f64::MAX).contains(&w) {
-            return Err(if w.is_finite() {
-                Error::OutOfRange {
-                    what: "weight",
-                    value: w,
-                    min: 0.0,
-                    max: f64::INFINITY,
-                }
-            } else {
-                Error::NonFinite { what: "weights" }
-            });
+    let (mut sum_w, mut sum_w2, all_valid) = weight_sums(weights, 1.0);
+    if !all_valid {
+        // Only now look for the first bad weight, to name it.
+        for &w in weights {
+            if !(0.0..=f64::MAX).contains(&w) {
+                return Err(if w.is_finite() {
+                    Error::OutOfRange {
+                        what: "weight",
+                        value: w,
+                        min: 0.0,
+                        max: f64::INFINITY,
+                    }
+                } else {
+                    Error::NonFinite { what: "weights" }
+                });
+            }
         }
-        sum_w += w;
-        sum_w2 += w * w;
     }
     if sum_w == 0.0 {
         return Err(Error::Invalid {
@@ -96,16 +98,48 @@ pub fn ess_from_weights(weights: &[f64]) -> Result<f64> {
     }
     if !(sum_w.is_finite() && sum_w2.is_finite() && sum_w2 >= 1e-280) {
         let max = weights.iter().copied().fold(0.0, f64::max);
-        let inv_max = 1.0 / max;
-        (sum_w, sum_w2) = (0.0, 0.0);
-        for &w in weights {
-            let scaled = w * inv_max;
-            sum_w += scaled;
-            sum_w2 += scaled * scaled;
-        }
+        (sum_w, sum_w2, _) = weight_sums(weights, 1.0 / max);
     }
     // sum_w * (sum_w / sum_w2) rather than sum_w^2 / sum_w2: no overflow of the square.
     Ok(sum_w * (sum_w / sum_w2))
+}
+
+/// `sum (s w)` and `sum (s w)^2` for `s = scale` (F3, Step 3's two sums), and whether
+/// every weight is finite and `>= 0`, in one branch-free pass in four interleaved lanes
+/// (weight `k` into lane `k mod 4`, combined as `(l0 + l1) + (l2 + l3)`): a fixed order,
+/// with four independent chains of additions instead of one.
+///
+/// The check rides on the sums: a NaN or infinite weight makes the sum non-finite, and a
+/// negative one makes the lanes' minimum negative. Only a sum that is not finite (a bad
+/// weight, or an overflow of good ones) costs a second pass to tell which.
+fn weight_sums(weights: &[f64], scale: f64) -> (f64, f64, bool) {
+    let (mut sum_w, mut sum_w2, mut lowest) = ([0.0; 4], [0.0; 4], [0.0f64; 4]);
+    let mut add = |w: [f64; 4]| {
+        for lane in 0..4 {
+            let scaled = w[lane] * scale;
+            sum_w[lane] += scaled;
+            sum_w2[lane] += scaled * scaled;
+            lowest[lane] = if w[lane] < lowest[lane] {
+                w[lane]
+            } else {
+                lowest[lane]
+            };
+        }
+    };
+    let mut chunks = weights.chunks_exact(4);
+    for chunk in &mut chunks {
+        add([chunk[0], chunk[1], chunk[2], chunk[3]]);
+    }
+    // The tail fills the first lanes; zeros add nothing and lower no minimum.
+    let mut tail = [0.0; 4];
+    tail[..chunks.remainder().len()].copy_from_slice(chunks.remainder());
+    add(tail);
+    let combine = |l: [f64; 4]| (l[0] + l[1]) + (l[2] + l[3]);
+    let (sum_w, sum_w2) = (combine(sum_w), combine(sum_w2));
+    let no_negative = lowest.iter().all(|&l| l >= 0.0);
+    let all_valid = no_negative
+        && (sum_w.is_finite() || weights.iter().all(|&w| (0.0..=f64::MAX).contains(&w)));
+    (sum_w, sum_w2, all_valid)
 }
 
 /// ESS / M: the fraction of the cloud still doing work after the update, in (0, 1]
@@ -219,6 +253,30 @@ mod tests {
         assert!(ess_from_weights(&[1.0, -1.0]).is_err());
         assert!(ess_from_weights(&[0.0, 0.0]).is_err());
         assert!(ess_from_weights(&[]).is_err());
+    }
+
+    #[test]
+    fn ess_from_weights_checks_every_lane() {
+        // A bad weight is found wherever it sits: each of the four lanes and the tail of
+        // a set whose length is not a multiple of four.
+        let mut rng = Rng::seed_from_u64(13);
+        let good: Vec<f64> = (0..103).map(|_| rng.exponential(1.0)).collect();
+        for position in [0, 1, 2, 3, 50, 101, 102] {
+            for (bad, nan) in [(-1e-300, false), (f64::NAN, true), (f64::INFINITY, true)] {
+                let mut w = good.clone();
+                w[position] = bad;
+                let err = ess_from_weights(&w).unwrap_err();
+                if nan {
+                    assert_eq!(err, Error::NonFinite { what: "weights" }, "at {position}");
+                } else {
+                    assert!(matches!(err, Error::OutOfRange { .. }), "at {position}");
+                }
+            }
+        }
+        // The lane sums agree with the plain ones to rounding.
+        let (sum, sum2): (f64, f64) = (good.iter().sum(), good.iter().map(|w| w * w).sum());
+        let ess = ess_from_weights(&good).unwrap();
+        assert!((ess - sum * sum / sum2).abs() < 1e-12 * ess);
     }
 
     #[test]
