@@ -22,7 +22,7 @@ use crate::weights::{baked_temperature, BakedSensor};
 use crate::world::{
     apartment, beam_angles, sample_free_pose, LikelihoodField, OccGrid, Scene, Se2,
 };
-use crate::{sample_readings, BeamModel, LearnedBeamModel, RangeDependentSensor, RangeSensor};
+use crate::{sample_splits, BeamModel, LearnedBeamModel, RangeDependentSensor, RangeSensor};
 
 /// The seed of the book's table. Chapter 25, so 25.
 pub const BOOK_SEED: u64 = 25;
@@ -501,21 +501,19 @@ impl ClinicScene {
         let angles = beam_angles(config.beams_per_pose);
         let mut rng = Rng::seed_from_u64(config.seed);
         let sensor = &config.true_sensor;
-        let sample_set = |poses: usize, rng: &mut Rng| {
-            let mut sub = rng.fork();
-            sample_readings(
-                &grid,
-                sensor,
-                poses,
-                &angles,
-                max_range,
-                config.clearance,
-                &mut sub,
-            )
-        };
-        let train = sample_set(config.train_poses, &mut rng);
-        let validation = sample_set(config.validation_poses, &mut rng);
-        let evaluation = sample_set(config.evaluation_poses, &mut rng);
+        let [train, validation, evaluation] = sample_splits(
+            &grid,
+            sensor,
+            [
+                config.train_poses,
+                config.validation_poses,
+                config.evaluation_poses,
+            ],
+            &angles,
+            max_range,
+            config.clearance,
+            &mut rng,
+        );
 
         let scan_angles = beam_angles(config.scan_beams);
         let mut cloud_rng = rng.fork();

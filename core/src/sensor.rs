@@ -209,6 +209,26 @@ pub fn sample_readings<S: RangeSensor + ?Sized>(
     pairs
 }
 
+/// learn_observation_model, line 8: three disjoint sets of readings (train, validation,
+/// test), `poses[k]` poses each, every set from its own fork of `rng` (taken in that
+/// order), so no pose contributes to two sets.
+pub fn sample_splits<S: RangeSensor + ?Sized>(
+    grid: &OccGrid,
+    sensor: &S,
+    poses: [usize; 3],
+    angles: &[f64],
+    max_range: f64,
+    clearance: f64,
+    rng: &mut Rng,
+) -> [Vec<(f64, f64)>; 3] {
+    poses.map(|n_poses| {
+        let mut sub = rng.fork();
+        sample_readings(
+            grid, sensor, n_poses, angles, max_range, clearance, &mut sub,
+        )
+    })
+}
+
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]

@@ -2,9 +2,7 @@
 //! (learn_observation_model, lines 1-8).
 
 use inloop_core::world::{apartment, beam_angles};
-use inloop_core::{
-    sample_readings, BeamModel, RangeDependentSensor, RangeSensor, Rng, BOOK_TRUE_SENSOR,
-};
+use inloop_core::{BeamModel, RangeDependentSensor, RangeSensor, Rng, BOOK_TRUE_SENSOR};
 
 /// Which simulated sensor a model is learned from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -107,22 +105,19 @@ pub fn sample_splits<S: RangeSensor + ?Sized>(
 ) -> Splits {
     let grid = apartment();
     let angles = beam_angles(config.beams_per_pose);
-    let mut rng = Rng::seed_from_u64(config.seed);
-    let mut split = |poses: usize| {
-        let mut sub = rng.fork();
-        sample_readings(
-            &grid,
-            sensor,
-            poses,
-            &angles,
-            max_range,
-            config.clearance,
-            &mut sub,
-        )
-    };
-    let train = split(config.train_poses);
-    let validation = split(config.validation_poses);
-    let test = split(config.test_poses);
+    let [train, validation, test] = inloop_core::sample_splits(
+        &grid,
+        sensor,
+        [
+            config.train_poses,
+            config.validation_poses,
+            config.test_poses,
+        ],
+        &angles,
+        max_range,
+        config.clearance,
+        &mut Rng::seed_from_u64(config.seed),
+    );
     Splits {
         train,
         validation,
