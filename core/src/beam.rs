@@ -427,6 +427,20 @@ impl BeamModel {
             .max(DENSITY_FLOOR)
     }
 
+    /// `beam_score` for a reading in `[0, max_range)`, on the model's constants: one body
+    /// for the one-beam and the many-beam paths.
+    #[inline(always)]
+    fn continuous_score(&self, c: &BeamConstants, z: f64, z_star: f64) -> BeamScore {
+        let (density, cdf) = self.continuous(&self.geometry(c, z_star), z, true, true);
+        // z = 0 exactly: the CDF is 0 there (no atom at zero), as beam_cdf says.
+        let cdf = if z > 0.0 { cdf } else { 0.0 };
+        BeamScore {
+            cdf,
+            atom: 0.0,
+            log_density: libm::log(density.max(DENSITY_FLOOR)),
+        }
+    }
+
     /// The `half_x2 = (z - z_star)^2 / (2 sigma^2)` beyond which the hit term of a reading
     /// whose short exponential is `short_e` cannot change the rounded mixture sum, for an
     /// expected range at least `6 sigma sqrt 2` below `max_range` (`+inf` if there is no
@@ -685,13 +699,49 @@ impl ObservationModel for BeamModel {
                 log_density: LOG_DENSITY_FLOOR,
             };
         }
-        let (density, cdf) = self.continuous(&self.geometry_of(z_star), z, true, true);
-        // z = 0 exactly: the CDF is 0 there (no atom at zero), as beam_cdf says.
-        let cdf = if z > 0.0 { cdf } else { 0.0 };
-        BeamScore {
-            cdf,
-            atom: 0.0,
-            log_density: libm::log(density.max(DENSITY_FLOOR)),
+        self.continuous_score(&self.constants(), z, z_star)
+    }
+
+    /// [`BeamModel::beam_score`] of every pair, the model's constants and the atom's log
+    /// computed once for the whole slice (calibrate's loop); the same bits. Two passes:
+    /// first every floored density (kept in `log_density` for now) and CDF, then every
+    /// log, so that neither pass waits on the other's long chain of dependent operations.
+    fn beam_scores(&self, eval: &[(f64, f64)], out: &mut [BeamScore]) {
+        let c = self.constants();
+        let log_atom = libm::log(self.z_max.max(DENSITY_FLOOR));
+        for (&(z_star, z), score) in eval.iter().zip(out.iter_mut()) {
+            *score = if z >= self.max_range {
+                // Marked by its atom; its log is the model's constant.
+                BeamScore {
+                    cdf: 1.0,
+                    atom: self.z_max,
+                    log_density: f64::NAN,
+                }
+            } else if z.is_nan() || z < 0.0 {
+                BeamScore {
+                    cdf: 0.0,
+                    atom: 0.0,
+                    log_density: DENSITY_FLOOR,
+                }
+            } else {
+                let (density, cdf) = self.continuous(&self.geometry(&c, z_star), z, true, true);
+                BeamScore {
+                    // z = 0 exactly: the CDF is 0 there (no atom at zero).
+                    cdf: if z > 0.0 { cdf } else { 0.0 },
+                    atom: 0.0,
+                    log_density: density.max(DENSITY_FLOOR),
+                }
+            };
+        }
+        let n = eval.len().min(out.len());
+        for score in out[..n].iter_mut() {
+            score.log_density = if score.log_density.is_nan() {
+                log_atom
+            } else if score.log_density == DENSITY_FLOOR {
+                LOG_DENSITY_FLOOR
+            } else {
+                libm::log(score.log_density)
+            };
         }
     }
 }
@@ -898,6 +948,37 @@ mod tests {
                 assert_eq!(c.hit, model.p_hit(z, z_star));
                 assert_eq!(c.short, model.p_short(z, z_star));
             }
+        }
+        // The many-beam path calibrate uses: each score as beam_score gives it, for every
+        // kind of reading (max range, beyond, negative, zero, the floor, in range), and
+        // nothing written past the shorter slice.
+        for model in scan_test_models() {
+            let m = model.max_range;
+            let eval: Vec<(f64, f64)> = (0..500)
+                .map(|j| {
+                    let z_star = rng.uniform(-1.0, m + 2.0);
+                    let z = match j % 7 {
+                        0 => m,
+                        1 => m + 0.5,
+                        2 => -0.25,
+                        3 => 0.0,
+                        4 => z_star + 30.0 * model.sigma_hit,
+                        _ => rng.uniform(0.0, m),
+                    };
+                    (z_star, z)
+                })
+                .collect();
+            let blank = BeamScore {
+                cdf: -1.0,
+                atom: -1.0,
+                log_density: -1.0,
+            };
+            let mut out = alloc::vec![blank; eval.len() + 3];
+            model.beam_scores(&eval, &mut out);
+            for (&(z_star, z), score) in eval.iter().zip(&out) {
+                assert_eq!(*score, model.beam_score(z, z_star), "z={z} z*={z_star}");
+            }
+            assert!(out[eval.len()..].iter().all(|s| *s == blank));
         }
     }
 

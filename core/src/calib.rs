@@ -63,6 +63,15 @@ pub trait ObservationModel {
             log_density: self.beam_log_density(z, z_star),
         }
     }
+    /// [`ObservationModel::beam_score`] of each `(z_star, z)` pair of `eval`, written in
+    /// order into `out` (pairs beyond the shorter of the two are skipped): calibrate's
+    /// loop, a chunk at a time. Models override it to compute what the model alone fixes
+    /// once per chunk; the scores must stay equal to `beam_score`'s.
+    fn beam_scores(&self, eval: &[(f64, f64)], out: &mut [BeamScore]) {
+        for (&(z_star, z), score) in eval.iter().zip(out.iter_mut()) {
+            *score = self.beam_score(z, z_star);
+        }
+    }
 }
 
 /// `ln 2` split as `libm` splits it: the high part has 21 trailing zero bits, so
@@ -232,28 +241,23 @@ fn edge(b: usize) -> f64 {
     EDGES[b]
 }
 
-/// Smallest b in 1..=B with v <= b/B (v in [0, 1]): the first reliability bin that counts v.
-fn first_covering_bin(v: f64) -> usize {
-    let mut b = ((v * N_BINS as f64) as usize).clamp(1, N_BINS);
-    while b > 1 && v <= edge(b - 1) {
-        b -= 1;
-    }
-    while b < N_BINS && v > edge(b) {
-        b += 1;
-    }
-    b
-}
-
-/// Histogram bin k with k/B <= v < (k+1)/B, the last bin also holding v = 1.
-fn histogram_bin(v: f64) -> usize {
-    let mut k = ((v * N_BINS as f64) as usize).min(N_BINS - 1);
-    while k > 0 && v < edge(k) {
-        k -= 1;
-    }
-    while k + 1 < N_BINS && v >= edge(k + 1) {
-        k += 1;
-    }
-    k
+/// For `v` in [0, 1]: the first reliability bin that counts `v` (smallest `b` in 1..=B with
+/// `v <= b/B`) and its histogram bin (`k` with `k/B <= v < (k+1)/B`, the last bin also
+/// holding `v = 1`), both from one guess `floor(v B)` and branch-free corrections.
+///
+/// One correction step is enough: `v B` is rounded by at most an ulp and each edge `b/B`
+/// by half an ulp, so the guess is off by at most one bin (the test checks every edge and
+/// its neighbours against the definitions).
+#[inline(always)]
+fn bins_of(v: f64) -> (usize, usize) {
+    let guess = (v * N_BINS as f64) as usize;
+    let b = guess.clamp(1, N_BINS);
+    let b = b - (b > 1 && v <= edge(b - 1)) as usize;
+    let b = b + (b < N_BINS && v > edge(b)) as usize;
+    let k = guess.min(N_BINS - 1);
+    let k = k - (k > 0 && v < edge(k)) as usize;
+    let k = k + (k + 1 < N_BINS && v >= edge(k + 1)) as usize;
+    (b, k)
 }
 
 /// Grades a model on held-out `(z_star, z)` pairs (the calibrate box): one randomized PIT per
@@ -280,12 +284,24 @@ pub fn calibrate<M: ObservationModel + ?Sized>(
     // A plain sum of logs, in order: the golden report pins mean_nll's bits, and a
     // one-log product (LogDensitySum) would move them in the last places.
     let mut log_score = 0.0;
-    for &(z_star, z) in eval {
-        let score = model.beam_score(z, z_star);
-        let v = pit_from(score.cdf, score.atom, rng.next_f64());
-        first[first_covering_bin(v) - 1] += 1;
-        pit_histogram[histogram_bin(v)] += 1;
-        log_score += score.log_density;
+    // Scored a chunk at a time into a buffer on the stack (no allocation), then graded
+    // in order: the same PIT draws, counts and sum as one observation at a time.
+    const CHUNK: usize = 64;
+    let mut buffer = [BeamScore {
+        cdf: 0.0,
+        atom: 0.0,
+        log_density: 0.0,
+    }; CHUNK];
+    for chunk in eval.chunks(CHUNK) {
+        let scores = &mut buffer[..chunk.len()];
+        model.beam_scores(chunk, scores);
+        for score in scores.iter() {
+            let v = pit_from(score.cdf, score.atom, rng.next_f64());
+            let (b, k) = bins_of(v);
+            first[b - 1] += 1;
+            pit_histogram[k] += 1;
+            log_score += score.log_density;
+        }
     }
     let n = eval.len();
     let n_f = n as f64;
@@ -529,6 +545,40 @@ mod tests {
         // The default scan likelihood is the sum over beams.
         let s = g.scan_log_likelihood(&[4.0, 2.0], &[3.0, 3.0]);
         assert!((s + 2.0 * by_hand).abs() < 1e-13);
+    }
+
+    #[test]
+    fn one_step_bins_equal_the_definitions() {
+        // The definitions by search, against bins_of at every edge, a few ulps either side
+        // of it, and a fine grid in between.
+        let first_by_search = |v: f64| (1..=N_BINS).find(|&b| v <= edge(b)).unwrap();
+        let histogram_by_search = |v: f64| {
+            (0..N_BINS)
+                .rev()
+                .find(|&k| v >= edge(k))
+                .unwrap()
+                .min(N_BINS - 1)
+        };
+        let mut values: Vec<f64> = (0..=150_000).map(|i| i as f64 / 150_000.0).collect();
+        for b in 0..=N_BINS {
+            let e = edge(b);
+            let mut up = e;
+            let mut down = e;
+            for _ in 0..4 {
+                up = f64::from_bits(up.to_bits() + 1);
+                if down > 0.0 {
+                    down = f64::from_bits(down.to_bits() - 1);
+                }
+                values.extend([up, down, e, b as f64 / N_BINS as f64]);
+            }
+        }
+        for v in values.into_iter().filter(|v| (0.0..=1.0).contains(v)) {
+            assert_eq!(
+                bins_of(v),
+                (first_by_search(v), histogram_by_search(v)),
+                "v = {v}"
+            );
+        }
     }
 
     /// The diff_kf-style reference: normalize to [0.5, 1) after every product.
