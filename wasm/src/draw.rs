@@ -5,6 +5,8 @@
 //! `devicePixelRatio` and passes that ratio here as `dpr`, so strokes and text are
 //! scaled to stay crisp on HiDPI screens.
 
+use plotters::chart::MeshStyle;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
@@ -127,6 +129,110 @@ pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
+/// A 2-D cartesian chart on a canvas.
+type Chart<'a, X, Y> = ChartContext<'a, CanvasBackend, Cartesian2d<X, Y>>;
+
+/// A chart over the whole canvas in the shared style (8 px margin, 13 px caption);
+/// `label_areas` are the CSS sizes of the x and y label areas, sized per chart to its
+/// tick labels.
+fn chart_on<'a, X: AsRangedCoord, Y: AsRangedCoord>(
+    root: &'a DrawingArea<CanvasBackend, Shift>,
+    pal: &Palette,
+    dpr: f64,
+    caption: impl AsRef<str>,
+    label_areas: (f64, f64),
+    x: X,
+    y: Y,
+) -> WidgetResult<Chart<'a, X::CoordDescType, Y::CoordDescType>> {
+    ChartBuilder::on(root)
+        .margin(px(dpr, 8.0))
+        .x_label_area_size(px(dpr, label_areas.0))
+        .y_label_area_size(px(dpr, label_areas.1))
+        .caption(caption, font(dpr, 13.0).color(&pal.fg))
+        .build_cartesian_2d(x, y)
+        .map_err(plot_err)
+}
+
+/// The shared axis style: major grid only, axes and 11 px tick labels in the text
+/// colour. The caller adds descriptions, label counts and formatters, then draws.
+fn mesh<'a, 'b, X, Y>(
+    chart: &'b mut Chart<'a, X, Y>,
+    pal: &Palette,
+    dpr: f64,
+) -> MeshStyle<'a, 'b, X, Y, CanvasBackend>
+where
+    X: Ranged + ValueFormatter<X::ValueType>,
+    Y: Ranged + ValueFormatter<Y::ValueType>,
+{
+    let mut mesh = chart.configure_mesh();
+    mesh.light_line_style(TRANSPARENT)
+        .bold_line_style(pal.grid)
+        .axis_style(pal.fg)
+        .label_style(font(dpr, 11.0).color(&pal.fg));
+    mesh
+}
+
+/// The axes of the trainer's two plots against epochs (loss, and r and q): whole
+/// epochs along x, three decimals along y.
+fn epoch_axes<X, Y>(chart: &mut Chart<'_, X, Y>, pal: &Palette, dpr: f64) -> WidgetResult<()>
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    mesh(chart, pal, dpr)
+        .x_desc("epoch")
+        .x_labels(5)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.3}"))
+        .draw()
+        .map_err(plot_err)
+}
+
+/// The legend glyph of a line series: a short line of `color` at the legend stroke width.
+fn legend_line(color: RGBColor, dpr: f64) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    let (lw, _, ls) = legend_sizes(dpr);
+    move |(x, y)| PathElement::new(vec![(x, y), (x + lw, y)], color.stroke_width(ls))
+}
+
+/// A 2 px line of `color` through `points`, entered in the legend as `label` with a
+/// glyph of the same colour.
+fn labelled_line<X: Ranged, Y: Ranged>(
+    chart: &mut Chart<'_, X, Y>,
+    points: impl IntoIterator<Item = (X::ValueType, Y::ValueType)>,
+    color: RGBColor,
+    label: &str,
+    dpr: f64,
+) -> WidgetResult<()>
+where
+    X::ValueType: Clone + 'static,
+    Y::ValueType: Clone + 'static,
+{
+    chart
+        .draw_series(LineSeries::new(points, color.stroke_width(px(dpr, 2.0))))
+        .map_err(plot_err)?
+        .label(label)
+        .legend(legend_line(color, dpr));
+    Ok(())
+}
+
+/// Draws the chart's legend at `position` on a translucent background, so curves
+/// behind it stay visible.
+fn draw_legend<CT: CoordTranslate>(
+    chart: &mut ChartContext<'_, CanvasBackend, CT>,
+    position: SeriesLabelPosition,
+    pal: &Palette,
+    dpr: f64,
+) -> WidgetResult<()> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(pal.bg.mix(0.85))
+        .border_style(pal.grid)
+        .label_font(font(dpr, 11.0).color(&pal.fg))
+        .draw()
+        .map_err(plot_err)
+}
+
 /// How many of the log's first steps the series plot shows (the rest would be a smear).
 pub const TRAINER_VIEW_STEPS: usize = 240;
 
@@ -139,7 +245,7 @@ pub fn trainer_series(
 ) -> WidgetResult<()> {
     let pal = palette(dark);
     let root = area(canvas, &pal)?;
-    let (lw, lh, ls) = legend_sizes(dpr);
+    let (lw, lh, _) = legend_sizes(dpr);
     let log = vm.log();
     let steps = vm.filtered();
     let n = steps.len().min(TRAINER_VIEW_STEPS).min(log.x.len());
@@ -151,19 +257,16 @@ pub fn trainer_series(
         }
     }
     let (lo, hi) = padded(lo, hi);
-    let mut chart = ChartBuilder::on(&root)
-        .margin(px(dpr, 8.0))
-        .x_label_area_size(px(dpr, 28.0))
-        .y_label_area_size(px(dpr, 40.0))
-        .caption("state x_t over time", font(dpr, 13.0).color(&pal.fg))
-        .build_cartesian_2d(0f64..n.max(2) as f64, lo..hi)
-        .map_err(plot_err)?;
-    chart
-        .configure_mesh()
-        .light_line_style(TRANSPARENT)
-        .bold_line_style(pal.grid)
-        .axis_style(pal.fg)
-        .label_style(font(dpr, 11.0).color(&pal.fg))
+    let mut chart = chart_on(
+        &root,
+        &pal,
+        dpr,
+        "state x_t over time",
+        (28.0, 40.0),
+        0f64..n.max(2) as f64,
+        lo..hi,
+    )?;
+    mesh(&mut chart, &pal, dpr)
         .x_desc("time step t")
         .x_label_formatter(&|v| format!("{v:.0}"))
         .y_label_formatter(&|v| format!("{v:.1}"))
@@ -199,16 +302,13 @@ pub fn trainer_series(
         .legend(move |(x, y)| {
             Circle::new((x + lw / 2, y), lh.max(2) as u32 / 2 + 1, pal.meas.filled())
         });
-    chart
-        .draw_series(LineSeries::new(
-            (0..n).map(|t| (t as f64, steps[t].mean)),
-            pal.mean.stroke_width(px(dpr, 2.0)),
-        ))
-        .map_err(plot_err)?
-        .label("filter mean")
-        .legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + lw, y)], pal.mean.stroke_width(ls))
-        });
+    labelled_line(
+        &mut chart,
+        (0..n).map(|t| (t as f64, steps[t].mean)),
+        pal.mean,
+        "filter mean",
+        dpr,
+    )?;
     chart
         .draw_series(DashedLineSeries::new(
             (0..n).map(|t| (t as f64, log.x[t])),
@@ -218,17 +318,8 @@ pub fn trainer_series(
         ))
         .map_err(plot_err)?
         .label("truth x (never seen by the evidence)")
-        .legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + lw, y)], pal.truth.stroke_width(ls))
-        });
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(pal.bg.mix(0.85))
-        .border_style(pal.grid)
-        .label_font(font(dpr, 11.0).color(&pal.fg))
-        .draw()
-        .map_err(plot_err)?;
+        .legend(legend_line(pal.truth, dpr));
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, &pal, dpr)?;
     root.present().map_err(plot_err)
 }
 
@@ -254,25 +345,8 @@ pub fn trainer_loss(
     } else {
         "evidence loss per step (nats)"
     };
-    let mut chart = ChartBuilder::on(&root)
-        .margin(px(dpr, 8.0))
-        .x_label_area_size(px(dpr, 28.0))
-        .y_label_area_size(px(dpr, 48.0))
-        .caption(title, font(dpr, 13.0).color(&pal.fg))
-        .build_cartesian_2d(0f64..last, lo..hi)
-        .map_err(plot_err)?;
-    chart
-        .configure_mesh()
-        .light_line_style(TRANSPARENT)
-        .bold_line_style(pal.grid)
-        .axis_style(pal.fg)
-        .label_style(font(dpr, 11.0).color(&pal.fg))
-        .x_desc("epoch")
-        .x_labels(5)
-        .x_label_formatter(&|v| format!("{v:.0}"))
-        .y_label_formatter(&|v| format!("{v:.3}"))
-        .draw()
-        .map_err(plot_err)?;
+    let mut chart = chart_on(&root, &pal, dpr, title, (28.0, 48.0), 0f64..last, lo..hi)?;
+    epoch_axes(&mut chart, &pal, dpr)?;
     chart
         .draw_series(LineSeries::new(
             hist.iter().map(|p| (p.epoch, p.loss)),
@@ -291,7 +365,6 @@ pub fn trainer_params(
 ) -> WidgetResult<()> {
     let pal = palette(dark);
     let root = area(canvas, &pal)?;
-    let (lw, _, ls) = legend_sizes(dpr);
     let hist = vm.history();
     let cfg = vm.config();
     let last = hist.last().map_or(1.0, |p| p.epoch.max(1.0));
@@ -301,28 +374,16 @@ pub fn trainer_params(
         lo = lo.min(p.r).min(p.q);
         hi = hi.max(p.r).max(p.q);
     }
-    let mut chart = ChartBuilder::on(&root)
-        .margin(px(dpr, 8.0))
-        .x_label_area_size(px(dpr, 28.0))
-        .y_label_area_size(px(dpr, 48.0))
-        .caption(
-            "r and q against truth (log scale)",
-            font(dpr, 13.0).color(&pal.fg),
-        )
-        .build_cartesian_2d(0f64..last, (lo * 0.7..hi * 1.4).log_scale())
-        .map_err(plot_err)?;
-    chart
-        .configure_mesh()
-        .light_line_style(TRANSPARENT)
-        .bold_line_style(pal.grid)
-        .axis_style(pal.fg)
-        .label_style(font(dpr, 11.0).color(&pal.fg))
-        .x_desc("epoch")
-        .x_labels(5)
-        .x_label_formatter(&|v| format!("{v:.0}"))
-        .y_label_formatter(&|v| format!("{v:.3}"))
-        .draw()
-        .map_err(plot_err)?;
+    let mut chart = chart_on(
+        &root,
+        &pal,
+        dpr,
+        "r and q against truth (log scale)",
+        (28.0, 48.0),
+        0f64..last,
+        (lo * 0.7..hi * 1.4).log_scale(),
+    )?;
+    epoch_axes(&mut chart, &pal, dpr)?;
     for (truth, color) in [(cfg.r_true, pal.mean), (cfg.q_true, pal.band)] {
         chart
             .draw_series(DashedLineSeries::new(
@@ -335,34 +396,21 @@ pub fn trainer_params(
     }
     let start_r = std::iter::once((0.0, cfg.r0));
     let start_q = std::iter::once((0.0, cfg.q0));
-    chart
-        .draw_series(LineSeries::new(
-            start_r.chain(hist.iter().map(|p| (p.epoch, p.r))),
-            pal.mean.stroke_width(px(dpr, 2.0)),
-        ))
-        .map_err(plot_err)?
-        .label("r (process noise)")
-        .legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + lw, y)], pal.mean.stroke_width(ls))
-        });
-    chart
-        .draw_series(LineSeries::new(
-            start_q.chain(hist.iter().map(|p| (p.epoch, p.q))),
-            pal.band.stroke_width(px(dpr, 2.0)),
-        ))
-        .map_err(plot_err)?
-        .label("q (measurement noise)")
-        .legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + lw, y)], pal.band.stroke_width(ls))
-        });
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(pal.bg.mix(0.85))
-        .border_style(pal.grid)
-        .label_font(font(dpr, 11.0).color(&pal.fg))
-        .draw()
-        .map_err(plot_err)?;
+    labelled_line(
+        &mut chart,
+        start_r.chain(hist.iter().map(|p| (p.epoch, p.r))),
+        pal.mean,
+        "r (process noise)",
+        dpr,
+    )?;
+    labelled_line(
+        &mut chart,
+        start_q.chain(hist.iter().map(|p| (p.epoch, p.q))),
+        pal.band,
+        "q (measurement noise)",
+        dpr,
+    )?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight, &pal, dpr)?;
     root.present().map_err(plot_err)
 }
 
@@ -375,22 +423,16 @@ pub fn clinic_reliability(
 ) -> WidgetResult<()> {
     let pal = palette(dark);
     let root = area(canvas, &pal)?;
-    let mut chart = ChartBuilder::on(&root)
-        .margin(px(dpr, 8.0))
-        .x_label_area_size(px(dpr, 30.0))
-        .y_label_area_size(px(dpr, 40.0))
-        .caption(
-            format!("reliability (ECE {:.4})", snap.ece),
-            font(dpr, 13.0).color(&pal.fg),
-        )
-        .build_cartesian_2d(0f64..1f64, 0f64..1f64)
-        .map_err(plot_err)?;
-    chart
-        .configure_mesh()
-        .light_line_style(TRANSPARENT)
-        .bold_line_style(pal.grid)
-        .axis_style(pal.fg)
-        .label_style(font(dpr, 11.0).color(&pal.fg))
+    let mut chart = chart_on(
+        &root,
+        &pal,
+        dpr,
+        format!("reliability (ECE {:.4})", snap.ece),
+        (30.0, 40.0),
+        0f64..1f64,
+        0f64..1f64,
+    )?;
+    mesh(&mut chart, &pal, dpr)
         .x_desc("claimed coverage b/B")
         .y_desc("observed")
         .x_labels(6)
@@ -449,22 +491,16 @@ pub fn clinic_pit(
         .map(|&c| c as f64)
         .fold(expected, f64::max)
         * 1.12;
-    let mut chart = ChartBuilder::on(&root)
-        .margin(px(dpr, 8.0))
-        .x_label_area_size(px(dpr, 30.0))
-        .y_label_area_size(px(dpr, 44.0))
-        .caption(
-            format!("PIT histogram (chi2 {:.1}, 14 d.o.f.)", snap.pit_chi2),
-            font(dpr, 13.0).color(&pal.fg),
-        )
-        .build_cartesian_2d(0f64..1f64, 0f64..top.max(1.0))
-        .map_err(plot_err)?;
-    chart
-        .configure_mesh()
-        .light_line_style(TRANSPARENT)
-        .bold_line_style(pal.grid)
-        .axis_style(pal.fg)
-        .label_style(font(dpr, 11.0).color(&pal.fg))
+    let mut chart = chart_on(
+        &root,
+        &pal,
+        dpr,
+        format!("PIT histogram (chi2 {:.1}, 14 d.o.f.)", snap.pit_chi2),
+        (30.0, 44.0),
+        0f64..1f64,
+        0f64..top.max(1.0),
+    )?;
+    mesh(&mut chart, &pal, dpr)
         .x_desc("PIT value v")
         .y_desc("readings")
         .x_labels(6)
@@ -638,27 +674,20 @@ pub fn tempering_ess(
 ) -> WidgetResult<()> {
     let pal = palette(dark);
     let root = area(canvas, &pal)?;
-    let (lw, _, ls) = legend_sizes(dpr);
     let hist = vm.history();
     const FLOOR: f64 = 1e-4;
     let first = hist.front().map_or(0.0, |p| p.step);
     let last = hist.back().map_or(1.0, |p| p.step).max(first + 1.0);
-    let mut chart = ChartBuilder::on(&root)
-        .margin(px(dpr, 8.0))
-        .x_label_area_size(px(dpr, 28.0))
-        .y_label_area_size(px(dpr, 48.0))
-        .caption(
-            "ESS / M: observed vs exp(-k^2 s^2)",
-            font(dpr, 13.0).color(&pal.fg),
-        )
-        .build_cartesian_2d(first..last, (FLOOR..1.5).log_scale())
-        .map_err(plot_err)?;
-    chart
-        .configure_mesh()
-        .light_line_style(TRANSPARENT)
-        .bold_line_style(pal.grid)
-        .axis_style(pal.fg)
-        .label_style(font(dpr, 11.0).color(&pal.fg))
+    let mut chart = chart_on(
+        &root,
+        &pal,
+        dpr,
+        "ESS / M: observed vs exp(-k^2 s^2)",
+        (28.0, 48.0),
+        first..last,
+        (FLOOR..1.5).log_scale(),
+    )?;
+    mesh(&mut chart, &pal, dpr)
         .x_desc("step")
         .x_labels(5)
         .x_label_formatter(&|v| format!("{v:.0}"))
@@ -673,33 +702,20 @@ pub fn tempering_ess(
             )
         }))
         .map_err(plot_err)?;
-    chart
-        .draw_series(LineSeries::new(
-            hist.iter().map(|p| (p.step, p.predicted.max(FLOOR))),
-            pal.band.stroke_width(px(dpr, 2.0)),
-        ))
-        .map_err(plot_err)?
-        .label("predicted exp(-k^2 s^2)")
-        .legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + lw, y)], pal.band.stroke_width(ls))
-        });
-    chart
-        .draw_series(LineSeries::new(
-            hist.iter().map(|p| (p.step, p.observed.max(FLOOR))),
-            pal.mean.stroke_width(px(dpr, 2.0)),
-        ))
-        .map_err(plot_err)?
-        .label("observed ESS / M")
-        .legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + lw, y)], pal.mean.stroke_width(ls))
-        });
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
-        .background_style(pal.bg.mix(0.85))
-        .border_style(pal.grid)
-        .label_font(font(dpr, 11.0).color(&pal.fg))
-        .draw()
-        .map_err(plot_err)?;
+    labelled_line(
+        &mut chart,
+        hist.iter().map(|p| (p.step, p.predicted.max(FLOOR))),
+        pal.band,
+        "predicted exp(-k^2 s^2)",
+        dpr,
+    )?;
+    labelled_line(
+        &mut chart,
+        hist.iter().map(|p| (p.step, p.observed.max(FLOOR))),
+        pal.mean,
+        "observed ESS / M",
+        dpr,
+    )?;
+    draw_legend(&mut chart, SeriesLabelPosition::LowerLeft, &pal, dpr)?;
     root.present().map_err(plot_err)
 }
