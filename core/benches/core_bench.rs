@@ -4,7 +4,8 @@
 //! many calls; each batch gives a per-call time and the table reports the median
 //! batch, which is robust to the odd scheduler hiccup on a shared machine. Targets are
 //! the engine's budgets (the chapter's comparisons: statsmodels' gradient ~2.0 ms, the
-//! `particles` library ~2.2 ms, numpy/scipy calibration ~350 us).
+//! `particles` library ~2.2 ms, numpy/scipy calibration ~350 us; a slider move of the
+//! Calibration Clinic within a millisecond, the whole clinic within a second).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -12,7 +13,7 @@ use std::time::{Duration, Instant};
 use inloop_core::{
     calibrate, ess_from_log_weights, ess_from_weights, normalized_weights_from_log, run_clinic,
     simulate_traj_1d, soft_resample, BeamModel, ClinicConfig, ClinicScene, DiffKf1d, DkfLoss,
-    Particle, Rng,
+    Particle, Rng, RowModel,
 };
 
 /// One benchmark's result.
@@ -182,6 +183,23 @@ fn main() {
             black_box(
                 black_box(&scene)
                     .evaluate(black_box(&slider), slider.sigma_hit)
+                    .expect("valid"),
+            );
+        },
+    ));
+
+    // The widget's path: the same slider model wrapped in the clinic's RowModel, which
+    // reaches the beam model's many-beam methods only if it forwards them.
+    let wrapped = RowModel::Beam(slider);
+    timings.push(measure(
+        "  evaluate, RowModel::Beam(hand-tuned)",
+        None,
+        31,
+        20,
+        || {
+            black_box(
+                black_box(&scene)
+                    .evaluate(black_box(&wrapped), slider.sigma_hit)
                     .expect("valid"),
             );
         },
