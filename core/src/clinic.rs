@@ -93,32 +93,46 @@ impl ClinicSensor {
     }
 }
 
-impl ObservationModel for ClinicSensor {
-    fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
-        match self {
-            ClinicSensor::Beam(m) => m.beam_log_density(z, z_star),
-            ClinicSensor::RangeDependent(m) => m.beam_log_density(z, z_star),
+/// Implements `ObservationModel` for an enum of models by forwarding every method,
+/// the fast scan and batch paths included, to the model inside the variant.
+macro_rules! forward_observation_model {
+    ($ty:ty { $($variant:path),+ $(,)? }) => {
+        impl ObservationModel for $ty {
+            fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
+                match self { $($variant(m) => m.beam_log_density(z, z_star)),+ }
+            }
+            fn beam_cdf(&self, z: f64, z_star: f64) -> f64 {
+                match self { $($variant(m) => m.beam_cdf(z, z_star)),+ }
+            }
+            fn beam_atom(&self, z: f64, z_star: f64) -> f64 {
+                match self { $($variant(m) => m.beam_atom(z, z_star)),+ }
+            }
+            fn scan_log_likelihood(&self, z: &[f64], z_star: &[f64]) -> f64 {
+                match self { $($variant(m) => m.scan_log_likelihood(z, z_star)),+ }
+            }
+            fn scan_log_likelihoods(&self, scan: &[f64], z_star: &[f64], n_beams: usize) -> Vec<f64> {
+                match self { $($variant(m) => m.scan_log_likelihoods(scan, z_star, n_beams)),+ }
+            }
+            fn beam_score(&self, z: f64, z_star: f64) -> crate::calib::BeamScore {
+                match self { $($variant(m) => m.beam_score(z, z_star)),+ }
+            }
+            fn beam_scores(&self, eval: &[(f64, f64)], out: &mut [crate::calib::BeamScore]) {
+                match self { $($variant(m) => m.beam_scores(eval, out)),+ }
+            }
         }
-    }
-    fn beam_cdf(&self, z: f64, z_star: f64) -> f64 {
-        match self {
-            ClinicSensor::Beam(m) => m.beam_cdf(z, z_star),
-            ClinicSensor::RangeDependent(m) => m.beam_cdf(z, z_star),
-        }
-    }
-    fn beam_atom(&self, z: f64, z_star: f64) -> f64 {
-        match self {
-            ClinicSensor::Beam(m) => m.beam_atom(z, z_star),
-            ClinicSensor::RangeDependent(m) => m.beam_atom(z, z_star),
-        }
-    }
-    fn beam_score(&self, z: f64, z_star: f64) -> crate::calib::BeamScore {
-        match self {
-            ClinicSensor::Beam(m) => m.beam_score(z, z_star),
-            ClinicSensor::RangeDependent(m) => m.beam_score(z, z_star),
-        }
-    }
+    };
 }
+
+forward_observation_model!(ClinicSensor {
+    ClinicSensor::Beam,
+    ClinicSensor::RangeDependent,
+});
+
+forward_observation_model!(RowModel {
+    RowModel::Beam,
+    RowModel::Learned,
+    RowModel::Sensor,
+});
 
 impl RangeSensor for ClinicSensor {
     fn sample(&self, z_star: f64, rng: &mut Rng) -> f64 {
@@ -438,37 +452,6 @@ impl RowModel {
         match self {
             RowModel::Beam(m) | RowModel::Sensor(ClinicSensor::Beam(m)) => Some(m),
             _ => None,
-        }
-    }
-}
-
-impl ObservationModel for RowModel {
-    fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
-        match self {
-            RowModel::Beam(m) => m.beam_log_density(z, z_star),
-            RowModel::Learned(m) => m.beam_log_density(z, z_star),
-            RowModel::Sensor(m) => m.beam_log_density(z, z_star),
-        }
-    }
-    fn beam_cdf(&self, z: f64, z_star: f64) -> f64 {
-        match self {
-            RowModel::Beam(m) => m.beam_cdf(z, z_star),
-            RowModel::Learned(m) => m.beam_cdf(z, z_star),
-            RowModel::Sensor(m) => m.beam_cdf(z, z_star),
-        }
-    }
-    fn beam_atom(&self, z: f64, z_star: f64) -> f64 {
-        match self {
-            RowModel::Beam(m) => m.beam_atom(z, z_star),
-            RowModel::Learned(m) => m.beam_atom(z, z_star),
-            RowModel::Sensor(m) => m.beam_atom(z, z_star),
-        }
-    }
-    fn beam_score(&self, z: f64, z_star: f64) -> crate::calib::BeamScore {
-        match self {
-            RowModel::Beam(m) => m.beam_score(z, z_star),
-            RowModel::Learned(m) => m.beam_score(z, z_star),
-            RowModel::Sensor(m) => m.beam_score(z, z_star),
         }
     }
 }
