@@ -117,7 +117,7 @@ build_web() {
 
 build_node_pkg() {
   ensure_rust_tools
-  wasm_pack_release --target nodejs --out-dir "$WORK/pkg-node"
+  wasm_pack_release --target nodejs --out-dir "$WORK/pkg-node" -- --features report-json
 }
 
 # ---------------------------------------------------------------- commands
@@ -162,7 +162,7 @@ STAGES=()
 RESULTS=()
 
 stage_fmt() { cargo fmt --all --check; }
-stage_clippy() { cargo clippy --workspace --all-targets -- -D warnings; }
+stage_clippy() { cargo clippy --workspace --all-targets --all-features -- -D warnings; }
 stage_cargo_test() { cargo test --workspace --release; }
 
 # wasm-pack test, then insist that at least one test actually ran on wasm32.

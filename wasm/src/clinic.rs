@@ -8,8 +8,7 @@
 use inloop_core::weights::{load_weights, WeightsFile};
 use inloop_core::world::Se2;
 use inloop_core::{
-    clinic_report_json, run_clinic_on, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, RowEval,
-    RowModel,
+    run_clinic_on, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, RowEval, RowModel,
 };
 use serde::Serialize;
 
@@ -270,8 +269,11 @@ impl ClinicVm {
 }
 
 /// The clinic example's `--json` report for `seed`, computed here (for the
-/// native-versus-wasm32 determinism check): the same call, so the same bytes.
+/// native-versus-wasm32 determinism check): the same call, so the same bytes. Only the
+/// Node build for that check has it (feature `report-json`): the page does not need it.
+#[cfg(feature = "report-json")]
 pub fn report_json(seed: f64, extra_seeds: f64) -> WidgetResult<String> {
+    use inloop_core::clinic_report_json;
     let seed = check_seed(seed)?;
     let extra = crate::error::check_count("extra seeds", extra_seeds, 0, 1000)?;
     Ok(clinic_report_json(

@@ -6,7 +6,9 @@
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-use crate::clinic::{report_json, ClinicVm};
+#[cfg(feature = "report-json")]
+use crate::clinic::report_json;
+use crate::clinic::ClinicVm;
 use crate::draw;
 use crate::error::{WidgetError, WidgetResult};
 use crate::tempering::{TemperingConfig, TemperingVm};
@@ -204,12 +206,14 @@ pub fn book_seed() -> f64 {
 
 /// The clinic example's `--json` report for `seed`, with the example's default
 /// 20 robustness seeds: byte-identical to the native run (the determinism check).
+#[cfg(feature = "report-json")]
 #[wasm_bindgen]
 pub fn clinic_json(seed: f64) -> Result<String, JsError> {
     report_json(seed, 20.0).map_err(js)
 }
 
 /// [`clinic_json`] with a chosen number of robustness seeds.
+#[cfg(feature = "report-json")]
 #[wasm_bindgen(js_name = clinicJsonSeeds)]
 pub fn clinic_json_seeds(seed: f64, extra_seeds: f64) -> Result<String, JsError> {
     report_json(seed, extra_seeds).map_err(js)
