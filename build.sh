@@ -97,14 +97,21 @@ wasm_size() {
 }
 
 # Release settings for the wasm builds only (the native release profile is untouched):
-# fat LTO, one codegen unit and stripped symbols (the name section alone is ~65 KB).
-# wasm-opt stays off (see wasm/Cargo.toml), so this is where the size comes from.
+# fat LTO, one codegen unit, stripped symbols (the name section alone is ~65 KB), and
+# opt-level "z" for the glue, plotters and serde with "s" for inloop-core, the numbers'
+# hot loops: the page fits its 150 KB gzip budget and keeps its speed (README, "Speed and
+# size"). INLOOP_WASM_OPT_LEVEL / INLOOP_WASM_CORE_OPT_LEVEL override them for experiments.
+# wasm-opt stays off (see wasm/Cargo.toml). Cargo features go in $WASM_FEATURES.
 wasm_pack_release() {
-  CARGO_PROFILE_RELEASE_OPT_LEVEL=3 \
+  local core_opt="${INLOOP_WASM_CORE_OPT_LEVEL:-s}"
+  [[ "$core_opt" =~ ^[0-3]$ ]] || core_opt="\"$core_opt\""
+  CARGO_PROFILE_RELEASE_OPT_LEVEL="${INLOOP_WASM_OPT_LEVEL:-z}" \
     CARGO_PROFILE_RELEASE_LTO=true \
     CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 \
     CARGO_PROFILE_RELEASE_STRIP=symbols \
-    wasm-pack build wasm --release --no-typescript "$@" </dev/null
+    wasm-pack build wasm --release --no-typescript "$@" -- \
+    --config "profile.release.package.inloop-core.opt-level=$core_opt" \
+    ${WASM_FEATURES:+--features "$WASM_FEATURES"} </dev/null
 }
 
 build_web() {
@@ -117,7 +124,7 @@ build_web() {
 
 build_node_pkg() {
   ensure_rust_tools
-  wasm_pack_release --target nodejs --out-dir "$WORK/pkg-node" -- --features report-json
+  WASM_FEATURES=report-json wasm_pack_release --target nodejs --out-dir "$WORK/pkg-node"
 }
 
 # ---------------------------------------------------------------- commands
