@@ -511,24 +511,33 @@ async function isolationTest(page, base) {
   });
 }
 
+/**
+ * A page in a fresh context whose console errors and off-origin requests are recorded:
+ * any request not to 127.0.0.1 (or a data: URL) is aborted and listed in `offOrigin`.
+ */
+async function watchedPage(browser, options, consoleErrors, offOrigin) {
+  const context = await browser.newContext(options);
+  await context.route("**/*", (route) => {
+    const url = new URL(route.request().url());
+    if (url.protocol === "data:" || url.hostname === "127.0.0.1") return route.continue();
+    offOrigin.push(url.href);
+    return route.abort();
+  });
+  const page = await context.newPage();
+  page.on("console", (msg) => {
+    if (msg.type() === "error") consoleErrors.push(msg.text());
+  });
+  page.on("pageerror", (err) => consoleErrors.push(String(err)));
+  return { context, page };
+}
+
 async function hidpiAutoplayTest(browser, base, consoleErrors, offOrigin) {
   await runTest("HiDPI backing stores and autoplay without reduced motion", async () => {
-    const context = await browser.newContext({
+    const { context, page } = await watchedPage(browser, {
       viewport: { width: 900, height: 800 },
       deviceScaleFactor: 2,
       reducedMotion: "no-preference",
-    });
-    await context.route("**/*", (route) => {
-      const url = new URL(route.request().url());
-      if (url.protocol === "data:" || url.hostname === "127.0.0.1") return route.continue();
-      offOrigin.push(url.href);
-      return route.abort();
-    });
-    const page = await context.newPage();
-    page.on("console", (msg) => {
-      if (msg.type() === "error") consoleErrors.push(msg.text());
-    });
-    page.on("pageerror", (err) => consoleErrors.push(String(err)));
+    }, consoleErrors, offOrigin);
     try {
       await page.goto(base + "index.html");
       const w = await openWidget(page, "inloop-trainer");
@@ -596,22 +605,11 @@ async function main() {
   });
   const consoleErrors = [];
   const offOrigin = [];
-  const context = await browser.newContext({
+  const { context, page } = await watchedPage(browser, {
     viewport: { width: 1100, height: 900 },
     reducedMotion: "reduce",
     colorScheme: "light",
-  });
-  await context.route("**/*", (route) => {
-    const url = new URL(route.request().url());
-    if (url.protocol === "data:" || url.hostname === "127.0.0.1") return route.continue();
-    offOrigin.push(url.href);
-    return route.abort();
-  });
-  const page = await context.newPage();
-  page.on("console", (msg) => {
-    if (msg.type() === "error") consoleErrors.push(msg.text());
-  });
-  page.on("pageerror", (err) => consoleErrors.push(String(err)));
+  }, consoleErrors, offOrigin);
 
   const clinicJson = process.env.CLINIC_JSON ? JSON.parse(await readFile(process.env.CLINIC_JSON, "utf8")) : null;
   try {
