@@ -30,9 +30,7 @@ use crate::beam::BeamModel;
 use crate::error::{check_range, Error, Result};
 use crate::particles::{low_variance_resample, Particle};
 use crate::rng::Rng;
-use crate::tempering::{
-    ess_fraction_from_log_weights, log_likelihood_spread, predicted_ess_fraction,
-};
+use crate::tempering::{ess_from_weights, log_likelihood_spread, predicted_ess_fraction};
 use crate::world::{
     apartment, beam_angles, beam_directions, expected_ranges, wrap_angle, FreeSpace,
     LikelihoodField, LikelihoodFieldTable, OccGrid, Se2, MAX_RANGE, PATROL_LOOP,
@@ -810,15 +808,16 @@ impl TemperingLab {
             beams_used = used;
         }
         let kappa = self.config.kappa;
-        let log_w: Vec<f64> = self.log_lik.iter().map(|&l| kappa * l).collect();
         // Log-likelihoods are floored sums of finite terms, so these cannot fail; fall
         // back to neutral values rather than panic.
-        let ess_fraction = ess_fraction_from_log_weights(&log_w).unwrap_or(1.0);
         let spread = log_likelihood_spread(&self.log_lik).unwrap_or(0.0);
         let predicted = predicted_ess_fraction(kappa, spread);
         let m = self.particles.len();
         let weights = tempered_weights(&self.log_lik, kappa)
             .unwrap_or_else(|_| alloc::vec![1.0 / m as f64; m]);
+        // F3's ESS of the tempered cloud, from the weights just computed (no second pass
+        // of exponentials over the log-weights).
+        let ess_fraction = ess_from_weights(&weights).map_or(1.0, |ess| ess / m as f64);
         let estimate = weighted_mean_pose(&self.particles, &weights);
         let error = estimate.distance(&self.truth);
 
