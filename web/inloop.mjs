@@ -388,7 +388,7 @@ class InloopTrainer extends InloopWidget {
       seed,
       steps,
       lr: this.lr(),
-      cheat: this.cheatBox.checked,
+      loss: this.cheatBox.checked ? "state_nll" : "evidence",
     };
   }
 
@@ -410,14 +410,14 @@ class InloopTrainer extends InloopWidget {
   applyCheat() {
     if (!this.handle) return;
     this.clearError();
-    this.handle.setCheat(this.cheatBox.checked);
+    this.handle.setLoss(this.cheatBox.checked ? "state_nll" : "evidence");
     this.persist();
     this.refresh();
   }
 
   persist() {
     const c = this.config();
-    this.saveState({ lr: c.lr.toPrecision(3), cheat: c.cheat, seed: c.seed });
+    this.saveState({ lr: c.lr.toPrecision(3), cheat: c.loss === "state_nll", seed: c.seed });
   }
 
   tick(n) {
@@ -608,16 +608,6 @@ customElements.define("inloop-tempering", InloopTempering);
 
 // ------------------------------------------------------------------ clinic
 
-const CLINIC_ROWS = [
-  ["hand_tuned", "hand-tuned"],
-  ["em", "EM"],
-  ["best_nll_width", "best NLL width"],
-  ["temperature_nll", "temperature (NLL)"],
-  ["temperature_ece", "temperature (calibration)"],
-  ["learned", "learned MLP"],
-  ["learned_temperature", "learned MLP + temperature"],
-  ["true_sensor", "true sensor"],
-];
 
 /** The Calibration Clinic: the opening slider, the PIT instrument and the table. */
 class InloopClinic extends InloopWidget {
@@ -639,9 +629,11 @@ class InloopClinic extends InloopWidget {
       this.sigmaExact = null;
       this.guard(() => this.applySigma());
     });
-    this.rowButtons = CLINIC_ROWS.map(([id, label]) =>
-      this.button(label, () => this.loadRow(id), { "data-row": id, "aria-pressed": "false" }),
-    );
+    // The row buttons are filled in from the wasm module's row list once it has loaded.
+    this.rowButtons = [];
+    this.rowGroup = el("div", { class: "controls", role: "group", "aria-label": "load a row of the clinic table" }, [
+      el("span", { class: "caption", text: "rows:" }),
+    ]);
     // Other weights: any file `inloop-train export` writes (or the baked one, edited).
     this.weightsInput = el("input", { type: "file", accept: ".json,application/json", "data-weights": "file" });
     this.weightsInput.addEventListener("change", () => this.guard(() => this.loadWeightsFile()));
@@ -672,10 +664,7 @@ class InloopClinic extends InloopWidget {
     ]);
     this.append(
       el("div", { class: "controls" }, [this.sigmaSlider.wrap, ...this.linkButtons()]),
-      el("div", { class: "controls", role: "group", "aria-label": "load a row of the clinic table" }, [
-        el("span", { class: "caption", text: "rows:" }),
-        ...this.rowButtons,
-      ]),
+      this.rowGroup,
       this.weightsControls,
       el("div", { class: "tiles" }, Object.values(this.tiles).map((t) => t.node)),
       el("div", { class: "pair" }, [this.relCanvas, this.pitCanvas]),
@@ -698,6 +687,12 @@ class InloopClinic extends InloopWidget {
   }
 
   setup() {
+    if (!this.rowButtons.length) {
+      this.rowButtons = this.wasm.Clinic.rows().map(({ id, short_label }) =>
+        this.button(short_label, () => this.loadRow(id), { "data-row": id, "aria-pressed": "false" }),
+      );
+      this.rowGroup.append(...this.rowButtons);
+    }
     this.say("Building the clinic scene (readings and ray casts)…");
     this.handle = new this.wasm.Clinic(this.seed(), this.sigma());
     const row = this.preset("row", null);
@@ -818,7 +813,7 @@ class InloopClinic extends InloopWidget {
     t.error.value.textContent = `${fmt(s.posterior_error, 3)} m`;
     for (const b of this.rowButtons) b.setAttribute("aria-pressed", String(b.dataset.row === s.shown));
     for (const tr of this.tableBody.querySelectorAll("tr")) tr.classList.toggle("active", tr.dataset.row === s.shown);
-    const shape = s.pit_chi2 < 23.7 ? "close to flat" : "far from flat";
+    const shape = s.pit_flat ? "close to flat" : "far from flat";
     this.relCanvas.setAttribute(
       "aria-label",
       `Reliability curve for ${s.label}: expected calibration error ${fmt(s.ece, 4)}; the diagonal is perfect calibration.`,

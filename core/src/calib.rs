@@ -346,6 +346,40 @@ pub fn calibrate<M: ObservationModel + ?Sized>(
     })
 }
 
+/// Upper tail `P(X >= x)` of a chi-square variable with an even number `dof` of degrees of
+/// freedom, in closed form: `e^{-x/2} sum_{k < dof/2} (x/2)^k / k!` (the Poisson
+/// identity). The PIT histogram's statistic has `N_BINS - 1 = 14`. NaN for an odd or zero
+/// `dof` or a NaN `x`; 1 for `x <= 0`.
+pub fn chi2_survival_even(x: f64, dof: usize) -> f64 {
+    if dof == 0 || dof % 2 == 1 || x.is_nan() {
+        return f64::NAN;
+    }
+    if x <= 0.0 {
+        return 1.0;
+    }
+    let half = 0.5 * x;
+    let (mut term, mut sum) = (1.0, 1.0);
+    for k in 1..dof / 2 {
+        term *= half / k as f64;
+        sum += term;
+    }
+    (libm::exp(-half) * sum).min(1.0)
+}
+
+impl CalibrationReport {
+    /// p-value of the PIT histogram's chi-square against a flat histogram, on `N_BINS - 1`
+    /// degrees of freedom: how surprising this histogram would be from a calibrated model.
+    pub fn pit_p_value(&self) -> f64 {
+        chi2_survival_even(self.pit_chi2, N_BINS - 1)
+    }
+
+    /// Whether a flat PIT histogram survives a chi-square test at level `alpha`
+    /// (`pit_p_value() >= alpha`): the widget's "close to flat" against "far from flat".
+    pub fn pit_looks_flat(&self, alpha: f64) -> bool {
+        self.pit_p_value() >= alpha
+    }
+}
+
 /// A Gaussian forecast N(z; z_star, sigma^2): grades a Kalman filter's innovations and is the
 /// test bed for fit_temperature (F3; F4 Step 3).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -545,6 +579,34 @@ mod tests {
         // The default scan likelihood is the sum over beams.
         let s = g.scan_log_likelihood(&[4.0, 2.0], &[3.0, 3.0]);
         assert!((s + 2.0 * by_hand).abs() < 1e-13);
+    }
+
+    #[test]
+    fn chi2_tail_matches_the_integrated_density_and_the_table() {
+        // The chi-square(14) density x^6 e^{-x/2} / (2^7 6!) integrated by Simpson's rule
+        // from x to 400 (far past any mass), against the closed form.
+        let density = |x: f64| libm::pow(x, 6.0) * libm::exp(-x / 2.0) / (128.0 * 720.0);
+        for &x in &[0.5, 5.0, 13.3, 23.684_791, 36.12, 60.0, 150.0] {
+            let (n, hi) = (200_000, 400.0);
+            let h = (hi - x) / n as f64;
+            let mut s = density(x) + density(hi);
+            for i in 1..n {
+                s += density(x + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+            }
+            let integral = s * h / 3.0;
+            let closed = chi2_survival_even(x, 14);
+            assert!(
+                (closed - integral).abs() < 1e-12 + 1e-9 * integral,
+                "{x}: {closed} vs {integral}"
+            );
+        }
+        // Printed tables: the 95% and 99.9% points of chi-square(14) are 23.685 and 36.123.
+        assert!((chi2_survival_even(23.684_791, 14) - 0.05).abs() < 1e-6);
+        assert!((chi2_survival_even(36.123_3, 14) - 0.001).abs() < 1e-6);
+        // dof = 2 is the exponential: P(X >= x) = e^{-x/2}.
+        assert_eq!(chi2_survival_even(3.0, 2), libm::exp(-1.5));
+        assert_eq!(chi2_survival_even(-1.0, 14), 1.0);
+        assert!(chi2_survival_even(1.0, 3).is_nan() && chi2_survival_even(f64::NAN, 4).is_nan());
     }
 
     #[test]

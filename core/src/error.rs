@@ -81,6 +81,18 @@ impl fmt::Display for Error {
 /// Result with the crate's [`Error`].
 pub type Result<T> = core::result::Result<T, Error>;
 
+/// Longest piece of a user's text quoted back in a message.
+pub const QUOTE_MAX_CHARS: usize = 64;
+
+/// `text` as a message may quote it: at most [`QUOTE_MAX_CHARS`] characters, then an
+/// ellipsis and the full length, so a huge input is never echoed whole.
+pub fn clip(text: &str) -> String {
+    match text.char_indices().nth(QUOTE_MAX_CHARS) {
+        None => String::from(text),
+        Some((end, _)) => alloc::format!("{}… ({} characters)", &text[..end], text.chars().count()),
+    }
+}
+
 /// Rejects NaN and infinities.
 pub fn check_finite(what: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() {
@@ -138,5 +150,16 @@ mod tests {
             check_all_finite("ranges", &[]),
             Err(Error::Empty { what: "ranges" })
         );
+    }
+
+    #[test]
+    fn long_text_is_clipped_in_messages() {
+        assert_eq!(clip("em"), "em");
+        let c = clip(&"x".repeat(10_000));
+        assert!(c.starts_with(&"x".repeat(QUOTE_MAX_CHARS)), "{c}");
+        assert!(c.ends_with("… (10000 characters)"), "{c}");
+        // Multi-byte characters are cut on a character boundary.
+        let c = clip(&"é".repeat(100));
+        assert_eq!(c.chars().filter(|&ch| ch == 'é').count(), QUOTE_MAX_CHARS);
     }
 }

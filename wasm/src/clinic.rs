@@ -29,6 +29,32 @@ pub fn check_sigma_hit(sigma_hit: f64) -> WidgetResult<f64> {
     Ok(sigma_hit)
 }
 
+/// Level of the chi2 test behind the PIT histogram's "close to flat" / "far from flat".
+pub const PIT_FLAT_LEVEL: f64 = 0.05;
+
+/// One row of the clinic table as the widget's buttons name it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowName {
+    /// Stable id (`hand_tuned`, `em`, ...).
+    pub id: &'static str,
+    /// The table's label.
+    pub label: &'static str,
+    /// The button's shorter label.
+    pub short_label: &'static str,
+}
+
+/// Every row of the table, in its order, with its names.
+pub fn row_names() -> Vec<RowName> {
+    ClinicRow::ALL
+        .iter()
+        .map(|&row| RowName {
+            id: row.id(),
+            label: row.label(),
+            short_label: row.short_label(),
+        })
+        .collect()
+}
+
 /// What is on show: the hand-tuned family at a slider width, or one table row.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Shown {
@@ -55,6 +81,10 @@ pub struct ClinicSnapshot {
     pub ece: f64,
     /// Pearson chi2 of the PIT histogram (14 d.o.f.).
     pub pit_chi2: f64,
+    /// Its p-value against a flat histogram.
+    pub pit_p_value: f64,
+    /// Whether a flat histogram survives the chi2 test at [`PIT_FLAT_LEVEL`].
+    pub pit_flat: bool,
     /// ESS after one update, % of particles (mean over clouds).
     pub ess_percent: f64,
     /// ESS after one update, in particles.
@@ -239,6 +269,8 @@ impl ClinicVm {
             nll: report.mean_nll,
             ece: report.ece,
             pit_chi2: report.pit_chi2,
+            pit_p_value: report.pit_p_value(),
+            pit_flat: report.pit_looks_flat(PIT_FLAT_LEVEL),
             ess_percent: self.eval.ess_percent,
             ess_particles: self.eval.ess_particles,
             posterior_error: self.eval.posterior_error,

@@ -340,7 +340,7 @@ pub fn trainer_loss(
             (lo.min(p.loss), hi.max(p.loss))
         });
     let (lo, hi) = padded(lo, hi);
-    let title = if vm.config().cheat {
+    let title = if vm.config().loss == crate::trainer::LossKind::StateNll {
         "state NLL per step (cheat: uses the truth)"
     } else {
         "evidence loss per step (nats)"

@@ -33,6 +33,8 @@ impl From<inloop_core::Error> for WidgetError {
 /// Result of the widget layer.
 pub type WidgetResult<T> = Result<T, WidgetError>;
 
+pub use inloop_core::error::clip;
+
 /// Accepts a seed given as a JavaScript number: a whole number in [0, 2^53].
 pub fn check_seed(seed: f64) -> WidgetResult<u64> {
     const MAX_SAFE: f64 = 9_007_199_254_740_992.0;

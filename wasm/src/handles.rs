@@ -12,7 +12,7 @@ use crate::clinic::ClinicVm;
 use crate::draw;
 use crate::error::{WidgetError, WidgetResult};
 use crate::tempering::{TemperingConfig, TemperingVm};
-use crate::trainer::{TrainerConfig, TrainerVm};
+use crate::trainer::{LossKind, TrainerConfig, TrainerVm};
 use crate::weights::JsonWeights;
 
 fn js(e: WidgetError) -> JsError {
@@ -31,6 +31,17 @@ fn from_js<T: serde::de::DeserializeOwned + Default>(value: JsValue) -> WidgetRe
     }
     serde_wasm_bindgen::from_value(value)
         .map_err(|e| WidgetError::new(format!("invalid configuration: {e}")))
+}
+
+/// A string argument from JavaScript, refused with a message if it is anything else (a
+/// number or an object where a string belongs never reaches the glue's string copy).
+fn string_arg(what: &str, value: &JsValue) -> WidgetResult<String> {
+    value.as_string().ok_or_else(|| {
+        WidgetError::new(format!(
+            "{what} must be a string (got {})",
+            value.js_typeof().as_string().unwrap_or_default()
+        ))
+    })
 }
 
 fn check_dpr(dpr: f64) -> WidgetResult<f64> {
@@ -58,7 +69,7 @@ pub struct FilterTrainer {
 
 #[wasm_bindgen]
 impl FilterTrainer {
-    /// A trainer from a preset object (`{seed, steps, lr, cheat, ...}`; every
+    /// A trainer from a preset object (`{seed, steps, lr, loss, ...}`; every
     /// field optional, unknown fields rejected).
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<FilterTrainer, JsError> {
@@ -84,11 +95,14 @@ impl FilterTrainer {
         self.vm.set_lr(lr).map_err(js)
     }
 
-    /// Trains on the state NLL (`true`, needs the truth) or the evidence (`false`);
-    /// switching restarts the run.
-    #[wasm_bindgen(js_name = setCheat)]
-    pub fn set_cheat(&mut self, cheat: bool) -> Result<(), JsError> {
-        self.vm.set_cheat(cheat).map_err(js)
+    /// Chooses the loss: `"evidence"` (F4, no ground truth) or `"state_nll"` (the
+    /// "cheat", which needs the truth); switching restarts the run.
+    #[wasm_bindgen(js_name = setLoss)]
+    pub fn set_loss(&mut self, loss: JsValue) -> Result<(), JsError> {
+        let name = string_arg("loss", &loss).map_err(js)?;
+        self.vm
+            .set_loss(LossKind::parse(&name).map_err(js)?)
+            .map_err(js)
     }
 
     /// The tiles' numbers: epoch, loss, r, q, truths, mean NEES, coverage.
@@ -150,8 +164,14 @@ impl Clinic {
     /// `temperature_nll`, `temperature_ece`, `learned`, `learned_temperature`,
     /// `true_sensor`).
     #[wasm_bindgen(js_name = loadRow)]
-    pub fn load_row(&mut self, id: &str) -> Result<(), JsError> {
-        self.vm.load_row(id).map_err(js)
+    pub fn load_row(&mut self, id: JsValue) -> Result<(), JsError> {
+        let id = string_arg("row id", &id).map_err(js)?;
+        self.vm.load_row(&id).map_err(js)
+    }
+
+    /// Every row of the table in its order: `{id, label, short_label}`.
+    pub fn rows() -> Result<JsValue, JsError> {
+        to_js(&crate::clinic::row_names())
     }
 
     /// Shows a learned model from a weights file (the object `JSON.parse` makes of
@@ -166,8 +186,9 @@ impl Clinic {
 
     /// A baked model (`"clinic"` or `"range"`) as a weights-file object, for download.
     #[wasm_bindgen(js_name = bakedWeights)]
-    pub fn baked_weights(which: &str) -> Result<JsValue, JsError> {
-        to_js(&crate::weights::baked(which).map_err(js)?)
+    pub fn baked_weights(which: JsValue) -> Result<JsValue, JsError> {
+        let which = string_arg("baked model", &which).map_err(js)?;
+        to_js(&crate::weights::baked(&which).map_err(js)?)
     }
 
     /// The tiles' and plots' numbers for what is on show.

@@ -36,8 +36,48 @@ pub struct TrainerConfig {
     pub q0: f64,
     /// Learning rate per time step: each epoch moves θ by `lr / T` times the summed gradient.
     pub lr: f64,
-    /// Train on the state NLL (needs ground truth) instead of the evidence.
-    pub cheat: bool,
+    /// The loss descent minimizes: the evidence (F4, no ground truth) or the state NLL
+    /// (the widget's "cheat", which needs the truth).
+    pub loss: LossKind,
+}
+
+/// Which loss the trainer descends, as JavaScript names it (`"evidence"`, `"state_nll"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LossKind {
+    /// F4's evidence via innovations: no ground truth.
+    Evidence,
+    /// The state NLL against the simulated truth.
+    StateNll,
+}
+
+impl LossKind {
+    /// Reads `"evidence"` or `"state_nll"`.
+    pub fn parse(name: &str) -> WidgetResult<LossKind> {
+        match name {
+            "evidence" => Ok(LossKind::Evidence),
+            "state_nll" => Ok(LossKind::StateNll),
+            other => Err(WidgetError::new(format!(
+                "loss = '{}' is not a loss; the trainer knows 'evidence' and 'state_nll'",
+                crate::error::clip(other)
+            ))),
+        }
+    }
+
+    /// The name JavaScript uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            LossKind::Evidence => "evidence",
+            LossKind::StateNll => "state_nll",
+        }
+    }
+
+    fn core(self) -> DkfLoss {
+        match self {
+            LossKind::Evidence => DkfLoss::Evidence,
+            LossKind::StateNll => DkfLoss::StateNll,
+        }
+    }
 }
 
 impl Default for TrainerConfig {
@@ -52,7 +92,7 @@ impl Default for TrainerConfig {
             r0: 0.4,
             q0: 0.02,
             lr: 0.05,
-            cheat: false,
+            loss: LossKind::Evidence,
         }
     }
 }
@@ -126,7 +166,7 @@ pub struct TrainerSnapshot {
     pub epoch: f64,
     /// Mean loss per time step of the current θ, under the active loss.
     pub loss: f64,
-    /// Which loss trains: "evidence" or "state-nll".
+    /// Which loss trains: "evidence" or "state_nll".
     pub loss_kind: &'static str,
     /// Current process-noise variance r.
     pub r: f64,
@@ -188,11 +228,7 @@ impl TrainerVm {
     }
 
     fn loss(&self) -> DkfLoss {
-        if self.config.cheat {
-            DkfLoss::StateNll
-        } else {
-            DkfLoss::Evidence
-        }
+        self.config.loss.core()
     }
 
     fn refilter(&mut self) -> WidgetResult<()> {
@@ -275,11 +311,11 @@ impl TrainerVm {
         Ok(())
     }
 
-    /// Switches between the evidence (false) and the state NLL (true). The run
-    /// restarts from the initial θ so that the two losses' curves compare.
-    pub fn set_cheat(&mut self, cheat: bool) -> WidgetResult<()> {
-        if self.config.cheat != cheat {
-            self.config.cheat = cheat;
+    /// Switches the loss descent minimizes. The run restarts from the initial θ so that
+    /// the two losses' curves compare.
+    pub fn set_loss(&mut self, loss: LossKind) -> WidgetResult<()> {
+        if self.config.loss != loss {
+            self.config.loss = loss;
             self.reset()?;
         }
         Ok(())
@@ -302,11 +338,7 @@ impl TrainerVm {
         Ok(TrainerSnapshot {
             epoch: self.epoch as f64,
             loss: total / self.log.z.len() as f64,
-            loss_kind: if self.config.cheat {
-                "state-nll"
-            } else {
-                "evidence"
-            },
+            loss_kind: self.config.loss.name(),
             r: self.kf.r(),
             q: self.kf.q(),
             r_true: self.config.r_true,
@@ -381,9 +413,9 @@ mod tests {
         vm.step(20.0).unwrap();
         vm.reset().unwrap();
         assert_eq!(vm.snapshot().unwrap(), start);
-        vm.set_cheat(true).unwrap();
+        vm.set_loss(LossKind::StateNll).unwrap();
         let cheat = vm.snapshot().unwrap();
-        assert_eq!(cheat.loss_kind, "state-nll");
+        assert_eq!(cheat.loss_kind, "state_nll");
         assert_eq!((cheat.r, cheat.q), (start.r, start.q));
         assert!(cheat.loss != start.loss);
     }

@@ -72,7 +72,8 @@ pub fn baked(which: &str) -> WidgetResult<JsonWeights> {
         "range" => BakedSensor::RangeDependent,
         other => {
             return Err(WidgetError::new(format!(
-                "'{other}' is not a baked model; use 'clinic' or 'range'"
+                "'{}' is not a baked model; use 'clinic' or 'range'",
+                crate::error::clip(other)
             )))
         }
     };

@@ -370,6 +370,20 @@ impl ClinicRow {
         }
     }
 
+    /// The row's name on its button in the widget (the table's label, shortened).
+    pub fn short_label(self) -> &'static str {
+        match self {
+            ClinicRow::HandTuned => "hand-tuned",
+            ClinicRow::Em => "EM",
+            ClinicRow::BestNllWidth => "best NLL width",
+            ClinicRow::TemperatureNll => "temperature (NLL)",
+            ClinicRow::TemperatureEce => "temperature (calibration)",
+            ClinicRow::Learned => "learned MLP",
+            ClinicRow::LearnedTemperature => "learned MLP + temperature",
+            ClinicRow::TrueSensor => "true sensor",
+        }
+    }
+
     /// The row's label in the table.
     pub fn label(self) -> &'static str {
         match self {
@@ -389,7 +403,8 @@ impl ClinicRow {
         ClinicRow::ALL.iter().copied().find(|r| r.id() == id).ok_or_else(|| Error::Invalid {
             what: "clinic row",
             why: alloc::format!(
-                "'{id}' is not a row; the rows are hand_tuned, em, best_nll_width, temperature_nll, temperature_ece, learned, learned_temperature, true_sensor"
+                "'{}' is not a row; the rows are hand_tuned, em, best_nll_width, temperature_nll, temperature_ece, learned, learned_temperature, true_sensor",
+                crate::error::clip(id)
             ),
         })
     }
