@@ -6,7 +6,7 @@
 #   ./build.sh weights [ARGS...]  run the native trainer (inloop-train) with ARGS
 #   ./build.sh test               every check, in order, failing fast; ends with "N passed, N failed"
 #   ./build.sh test --only a,b    only the named stages (fmt, clippy, cargo-test, wasm-test-core,
-#                                 wasm-test-wasm, determinism, browser): a developer's shortcut
+#                                 wasm-test-lab, wasm-test-wasm, determinism, browser): a developer's shortcut
 #
 # Needs no standard input and may be run any number of times.
 set -euo pipefail
@@ -98,8 +98,8 @@ wasm_size() {
 
 # Release settings for the wasm builds only (the native release profile is untouched):
 # fat LTO, one codegen unit, stripped symbols (the name section alone is ~65 KB), and
-# opt-level "z" for the glue, plotters and serde with "s" for inloop-core, the numbers'
-# hot loops: the page fits its 150 KB gzip budget and keeps its speed (README, "Speed and
+# opt-level "z" for the glue, plotters and serde with "s" for inloop-core and inloop-lab,
+# the numbers' hot loops: the page fits its 150 KB gzip budget and keeps its speed (README, "Speed and
 # size"). INLOOP_WASM_OPT_LEVEL / INLOOP_WASM_CORE_OPT_LEVEL override them for experiments.
 # wasm-opt stays off (see wasm/Cargo.toml). Cargo features go in $WASM_FEATURES.
 wasm_pack_release() {
@@ -111,6 +111,7 @@ wasm_pack_release() {
     CARGO_PROFILE_RELEASE_STRIP=symbols \
     wasm-pack build wasm --release --no-typescript "$@" -- \
     --config "profile.release.package.inloop-core.opt-level=$core_opt" \
+    --config "profile.release.package.inloop-lab.opt-level=$core_opt" \
     ${WASM_FEATURES:+--features "$WASM_FEATURES"} </dev/null
 }
 
@@ -189,11 +190,12 @@ wasm_pack_test() {
   echo "wasm-pack test --node $crate: $n tests passed on wasm32"
 }
 stage_wasm_test_core() { wasm_pack_test core; }
+stage_wasm_test_lab() { wasm_pack_test lab; }
 stage_wasm_test_wasm() { wasm_pack_test wasm; }
 
 # The clinic computed natively and in wasm32 must agree byte for byte.
 stage_determinism() {
-  cargo run --release -p inloop-core --example clinic -- --json >"$WORK/clinic-native.json"
+  cargo run --release -p inloop-lab --example clinic -- --json >"$WORK/clinic-native.json"
   build_node_pkg
   node tests/browser/clinic_node.cjs "$WORK/pkg-node" >"$WORK/clinic-wasm.json"
   [ -s "$WORK/clinic-native.json" ] || { echo "native clinic wrote nothing" >&2; return 1; }
@@ -211,7 +213,7 @@ stage_browser() {
   ensure_chromium
   build_web
   # Always fresh: the page is compared with what the engine computes now.
-  cargo run --release -p inloop-core --example clinic -- --json >"$WORK/clinic-native.json"
+  cargo run --release -p inloop-lab --example clinic -- --json >"$WORK/clinic-native.json"
   (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error </dev/null)
   CHROMIUM="$CHROMIUM" CLINIC_JSON="$WORK/clinic-native.json" node tests/browser/run.mjs
 }
@@ -242,7 +244,7 @@ run_stage() {
 }
 
 print_table() {
-  local total=("fmt" "clippy" "cargo test" "wasm test core" "wasm test wasm" "determinism" "browser")
+  local total=("fmt" "clippy" "cargo test" "wasm test core" "wasm test lab" "wasm test wasm" "determinism" "browser")
   local passed=0 failed=0 i
   printf '\n%-18s %s\n' "stage" "result"
   printf '%-18s %s\n' "-----" "------"
@@ -278,6 +280,7 @@ cmd_test() {
     run_stage "clippy" stage_clippy &&
     run_stage "cargo test" stage_cargo_test &&
     run_stage "wasm test core" stage_wasm_test_core &&
+    run_stage "wasm test lab" stage_wasm_test_lab &&
     run_stage "wasm test wasm" stage_wasm_test_wasm &&
     run_stage "determinism" stage_determinism &&
     run_stage "browser" stage_browser || ok=0

@@ -1,61 +1,18 @@
-//! Timings of the engine's hot paths (`cargo bench -p inloop-core`).
-//!
-//! Dependency-free on purpose: `std::time::Instant`, a warm-up, then many batches of
-//! many calls; each batch gives a per-call time and the table reports the median
-//! batch, which is robust to the odd scheduler hiccup on a shared machine. Targets are
-//! the engine's budgets (the chapter's comparisons: statsmodels' gradient ~2.0 ms, the
-//! `particles` library ~2.2 ms, numpy/scipy calibration ~350 us; a slider move of the
-//! Calibration Clinic within a millisecond, the whole clinic within a second).
+//! Timings of core's instruments (`cargo bench -p inloop-core`): the exact Kalman gradient,
+//! ESS and soft resampling at N = 1e5, and calibrate on 1200 beams. Targets are the
+//! engine's budgets (the chapter's comparisons: statsmodels' gradient ~2.0 ms, the
+//! `particles` library ~2.2 ms, numpy/scipy calibration ~350 us).
 
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use inloop_core::{
-    calibrate, ess_from_log_weights, ess_from_weights, normalized_weights_from_log, run_clinic,
-    simulate_traj_1d, soft_resample, BeamModel, ClinicConfig, ClinicScene, DiffKf1d, DkfLoss,
-    Particle, Rng, RowModel,
+    calibrate, ess_from_log_weights, ess_from_weights, normalized_weights_from_log,
+    simulate_traj_1d, soft_resample, BeamModel, DiffKf1d, DkfLoss, Particle, Rng,
 };
 
-/// One benchmark's result.
-struct Timing {
-    name: &'static str,
-    median: Duration,
-    min: Duration,
-    target: Option<Duration>,
-}
-
-/// Median over `batches` of the mean time per call within a batch of `reps` calls.
-fn measure(
-    name: &'static str,
-    target: Option<Duration>,
-    batches: usize,
-    reps: usize,
-    mut call: impl FnMut(),
-) -> Timing {
-    for _ in 0..reps.max(3) {
-        call();
-    }
-    let mut per_call: Vec<Duration> = (0..batches)
-        .map(|_| {
-            let start = Instant::now();
-            for _ in 0..reps {
-                call();
-            }
-            start.elapsed() / reps as u32
-        })
-        .collect();
-    per_call.sort();
-    Timing {
-        name,
-        median: per_call[batches / 2],
-        min: per_call[0],
-        target,
-    }
-}
-
-fn micros(d: Duration) -> f64 {
-    d.as_secs_f64() * 1e6
-}
+mod timing;
+use timing::measure;
 
 fn main() {
     let mut timings = Vec::new();
@@ -152,89 +109,5 @@ fn main() {
         },
     ));
 
-    // Re-scoring one sensor model on the clinic's cached scene (a slider move): calibrate
-    // on the 1200 held-out beams, then 12 clouds x 150 particles x 16 beams of
-    // beam_log_density, ESS and weighted means. The true sensor is the costly case (its
-    // short component needs exponentials the hand-tuned family, z_short = 0, skips); the
-    // hand-tuned model at the slider's 11 cm is timed on its own.
-    let config = ClinicConfig::book();
-    let scene = ClinicScene::build(&config).expect("the book's scene builds");
-    let true_sensor = sensor;
-    timings.push(measure(
-        "ClinicScene::evaluate, true sensor",
-        us(1000),
-        31,
-        20,
-        || {
-            black_box(
-                black_box(&scene)
-                    .evaluate(black_box(&true_sensor), true_sensor.sigma_hit)
-                    .expect("valid"),
-            );
-        },
-    ));
-    let slider = scene.hand_tuned(0.11).expect("valid width");
-    timings.push(measure(
-        "  evaluate, hand-tuned at 11 cm",
-        None,
-        31,
-        20,
-        || {
-            black_box(
-                black_box(&scene)
-                    .evaluate(black_box(&slider), slider.sigma_hit)
-                    .expect("valid"),
-            );
-        },
-    ));
-
-    // The widget's path: the same slider model wrapped in the clinic's RowModel, which
-    // reaches the beam model's many-beam methods only if it forwards them.
-    let wrapped = RowModel::Beam(slider);
-    timings.push(measure(
-        "  evaluate, RowModel::Beam(hand-tuned)",
-        None,
-        31,
-        20,
-        || {
-            black_box(
-                black_box(&scene)
-                    .evaluate(black_box(&wrapped), slider.sigma_hit)
-                    .expect("valid"),
-            );
-        },
-    ));
-
-    // The whole clinic: build the scene (sampling, every ray cast), EM, three temperature
-    // fits, six rows, the sweep points and the likelihood field's grade.
-    timings.push(measure(
-        "run_clinic(book), whole table",
-        Some(Duration::from_secs(1)),
-        7,
-        1,
-        || {
-            black_box(run_clinic(black_box(&config)).expect("the book's clinic runs"));
-        },
-    ));
-
-    println!(
-        "{:<40} {:>11} {:>11} {:>11}  met",
-        "benchmark", "median us", "min us", "target us"
-    );
-    for t in &timings {
-        let (target, met) = match t.target {
-            Some(target) => (
-                format!("{:.1}", micros(target)),
-                if t.median <= target { "yes" } else { "NO" },
-            ),
-            None => (String::from("-"), ""),
-        };
-        println!(
-            "{:<40} {:>11.2} {:>11.2} {:>11}  {met}",
-            t.name,
-            micros(t.median),
-            micros(t.min),
-            target
-        );
-    }
+    timing::print_table(&timings);
 }

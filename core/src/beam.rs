@@ -34,10 +34,10 @@
 //! tiny positive lower limit keeps the short component a proper (very narrow) density on
 //! `[0, z_star]` instead of the undefined `0/0` at `z_star = 0`.
 
-use crate::calib::{BeamScore, LogDensitySum, ObservationModel, DENSITY_FLOOR, LOG_DENSITY_FLOOR};
 use crate::error::{check_range, Error, Result};
+use crate::log_sum::LogDensitySum;
+use crate::model::{BeamScore, ObservationModel, ScaleFamily, DENSITY_FLOOR, LOG_DENSITY_FLOOR};
 use crate::rng::Rng;
-use crate::temperature::ScaleFamily;
 use alloc::vec::Vec;
 
 /// Smallest admissible `sigma_hit`, `lambda_short` and `max_range` (metres or 1/metres):

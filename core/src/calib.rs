@@ -5,176 +5,12 @@
 //! [`ObservationModel`] and can be graded by [`calibrate`] — the beam mixture, a learned
 //! model, or a Kalman filter's Gaussian innovations ([`GaussianModel`]).
 
-use alloc::vec::Vec;
-
-use crate::error::{check_finite, check_range, Error, Result};
+use crate::error::{check_finite, Error, Result};
+use crate::model::{BeamScore, ObservationModel};
 use crate::rng::Rng;
-use crate::temperature::ScaleFamily;
 
 /// Number of reliability bins and PIT-histogram bins, B = 15 (the notation table; Guo et al.).
 pub const N_BINS: usize = 15;
-/// Densities are floored here before the log (F1's caveat).
-pub const DENSITY_FLOOR: f64 = 1e-12;
-/// `ln(DENSITY_FLOOR)`, the smallest log density any model here reports.
-pub const LOG_DENSITY_FLOOR: f64 = -27.631_021_115_928_547;
-
-/// `ln(2 pi) / 2`, the Gaussian log normalizer.
-const HALF_LN_2PI: f64 = 0.918_938_533_204_672_8;
-
-/// Anything that can serve the Bayes filter as a per-beam density `p(z | z*)` and be graded
-/// ("The instrument"): a density, its predictive CDF, and any atom it declares.
-pub trait ObservationModel {
-    /// log p(z | z*) for one beam, density floored at DENSITY_FLOOR (never -inf/NaN for finite input).
-    fn beam_log_density(&self, z: f64, z_star: f64) -> f64;
-    /// Predictive CDF F(z | z*), including the mass of any atom at or below z.
-    fn beam_cdf(&self, z: f64, z_star: f64) -> f64;
-    /// Mass of an atom exactly at z (0 for a continuous model).
-    fn beam_atom(&self, _z: f64, _z_star: f64) -> f64 {
-        0.0
-    }
-    /// Whole-scan log-likelihood from cached expected ranges: sum_k beam_log_density(z[k], z_star[k]).
-    /// Summed in index order; pairs beyond the shorter slice are ignored (callers check lengths).
-    fn scan_log_likelihood(&self, z: &[f64], z_star: &[f64]) -> f64 {
-        z.iter()
-            .zip(z_star)
-            .map(|(&z_k, &z_star_k)| self.beam_log_density(z_k, z_star_k))
-            .sum()
-    }
-    /// Whole-scan log-likelihoods of one scan against many particles: `z_star` holds
-    /// `n_beams` expected ranges per particle, rows back to back, and entry `i` of the
-    /// result is `scan_log_likelihood(scan, row i)` (a trailing partial row is ignored;
-    /// `n_beams = 0` gives no rows). Models override it to share per-reading work across
-    /// the particles of a weighting step.
-    fn scan_log_likelihoods(&self, scan: &[f64], z_star: &[f64], n_beams: usize) -> Vec<f64> {
-        if n_beams == 0 {
-            return Vec::new();
-        }
-        z_star
-            .chunks_exact(n_beams)
-            .map(|row| self.scan_log_likelihood(scan, row))
-            .collect()
-    }
-    /// CDF, atom and log density of one beam in one call (what calibrate's loop needs).
-    /// Must equal the three separate methods; models override it to share work.
-    fn beam_score(&self, z: f64, z_star: f64) -> BeamScore {
-        BeamScore {
-            cdf: self.beam_cdf(z, z_star),
-            atom: self.beam_atom(z, z_star),
-            log_density: self.beam_log_density(z, z_star),
-        }
-    }
-    /// [`ObservationModel::beam_score`] of each `(z_star, z)` pair of `eval`, written in
-    /// order into `out` (pairs beyond the shorter of the two are skipped): calibrate's
-    /// loop, a chunk at a time. Models override it to compute what the model alone fixes
-    /// once per chunk; the scores must stay equal to `beam_score`'s.
-    fn beam_scores(&self, eval: &[(f64, f64)], out: &mut [BeamScore]) {
-        for (&(z_star, z), score) in eval.iter().zip(out.iter_mut()) {
-            *score = self.beam_score(z, z_star);
-        }
-    }
-}
-
-/// `ln 2` split as `libm` splits it: the high part has 21 trailing zero bits, so
-/// `k * LN_2_HI` is exact for `|k| < 2^21`, and the low part carries the rest.
-const LN_2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
-/// The remainder `ln 2 - LN_2_HI`.
-const LN_2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
-
-/// A sum of log densities kept mostly as a product: densities are multiplied into a
-/// mantissa whose binary exponent is moved aside exactly whenever it leaves
-/// `[2^-500, 2^500]`, so `n` beams cost one `libm::log` instead of `n` (F1's NLL; the scan
-/// log-likelihood of Chapter 10). Equal to the plain sum of `ln` up to rounding;
-/// deterministic (integer exponent arithmetic, a fixed order), so native and wasm32 agree
-/// bit for bit.
-///
-/// A density in `[1e-150, 1e150]` takes the product route; anything else (and any log
-/// handed over by [`LogDensitySum::add_log`]) is added to a plain sum, so NaN and
-/// `-inf` propagate as they would in a sum of logs. Moving powers of two aside is exact
-/// and every product stays a normal number, so when the exponent is moved does not change
-/// a single bit of the result; doing it rarely keeps the multiplication chain short.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LogDensitySum {
-    /// Product of the densities so far, with a power of two taken out; within
-    /// `[2^-500, 2^500]` between calls (1 when empty).
-    mantissa: f64,
-    /// The power of two taken out of the product.
-    exponent: i64,
-    /// The plain sum of the logs that did not take the product route.
-    direct: f64,
-}
-
-impl Default for LogDensitySum {
-    fn default() -> LogDensitySum {
-        LogDensitySum::new()
-    }
-}
-
-impl LogDensitySum {
-    /// The empty sum (value 0).
-    pub const fn new() -> LogDensitySum {
-        LogDensitySum {
-            mantissa: 1.0,
-            exponent: 0,
-            direct: 0.0,
-        }
-    }
-
-    /// Adds `ln(density)`.
-    #[inline]
-    pub fn add_density(&mut self, density: f64) {
-        /// 2^-500 and 2^500: a mantissa within them times a factor within [1e-150, 1e150]
-        /// (inside [2^-499, 2^499]) is a normal number in [2^-999, 2^999].
-        const MANTISSA_MIN: f64 = f64::from_bits((1023 - 500) << 52);
-        const MANTISSA_MAX: f64 = f64::from_bits((1023 + 500) << 52);
-        if (1e-150..=1e150).contains(&density) {
-            self.mantissa *= density;
-            if !(MANTISSA_MIN..=MANTISSA_MAX).contains(&self.mantissa) {
-                self.normalize();
-            }
-        } else {
-            self.direct += libm::log(density);
-        }
-    }
-
-    /// Moves the mantissa's power of two into the exponent, leaving it in [1, 2): its
-    /// exponent field is rewritten to 1023 (exact; the mantissa is a positive normal
-    /// number). A mantissa of exactly 1 is left as it is.
-    fn normalize(&mut self) {
-        let bits = self.mantissa.to_bits();
-        let biased = ((bits >> 52) & 0x7ff) as i64;
-        self.exponent += biased - 1023;
-        self.mantissa = f64::from_bits((bits & !(0x7ff << 52)) | (1023 << 52));
-    }
-
-    /// Adds a log density as it is (for models that state only the log).
-    #[inline]
-    pub fn add_log(&mut self, log_density: f64) {
-        self.direct += log_density;
-    }
-
-    /// The sum: `ln(mantissa) + exponent ln 2 + direct`. With nothing but
-    /// [`LogDensitySum::add_log`] calls it is exactly the plain sum of those logs.
-    pub fn value(&self) -> f64 {
-        let mut whole = *self;
-        whole.normalize();
-        let (k, mantissa) = (whole.exponent as f64, whole.mantissa);
-        // k * LN_2_HI is exact while |k| < 2^21 (each density moves the exponent by at
-        // most about 500, each floored one by about 40); beyond that it is rounded once,
-        // as any product is.
-        (k * LN_2_HI + (k * LN_2_LO + libm::log(mantissa))) + self.direct
-    }
-}
-
-/// What calibrate reads from a model for one observation (calibrate box, lines 2-3).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BeamScore {
-    /// F(z), atom included.
-    pub cdf: f64,
-    /// Mass of the atom exactly at z; F(z^-) = cdf - atom.
-    pub atom: f64,
-    /// log p(z | z*), floored.
-    pub log_density: f64,
-}
 
 /// v = F(z^-) + u [F(z) - F(z^-)], clamped into [0, 1] (the randomized PIT).
 fn pit_from(cdf: f64, atom: f64, u: f64) -> f64 {
@@ -380,67 +216,13 @@ impl CalibrationReport {
     }
 }
 
-/// A Gaussian forecast N(z; z_star, sigma^2): grades a Kalman filter's innovations and is the
-/// test bed for fit_temperature (F3; F4 Step 3).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GaussianModel {
-    /// Forecast standard deviation; positive and finite (use [`GaussianModel::new`]).
-    pub sigma: f64,
-}
-
-impl GaussianModel {
-    /// A Gaussian forecast with standard deviation `sigma`, which must be positive and finite.
-    pub fn new(sigma: f64) -> Result<GaussianModel> {
-        check_finite("sigma", sigma)?;
-        check_range("sigma", sigma, f64::MIN_POSITIVE, f64::MAX)?;
-        Ok(GaussianModel { sigma })
-    }
-
-    /// `sigma`, forced positive and finite so a hand-built struct cannot produce NaN.
-    fn sd(&self) -> f64 {
-        if self.sigma.is_nan() {
-            1.0
-        } else {
-            self.sigma.clamp(f64::MIN_POSITIVE, f64::MAX)
-        }
-    }
-}
-
-impl ObservationModel for GaussianModel {
-    /// `-(z - z*)^2 / (2 sigma^2) - ln sigma - ln(2 pi)/2`, floored at `LOG_DENSITY_FLOOR`.
-    fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
-        let sigma = self.sd();
-        let x = (z - z_star) / sigma;
-        let log_density = -0.5 * x * x - libm::log(sigma) - HALF_LN_2PI;
-        if log_density > LOG_DENSITY_FLOOR {
-            log_density
-        } else {
-            LOG_DENSITY_FLOOR
-        }
-    }
-
-    /// Phi((z - z*) / sigma), via erfc so both tails keep their relative precision.
-    fn beam_cdf(&self, z: f64, z_star: f64) -> f64 {
-        let x = (z - z_star) / self.sd();
-        0.5 * libm::erfc(-x * core::f64::consts::FRAC_1_SQRT_2)
-    }
-}
-
-impl ScaleFamily for GaussianModel {
-    /// `sigma * s` (F3: tempering a Gaussian by kappa is scaling its width by 1/sqrt(kappa)).
-    fn scaled(&self, s: f64) -> GaussianModel {
-        GaussianModel {
-            sigma: self.sigma * s,
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
+    use crate::gaussian::GaussianModel;
     use alloc::vec::Vec;
 
     /// Uniform on [0, 1]: F(z) = z, so the PIT of (_, v) is exactly v, and the density is 1.
@@ -452,12 +234,6 @@ mod tests {
         fn beam_cdf(&self, z: f64, _z_star: f64) -> f64 {
             z.clamp(0.0, 1.0)
         }
-    }
-
-    #[test]
-    fn log_floor_constant_is_ln_of_the_floor() {
-        assert_eq!(LOG_DENSITY_FLOOR, libm::log(DENSITY_FLOOR));
-        assert!((HALF_LN_2PI - 0.5 * libm::log(2.0 * core::f64::consts::PI)).abs() < 2e-16);
     }
 
     #[test]
@@ -563,25 +339,6 @@ mod tests {
     }
 
     #[test]
-    fn gaussian_model_by_hand() {
-        let g = GaussianModel::new(2.0).unwrap();
-        // z - z* = 1, sigma = 2: -log p = ln(2 pi)/2 + ln 2 + 1/8.
-        let by_hand = 0.5 * libm::log(2.0 * core::f64::consts::PI) + libm::log(2.0) + 0.125;
-        assert!((g.beam_log_density(4.0, 3.0) + by_hand).abs() < 1e-14);
-        assert_eq!(g.beam_cdf(3.0, 3.0), 0.5);
-        // Phi(1) = 0.841344746068543.
-        assert!((g.beam_cdf(5.0, 3.0) - 0.841_344_746_068_543).abs() < 1e-14);
-        assert_eq!(g.beam_atom(5.0, 3.0), 0.0);
-        assert_eq!(g.beam_log_density(1e6, 0.0), LOG_DENSITY_FLOOR);
-        let r = calibrate(&g, &[(3.0, 4.0), (3.0, 2.0)], &mut Rng::seed_from_u64(6)).unwrap();
-        assert!((r.mean_nll - by_hand).abs() < 1e-14);
-        assert_eq!(g.scaled(0.5).sigma, 1.0);
-        // The default scan likelihood is the sum over beams.
-        let s = g.scan_log_likelihood(&[4.0, 2.0], &[3.0, 3.0]);
-        assert!((s + 2.0 * by_hand).abs() < 1e-13);
-    }
-
-    #[test]
     fn chi2_tail_matches_the_integrated_density_and_the_table() {
         // The chi-square(14) density x^6 e^{-x/2} / (2^7 6!) integrated by Simpson's rule
         // from x to 400 (far past any mass), against the closed form.
@@ -641,83 +398,5 @@ mod tests {
                 "v = {v}"
             );
         }
-    }
-
-    /// The diff_kf-style reference: normalize to [0.5, 1) after every product.
-    fn log_sum_normalizing_every_step(densities: &[f64]) -> f64 {
-        let (mut mantissa, mut exponent, mut direct) = (1.0f64, 0i64, 0.0);
-        for &x in densities {
-            if (1e-150..=1e150).contains(&x) {
-                let bits = (mantissa * x).to_bits();
-                exponent += ((bits >> 52) & 0x7ff) as i64 - 1022;
-                mantissa = f64::from_bits((bits & !(0x7ff << 52)) | (1022 << 52));
-            } else {
-                direct += libm::log(x);
-            }
-        }
-        // Back to [1, 2) for the same final split as LogDensitySum.
-        let (mantissa, exponent) = (mantissa * 2.0, exponent - 1);
-        let k = exponent as f64;
-        (k * LN_2_HI + (k * LN_2_LO + libm::log(mantissa))) + direct
-    }
-
-    #[test]
-    fn log_density_sum_is_the_sum_of_logs() {
-        // Densities log-uniform over 1e-200 .. 1e200, so both routes (product and direct
-        // log) and many exponent moves are exercised.
-        let mut rng = Rng::seed_from_u64(7);
-        for n in [1usize, 2, 16, 1200, 20_000] {
-            let densities: Vec<f64> = (0..n)
-                .map(|_| libm::exp(rng.uniform(-460.0, 460.0)))
-                .collect();
-            let mut sum = LogDensitySum::new();
-            for &d in &densities {
-                sum.add_density(d);
-            }
-            let logs: f64 = densities.iter().map(|&d| libm::log(d)).sum();
-            let scale: f64 = densities.iter().map(|&d| libm::log(d).abs()).sum();
-            assert!(
-                (sum.value() - logs).abs() <= 1e-15 * scale + 1e-15,
-                "n = {n}: {} vs {logs}",
-                sum.value()
-            );
-            // When the exponent is moved aside changes no bit.
-            assert_eq!(
-                sum.value().to_bits(),
-                log_sum_normalizing_every_step(&densities).to_bits()
-            );
-        }
-        // ln 2 split: its parts add up to ln 2, and the high part has 21 spare bits.
-        assert_eq!(LN_2_HI + LN_2_LO, core::f64::consts::LN_2);
-        assert_eq!(LN_2_HI.to_bits() & ((1 << 21) - 1), 0);
-    }
-
-    #[test]
-    fn log_density_sum_edge_cases() {
-        assert_eq!(LogDensitySum::new().value(), 0.0);
-        assert_eq!(LogDensitySum::default(), LogDensitySum::new());
-        // Only logs handed over: exactly the plain sum, in order.
-        let logs = [-0.3, 1.7, -27.631_021_115_928_547, 0.1];
-        let mut sum = LogDensitySum::new();
-        for &l in &logs {
-            sum.add_log(l);
-        }
-        let plain = ((0.0 + logs[0] + logs[1]) + logs[2]) + logs[3];
-        assert_eq!(sum.value().to_bits(), plain.to_bits());
-        // A zero density is -inf, a NaN stays NaN, as in a sum of logs.
-        let mut zero = LogDensitySum::new();
-        zero.add_density(0.5);
-        zero.add_density(0.0);
-        assert_eq!(zero.value(), f64::NEG_INFINITY);
-        let mut nan = LogDensitySum::new();
-        nan.add_density(f64::NAN);
-        nan.add_density(2.0);
-        assert!(nan.value().is_nan());
-        // 4000 floored densities: a long way below f64's range as a product, fine as a sum.
-        let mut tiny = LogDensitySum::new();
-        for _ in 0..4000 {
-            tiny.add_density(DENSITY_FLOOR);
-        }
-        assert!((tiny.value() - 4000.0 * LOG_DENSITY_FLOOR).abs() < 1e-10);
     }
 }

@@ -26,11 +26,11 @@
 use alloc::vec::Vec;
 
 use crate::beam::{BeamModel, BEAM_PARAM_MAX, BEAM_PARAM_MIN};
-#[cfg(doc)]
-use crate::calib::ObservationModel;
-use crate::calib::DENSITY_FLOOR;
 use crate::error::{check_finite, check_range, Error, Result};
-use crate::temperature::golden_section_minimize;
+use crate::minimize::golden_section_minimize;
+#[cfg(doc)]
+use crate::model::ObservationModel;
+use crate::model::DENSITY_FLOOR;
 
 /// Most EM iterations one call may run.
 pub const EM_MAX_ITERATIONS: usize = 100_000;
@@ -280,7 +280,7 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::calib::ObservationModel;
+    use crate::model::ObservationModel;
     use crate::rng::Rng;
 
     /// 4000 readings from a true sensor like the clinic's (sigma_hit 0.11, z_short 0.08),

@@ -1,10 +1,13 @@
 //! # inloop-core
 //!
-//! The numbers behind Chapter 25, "Learning in the Loop": the calibration instrument
-//! (PIT, ECE, scoring), the beam and likelihood-field sensor models, EM and temperature
-//! fitting, ray casting in the Apartment, particle weighting, ESS and soft resampling,
-//! MCL, the differentiable Kalman filter `DiffKf1d`, the learned beam model's forward
-//! pass, and the clinic benchmark itself.
+//! The instruments of Chapter 25, "Learning in the Loop", and the models they grade:
+//! the calibration instrument (randomized PIT, reliability, ECE, NLL, the PIT histogram's
+//! chi-square), the beam mixture and EM, the post-hoc temperature, effective sample size
+//! and the tempering lemma, particles and soft resampling, the differentiable Kalman
+//! filter `DiffKf1d`, and the learned beam model's forward pass on baked weights.
+//!
+//! The crate knows no map, no robot and no benchmark: those are the scenario crate's
+//! (`inloop-lab`). Everything here takes numbers and returns numbers.
 //!
 //! ## The determinism contract
 //!
@@ -30,40 +33,53 @@ extern crate alloc;
 #[cfg(test)]
 extern crate std;
 
+// Foundations.
 pub mod error;
-pub mod json;
 pub mod rng;
 
-// The instrument and the models it grades.
-pub mod beam;
+// What a model states, and the instrument that grades it.
 pub mod calib;
-pub mod em;
+pub mod log_sum;
+pub mod model;
+
+// The models graded.
+pub mod beam;
+pub mod gaussian;
 pub mod mlp;
-pub mod sensor;
-pub mod temperature;
 pub mod weights;
+
+// Fitting a model.
+pub mod em;
+pub mod minimize;
+pub mod temperature;
 
 // The filters.
 pub mod diff_kf;
-pub mod mcl;
+pub mod ess;
 pub mod particles;
-pub mod tempering;
 
-// The Apartment and the benchmark.
-pub mod clinic;
-pub mod world;
-
-pub use beam::*;
-pub use calib::*;
-pub use clinic::*;
-pub use diff_kf::*;
-pub use em::*;
+pub use beam::{BeamComponents, BeamModel, BEAM_PARAM_MAX, BEAM_PARAM_MIN, Z_STAR_MIN_FRACTION};
+pub use calib::{
+    calibrate, chi2_survival_even, randomized_pit, CalibrationReport, ReliabilityBin, N_BINS,
+};
+pub use diff_kf::{
+    finite_diff_grad, simulate_traj_1d, simulated_control, DiffKf1d, DkfLoss, FilterStep, TrajLog1d,
+};
+pub use em::{learn_intrinsic_parameters, EmFit, EM_MAX_ITERATIONS, EM_M_STEP_LOG_TOLERANCE};
 pub use error::{Error, Result};
-pub use mcl::*;
-pub use mlp::*;
-pub use particles::*;
+pub use ess::{
+    ess_fraction_from_log_weights, ess_from_log_weights, ess_from_weights, log_likelihood_spread,
+    normalized_weights_from_log, predicted_ess_fraction,
+};
+pub use gaussian::GaussianModel;
+pub use log_sum::LogDensitySum;
+pub use minimize::{golden_section_minimize, GoldenSection};
+pub use mlp::{checksum, gelu, BeamMixtureParams, BeamNet, LearnedBeamModel};
+pub use model::{BeamScore, ObservationModel, ScaleFamily, DENSITY_FLOOR, LOG_DENSITY_FLOOR};
+pub use particles::{low_variance_resample, soft_resample, weighted_mean, Particle};
 pub use rng::Rng;
-pub use sensor::*;
-pub use temperature::*;
-pub use tempering::*;
-pub use world::*;
+pub use temperature::{
+    fit_temperature, TemperatureFit, TemperatureObjective, TEMPERATURE_LOG_TOLERANCE,
+    TEMPERATURE_SCALE_MAX, TEMPERATURE_SCALE_MIN,
+};
+pub use weights::{load_weights, WeightsFile};

@@ -16,9 +16,8 @@ use alloc::format;
 use alloc::vec::Vec;
 
 use crate::beam::{BeamModel, BEAM_PARAM_MAX, BEAM_PARAM_MIN};
-use crate::calib::{BeamScore, ObservationModel};
 use crate::error::{check_range, Error, Result};
-use crate::temperature::ScaleFamily;
+use crate::model::{BeamScore, ObservationModel, ScaleFamily};
 
 /// Number of network outputs: four mixture logits and one log width.
 pub const BEAM_NET_OUTPUTS: usize = 5;

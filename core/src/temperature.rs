@@ -6,17 +6,11 @@
 //! `log s` (44 objective evaluations; the chapter's "~50"). A minimum outside the bracket is
 //! reported at (within the tolerance of) the nearer end.
 
-use crate::calib::{calibrate, ObservationModel};
+use crate::calib::calibrate;
 use crate::error::{check_finite, Error, Result};
+use crate::minimize::golden_section_minimize;
+use crate::model::{ObservationModel, ScaleFamily};
 use crate::rng::Rng;
-
-/// A model family with one scale parameter, the knob fit_temperature turns (F3).
-pub trait ScaleFamily {
-    /// The model with its scale parameter multiplied by `s` (F3, fit_temperature line 2).
-    fn scaled(&self, s: f64) -> Self
-    where
-        Self: Sized;
-}
 
 /// Which held-out loss the temperature minimizes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -45,69 +39,6 @@ pub const TEMPERATURE_SCALE_MAX: f64 = 16.0;
 /// The search stops when the bracket in `log s` is at most this wide (relative error in s
 /// about 1e-8).
 pub const TEMPERATURE_LOG_TOLERANCE: f64 = 1e-8;
-
-/// Result of a one-dimensional golden-section search.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GoldenSection {
-    /// The best point evaluated.
-    pub x: f64,
-    /// The objective there.
-    pub value: f64,
-    /// Objective evaluations made.
-    pub evaluations: usize,
-}
-
-/// Golden-section minimization of `f` on `[lo, hi]` until the bracket is at most `tolerance`
-/// wide: two evaluations to start, one per step, each step shrinking the bracket by
-/// (sqrt 5 - 1)/2 (F3's search; also EM's 1-D M-step). Returns the best point evaluated.
-/// Assumes `lo <= hi` and a positive `tolerance`; a NaN objective value is never chosen
-/// over a number.
-pub fn golden_section_minimize(
-    mut f: impl FnMut(f64) -> f64,
-    lo: f64,
-    hi: f64,
-    tolerance: f64,
-) -> GoldenSection {
-    // (sqrt 5 - 1) / 2.
-    const INV_PHI: f64 = 0.618_033_988_749_894_9;
-    let (mut a, mut b) = (lo, hi);
-    let mut c = b - INV_PHI * (b - a);
-    let mut d = a + INV_PHI * (b - a);
-    let (mut fc, mut fd) = (f(c), f(d));
-    let mut evaluations = 2;
-    // A bound on the steps keeps a bad tolerance (zero, NaN) from looping forever.
-    let mut steps = 0;
-    while b - a > tolerance && steps < 200 {
-        if fc < fd || fd.is_nan() {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - INV_PHI * (b - a);
-            fc = f(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + INV_PHI * (b - a);
-            fd = f(d);
-        }
-        evaluations += 1;
-        steps += 1;
-    }
-    if fc < fd || fd.is_nan() {
-        GoldenSection {
-            x: c,
-            value: fc,
-            evaluations,
-        }
-    } else {
-        GoldenSection {
-            x: d,
-            value: fd,
-            evaluations,
-        }
-    }
-}
 
 /// Mean negative log score of `model` on `(z_star, z)` pairs, summed in order.
 fn mean_nll<M: ObservationModel>(model: &M, validation: &[(f64, f64)]) -> f64 {
@@ -174,7 +105,7 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::calib::GaussianModel;
+    use crate::gaussian::GaussianModel;
     use alloc::rc::Rc;
     use alloc::vec::Vec;
     use core::cell::Cell;
@@ -269,17 +200,5 @@ mod tests {
             fit_temperature(&model, &[(0.0, f64::NAN)], TemperatureObjective::Ece, 0),
             Err(Error::NonFinite { what: "z" })
         );
-    }
-
-    #[test]
-    fn golden_section_finds_a_parabola_minimum() {
-        // Near the minimum the values differ from 3 by less than an ulp once |x - 1.25| <
-        // sqrt(3 eps) = 2.6e-8, so that is as close as any comparison-based search can get.
-        let g = golden_section_minimize(|x| (x - 1.25) * (x - 1.25) + 3.0, -4.0, 4.0, 1e-9);
-        assert!((g.x - 1.25).abs() < 1e-7);
-        assert!((g.value - 3.0).abs() < 1e-15);
-        // Minimum outside the bracket: reported at the nearer end.
-        let g = golden_section_minimize(|x| x, 0.0, 1.0, 1e-9);
-        assert!(g.x < 1e-8);
     }
 }

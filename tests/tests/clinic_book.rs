@@ -2,7 +2,7 @@
 //! the claims code), and the README's honesty: its errata list exactly the claims that
 //! fail, and its generated table is the one the engine computes today.
 
-use inloop_core::{claims, readme_block, run_clinic, ClinicConfig, ClinicResult, ClinicRow};
+use inloop_lab::{claims, readme_block, run_clinic, ClinicConfig, ClinicResult, ClinicRow};
 
 /// Claims of the chapter that fail in our computation on the book seed. Each has an entry
 /// in the README's "Errata" section giving the numbers and the reason.
@@ -68,7 +68,7 @@ fn orderings_the_chapter_states_hold_on_the_book_seed() {
     assert_eq!(r.em.model.z_short, 0.0);
     assert!(r.em.model.z_rand > r.config.hand_tuned.z_rand);
     // EM widens sigma_hit toward the truth, and is still worse calibrated than the truth.
-    assert!((r.em.model.sigma_hit - inloop_core::BOOK_TRUE_SENSOR.sigma_hit).abs() < 0.015);
+    assert!((r.em.model.sigma_hit - inloop_lab::BOOK_TRUE_SENSOR.sigma_hit).abs() < 0.015);
     assert!(ece(Em) > ece(TrueSensor));
     // Every temperature widens the Tuesday model.
     for fit in [&r.best_width, &r.temperature_nll, &r.temperature_ece] {

@@ -2,7 +2,7 @@
 //! (The native-versus-wasm half of this check is `./build.sh test`, which diffs the
 //! example's JSON against the same function run as wasm under Node.)
 
-use inloop_core::{run_clinic, ClinicConfig, BOOK_SEED};
+use inloop_lab::{run_clinic, ClinicConfig, BOOK_SEED};
 
 #[test]
 fn same_seed_gives_identical_json() {

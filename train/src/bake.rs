@@ -1,4 +1,4 @@
-//! Writes a learned model into core as generated Rust source: readable, diffable,
+//! Writes a learned model into the lab crate as generated Rust source: readable, diffable,
 //! one parameter per line with full round-trip precision (`{:?}` prints the
 //! shortest decimal that parses back to the same f64).
 
@@ -10,13 +10,13 @@ use inloop_core::checksum;
 use crate::compare::{format_table, ComparisonRow};
 use crate::learn::Learned;
 
-/// core/src/weights/ of this workspace.
+/// lab/src/baked/ of this workspace.
 pub fn default_weights_dir() -> PathBuf {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("..")
-        .join("core")
+        .join("lab")
         .join("src")
-        .join("weights");
+        .join("baked");
     dir.canonicalize().unwrap_or(dir)
 }
 

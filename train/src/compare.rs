@@ -7,8 +7,9 @@
 
 use inloop_core::{
     calibrate, fit_temperature, learn_intrinsic_parameters, BeamModel, CalibrationReport,
-    ClinicConfig, ObservationModel, RangeDependentSensor, Rng, ScaleFamily, TemperatureObjective,
+    ObservationModel, Rng, ScaleFamily, TemperatureObjective,
 };
+use inloop_lab::{ClinicConfig, RangeDependentSensor};
 
 use crate::data::{clinic_sensor, SensorChoice};
 use crate::learn::Learned;

@@ -1,8 +1,9 @@
 //! The two simulated sensors the baked models learn, and their data sets
 //! (learn_observation_model, lines 1-8).
 
-use inloop_core::world::{apartment, beam_angles};
-use inloop_core::{BeamModel, RangeDependentSensor, RangeSensor, Rng, BOOK_TRUE_SENSOR};
+use inloop_core::{BeamModel, Rng};
+use inloop_lab::world::{apartment, beam_angles};
+use inloop_lab::{RangeDependentSensor, RangeSensor, BOOK_TRUE_SENSOR};
 
 /// Which simulated sensor a model is learned from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -31,7 +32,7 @@ impl SensorChoice {
         SensorChoice::ALL.into_iter().find(|s| s.name() == name)
     }
 
-    /// The generated module's file name under core/src/weights/.
+    /// The generated module's file name under lab/src/baked/.
     pub fn module_file(self) -> &'static str {
         match self {
             SensorChoice::Clinic => "clinic_sensor.rs",
@@ -105,7 +106,7 @@ pub fn sample_splits<S: RangeSensor + ?Sized>(
 ) -> Splits {
     let grid = apartment();
     let angles = beam_angles(config.beams_per_pose);
-    let [train, validation, test] = inloop_core::sample_splits(
+    let [train, validation, test] = inloop_lab::sample_splits(
         &grid,
         sensor,
         [

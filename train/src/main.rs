@@ -3,7 +3,7 @@
 //! ```text
 //! inloop-train [bake] [--out-dir DIR] [--quiet]
 //!     learn both sensors' models, print their reports and the comparison, and
-//!     write core/src/weights/{clinic_sensor,range_sensor}.rs (what `./build.sh weights` runs)
+//!     write lab/src/baked/{clinic_sensor,range_sensor}.rs (what `./build.sh weights` runs)
 //! inloop-train export --sensor clinic|range --out FILE.json
 //!     write a baked model as an inloop-beamnet-v1 JSON weights file
 //! inloop-train import FILE.json [--sensor clinic|range]
@@ -13,8 +13,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use inloop_core::weights::{format_checksum_hex, BakedSensor, WeightsFile};
+use inloop_core::weights::format_checksum_hex;
 use inloop_core::{calibrate, CalibrationReport, LearnedBeamModel, Rng};
+use inloop_lab::BakedSensor;
 use inloop_train::bake::{default_weights_dir, module_source, write_module};
 use inloop_train::compare::{check_claims, compare, format_table};
 use inloop_train::data::{sample_sensor_splits, SensorChoice};
@@ -147,7 +148,7 @@ fn export(args: &[String]) -> Result<(), String> {
     let which =
         parse_sensor(flag_value(args, "--sensor")?.ok_or("export needs --sensor clinic|range")?)?;
     let out = flag_value(args, "--out")?.ok_or("export needs --out FILE.json")?;
-    let file = WeightsFile::baked(baked_of(which));
+    let file = baked_of(which).weights_file();
     std::fs::write(out, to_json(&file) + "\n").map_err(|e| format!("cannot write {out}: {e}"))?;
     println!(
         "wrote {out}: the baked {} model, hidden {}, {} parameters, checksum {}",

@@ -4,8 +4,8 @@
 //! GELU, whose backward pass is a six-digit approximation).
 
 use candle_core::Device;
-use inloop_core::weights::BakedSensor;
-use inloop_core::{LearnedBeamModel, Rng};
+use inloop_core::Rng;
+use inloop_lab::BakedSensor;
 use inloop_train::loss::{mean_nll, Batch};
 use inloop_train::net::CandleBeamNet;
 
@@ -14,7 +14,7 @@ fn autodiff_matches_central_differences() {
     let device = Device::Cpu;
     let which = BakedSensor::RangeDependent;
     let meta = which.metadata();
-    let model = LearnedBeamModel::baked(which);
+    let model = which.model();
     let mut rng = Rng::seed_from_u64(5);
     let pairs: Vec<(f64, f64)> = (0..400)
         .map(|_| {

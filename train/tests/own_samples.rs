@@ -2,9 +2,10 @@
 //! PIT of 20 000 readings drawn from `beam_at(z*)` is flat (chi2 below 36.12, the
 //! 0.999 quantile with 14 degrees of freedom), on expected ranges from the Apartment.
 
-use inloop_core::weights::BakedSensor;
-use inloop_core::world::{apartment, beam_angles};
-use inloop_core::{calibrate, sample_readings, LearnedBeamModel, RangeSensor, Rng};
+use inloop_core::{calibrate, LearnedBeamModel, Rng};
+use inloop_lab::world::{apartment, beam_angles};
+use inloop_lab::BakedSensor;
+use inloop_lab::{sample_readings, RangeSensor};
 
 struct OwnSamples<'a>(&'a LearnedBeamModel);
 
@@ -18,7 +19,7 @@ impl RangeSensor for OwnSamples<'_> {
 fn own_samples_give_a_flat_pit() {
     let grid = apartment();
     for (which, seed) in [(BakedSensor::Clinic, 31), (BakedSensor::RangeDependent, 32)] {
-        let model = LearnedBeamModel::baked(which);
+        let model = which.model();
         let mut rng = Rng::seed_from_u64(seed);
         let pairs = sample_readings(
             &grid,

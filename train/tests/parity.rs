@@ -5,8 +5,8 @@
 //! core's `calibrate(..).mean_nll`.
 
 use candle_core::Device;
-use inloop_core::weights::BakedSensor;
-use inloop_core::{calibrate, LearnedBeamModel, ObservationModel, Rng};
+use inloop_core::{calibrate, ObservationModel, Rng};
+use inloop_lab::BakedSensor;
 use inloop_train::loss::{nll_per_reading, Batch};
 use inloop_train::net::{column, CandleBeamNet};
 
@@ -21,7 +21,7 @@ fn z_star_values(max_range: f64) -> Vec<f64> {
 fn forward_pass_agrees_on_1000_ranges() {
     let device = Device::Cpu;
     for which in BakedSensor::ALL {
-        let model = LearnedBeamModel::baked(which);
+        let model = which.model();
         let meta = which.metadata();
         let candle =
             CandleBeamNet::from_flat(meta.hidden, which.params(), meta.max_range, &device).unwrap();
@@ -49,7 +49,7 @@ fn forward_pass_agrees_on_1000_ranges() {
 fn per_reading_nll_agrees_and_so_does_the_mean() {
     let device = Device::Cpu;
     for which in BakedSensor::ALL {
-        let model = LearnedBeamModel::baked(which);
+        let model = which.model();
         let meta = which.metadata();
         let candle =
             CandleBeamNet::from_flat(meta.hidden, which.params(), meta.max_range, &device).unwrap();

@@ -4,7 +4,7 @@
 //! seconds in release).
 
 use inloop_core::checksum;
-use inloop_core::weights::BakedSensor;
+use inloop_lab::BakedSensor;
 use inloop_train::data::SensorChoice;
 use inloop_train::learn::{learn_observation_model, LearnConfig};
 

@@ -2,13 +2,12 @@
 //! files (wrong length, NaN, bad checksum, wrong format tag, ...) are rejected with
 //! a message that says what is wrong.
 
-use inloop_core::weights::{BakedSensor, WeightsFile};
-use inloop_core::LearnedBeamModel;
+use inloop_lab::BakedSensor;
 use inloop_train::json::{model_from_json, to_json};
 use serde_json::Value;
 
 fn exported() -> Value {
-    serde_json::from_str(&to_json(&WeightsFile::baked(BakedSensor::RangeDependent))).unwrap()
+    serde_json::from_str(&to_json(&BakedSensor::RangeDependent.weights_file())).unwrap()
 }
 
 fn error_of(value: &Value) -> String {
@@ -21,13 +20,13 @@ fn error_of(value: &Value) -> String {
 #[test]
 fn export_then_import_is_exact() {
     for which in BakedSensor::ALL {
-        let file = WeightsFile::baked(which);
+        let file = which.weights_file();
         let (back, model) = model_from_json(&to_json(&file)).unwrap();
         assert_eq!(back, file);
         let bits = |v: &[f64]| v.iter().map(|p| p.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&back.params), bits(which.params()));
         assert_eq!(model.scale, which.metadata().temperature);
-        assert_eq!(model.net, LearnedBeamModel::baked(which).net);
+        assert_eq!(model.net, which.model().net);
     }
 }
 

@@ -6,8 +6,8 @@
 //! `run_clinic_on` computation the `clinic` example prints.
 
 use inloop_core::weights::{load_weights, WeightsFile};
-use inloop_core::world::Se2;
-use inloop_core::{
+use inloop_lab::world::Se2;
+use inloop_lab::{
     run_clinic_on, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, RowEval, RowModel,
 };
 use serde::Serialize;
@@ -305,7 +305,7 @@ impl ClinicVm {
 /// Node build for that check has it (feature `report-json`): the page does not need it.
 #[cfg(feature = "report-json")]
 pub fn report_json(seed: f64, extra_seeds: f64) -> WidgetResult<String> {
-    use inloop_core::clinic_report_json;
+    use inloop_lab::clinic_report_json;
     let seed = check_seed(seed)?;
     let extra = crate::error::check_count("extra seeds", extra_seeds, 0, 1000)?;
     Ok(clinic_report_json(
@@ -323,7 +323,7 @@ mod tests {
 
     /// One scene for the whole module (building it is the slow part).
     fn vm() -> ClinicVm {
-        ClinicVm::new(inloop_core::BOOK_SEED as f64, 0.05).unwrap()
+        ClinicVm::new(inloop_lab::BOOK_SEED as f64, 0.05).unwrap()
     }
 
     /// The slider re-scores the same scene: a narrower claim is less calibrated

@@ -222,7 +222,7 @@ impl Clinic {
 /// The seed of the chapter's table (the clinic example's default).
 #[wasm_bindgen(js_name = bookSeed)]
 pub fn book_seed() -> f64 {
-    inloop_core::BOOK_SEED as f64
+    inloop_lab::BOOK_SEED as f64
 }
 
 /// The clinic example's `--json` report for `seed`, with the example's default

@@ -3,7 +3,7 @@
 //! A canvas call per cell would cost tens of thousands of calls per frame; merging
 //! the runs of a row leaves a few hundred rectangles, computed once per widget.
 
-use inloop_core::world::OccGrid;
+use inloop_lab::world::OccGrid;
 
 /// An occupancy grid reduced to world-frame rectangles `(x0, y0, x1, y1)` in metres.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,7 +61,7 @@ mod tests {
     /// occupied count times the cell area, and every occupied cell centre is inside one.
     #[test]
     fn runs_cover_exactly_the_occupied_cells() {
-        let grid = inloop_core::world::apartment();
+        let grid = inloop_lab::world::apartment();
         let map = MapRects::from_grid(&grid);
         let r = grid.resolution();
         let area: f64 = map

@@ -3,11 +3,11 @@
 //! A running MCL in the Apartment whose likelihood is raised to the power kappa; the
 //! robot drives the patrol loop and is kidnapped at intervals. This module keeps the
 //! lab, the recent history for the ESS plot, and the numbers of the tiles; every one
-//! of them comes from `inloop_core::TemperingLab`.
+//! of them comes from `inloop_lab::TemperingLab`.
 
 use std::collections::VecDeque;
 
-use inloop_core::{LabPhase, StepReport, TemperingLab, TemperingLabConfig};
+use inloop_lab::{LabPhase, StepReport, TemperingLab, TemperingLabConfig};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_count, check_seed, WidgetError, WidgetResult};

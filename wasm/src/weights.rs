@@ -6,8 +6,9 @@
 //! `load_weights`), so the browser rejects exactly what the native trainer rejects.
 
 use inloop_core::weights::{
-    check_format, format_checksum_hex, parse_checksum_hex, BakedSensor, WeightsFile, WEIGHTS_FORMAT,
+    check_format, format_checksum_hex, parse_checksum_hex, WeightsFile, WEIGHTS_FORMAT,
 };
+use inloop_lab::BakedSensor;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{WidgetError, WidgetResult};
@@ -77,7 +78,7 @@ pub fn baked(which: &str) -> WidgetResult<JsonWeights> {
             )))
         }
     };
-    Ok(JsonWeights::from_file(&WeightsFile::baked(sensor)))
+    Ok(JsonWeights::from_file(&sensor.weights_file()))
 }
 
 #[cfg(test)]
@@ -94,7 +95,7 @@ mod tests {
     fn baked_files_round_trip_and_damage_is_named() {
         let json = baked("clinic").unwrap();
         let file = json.to_file().unwrap();
-        assert_eq!(file, WeightsFile::baked(BakedSensor::Clinic));
+        assert_eq!(file, BakedSensor::Clinic.weights_file());
         assert!(load_weights(&file).is_ok());
 
         let mut bad = json.clone();

@@ -11,8 +11,8 @@ use alloc::vec::Vec;
 use super::grid::OccGrid;
 use super::raycast::{cast_ray, expected_ranges};
 use super::se2::Se2;
-use crate::calib::ObservationModel;
-use crate::error::{check_all_finite, check_range, Error, Result};
+use inloop_core::error::{check_all_finite, check_range, Error, Result};
+use inloop_core::ObservationModel;
 
 /// A truth pose, a cloud of particle poses, a beam layout and all their expected ranges.
 #[derive(Debug, Clone, PartialEq)]
@@ -148,11 +148,11 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::rng::Rng;
     use crate::world::apartment::apartment;
     use crate::world::free_space::sample_free_pose;
     use crate::world::likelihood_field::LikelihoodField;
     use crate::world::raycast::beam_angles;
+    use inloop_core::Rng;
 
     #[test]
     fn cached_log_likelihoods_equal_cast_and_score() {

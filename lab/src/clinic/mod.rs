@@ -10,23 +10,29 @@
 
 use alloc::vec::Vec;
 
-use crate::calib::{calibrate, randomized_pit, CalibrationReport, ObservationModel, N_BINS};
-use crate::em::{learn_intrinsic_parameters, EmFit};
-use crate::error::{Error, Result};
-use crate::rng::Rng;
-use crate::temperature::{fit_temperature, ScaleFamily, TemperatureFit, TemperatureObjective};
-use crate::tempering::{ess_fraction_from_log_weights, normalized_weights_from_log};
-use crate::weights::{baked_temperature, BakedSensor};
+use crate::baked::{baked_temperature, BakedSensor};
+use crate::sensor::{sample_splits, RangeDependentSensor, RangeSensor};
 use crate::world::{
     apartment, beam_angles, sample_free_pose, LikelihoodField, OccGrid, Scene, Se2,
 };
-use crate::{sample_splits, BeamModel, LearnedBeamModel, RangeDependentSensor, RangeSensor};
+use inloop_core::error::{Error, Result};
+use inloop_core::Rng;
+use inloop_core::{calibrate, randomized_pit, CalibrationReport, ObservationModel, N_BINS};
+use inloop_core::{ess_fraction_from_log_weights, normalized_weights_from_log};
+use inloop_core::{fit_temperature, ScaleFamily, TemperatureFit, TemperatureObjective};
+use inloop_core::{learn_intrinsic_parameters, EmFit};
+use inloop_core::{BeamModel, LearnedBeamModel};
 
 mod claims;
 mod report;
 
-pub use claims::*;
-pub use report::*;
+pub use claims::{
+    chapter_claims, claim_stats, claims, claims_over_seeds, learned_claims, robustness_seeds,
+    Claim, ClaimStats, ABOUT_REL_TOL, EM_ROUNDING, LEARNED_ECE_MARGIN,
+};
+pub use report::{
+    clinic_report_json, markdown_claims, markdown_table, readme_block, README_BEGIN, README_END,
+};
 
 /// The seed of the book's table. Chapter 25, so 25.
 pub const BOOK_SEED: u64 = 25;
@@ -110,10 +116,10 @@ macro_rules! forward_observation_model {
             fn scan_log_likelihoods(&self, scan: &[f64], z_star: &[f64], n_beams: usize) -> Vec<f64> {
                 match self { $($variant(m) => m.scan_log_likelihoods(scan, z_star, n_beams)),+ }
             }
-            fn beam_score(&self, z: f64, z_star: f64) -> crate::calib::BeamScore {
+            fn beam_score(&self, z: f64, z_star: f64) -> inloop_core::BeamScore {
                 match self { $($variant(m) => m.beam_score(z, z_star)),+ }
             }
-            fn beam_scores(&self, eval: &[(f64, f64)], out: &mut [crate::calib::BeamScore]) {
+            fn beam_scores(&self, eval: &[(f64, f64)], out: &mut [inloop_core::BeamScore]) {
                 match self { $($variant(m) => m.beam_scores(eval, out)),+ }
             }
         }
@@ -256,10 +262,10 @@ impl ClinicConfig {
                 sensor.max_range,
             )?;
         }
-        crate::error::check_range("cloud_offset", self.cloud_offset, 0.0, 5.0)?;
-        crate::error::check_range("cloud_sigma_xy", self.cloud_sigma_xy, 0.0, 5.0)?;
-        crate::error::check_range("cloud_sigma_theta", self.cloud_sigma_theta, 0.0, 3.2)?;
-        crate::error::check_range("clearance", self.clearance, 0.0, 1.0)?;
+        inloop_core::error::check_range("cloud_offset", self.cloud_offset, 0.0, 5.0)?;
+        inloop_core::error::check_range("cloud_sigma_xy", self.cloud_sigma_xy, 0.0, 5.0)?;
+        inloop_core::error::check_range("cloud_sigma_theta", self.cloud_sigma_theta, 0.0, 3.2)?;
+        inloop_core::error::check_range("clearance", self.clearance, 0.0, 1.0)?;
         Ok(())
     }
 }
@@ -404,7 +410,7 @@ impl ClinicRow {
             what: "clinic row",
             why: alloc::format!(
                 "'{}' is not a row; the rows are hand_tuned, em, best_nll_width, temperature_nll, temperature_ece, learned, learned_temperature, true_sensor",
-                crate::error::clip(id)
+                inloop_core::error::clip(id)
             ),
         })
     }
@@ -538,7 +544,7 @@ impl ClinicScene {
 
     /// The hand-tuned family at another width: what the opening slider shows.
     pub fn hand_tuned(&self, sigma_hit: f64) -> Result<BeamModel> {
-        crate::error::check_range("sigma_hit", sigma_hit, 0.001, 2.0)?;
+        inloop_core::error::check_range("sigma_hit", sigma_hit, 0.001, 2.0)?;
         Ok(BeamModel {
             sigma_hit,
             ..self.config.hand_tuned
@@ -633,7 +639,7 @@ impl ClinicScene {
         model: &M,
         level: f64,
     ) -> Result<f64> {
-        crate::error::check_range("level", level, 0.0, 1.0)?;
+        inloop_core::error::check_range("level", level, 0.0, 1.0)?;
         let (lo, hi) = ((1.0 - level) / 2.0, (1.0 + level) / 2.0);
         let mut rng = Rng::seed_from_u64(self.pit_seed);
         let inside = self
@@ -781,7 +787,7 @@ pub fn run_clinic_on(scene: &ClinicScene) -> Result<ClinicResult> {
         fit_temperature(&hand, &scene.validation, TemperatureObjective::Ece, seed)?;
 
     let baked = config.true_sensor.baked();
-    let learned = LearnedBeamModel::baked(baked);
+    let learned = baked.model();
 
     let mut rows = Vec::with_capacity(ClinicRow::ALL.len());
     for row in ClinicRow::ALL {

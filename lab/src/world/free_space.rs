@@ -14,8 +14,8 @@ use core::f64::consts::PI;
 use super::edt::DistanceField;
 use super::grid::OccGrid;
 use super::se2::Se2;
-use crate::error::{check_range, Error, Result};
-use crate::rng::Rng;
+use inloop_core::error::{check_range, Error, Result};
+use inloop_core::Rng;
 
 /// Distance from the centre of cell `(ix, iy)` to the nearest cell centre outside the
 /// grid (the virtual ring of obstacles around the map), metres.

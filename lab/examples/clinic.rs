@@ -9,9 +9,10 @@
 
 use std::process::ExitCode;
 
-use inloop_core::{
+use inloop_core::{CalibrationReport, N_BINS};
+use inloop_lab::{
     claims, claims_over_seeds, clinic_report_json, default_sweep_sigmas, readme_block, run_clinic,
-    run_clinic_on, CalibrationReport, ClinicConfig, ClinicResult, ClinicScene, BOOK_SEED, N_BINS,
+    run_clinic_on, ClinicConfig, ClinicResult, ClinicScene, BOOK_SEED,
 };
 
 struct Args {

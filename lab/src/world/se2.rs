@@ -46,11 +46,11 @@ impl Se2 {
     }
 
     /// Rejects a pose with a NaN or infinite coordinate, naming it `what`.
-    pub fn check_finite(&self, what: &'static str) -> crate::error::Result<()> {
+    pub fn check_finite(&self, what: &'static str) -> inloop_core::error::Result<()> {
         if self.is_finite() {
             Ok(())
         } else {
-            Err(crate::error::Error::NonFinite { what })
+            Err(inloop_core::error::Error::NonFinite { what })
         }
     }
 

@@ -9,7 +9,7 @@ use alloc::format;
 use alloc::vec;
 use alloc::vec::Vec;
 
-use crate::error::{check_range, Error, Result};
+use inloop_core::error::{check_range, Error, Result};
 
 /// The resolution the Apartment is rasterized at: 5 cm cells.
 pub const RESOLUTION: f64 = 0.05;
@@ -178,7 +178,7 @@ impl OccGrid {
             ("rectangle x1", x1),
             ("rectangle y1", y1),
         ] {
-            crate::error::check_finite(what, v)?;
+            inloop_core::error::check_finite(what, v)?;
         }
         let (xa, xb) = if x0 <= x1 { (x0, x1) } else { (x1, x0) };
         let (ya, yb) = if y0 <= y1 { (y0, y1) } else { (y1, y0) };

@@ -4,7 +4,7 @@
 use alloc::vec::Vec;
 
 use super::{run_clinic, ClinicConfig, ClinicResult, ClinicRow, RowEval};
-use crate::error::Result;
+use inloop_core::error::Result;
 
 /// Relative tolerance for a claim the chapter states as "about X": |ours - X| <= 20% of |X|.
 pub const ABOUT_REL_TOL: f64 = 0.20;

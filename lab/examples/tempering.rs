@@ -12,7 +12,7 @@
 
 use std::time::Instant;
 
-use inloop_core::{LabPhase, TemperingLab, TemperingLabConfig};
+use inloop_lab::{LabPhase, TemperingLab, TemperingLabConfig};
 
 const USAGE: &str = "usage: tempering [--seed N] [--cycles N (1 to 1000)]";
 

@@ -27,10 +27,10 @@ use alloc::vec::Vec;
 use super::edt::DistanceField;
 use super::grid::OccGrid;
 use super::se2::Se2;
-use crate::beam::{BEAM_PARAM_MAX, BEAM_PARAM_MIN};
-use crate::calib::{ObservationModel, DENSITY_FLOOR};
-use crate::error::{check_finite, check_range, Error, Result};
-use crate::temperature::ScaleFamily;
+use inloop_core::error::{check_finite, check_range, Error, Result};
+use inloop_core::ScaleFamily;
+use inloop_core::{ObservationModel, DENSITY_FLOOR};
+use inloop_core::{BEAM_PARAM_MAX, BEAM_PARAM_MIN};
 
 /// `1 / sqrt(2 pi)`.
 const INV_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
@@ -176,8 +176,8 @@ impl LikelihoodField {
 /// finite angles and pose.
 fn check_scan(pose: &Se2, angles: &[f64], ranges: &[f64]) -> Result<()> {
     pose.check_finite("pose")?;
-    crate::error::check_all_finite("beam angles", angles)?;
-    crate::error::check_all_finite("ranges", ranges)?;
+    inloop_core::error::check_all_finite("beam angles", angles)?;
+    inloop_core::error::check_all_finite("ranges", ranges)?;
     if angles.len() != ranges.len() {
         return Err(Error::Shape {
             what: "ranges",
@@ -335,10 +335,10 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::rng::Rng;
     use crate::world::apartment::apartment;
     use crate::world::free_space::sample_free_pose;
     use crate::world::raycast::{beam_angles, expected_ranges};
+    use inloop_core::Rng;
 
     fn model() -> LikelihoodField {
         LikelihoodField::new(0.9, 0.1, 0.11, 8.0).unwrap()

@@ -15,11 +15,14 @@ pub mod raycast;
 pub mod scene;
 pub mod se2;
 
-pub use apartment::*;
-pub use edt::*;
-pub use free_space::*;
-pub use grid::*;
-pub use likelihood_field::*;
-pub use raycast::*;
-pub use scene::*;
-pub use se2::*;
+pub use apartment::{
+    apartment, apartment_walls, Block, APARTMENT_DEPTH, APARTMENT_FURNITURE, APARTMENT_WALLS,
+    APARTMENT_WIDTH, PATROL_LOOP,
+};
+pub use edt::DistanceField;
+pub use free_space::{cell_clearance, sample_free_pose, FreeSpace};
+pub use grid::{OccGrid, MAX_CELLS, RESOLUTION};
+pub use likelihood_field::{beam_directions, LikelihoodField, LikelihoodFieldTable};
+pub use raycast::{beam_angles, cast_ray, expected_ranges, MAX_RANGE};
+pub use scene::Scene;
+pub use se2::{wrap_angle, Se2};

@@ -201,9 +201,9 @@ mod tests {
     fn the_apartment_is_closed() {
         // No ray from a free pose escapes: with an unlimited range every ray stops on an
         // occupied cell that lies inside the grid (not on the "outside is wall" convention).
-        use crate::rng::Rng;
         use crate::world::free_space::sample_free_pose;
         use crate::world::raycast::cast_ray;
+        use inloop_core::Rng;
         let g = apartment();
         let mut rng = Rng::seed_from_u64(17);
         for _ in 0..300 {

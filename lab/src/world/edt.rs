@@ -198,7 +198,7 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::rng::Rng;
+    use inloop_core::Rng;
 
     /// The definition itself: the minimum over all occupied cells, O(cells^2).
     fn brute_force(grid: &OccGrid) -> Vec<f64> {

@@ -7,11 +7,11 @@ use super::{
     claims, claims_over_seeds, default_sweep_sigmas, run_clinic, run_clinic_on, Claim, ClaimStats,
     ClinicConfig, ClinicResult, ClinicScene, ClinicSensor, RowModel, SweepPoint,
 };
-use crate::calib::CalibrationReport;
-use crate::error::Result;
 use crate::json::JsonWriter;
-use crate::temperature::TemperatureFit;
-use crate::BeamModel;
+use inloop_core::error::Result;
+use inloop_core::BeamModel;
+use inloop_core::CalibrationReport;
+use inloop_core::TemperatureFit;
 
 fn write_model(w: &mut JsonWriter, key: &str, m: &BeamModel) {
     w.key(key).begin_object();

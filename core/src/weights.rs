@@ -1,14 +1,10 @@
-//! The learned beam model's weights: the validating loader of a weights file, and
-//! (once trained) the weights baked into the crate as generated Rust source.
+//! The learned beam model's weights file and its validating loader.
 //!
 //! Training happens natively (the `inloop-train` crate, candle); the browser never
-//! trains a net ("The learned model"). What crosses over is numbers: either a
-//! generated module in this folder (written by `./build.sh weights`), or a JSON
-//! weights file that the page or the trainer parses into a [`WeightsFile`] and hands
-//! to [`load_weights`], which checks everything before a model exists.
-
-pub mod clinic_sensor;
-pub mod range_sensor;
+//! trains a net ("The learned model"). What crosses over is numbers: a weights file that
+//! the page or the trainer parses into a [`WeightsFile`] and hands to [`load_weights`],
+//! which checks everything before a model exists (the baked models the trainer writes
+//! as Rust source go through the same loader).
 
 use alloc::format;
 use alloc::vec::Vec;
@@ -135,114 +131,6 @@ pub fn load_weights(file: &WeightsFile) -> Result<LearnedBeamModel> {
     })
 }
 
-/// The two learned models baked into the crate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BakedSensor {
-    /// Learned from the clinic's true sensor (sigma_hit 0.11 m, z_short 0.08;
-    /// `BOOK_TRUE_SENSOR`, `ClinicConfig::book()`'s): [`clinic_sensor`].
-    Clinic,
-    /// Learned from the range-dependent LiDAR (`RangeDependentSensor::lidar()`),
-    /// whose mixture changes with z*: [`range_sensor`].
-    RangeDependent,
-}
-
-/// What the trainer recorded about a baked model (from its generated module).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BakedMetadata {
-    /// Hidden width.
-    pub hidden: usize,
-    /// Maximum range, metres.
-    pub max_range: f64,
-    /// The fixed short-exponential rate, 1 / m.
-    pub lambda_short: f64,
-    /// The temperature fitted on validation (held-out NLL).
-    pub temperature: f64,
-    /// Mean NLL on the trainer's test split, no temperature.
-    pub test_nll: f64,
-    /// Mean NLL on the test split, temperature applied.
-    pub test_nll_tempered: f64,
-    /// ECE on the test split, no temperature.
-    pub test_ece: f64,
-    /// ECE on the test split, temperature applied.
-    pub test_ece_tempered: f64,
-    /// FNV-1a 64 checksum of the parameters.
-    pub checksum: u64,
-}
-
-impl BakedSensor {
-    /// Both baked models.
-    pub const ALL: [BakedSensor; 2] = [BakedSensor::Clinic, BakedSensor::RangeDependent];
-
-    /// The baked flat parameters.
-    pub fn params(self) -> &'static [f64] {
-        match self {
-            BakedSensor::Clinic => clinic_sensor::PARAMS,
-            BakedSensor::RangeDependent => range_sensor::PARAMS,
-        }
-    }
-
-    /// The trainer's record of this model.
-    pub fn metadata(self) -> BakedMetadata {
-        macro_rules! meta {
-            ($m:ident) => {
-                BakedMetadata {
-                    hidden: $m::HIDDEN,
-                    max_range: $m::MAX_RANGE,
-                    lambda_short: $m::LAMBDA_SHORT,
-                    temperature: $m::TEMPERATURE,
-                    test_nll: $m::TEST_NLL,
-                    test_nll_tempered: $m::TEST_NLL_TEMPERED,
-                    test_ece: $m::TEST_ECE,
-                    test_ece_tempered: $m::TEST_ECE_TEMPERED,
-                    checksum: $m::CHECKSUM,
-                }
-            };
-        }
-        match self {
-            BakedSensor::Clinic => meta!(clinic_sensor),
-            BakedSensor::RangeDependent => meta!(range_sensor),
-        }
-    }
-}
-
-/// The fitted temperature of a baked model: `LearnedBeamModel::baked(which)
-/// .scaled(baked_temperature(which))` is the calibrated model.
-pub fn baked_temperature(which: BakedSensor) -> f64 {
-    which.metadata().temperature
-}
-
-impl WeightsFile {
-    /// The weights file of a baked model (what `inloop-train export` writes).
-    pub fn baked(which: BakedSensor) -> WeightsFile {
-        let meta = which.metadata();
-        WeightsFile {
-            hidden: meta.hidden,
-            max_range: meta.max_range,
-            lambda_short: meta.lambda_short,
-            temperature: meta.temperature,
-            params: which.params().to_vec(),
-            checksum: meta.checksum,
-        }
-    }
-}
-
-impl LearnedBeamModel {
-    /// A baked learned model, without its temperature (`scale = 1`); apply
-    /// [`baked_temperature`] with `ScaleFamily::scaled` for the calibrated one.
-    ///
-    /// The baked numbers are constants of this crate, not input: the tests check
-    /// that both load through [`load_weights`] (shape, finiteness, checksum), so the
-    /// `expect` below cannot fire in a build that passed them.
-    pub fn baked(which: BakedSensor) -> LearnedBeamModel {
-        let model = load_weights(&WeightsFile::baked(which))
-            .expect("baked weights are validated by the weights tests");
-        LearnedBeamModel {
-            scale: 1.0,
-            ..model
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]
@@ -252,25 +140,29 @@ mod tests {
     use alloc::string::ToString;
     use alloc::vec;
 
+    /// A well-formed file for a 64-wide net with small seeded parameters.
     fn file() -> WeightsFile {
-        WeightsFile::baked(BakedSensor::Clinic)
+        let mut rng = crate::rng::Rng::seed_from_u64(64);
+        let params: alloc::vec::Vec<f64> = (0..BeamNet::flat_len(64))
+            .map(|_| rng.uniform(-0.5, 0.5))
+            .collect();
+        WeightsFile {
+            hidden: 64,
+            max_range: 8.0,
+            lambda_short: 1.0,
+            temperature: 0.99,
+            checksum: checksum(&params),
+            params,
+        }
     }
 
     #[test]
-    fn both_baked_models_load_and_match_their_records() {
-        for which in BakedSensor::ALL {
-            let meta = which.metadata();
-            assert_eq!(which.params().len(), 8 * meta.hidden + 5);
-            assert_eq!(checksum(which.params()), meta.checksum);
-            let model = LearnedBeamModel::baked(which);
-            assert_eq!(model.scale, 1.0);
-            assert_eq!(model.lambda_short, meta.lambda_short);
-            assert_eq!(model.net.to_flat(), which.params());
-            let loaded = load_weights(&WeightsFile::baked(which)).unwrap();
-            assert_eq!(loaded.scale, baked_temperature(which));
-            // A temperature is a small correction to a model trained by a proper score.
-            assert!((0.8..1.25).contains(&meta.temperature), "{meta:?}");
-        }
+    fn a_well_formed_file_loads_with_its_temperature() {
+        let f = file();
+        let model = load_weights(&f).unwrap();
+        assert_eq!(model.scale, 0.99);
+        assert_eq!(model.lambda_short, 1.0);
+        assert_eq!(model.net.to_flat(), f.params);
     }
 
     #[test]

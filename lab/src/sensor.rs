@@ -8,11 +8,11 @@
 
 use alloc::vec::Vec;
 
-use crate::beam::BeamModel;
-use crate::calib::{BeamScore, ObservationModel};
-use crate::error::{check_range, Error, Result};
-use crate::rng::Rng;
 use crate::world::{expected_ranges, sample_free_pose, OccGrid};
+use inloop_core::error::{check_range, Error, Result};
+use inloop_core::BeamModel;
+use inloop_core::Rng;
+use inloop_core::{BeamScore, ObservationModel};
 
 /// A simulator of one beam's reading given its noise-free expected range:
 /// z ~ p(z | z*), line 5 of learn_observation_model (the forward model, §9.3.2).
@@ -235,8 +235,8 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::calib::calibrate;
     use crate::world::{apartment, beam_angles};
+    use inloop_core::calibrate;
 
     /// A noise-free sensor that draws nothing: z = z*.
     struct Exact;

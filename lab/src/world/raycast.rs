@@ -110,8 +110,8 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
-    use crate::rng::Rng;
     use core::f64::consts::PI;
+    use inloop_core::Rng;
 
     /// A 4 m x 3 m room: 10 cm walls on all sides, free interior [0.1, 3.9] x [0.1, 2.9].
     fn box_room() -> OccGrid {

@@ -1,0 +1,48 @@
+//! # inloop-lab
+//!
+//! The scenario of Chapter 25, "Learning in the Loop": where core's instruments are put to
+//! work. The Apartment and its occupancy grid, ray casting, the distance transform and the
+//! likelihood field (`world`); the simulated range sensors and `sample_readings` (`sensor`);
+//! MCL's parts (`mcl`) and the Tempering Lab built from them (`tempering_lab`); the
+//! calibration clinic, its claims register and its reports (`clinic`); the two BeamNets the
+//! trainer baked (`baked`); and the deterministic JSON writer the reports use (`json`).
+//!
+//! Dependencies point one way: this crate uses `inloop-core`, never the reverse, so the
+//! instruments stay usable on any robot's data.
+//!
+//! The same determinism and no-panic contracts as core's hold here: all randomness from
+//! core's `Rng`, all transcendental math from `libm`, fixed reduction order; every function
+//! that takes user data returns a `Result` naming the input at fault.
+
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+extern crate alloc;
+#[cfg(test)]
+extern crate std;
+
+pub mod baked;
+pub mod clinic;
+pub mod json;
+pub mod mcl;
+pub mod sensor;
+pub mod tempering_lab;
+pub mod world;
+
+pub use baked::{baked_temperature, BakedMetadata, BakedSensor};
+pub use clinic::{
+    claims, claims_over_seeds, clinic_report_json, default_sweep_sigmas, readme_block, run_clinic,
+    run_clinic_on, Claim, ClaimStats, ClinicConfig, ClinicResult, ClinicRow, ClinicScene,
+    ClinicSensor, RowEval, RowModel, BOOK_HAND_TUNED, BOOK_SEED, BOOK_TRUE_SENSOR,
+};
+pub use json::JsonWriter;
+pub use mcl::{
+    log_mean_exp, sample_motion_model_odometry, tempered_weights, MotionNoise, OdometryDelta,
+    RecoveryMonitor,
+};
+pub use sensor::{sample_readings, sample_splits, RangeDependentSensor, RangeSensor};
+pub use tempering_lab::{LabPhase, LabSummary, StepReport, TemperingLab, TemperingLabConfig};
+pub use world::{
+    apartment, beam_angles, cast_ray, expected_ranges, LikelihoodField, OccGrid, Scene, Se2,
+};
