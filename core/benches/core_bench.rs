@@ -21,16 +21,19 @@ fn main() {
     // F5: the exact gradient over a 1500-step log (the trainer's inner loop, once per
     // epoch).
     let log = simulate_traj_1d(1500, 1.0, 0.05, 0.08, 0.25, &mut Rng::seed_from_u64(1234));
-    let kf = DiffKf1d {
-        log_r: libm::log(0.4),
-        log_q: libm::log(0.02),
-    };
+    let kf = DiffKf1d::from_variances(0.4, 0.02).expect("positive variances");
     for (name, loss) in [
-        ("loss_and_grad, evidence, T = 1500", DkfLoss::Evidence),
-        ("loss_and_grad, state NLL, T = 1500", DkfLoss::StateNll),
+        (
+            "loss_and_grad_unchecked, evidence, T = 1500",
+            DkfLoss::Evidence,
+        ),
+        (
+            "loss_and_grad_unchecked, state NLL, T = 1500",
+            DkfLoss::StateNll,
+        ),
     ] {
         timings.push(measure(name, us(20), 51, 200, || {
-            black_box(black_box(&kf).loss_and_grad(black_box(&log), loss));
+            black_box(black_box(&kf).loss_and_grad_unchecked(black_box(&log), loss));
         }));
     }
 

@@ -76,26 +76,34 @@ fn exp_neg_pair(x: f64) -> (f64, f64) {
     }
 }
 
-/// The beam mixture of Chapter 10 (F1's caveat; "The problem"). Build it with
-/// [`BeamModel::new`], which validates and normalizes; the fields are public so the widgets
-/// and the clinic can read them.
+/// The beam mixture of Chapter 10 (F1's caveat; "The problem").
+///
+/// Every value of this type is a proper density: the four weights are finite, `>= 0` and
+/// sum to one, and `sigma_hit`, `lambda_short` and `max_range` lie in `[BEAM_PARAM_MIN,
+/// BEAM_PARAM_MAX]`. [`BeamModel::new`] checks and normalizes; [`BeamModel::from_normalized`]
+/// checks weights that already sum to one and keeps their bits (for constants); the
+/// `with_*` methods change one parameter and check it. The accessors read the parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BeamModel {
     /// Weight of the hit (measurement-noise) component.
-    pub z_hit: f64,
+    pub(crate) z_hit: f64,
     /// Weight of the short (unexpected-obstacle) component.
-    pub z_short: f64,
+    pub(crate) z_short: f64,
     /// Weight of the max-range atom (dropouts).
-    pub z_max: f64,
+    pub(crate) z_max: f64,
     /// Weight of the uniform floor.
-    pub z_rand: f64,
+    pub(crate) z_rand: f64,
     /// Standard deviation of the hit Gaussian, metres.
-    pub sigma_hit: f64,
+    pub(crate) sigma_hit: f64,
     /// Rate of the short exponential, 1/metres.
-    pub lambda_short: f64,
+    pub(crate) lambda_short: f64,
     /// The sensor's maximum range, metres; the atom sits here.
-    pub max_range: f64,
+    pub(crate) max_range: f64,
 }
+
+/// How far from one the weights given to [`BeamModel::from_normalized`] may sum: a few
+/// roundings of a sum of four numbers, no more.
+pub const WEIGHT_SUM_TOLERANCE: f64 = 1e-12;
 
 /// What the model alone fixes for every beam, computed once per model so that a loop over
 /// beams (a scan, an evaluation set) repeats none of these divisions.
@@ -183,6 +191,99 @@ impl BeamModel {
             lambda_short,
             max_range,
         })
+    }
+
+    /// A model whose weights already sum to one (within [`WEIGHT_SUM_TOLERANCE`]), stored
+    /// exactly as given, so a constant keeps the bits of its literals; `None` if any
+    /// parameter breaks the type's invariant. Usable in `const` items:
+    /// `match BeamModel::from_normalized(..) { Some(m) => m, None => panic!() }` fails the
+    /// build, not the program.
+    #[allow(clippy::too_many_arguments)]
+    pub const fn from_normalized(
+        z_hit: f64,
+        z_short: f64,
+        z_max: f64,
+        z_rand: f64,
+        sigma_hit: f64,
+        lambda_short: f64,
+        max_range: f64,
+    ) -> Option<BeamModel> {
+        const fn weight_ok(w: f64) -> bool {
+            w >= 0.0 && w <= 1.0
+        }
+        const fn param_ok(p: f64) -> bool {
+            p >= BEAM_PARAM_MIN && p <= BEAM_PARAM_MAX
+        }
+        let sum = z_hit + z_short + z_max + z_rand;
+        let ok = weight_ok(z_hit)
+            && weight_ok(z_short)
+            && weight_ok(z_max)
+            && weight_ok(z_rand)
+            && sum - 1.0 <= WEIGHT_SUM_TOLERANCE
+            && 1.0 - sum <= WEIGHT_SUM_TOLERANCE
+            && param_ok(sigma_hit)
+            && param_ok(lambda_short)
+            && param_ok(max_range);
+        if ok {
+            Some(BeamModel {
+                z_hit,
+                z_short,
+                z_max,
+                z_rand,
+                sigma_hit,
+                lambda_short,
+                max_range,
+            })
+        } else {
+            None
+        }
+    }
+
+    /// Weight of the hit (measurement-noise) component.
+    pub fn z_hit(&self) -> f64 {
+        self.z_hit
+    }
+
+    /// Weight of the short (unexpected-obstacle) component.
+    pub fn z_short(&self) -> f64 {
+        self.z_short
+    }
+
+    /// Weight of the max-range atom (dropouts).
+    pub fn z_max(&self) -> f64 {
+        self.z_max
+    }
+
+    /// Weight of the uniform floor.
+    pub fn z_rand(&self) -> f64 {
+        self.z_rand
+    }
+
+    /// Standard deviation of the hit Gaussian, metres.
+    pub fn sigma_hit(&self) -> f64 {
+        self.sigma_hit
+    }
+
+    /// Rate of the short exponential, 1 / metres.
+    pub fn lambda_short(&self) -> f64 {
+        self.lambda_short
+    }
+
+    /// The sensor's maximum range, metres; the atom sits here.
+    pub fn max_range(&self) -> f64 {
+        self.max_range
+    }
+
+    /// The same model with another hit width (checked like [`BeamModel::new`]'s).
+    pub fn with_sigma_hit(&self, sigma_hit: f64) -> Result<BeamModel> {
+        let sigma_hit = check_range("sigma_hit", sigma_hit, BEAM_PARAM_MIN, BEAM_PARAM_MAX)?;
+        Ok(BeamModel { sigma_hit, ..*self })
+    }
+
+    /// The same model with another maximum range (checked like [`BeamModel::new`]'s).
+    pub fn with_max_range(&self, max_range: f64) -> Result<BeamModel> {
+        let max_range = check_range("max_range", max_range, BEAM_PARAM_MIN, BEAM_PARAM_MAX)?;
+        Ok(BeamModel { max_range, ..*self })
     }
 
     /// The expected range actually used: clamped into `[Z_STAR_MIN_FRACTION * max_range,

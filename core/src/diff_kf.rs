@@ -18,6 +18,7 @@
 use alloc::vec::Vec;
 
 use crate::error::{check_finite, Error, Result};
+use crate::log_sum::LogDensitySum;
 use crate::rng::Rng;
 
 /// ln(2 pi), the constant of every Gaussian log density (F4, Step 4).
@@ -28,13 +29,15 @@ const Z95: f64 = 1.959_964;
 
 /// A scalar Kalman filter with theta = (log r, log q) exposed for training (F5).
 ///
-/// `r` is the process-noise variance, `q` the measurement-noise variance.
+/// `r` is the process-noise variance, `q` the measurement-noise variance. Both logs are
+/// finite: [`DiffKf1d::new`] and [`DiffKf1d::from_variances`] check it, and descent keeps
+/// it or reports the step that broke it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DiffKf1d {
     /// log r: the log of the process-noise variance (F5).
-    pub log_r: f64,
+    log_r: f64,
     /// log q: the log of the measurement-noise variance (F5).
-    pub log_q: f64,
+    log_q: f64,
 }
 
 /// A logged trajectory of the scalar system (the `traj_log` of `train_dkf`).
@@ -91,49 +94,6 @@ pub struct FilterStep {
     pub lo95: f64,
     /// Upper end of the 95% band, mu_t + 1.959964 sigma_t.
     pub hi95: f64,
-}
-
-/// A running sum of natural logarithms of positive numbers, kept as a product of
-/// mantissas and a binary exponent, so a whole trajectory's `sum_t ln S_t` (F4 Step 4)
-/// costs one `libm::log` instead of one per step (the log is most of a step's cost).
-///
-/// Each factor in [1e-150, 1e150] multiplies a mantissa in [0.5, 1), which therefore
-/// never overflows or underflows; its binary exponent is moved aside exactly. Factors
-/// outside that range (or NaN, 0, negative) take the direct route, so NaN and -inf
-/// propagate as a plain sum of logs would.
-#[derive(Debug, Clone, Copy)]
-struct LogSum {
-    mantissa: f64,
-    exponent: i64,
-    direct: f64,
-}
-
-impl LogSum {
-    fn new() -> LogSum {
-        LogSum {
-            mantissa: 1.0,
-            exponent: 0,
-            direct: 0.0,
-        }
-    }
-
-    fn add_log_of(&mut self, x: f64) {
-        if (1e-150..=1e150).contains(&x) {
-            // The product is a positive normal number: split it into a mantissa in
-            // [0.5, 1) and a power of two by rewriting its exponent field (exact, as
-            // `frexp` does, without its subnormal handling).
-            let bits = (self.mantissa * x).to_bits();
-            let biased = ((bits >> 52) & 0x7ff) as i64;
-            self.exponent += biased - 1022;
-            self.mantissa = f64::from_bits((bits & !(0x7ff << 52)) | (1022 << 52));
-        } else {
-            self.direct += libm::log(x);
-        }
-    }
-
-    fn value(&self) -> f64 {
-        libm::log(self.mantissa) + self.exponent as f64 * core::f64::consts::LN_2 + self.direct
-    }
 }
 
 /// A number together with its partial derivatives with respect to (log r, log q):
@@ -203,6 +163,24 @@ impl TrajLog1d {
 }
 
 impl DiffKf1d {
+    /// The filter at theta = (log r, log q); both must be finite.
+    pub fn new(log_r: f64, log_q: f64) -> Result<DiffKf1d> {
+        Ok(DiffKf1d {
+            log_r: check_finite("log_r", log_r)?,
+            log_q: check_finite("log_q", log_q)?,
+        })
+    }
+
+    /// log r, the first learnable parameter.
+    pub fn log_r(&self) -> f64 {
+        self.log_r
+    }
+
+    /// log q, the second learnable parameter.
+    pub fn log_q(&self) -> f64 {
+        self.log_q
+    }
+
     /// The filter with process variance `r` and measurement variance `q` (both > 0),
     /// stored as theta = (log r, log q) (F5: positivity lives in the parameterization).
     pub fn from_variances(r: f64, q: f64) -> Result<DiffKf1d> {
@@ -305,17 +283,21 @@ impl DiffKf1d {
         }
     }
 
-    /// Loss and its exact gradient (loss, d_log_r, d_log_q) in one forward pass
-    /// (F4 for the loss, F5 for the gradient).
-    ///
-    /// Does not validate: on a log that fails [`TrajLog1d::validate_for`] the result
-    /// is NaN rather than a panic. Use [`DiffKf1d::try_loss_and_grad`] for checked
-    /// input.
-    pub fn loss_and_grad(&self, log: &TrajLog1d, loss: DkfLoss) -> (f64, f64, f64) {
+    /// Loss and its exact gradient `(loss, d_log_r, d_log_q)` in one forward pass (F4 for
+    /// the loss, F5 for the gradient), after checking the log for `loss`.
+    pub fn loss_and_grad(&self, log: &TrajLog1d, loss: DkfLoss) -> Result<(f64, f64, f64)> {
+        log.validate_for(loss)?;
+        Ok(self.loss_and_grad_unchecked(log, loss))
+    }
+
+    /// [`DiffKf1d::loss_and_grad`] without the check of the log, for a loop that checked it
+    /// once: on a log that fails [`TrajLog1d::validate_for`] the result is NaN, never a
+    /// panic.
+    pub fn loss_and_grad_unchecked(&self, log: &TrajLog1d, loss: DkfLoss) -> (f64, f64, f64) {
         // total = sum_t 0.5 (ln 2 pi + surprise_t); the 0.5 sum_t ln(variance_t) part
-        // is accumulated in `log_variances` and added at the end.
+        // is one logarithm of a product, added at the end.
         let mut total = 0.0;
-        let mut log_variances = LogSum::new();
+        let mut log_variances = LogDensitySum::new();
         let mut grad = [0.0; 2];
         match loss {
             DkfLoss::Evidence => self.run(log, |_, step| {
@@ -323,7 +305,7 @@ impl DiffKf1d {
                 let (nu, inv_s) = (step.nu.value, step.inv_s);
                 let surprise = nu * nu * inv_s;
                 total += 0.5 * (LN_2PI + surprise);
-                log_variances.add_log_of(step.s.value);
+                log_variances.add_density(step.s.value);
                 // F5 Step 5: 0.5 [(1 - nu^2/S) dS/S + 2 nu dnu/S]. Negative when
                 // nu^2 > S, so descent widens a surprised filter; the set point is
                 // E[nu^2] = S, Chapter 11's NIS criterion.
@@ -341,7 +323,7 @@ impl DiffKf1d {
                 let inv_sigma2 = 1.0 / sigma2;
                 let surprise = e * e * inv_sigma2;
                 total += 0.5 * (LN_2PI + surprise);
-                log_variances.add_log_of(sigma2);
+                log_variances.add_density(sigma2);
                 // The same shape as F5 Step 5, with (e, sigma^2) for (nu, S).
                 for p in [LOG_R, LOG_Q] {
                     grad[p] += 0.5
@@ -357,40 +339,53 @@ impl DiffKf1d {
         )
     }
 
-    /// [`DiffKf1d::loss_and_grad`] after validating the log and the parameters.
-    pub fn try_loss_and_grad(&self, log: &TrajLog1d, loss: DkfLoss) -> Result<(f64, f64, f64)> {
-        check_finite("log_r", self.log_r)?;
-        check_finite("log_q", self.log_q)?;
+    /// One step of gradient descent on theta (`train_dkf` line 9) with learning rate
+    /// `lr`; returns the loss before the step. Errors if the log fails its check or the
+    /// step leaves theta non-finite (theta is then unchanged).
+    pub fn sgd_step(&mut self, log: &TrajLog1d, loss: DkfLoss, lr: f64) -> Result<f64> {
         log.validate_for(loss)?;
-        Ok(self.loss_and_grad(log, loss))
+        let mut next = *self;
+        let value = next.sgd_step_unchecked(log, loss, lr);
+        next.check_theta()?;
+        *self = next;
+        Ok(value)
     }
 
-    /// One step of gradient descent on theta (`train_dkf` line 9); returns the loss
-    /// before the step. Unchecked like [`DiffKf1d::loss_and_grad`].
-    pub fn sgd_step(&mut self, log: &TrajLog1d, loss: DkfLoss, lr: f64) -> f64 {
-        let (value, d_log_r, d_log_q) = self.loss_and_grad(log, loss);
+    /// [`DiffKf1d::sgd_step`] without any check, for a loop that checked the log once: a
+    /// bad log or rate leaves NaN in theta rather than panicking.
+    pub fn sgd_step_unchecked(&mut self, log: &TrajLog1d, loss: DkfLoss, lr: f64) -> f64 {
+        let (value, d_log_r, d_log_q) = self.loss_and_grad_unchecked(log, loss);
         self.log_r -= lr * d_log_r;
         self.log_q -= lr * d_log_q;
         value
     }
 
+    /// Rejects a theta that descent drove to NaN or infinity.
+    fn check_theta(&self) -> Result<()> {
+        check_finite("log_r", self.log_r)?;
+        check_finite("log_q", self.log_q)?;
+        Ok(())
+    }
+
     /// `train_dkf`: `epochs` full-batch descent steps with learning rate `lr` on one
     /// logged trajectory, validated first. Returns the loss before the last step.
     pub fn train(&mut self, log: &TrajLog1d, loss: DkfLoss, lr: f64, epochs: usize) -> Result<f64> {
-        check_finite("log_r", self.log_r)?;
-        check_finite("log_q", self.log_q)?;
         crate::error::check_range("lr", lr, 0.0, f64::MAX)?;
         log.validate_for(loss)?;
-        let mut last = self.loss_and_grad(log, loss).0;
+        let mut next = *self;
+        let mut last = next.loss_and_grad_unchecked(log, loss).0;
         for _ in 0..epochs {
-            last = self.sgd_step(log, loss, lr);
+            last = next.sgd_step_unchecked(log, loss, lr);
         }
+        next.check_theta()?;
+        *self = next;
         Ok(last)
     }
 
     /// Per-step outputs for plotting: posterior mean and variance, innovation and its
     /// variance, NEES against the logged truth (NaN where there is none) and the 95%
-    /// band (F4; Chapter 11's consistency checks). Unchecked like `loss_and_grad`.
+    /// band (F4; Chapter 11's consistency checks). Unchecked like
+    /// [`DiffKf1d::loss_and_grad_unchecked`].
     pub fn filter(&self, log: &TrajLog1d) -> Vec<FilterStep> {
         let mut steps = Vec::with_capacity(log.z.len());
         self.run(log, |t, step| {
@@ -453,7 +448,11 @@ pub fn simulate_traj_1d(steps: usize, a: f64, b: f64, r: f64, q: f64, rng: &mut 
 /// Central-difference gradient of the loss in (log r, log q) with step `h`: the
 /// independent check on F5's analytic gradient.
 pub fn finite_diff_grad(kf: &DiffKf1d, log: &TrajLog1d, loss: DkfLoss, h: f64) -> (f64, f64) {
-    let at = |log_r: f64, log_q: f64| DiffKf1d { log_r, log_q }.loss_and_grad(log, loss).0;
+    let at = |log_r: f64, log_q: f64| {
+        DiffKf1d { log_r, log_q }
+            .loss_and_grad_unchecked(log, loss)
+            .0
+    };
     let d_log_r = (at(kf.log_r + h, kf.log_q) - at(kf.log_r - h, kf.log_q)) / (2.0 * h);
     let d_log_q = (at(kf.log_r, kf.log_q + h) - at(kf.log_r, kf.log_q - h)) / (2.0 * h);
     (d_log_r, d_log_q)
@@ -485,7 +484,7 @@ mod tests {
             log_r: 0.0,
             log_q: 0.0,
         };
-        let (loss, d_log_r, d_log_q) = kf.loss_and_grad(&log, DkfLoss::Evidence);
+        let (loss, d_log_r, d_log_q) = kf.loss_and_grad(&log, DkfLoss::Evidence).unwrap();
         let expected = 0.5 * (libm::log(4.0 * core::f64::consts::PI) + 2.0);
         assert!((loss - expected).abs() < 1e-12, "{loss} vs {expected}");
         assert!((loss - 2.265512).abs() < 1e-6);
@@ -508,7 +507,7 @@ mod tests {
         for loss in [DkfLoss::Evidence, DkfLoss::StateNll] {
             for (log_r, log_q) in [(-1.5, 0.4), (0.3, -0.8), (-3.0, -3.0)] {
                 let kf = DiffKf1d { log_r, log_q };
-                let (_, g_r, g_q) = kf.loss_and_grad(&log, loss);
+                let (_, g_r, g_q) = kf.loss_and_grad(&log, loss).unwrap();
                 let (fd_r, fd_q) = finite_diff_grad(&kf, &log, loss, 1e-5);
                 for (g, fd) in [(g_r, fd_r), (g_q, fd_q)] {
                     let rel = (g - fd).abs() / g.abs().max(fd.abs());
@@ -531,7 +530,7 @@ mod tests {
         };
         let lr = 0.05 / log.z.len() as f64;
         for _ in 0..12_000 {
-            kf.sgd_step(&log, DkfLoss::Evidence, lr);
+            kf.sgd_step_unchecked(&log, DkfLoss::Evidence, lr);
         }
         let (r, q) = (libm::exp(kf.log_r), libm::exp(kf.log_q));
         assert!(libm::log(r / 0.08).abs() < 0.2, "r = {r}, q = {q}");
@@ -560,33 +559,6 @@ mod tests {
     }
 
     #[test]
-    fn log_sum_equals_the_sum_of_logs() {
-        // The product-of-mantissas route must agree with summing libm::log term by term,
-        // including factors outside [1e-150, 1e150] and a long run that would overflow
-        // a plain product.
-        let mut rng = Rng::seed_from_u64(4);
-        let mut sum = LogSum::new();
-        let mut direct = 0.0;
-        for i in 0..5000 {
-            let x = if i % 997 == 0 {
-                1e-200
-            } else {
-                libm::exp(rng.gaussian(3.0, 4.0))
-            };
-            sum.add_log_of(x);
-            direct += libm::log(x);
-        }
-        assert!(
-            (sum.value() - direct).abs() < 1e-9 * direct.abs(),
-            "{} vs {direct}",
-            sum.value()
-        );
-        let mut nan = LogSum::new();
-        nan.add_log_of(f64::NAN);
-        assert!(nan.value().is_nan());
-    }
-
-    #[test]
     fn bad_logs_are_rejected_not_panicked_on() {
         let good = simulate_traj_1d(5, 1.0, 0.1, 0.1, 0.1, &mut Rng::seed_from_u64(3));
         assert!(good.validate().is_ok());
@@ -604,21 +576,32 @@ mod tests {
         no_truth.x.clear();
         assert!(no_truth.validate_for(DkfLoss::Evidence).is_ok());
         assert!(no_truth.validate_for(DkfLoss::StateNll).is_err());
-        assert!(kf.try_loss_and_grad(&no_truth, DkfLoss::StateNll).is_err());
+        assert!(kf.loss_and_grad(&no_truth, DkfLoss::StateNll).is_err());
         // Unchecked use yields NaN, not a panic.
-        assert!(kf.loss_and_grad(&no_truth, DkfLoss::StateNll).0.is_nan());
+        assert!(kf
+            .loss_and_grad_unchecked(&no_truth, DkfLoss::StateNll)
+            .0
+            .is_nan());
+        // A checked step refuses the log and leaves theta alone; so does one whose rate
+        // sends theta to infinity.
+        let mut stepped = kf;
+        assert!(stepped.sgd_step(&no_truth, DkfLoss::StateNll, 0.1).is_err());
+        assert!(stepped
+            .sgd_step(&good, DkfLoss::Evidence, f64::INFINITY)
+            .is_err());
+        assert_eq!(stepped, kf);
+        assert!(stepped.sgd_step(&good, DkfLoss::Evidence, 1e-3).is_ok());
+        assert_ne!(stepped, kf);
         let mut negative = good.clone();
         negative.sigma0 = -1.0;
         assert!(negative.validate().is_err());
         let mut nan = good.clone();
         nan.z[2] = f64::NAN;
         assert_eq!(nan.validate(), Err(Error::NonFinite { what: "z" }));
-        assert!(DiffKf1d {
-            log_r: f64::NAN,
-            log_q: 0.0
-        }
-        .try_loss_and_grad(&good, DkfLoss::Evidence)
-        .is_err());
+        assert_eq!(
+            DiffKf1d::new(f64::NAN, 0.0),
+            Err(Error::NonFinite { what: "log_r" })
+        );
         let mut trained = kf;
         assert!(trained.train(&good, DkfLoss::Evidence, -1.0, 3).is_err());
         assert_eq!(trained, kf);

@@ -2,12 +2,28 @@
 //!
 //! Bad input from a slider, a JSON file or the command line must become a message a
 //! reader understands, never a panic: a panic in wasm kills every widget on the page.
+//!
+//! ## Design
+//!
+//! - **A message names the input.** Every variant carries `what`: the parameter, field or
+//!   collection at fault, in the words a reader knows (`sigma_hit`, `weights file params`).
+//!   `Display` is the message; there is no separate code to look up.
+//! - **Where, not only what.** A long computation (a clinic row, a weights file, one
+//!   scan of a log) wraps the error of the step that failed with [`Error::context`] or
+//!   [`ResultExt::context`]: the message reads outermost first (`clinic row 'em': EM fit:
+//!   ...`) and [`core::error::Error::source`] walks back to the root cause.
+//! - **Plain data.** The type is `Clone + PartialEq`, so tests compare errors directly and
+//!   a widget can keep the last one to show; it allocates only for a `why` or a context.
+//! - **Open for growth.** The enum is `#[non_exhaustive]`: callers match the variants they
+//!   care about and keep a catch-all, so a new kind of fault is not a breaking change.
 
+use alloc::boxed::Box;
 use alloc::string::String;
 use core::fmt;
 
 /// What went wrong with an input, named so the message can say which input.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Error {
     /// A collection that must hold at least one element was empty.
     Empty {
@@ -46,6 +62,52 @@ pub enum Error {
         /// Why it was rejected.
         why: String,
     },
+    /// An error from one step of a larger computation, with the step named.
+    Context {
+        /// Where it happened (`clinic row 'em'`, `weights file field 'max_range'`).
+        context: String,
+        /// The error the step returned.
+        source: Box<Error>,
+    },
+}
+
+impl Error {
+    /// This error as the cause of a failure in `context` (see the module's design notes).
+    pub fn context(self, context: impl Into<String>) -> Error {
+        Error::Context {
+            context: context.into(),
+            source: Box::new(self),
+        }
+    }
+
+    /// The innermost error, under every context.
+    pub fn root(&self) -> &Error {
+        match self {
+            Error::Context { source, .. } => source.root(),
+            other => other,
+        }
+    }
+}
+
+/// Adds a context to the error of a [`Result`].
+pub trait ResultExt<T> {
+    /// On error, wraps it with `context` (computed only on the error path).
+    fn context<C: Into<String>>(self, context: impl FnOnce() -> C) -> Result<T>;
+}
+
+impl<T> ResultExt<T> for Result<T> {
+    fn context<C: Into<String>>(self, context: impl FnOnce() -> C) -> Result<T> {
+        self.map_err(|e| e.context(context()))
+    }
+}
+
+impl core::error::Error for Error {
+    fn source(&self) -> Option<&(dyn core::error::Error + 'static)> {
+        match self {
+            Error::Context { source, .. } => Some(source.as_ref()),
+            _ => None,
+        }
+    }
 }
 
 impl fmt::Display for Error {
@@ -74,6 +136,7 @@ impl fmt::Display for Error {
                 write!(f, "{what} has {found} values where {expected} are needed")
             }
             Error::Invalid { what, why } => write!(f, "{what} is invalid: {why}"),
+            Error::Context { context, source } => write!(f, "{context}: {source}"),
         }
     }
 }
@@ -150,6 +213,27 @@ mod tests {
             check_all_finite("ranges", &[]),
             Err(Error::Empty { what: "ranges" })
         );
+    }
+
+    #[test]
+    fn contexts_read_outermost_first_and_keep_the_root() {
+        let root = check_range("sigma_hit", 0.0, 0.001, 1.0).unwrap_err();
+        let e: Result<()> = Err(root.clone());
+        let e = e
+            .context(|| "EM fit")
+            .context(|| alloc::format!("clinic row '{}'", "em"))
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "clinic row 'em': EM fit: sigma_hit = 0 is out of range; it must lie in [0.001, 1]"
+        );
+        assert_eq!(e.root(), &root);
+        let source = core::error::Error::source(&e).map(alloc::string::ToString::to_string);
+        assert_eq!(
+            source.as_deref(),
+            Some("EM fit: sigma_hit = 0 is out of range; it must lie in [0.001, 1]")
+        );
+        assert!(core::error::Error::source(&root).is_none());
     }
 
     #[test]

@@ -11,8 +11,9 @@ const HALF_LN_2PI: f64 = 0.918_938_533_204_672_8;
 /// test bed for fit_temperature (F3; F4 Step 3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GaussianModel {
-    /// Forecast standard deviation; positive and finite (use [`GaussianModel::new`]).
-    pub sigma: f64,
+    /// Forecast standard deviation: positive and finite, as [`GaussianModel::new`] checks
+    /// and [`ScaleFamily::scaled`] keeps.
+    sigma: f64,
 }
 
 impl GaussianModel {
@@ -23,20 +24,16 @@ impl GaussianModel {
         Ok(GaussianModel { sigma })
     }
 
-    /// `sigma`, forced positive and finite so a hand-built struct cannot produce NaN.
-    fn sd(&self) -> f64 {
-        if self.sigma.is_nan() {
-            1.0
-        } else {
-            self.sigma.clamp(f64::MIN_POSITIVE, f64::MAX)
-        }
+    /// The forecast standard deviation.
+    pub fn sigma(&self) -> f64 {
+        self.sigma
     }
 }
 
 impl ObservationModel for GaussianModel {
     /// `-(z - z*)^2 / (2 sigma^2) - ln sigma - ln(2 pi)/2`, floored at `LOG_DENSITY_FLOOR`.
     fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
-        let sigma = self.sd();
+        let sigma = self.sigma;
         let x = (z - z_star) / sigma;
         let log_density = -0.5 * x * x - libm::log(sigma) - HALF_LN_2PI;
         if log_density > LOG_DENSITY_FLOOR {
@@ -48,16 +45,23 @@ impl ObservationModel for GaussianModel {
 
     /// Phi((z - z*) / sigma), via erfc so both tails keep their relative precision.
     fn beam_cdf(&self, z: f64, z_star: f64) -> f64 {
-        let x = (z - z_star) / self.sd();
+        let x = (z - z_star) / self.sigma;
         0.5 * libm::erfc(-x * core::f64::consts::FRAC_1_SQRT_2)
     }
 }
 
 impl ScaleFamily for GaussianModel {
-    /// `sigma * s` (F3: tempering a Gaussian by kappa is scaling its width by 1/sqrt(kappa)).
+    /// `sigma * s` (F3: tempering a Gaussian by kappa is scaling its width by 1/sqrt(kappa)),
+    /// kept positive and finite: the product is clamped into `[f64::MIN_POSITIVE, f64::MAX]`
+    /// and a NaN `s` leaves the width as it is.
     fn scaled(&self, s: f64) -> GaussianModel {
+        let sigma = self.sigma * s;
         GaussianModel {
-            sigma: self.sigma * s,
+            sigma: if sigma.is_nan() {
+                self.sigma
+            } else {
+                sigma.clamp(f64::MIN_POSITIVE, f64::MAX)
+            },
         }
     }
 }
@@ -91,7 +95,11 @@ mod tests {
         assert_eq!(g.beam_log_density(1e6, 0.0), LOG_DENSITY_FLOOR);
         let r = calibrate(&g, &[(3.0, 4.0), (3.0, 2.0)], &mut Rng::seed_from_u64(6)).unwrap();
         assert!((r.mean_nll - by_hand).abs() < 1e-14);
-        assert_eq!(g.scaled(0.5).sigma, 1.0);
+        assert_eq!(g.scaled(0.5).sigma(), 1.0);
+        // Scaling keeps the width a positive, finite number.
+        assert_eq!(g.scaled(0.0).sigma(), f64::MIN_POSITIVE);
+        assert_eq!(g.scaled(f64::INFINITY).sigma(), f64::MAX);
+        assert_eq!(g.scaled(f64::NAN).sigma(), 2.0);
         // The default scan likelihood is the sum over beams.
         let s = g.scan_log_likelihood(&[4.0, 2.0], &[3.0, 3.0]);
         assert!((s + 2.0 * by_hand).abs() < 1e-13);

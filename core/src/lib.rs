@@ -58,7 +58,10 @@ pub mod diff_kf;
 pub mod ess;
 pub mod particles;
 
-pub use beam::{BeamComponents, BeamModel, BEAM_PARAM_MAX, BEAM_PARAM_MIN, Z_STAR_MIN_FRACTION};
+pub use beam::{
+    BeamComponents, BeamModel, BEAM_PARAM_MAX, BEAM_PARAM_MIN, WEIGHT_SUM_TOLERANCE,
+    Z_STAR_MIN_FRACTION,
+};
 pub use calib::{
     calibrate, chi2_survival_even, randomized_pit, CalibrationReport, ReliabilityBin, N_BINS,
 };
@@ -66,7 +69,7 @@ pub use diff_kf::{
     finite_diff_grad, simulate_traj_1d, simulated_control, DiffKf1d, DkfLoss, FilterStep, TrajLog1d,
 };
 pub use em::{learn_intrinsic_parameters, EmFit, EM_MAX_ITERATIONS, EM_M_STEP_LOG_TOLERANCE};
-pub use error::{Error, Result};
+pub use error::{Error, Result, ResultExt};
 pub use ess::{
     ess_fraction_from_log_weights, ess_from_log_weights, ess_from_weights, log_likelihood_spread,
     normalized_weights_from_log, predicted_ess_fraction,

@@ -9,7 +9,7 @@
 use alloc::format;
 use alloc::vec::Vec;
 
-use crate::error::{check_range, Error, Result};
+use crate::error::{check_range, Error, Result, ResultExt};
 use crate::mlp::{checksum, BeamNet, LearnedBeamModel};
 use crate::temperature::{TEMPERATURE_SCALE_MAX, TEMPERATURE_SCALE_MIN};
 
@@ -105,15 +105,18 @@ pub fn load_weights(file: &WeightsFile) -> Result<LearnedBeamModel> {
             ),
         });
     }
-    check_range("max_range", file.max_range, 1e-3, 1e6)?;
+    let field = |name: &'static str| move || alloc::format!("weights file field '{name}'");
+    check_range("max_range", file.max_range, 1e-3, 1e6).context(field("max_range"))?;
     check_range(
         "temperature",
         file.temperature,
         TEMPERATURE_SCALE_MIN,
         TEMPERATURE_SCALE_MAX,
-    )?;
-    let net = BeamNet::from_flat(file.hidden, &file.params, file.max_range)?;
-    let model = LearnedBeamModel::new(net, file.lambda_short)?;
+    )
+    .context(field("temperature"))?;
+    let net =
+        BeamNet::from_flat(file.hidden, &file.params, file.max_range).context(field("params"))?;
+    let model = LearnedBeamModel::new(net, file.lambda_short).context(field("lambda_short"))?;
     let actual = checksum(&file.params);
     if actual != file.checksum {
         return Err(Error::Invalid {
@@ -205,21 +208,21 @@ mod tests {
         assert!(load_weights(&bad_range)
             .unwrap_err()
             .to_string()
-            .starts_with("max_range"));
+            .starts_with("weights file field 'max_range': max_range = -8"));
 
         let mut bad_lambda = file();
         bad_lambda.lambda_short = f64::INFINITY;
         assert!(load_weights(&bad_lambda)
             .unwrap_err()
             .to_string()
-            .starts_with("lambda_short"));
+            .starts_with("weights file field 'lambda_short': lambda_short"));
 
         let mut bad_temperature = file();
         bad_temperature.temperature = 0.0;
         assert!(load_weights(&bad_temperature)
             .unwrap_err()
             .to_string()
-            .starts_with("temperature"));
+            .starts_with("weights file field 'temperature': temperature = 0"));
 
         let mut empty = file();
         empty.params = vec![];

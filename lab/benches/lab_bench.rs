@@ -33,7 +33,7 @@ fn main() {
         || {
             black_box(
                 black_box(&scene)
-                    .evaluate(black_box(&true_sensor), true_sensor.sigma_hit)
+                    .evaluate(black_box(&true_sensor), true_sensor.sigma_hit())
                     .expect("valid"),
             );
         },
@@ -47,7 +47,7 @@ fn main() {
         || {
             black_box(
                 black_box(&scene)
-                    .evaluate(black_box(&slider), slider.sigma_hit)
+                    .evaluate(black_box(&slider), slider.sigma_hit())
                     .expect("valid"),
             );
         },
@@ -64,7 +64,7 @@ fn main() {
         || {
             black_box(
                 black_box(&scene)
-                    .evaluate(black_box(&wrapped), slider.sigma_hit)
+                    .evaluate(black_box(&wrapped), slider.sigma_hit())
                     .expect("valid"),
             );
         },

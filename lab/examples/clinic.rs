@@ -128,12 +128,12 @@ fn print_table(r: &ClinicResult) {
         t.first().copied().unwrap_or(f64::NAN),
         t.last().copied().unwrap_or(f64::NAN),
         t.len().saturating_sub(1),
-        r.config.hand_tuned.sigma_hit,
-        r.em.model.sigma_hit,
-        r.config.hand_tuned.z_rand,
-        r.em.model.z_rand,
-        r.config.hand_tuned.z_short,
-        r.em.model.z_short
+        r.config.hand_tuned.sigma_hit(),
+        r.em.model.sigma_hit(),
+        r.config.hand_tuned.z_rand(),
+        r.em.model.z_rand(),
+        r.config.hand_tuned.z_short(),
+        r.em.model.z_short()
     );
     for (name, f) in [
         ("width only (held-out NLL)", &r.best_width),
@@ -191,7 +191,7 @@ fn print_lf(r: &ClinicResult) {
     let lf = &r.likelihood_field;
     println!(
         "\nExercise 6: the likelihood field (z_hit {}, z_rand {}, sigma_hit {}) graded on {} held-out beams:",
-        lf.model.z_hit, lf.model.z_rand, lf.model.sigma_hit, lf.report.n
+        lf.model.z_hit(), lf.model.z_rand(), lf.model.sigma_hit(), lf.report.n
     );
     println!(
         "  NLL {:.3}, ECE {:.4}, PIT chi2 {:.1}; histogram {:?}",

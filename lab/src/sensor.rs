@@ -148,15 +148,30 @@ impl RangeDependentSensor {
         let u = z_star / self.max_range;
         let z_short = self.z_short_0 + self.z_short_1 * u;
         let z_max = self.z_max_0 + self.z_max_1 * u * u;
-        BeamModel {
-            z_hit: 1.0 - z_short - z_max - self.z_rand,
+        let model = BeamModel::from_normalized(
+            1.0 - z_short - z_max - self.z_rand,
             z_short,
             z_max,
-            z_rand: self.z_rand,
-            sigma_hit: self.sigma_0 + self.sigma_1 * z_star,
-            lambda_short: self.lambda_short,
-            max_range: self.max_range,
-        }
+            self.z_rand,
+            self.sigma_0 + self.sigma_1 * z_star,
+            self.lambda_short,
+            self.max_range,
+        );
+        // `new` and `lidar` admit only coefficients whose weights stay in [0, 1] with
+        // z_hit >= 0.01 and whose width stays in range, so the fallback (this sensor's
+        // hit Gaussian alone) is never taken; it keeps the method total.
+        model.unwrap_or_else(|| {
+            BeamModel::new(
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                self.sigma_0,
+                self.lambda_short,
+                self.max_range,
+            )
+            .unwrap_or(crate::clinic::BOOK_TRUE_SENSOR)
+        })
     }
 }
 
@@ -262,10 +277,10 @@ mod tests {
 
         // The dropout atom: the count of readings at max_range must match the sum of
         // the per-beam probabilities z_max(z*) to within four binomial sds.
-        let expected: f64 = pairs.iter().map(|p| sensor.at(p.0).z_max).sum();
+        let expected: f64 = pairs.iter().map(|p| sensor.at(p.0).z_max()).sum();
         let var: f64 = pairs
             .iter()
-            .map(|p| sensor.at(p.0).z_max * (1.0 - sensor.at(p.0).z_max))
+            .map(|p| sensor.at(p.0).z_max() * (1.0 - sensor.at(p.0).z_max()))
             .sum();
         let at_max = pairs.iter().filter(|p| p.1 == 8.0).count() as f64;
         assert!(
@@ -281,16 +296,16 @@ mod tests {
         let near = sensor.at(0.0);
         let far = sensor.at(8.0);
         let mid = sensor.at(4.0);
-        assert!((near.sigma_hit - 0.02).abs() < 1e-15 && (far.sigma_hit - 0.14).abs() < 1e-15);
-        assert!((mid.z_short - 0.07).abs() < 1e-15 && (mid.z_max - 0.0325).abs() < 1e-15);
-        assert!((far.z_hit - 0.75).abs() < 1e-15 && (near.z_hit - 0.94).abs() < 1e-15);
+        assert!((near.sigma_hit() - 0.02).abs() < 1e-15 && (far.sigma_hit() - 0.14).abs() < 1e-15);
+        assert!((mid.z_short() - 0.07).abs() < 1e-15 && (mid.z_max() - 0.0325).abs() < 1e-15);
+        assert!((far.z_hit() - 0.75).abs() < 1e-15 && (near.z_hit() - 0.94).abs() < 1e-15);
         let mut previous = near;
         for k in 1..=80 {
             let m = sensor.at(0.1 * k as f64);
-            let total = m.z_hit + m.z_short + m.z_max + m.z_rand;
+            let total = m.z_hit() + m.z_short() + m.z_max() + m.z_rand();
             assert!((total - 1.0).abs() < 1e-15);
-            assert!(m.sigma_hit > previous.sigma_hit && m.z_short > previous.z_short);
-            assert!(m.z_max > previous.z_max && m.z_hit < previous.z_hit);
+            assert!(m.sigma_hit() > previous.sigma_hit() && m.z_short() > previous.z_short());
+            assert!(m.z_max() > previous.z_max() && m.z_hit() < previous.z_hit());
             previous = m;
         }
         // Out-of-range and NaN expected ranges fall back to the ends of the curves.

@@ -172,6 +172,14 @@ pub struct TemperingLabConfig {
     pub kidnap_min_jump: f64,
 }
 
+/// The lab's LiDAR: the clinic's true sensor with a little more clutter (z_hit 0.80, z_short
+/// 0.08, z_max 0.04, z_rand 0.08, sigma_hit 0.11 m, lambda_short 1 / m).
+pub const LAB_SENSOR: BeamModel =
+    match BeamModel::from_normalized(0.80, 0.08, 0.04, 0.08, 0.11, 1.0, MAX_RANGE) {
+        Some(model) => model,
+        None => panic!("LAB_SENSOR's constants are not a beam model"),
+    };
+
 impl Default for TemperingLabConfig {
     fn default() -> TemperingLabConfig {
         TemperingLabConfig {
@@ -192,15 +200,7 @@ impl Default for TemperingLabConfig {
             alpha_slow: 0.001,
             alpha_fast: 0.1,
             speed: 0.25,
-            sensor: BeamModel {
-                z_hit: 0.80,
-                z_short: 0.08,
-                z_max: 0.04,
-                z_rand: 0.08,
-                sigma_hit: 0.11,
-                lambda_short: 1.0,
-                max_range: MAX_RANGE,
-            },
+            sensor: LAB_SENSOR,
             field: LikelihoodField {
                 z_hit: 0.9,
                 z_rand: 0.1,
@@ -253,19 +253,10 @@ impl TemperingLabConfig {
         check_range("initial heading spread", self.initial_spread.1, 0.0, 10.0)?;
         check_range("kidnap_min_jump", self.kidnap_min_jump, 0.0, 10.0)?;
         let s = &self.sensor;
-        BeamModel::new(
-            s.z_hit,
-            s.z_short,
-            s.z_max,
-            s.z_rand,
-            s.sigma_hit,
-            s.lambda_short,
-            s.max_range,
-        )?;
         let f = &self.field;
         LikelihoodField::new(f.z_hit, f.z_rand, f.sigma_hit, f.max_range)?;
         for (what, r) in [
-            ("sensor max_range", s.max_range),
+            ("sensor max_range", s.max_range()),
             ("field max_range", f.max_range),
         ] {
             if r != self.max_range {
@@ -771,7 +762,7 @@ mod tests {
         assert!(bad(|c| c.alpha_slow = 0.5));
         assert!(bad(|c| c.alphas.alpha3 = -1.0));
         assert!(bad(|c| c.field.sigma_hit = 0.0));
-        assert!(bad(|c| c.sensor.max_range = 5.0));
+        assert!(bad(|c| c.sensor = c.sensor.with_max_range(5.0).unwrap()));
         let mut lab = TemperingLab::new(small_config(1.0), 3).unwrap();
         assert!(lab.set_kappa(-1.0).is_err());
         assert!(lab.set_kappa(2.0).is_ok());

@@ -65,10 +65,10 @@ fn orderings_the_chapter_states_hold_on_the_book_seed() {
         "{h:?}"
     );
     // EM's zero-weight trap: z_short starts at 0 and stays exactly 0; z_rand absorbs it.
-    assert_eq!(r.em.model.z_short, 0.0);
-    assert!(r.em.model.z_rand > r.config.hand_tuned.z_rand);
+    assert_eq!(r.em.model.z_short(), 0.0);
+    assert!(r.em.model.z_rand() > r.config.hand_tuned.z_rand());
     // EM widens sigma_hit toward the truth, and is still worse calibrated than the truth.
-    assert!((r.em.model.sigma_hit - inloop_lab::BOOK_TRUE_SENSOR.sigma_hit).abs() < 0.015);
+    assert!((r.em.model.sigma_hit() - inloop_lab::BOOK_TRUE_SENSOR.sigma_hit()).abs() < 0.015);
     assert!(ece(Em) > ece(TrueSensor));
     // Every temperature widens the Tuesday model.
     for fit in [&r.best_width, &r.temperature_nll, &r.temperature_ece] {

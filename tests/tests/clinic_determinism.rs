@@ -35,6 +35,6 @@ fn a_bad_configuration_is_an_error_not_a_panic() {
         .to_string();
     assert!(message.contains("particles_per_cloud"), "{message}");
     let mut config = ClinicConfig::book();
-    config.hand_tuned.sigma_hit = -0.05;
+    config.cloud_sigma_xy = f64::NAN;
     assert!(run_clinic(&config).is_err());
 }

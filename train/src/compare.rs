@@ -12,6 +12,7 @@ use inloop_core::{
 use inloop_lab::{ClinicConfig, RangeDependentSensor};
 
 use crate::data::{clinic_sensor, SensorChoice};
+use crate::error::{TrainError, TrainResult};
 use crate::learn::Learned;
 
 /// EM iterations for the EM baselines (the chapter runs forty; more cannot hurt a
@@ -42,34 +43,26 @@ pub fn hand_tuned() -> BeamModel {
 
 /// An EM start that gives every component a chance (EM cannot revive a weight
 /// initialized at zero): equal weights, sigma_hit 0.1 m, lambda_short 1 / m.
-pub fn full_family_start(max_range: f64) -> BeamModel {
-    BeamModel {
-        z_hit: 0.25,
-        z_short: 0.25,
-        z_max: 0.25,
-        z_rand: 0.25,
-        sigma_hit: 0.1,
-        lambda_short: 1.0,
-        max_range,
-    }
+pub fn full_family_start(max_range: f64) -> TrainResult<BeamModel> {
+    Ok(BeamModel::new(0.25, 0.25, 0.25, 0.25, 0.1, 1.0, max_range)?)
 }
 
 /// Grades `learned` against the constant-parameter models (hand-tuned; EM from the
 /// hand-tuned start; EM from the full-family start; each also with a temperature
 /// fitted on validation) and the true sensor, all on the same test split with the
 /// same PIT draws.
-pub fn compare(learned: &Learned) -> Result<Vec<ComparisonRow>, String> {
+pub fn compare(learned: &Learned) -> TrainResult<Vec<ComparisonRow>> {
     let splits = &learned.splits;
     let config = &learned.config;
-    let grade = |model: &dyn ObservationModel| -> Result<CalibrationReport, String> {
+    let grade = |model: &dyn ObservationModel| -> TrainResult<CalibrationReport> {
         calibrate(
             model,
             &splits.test,
             &mut Rng::seed_from_u64(config.pit_seed),
         )
-        .map_err(|e| e.to_string())
+        .map_err(TrainError::from)
     };
-    let temperature = |model: &BeamModel| -> Result<f64, String> {
+    let temperature = |model: &BeamModel| -> TrainResult<f64> {
         fit_temperature(
             model,
             &splits.validation,
@@ -77,14 +70,14 @@ pub fn compare(learned: &Learned) -> Result<Vec<ComparisonRow>, String> {
             config.temperature_seed,
         )
         .map(|fit| fit.scale)
-        .map_err(|e| e.to_string())
+        .map_err(TrainError::from)
     };
     let mut rows = Vec::new();
     let constant =
-        |name: &str, model: BeamModel, rows: &mut Vec<ComparisonRow>| -> Result<(), String> {
+        |name: &str, model: BeamModel, rows: &mut Vec<ComparisonRow>| -> TrainResult<()> {
             rows.push(ComparisonRow {
                 name: name.to_string(),
-                sigma_hit: format!("{:.3} m", model.sigma_hit),
+                sigma_hit: format!("{:.3} m", model.sigma_hit()),
                 scale: 1.0,
                 report: grade(&model)?,
                 constant_baseline: true,
@@ -93,7 +86,7 @@ pub fn compare(learned: &Learned) -> Result<Vec<ComparisonRow>, String> {
             let tempered = model.scaled(s);
             rows.push(ComparisonRow {
                 name: format!("{name} + temperature"),
-                sigma_hit: format!("{:.3} m", tempered.sigma_hit),
+                sigma_hit: format!("{:.3} m", tempered.sigma_hit()),
                 scale: s,
                 report: grade(&tempered)?,
                 constant_baseline: true,
@@ -101,17 +94,12 @@ pub fn compare(learned: &Learned) -> Result<Vec<ComparisonRow>, String> {
             Ok(())
         };
     let max_range = learned.which.max_range();
-    let hand = BeamModel {
-        max_range,
-        ..hand_tuned()
-    };
+    let hand = hand_tuned().with_max_range(max_range)?;
     constant("hand-tuned", hand, &mut rows)?;
-    let em_hand = learn_intrinsic_parameters(&splits.train, &hand, EM_ITERATIONS)
-        .map_err(|e| e.to_string())?;
+    let em_hand = learn_intrinsic_parameters(&splits.train, &hand, EM_ITERATIONS)?;
     constant("EM from hand-tuned", em_hand.model, &mut rows)?;
     let em_full =
-        learn_intrinsic_parameters(&splits.train, &full_family_start(max_range), EM_ITERATIONS)
-            .map_err(|e| e.to_string())?;
+        learn_intrinsic_parameters(&splits.train, &full_family_start(max_range)?, EM_ITERATIONS)?;
     constant("EM, full family", em_full.model, &mut rows)?;
 
     rows.push(ComparisonRow {
@@ -133,7 +121,7 @@ pub fn compare(learned: &Learned) -> Result<Vec<ComparisonRow>, String> {
         SensorChoice::RangeDependent => grade(&RangeDependentSensor::lidar())?,
     };
     let truth_sigma = match learned.which {
-        SensorChoice::Clinic => format!("{:.3} m", clinic_sensor().sigma_hit),
+        SensorChoice::Clinic => format!("{:.3} m", clinic_sensor().sigma_hit()),
         SensorChoice::RangeDependent => "0.02 + 0.015 z*".into(),
     };
     rows.push(ComparisonRow {

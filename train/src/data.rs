@@ -56,7 +56,7 @@ impl SensorChoice {
     /// The sensor's maximum range, metres.
     pub fn max_range(self) -> f64 {
         match self {
-            SensorChoice::Clinic => clinic_sensor().max_range,
+            SensorChoice::Clinic => clinic_sensor().max_range(),
             SensorChoice::RangeDependent => RangeDependentSensor::lidar().max_range(),
         }
     }

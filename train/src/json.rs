@@ -4,6 +4,7 @@
 //! `parse_checksum_hex`, `load_weights`), so the browser, which fills the same
 //! `WeightsFile` from the same JSON, rejects exactly what this does.
 
+use crate::error::TrainResult;
 use inloop_core::weights::{
     check_format, format_checksum_hex, load_weights, parse_checksum_hex, WeightsFile,
     WEIGHTS_FORMAT,
@@ -47,15 +48,15 @@ impl JsonWeights {
     }
 
     /// Back to core's struct, checking the format tag and the checksum's spelling.
-    pub fn to_file(&self) -> Result<WeightsFile, String> {
-        check_format(&self.format).map_err(|e| e.to_string())?;
+    pub fn to_file(&self) -> TrainResult<WeightsFile> {
+        check_format(&self.format)?;
         Ok(WeightsFile {
             hidden: self.hidden,
             max_range: self.max_range,
             lambda_short: self.lambda_short,
             temperature: self.temperature,
             params: self.params.clone(),
-            checksum: parse_checksum_hex(&self.checksum).map_err(|e| e.to_string())?,
+            checksum: parse_checksum_hex(&self.checksum)?,
         })
     }
 }
@@ -69,10 +70,9 @@ pub fn to_json(file: &WeightsFile) -> String {
 
 /// Parses and validates a JSON weights file into the model it describes
 /// (temperature applied), with a message naming what is wrong otherwise.
-pub fn model_from_json(text: &str) -> Result<(WeightsFile, LearnedBeamModel), String> {
-    let json: JsonWeights =
-        serde_json::from_str(text).map_err(|e| format!("weights file is not valid: {e}"))?;
+pub fn model_from_json(text: &str) -> TrainResult<(WeightsFile, LearnedBeamModel)> {
+    let json: JsonWeights = serde_json::from_str(text)?;
     let file = json.to_file()?;
-    let model = load_weights(&file).map_err(|e| e.to_string())?;
+    let model = load_weights(&file)?;
     Ok((file, model))
 }

@@ -10,6 +10,7 @@ use inloop_core::{
 };
 
 use crate::data::{sample_sensor_splits, DataConfig, SensorChoice, Splits};
+use crate::error::{TrainError, TrainResult};
 use crate::fit::{train_beam_net, TrainConfig};
 use crate::loss::{mean_nll, Batch};
 
@@ -136,19 +137,18 @@ pub fn learn_observation_model(
     which: SensorChoice,
     config: &LearnConfig,
     report_every: usize,
-) -> Result<Learned, String> {
+) -> TrainResult<Learned> {
     let start = Instant::now();
     let device = Device::Cpu;
     let max_range = which.max_range();
     let splits = sample_sensor_splits(which, &config.data);
     if config.lambda_grid.is_empty() {
-        return Err("the lambda_short grid is empty".into());
+        return Err(TrainError::Usage("the lambda_short grid is empty".into()));
     }
     let mut trials = Vec::with_capacity(config.lambda_grid.len());
     let mut best: Option<(f64, LearnedBeamModel, Vec<f64>, f64)> = None;
     for &lambda_short in &config.lambda_grid {
-        let train = Batch::new(&splits.train, lambda_short, max_range, &device)
-            .map_err(|e| e.to_string())?;
+        let train = Batch::new(&splits.train, lambda_short, max_range, &device)?;
         let label = format!("{} lambda={lambda_short}", which.name());
         let trained = train_beam_net(
             &train,
@@ -157,12 +157,10 @@ pub fn learn_observation_model(
             &label,
             report_every,
             &device,
-        )
-        .map_err(|e| e.to_string())?;
-        let params = trained.net.to_flat().map_err(|e| e.to_string())?;
-        let net = BeamNet::from_flat(config.train.hidden, &params, max_range)
-            .map_err(|e| e.to_string())?;
-        let model = LearnedBeamModel::new(net, lambda_short).map_err(|e| e.to_string())?;
+        )?;
+        let params = trained.net.to_flat()?;
+        let net = BeamNet::from_flat(config.train.hidden, &params, max_range)?;
+        let model = LearnedBeamModel::new(net, lambda_short)?;
         let validation_nll = core_mean_nll(&model, &splits.validation);
         trials.push(LambdaTrial {
             lambda_short,
@@ -172,26 +170,21 @@ pub fn learn_observation_model(
         // Strictly lower wins, so a tie keeps the earlier (smaller) rate.
         let better = best.as_ref().is_none_or(|b| validation_nll < b.0);
         if better {
-            let test = Batch::new(&splits.test, lambda_short, max_range, &device)
-                .map_err(|e| e.to_string())?;
-            let candle_test = mean_nll(&trained.net, &test)
-                .and_then(|t| t.to_scalar::<f64>())
-                .map_err(|e| e.to_string())?;
+            let test = Batch::new(&splits.test, lambda_short, max_range, &device)?;
+            let candle_test = mean_nll(&trained.net, &test).and_then(|t| t.to_scalar::<f64>())?;
             best = Some((validation_nll, model, params, candle_test));
         }
     }
-    let (_, model, params, candle_test_nll) = best.ok_or("no lambda_short candidate trained")?;
+    let (_, model, params, candle_test_nll) =
+        best.ok_or_else(|| TrainError::Usage("no lambda_short candidate trained".into()))?;
     let temperature = fit_temperature(
         &model,
         &splits.validation,
         TemperatureObjective::HeldOutNll,
         config.temperature_seed,
-    )
-    .map_err(|e| e.to_string())?;
-    let grade = |m: &LearnedBeamModel| {
-        calibrate(m, &splits.test, &mut Rng::seed_from_u64(config.pit_seed))
-            .map_err(|e| e.to_string())
-    };
+    )?;
+    let grade =
+        |m: &LearnedBeamModel| calibrate(m, &splits.test, &mut Rng::seed_from_u64(config.pit_seed));
     let test_before = grade(&model)?;
     let test_after = grade(&model.scaled(temperature.scale))?;
     Ok(Learned {

@@ -10,6 +10,7 @@
 pub mod bake;
 pub mod compare;
 pub mod data;
+pub mod error;
 pub mod fit;
 pub mod json;
 pub mod learn;

@@ -19,6 +19,7 @@ use inloop_lab::BakedSensor;
 use inloop_train::bake::{default_weights_dir, module_source, write_module};
 use inloop_train::compare::{check_claims, compare, format_table};
 use inloop_train::data::{sample_sensor_splits, SensorChoice};
+use inloop_train::error::{TrainError, TrainResult};
 use inloop_train::json::{model_from_json, to_json};
 use inloop_train::learn::{learn_observation_model, LearnConfig, Learned};
 
@@ -65,18 +66,26 @@ fn print_learned(learned: &Learned) {
     );
 }
 
-fn bake(args: &[String]) -> Result<(), String> {
+fn bake(args: &[String]) -> TrainResult<()> {
     let mut out_dir = default_weights_dir();
     let mut quiet = false;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
             "--out-dir" => {
-                out_dir = PathBuf::from(args.get(i + 1).ok_or("--out-dir needs a directory")?);
+                out_dir = PathBuf::from(
+                    args.get(i + 1)
+                        .ok_or_else(|| TrainError::usage("--out-dir needs a directory"))?,
+                );
                 i += 1;
             }
             "--quiet" => quiet = true,
-            other => return Err(format!("unknown argument '{other}'\n{}", usage())),
+            other => {
+                return Err(TrainError::usage(format!(
+                    "unknown argument '{other}'\n{}",
+                    usage()
+                )))
+            }
         }
         i += 1;
     }
@@ -111,8 +120,15 @@ fn bake(args: &[String]) -> Result<(), String> {
             }
         }
         let source = module_source(learned, &command, &rows);
-        let path = write_module(&out_dir, learned.which.module_file(), &source)
-            .map_err(|e| e.to_string())?;
+        let path = write_module(&out_dir, learned.which.module_file(), &source).map_err(|e| {
+            TrainError::io(
+                out_dir
+                    .join(learned.which.module_file())
+                    .display()
+                    .to_string(),
+                e,
+            )
+        })?;
         println!("  wrote {}", path.display());
     }
     println!(
@@ -123,18 +139,19 @@ fn bake(args: &[String]) -> Result<(), String> {
 }
 
 /// The value following `flag` in `args`, if the flag is present.
-fn flag_value<'a>(args: &'a [String], flag: &str) -> Result<Option<&'a str>, String> {
+fn flag_value<'a>(args: &'a [String], flag: &str) -> TrainResult<Option<&'a str>> {
     match args.iter().position(|a| a == flag) {
         None => Ok(None),
         Some(i) => args
             .get(i + 1)
             .map(|v| Some(v.as_str()))
-            .ok_or_else(|| format!("{flag} needs a value\n{}", usage())),
+            .ok_or_else(|| TrainError::usage(format!("{flag} needs a value\n{}", usage()))),
     }
 }
 
-fn parse_sensor(name: &str) -> Result<SensorChoice, String> {
-    SensorChoice::parse(name).ok_or_else(|| format!("unknown sensor '{name}': use clinic or range"))
+fn parse_sensor(name: &str) -> TrainResult<SensorChoice> {
+    SensorChoice::parse(name)
+        .ok_or_else(|| TrainError::usage(format!("unknown sensor '{name}': use clinic or range")))
 }
 
 fn baked_of(which: SensorChoice) -> BakedSensor {
@@ -144,12 +161,15 @@ fn baked_of(which: SensorChoice) -> BakedSensor {
     }
 }
 
-fn export(args: &[String]) -> Result<(), String> {
-    let which =
-        parse_sensor(flag_value(args, "--sensor")?.ok_or("export needs --sensor clinic|range")?)?;
-    let out = flag_value(args, "--out")?.ok_or("export needs --out FILE.json")?;
+fn export(args: &[String]) -> TrainResult<()> {
+    let which = parse_sensor(
+        flag_value(args, "--sensor")?
+            .ok_or_else(|| TrainError::usage("export needs --sensor clinic|range"))?,
+    )?;
+    let out = flag_value(args, "--out")?
+        .ok_or_else(|| TrainError::usage("export needs --out FILE.json"))?;
     let file = baked_of(which).weights_file();
-    std::fs::write(out, to_json(&file) + "\n").map_err(|e| format!("cannot write {out}: {e}"))?;
+    std::fs::write(out, to_json(&file) + "\n").map_err(|e| TrainError::io(out, e))?;
     println!(
         "wrote {out}: the baked {} model, hidden {}, {} parameters, checksum {}",
         which.name(),
@@ -160,19 +180,19 @@ fn export(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
-fn import(args: &[String]) -> Result<(), String> {
+fn import(args: &[String]) -> TrainResult<()> {
     let path = args
         .first()
         .filter(|a| !a.starts_with("--"))
-        .ok_or("import needs a FILE.json")?;
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?;
-    let (file, model) = model_from_json(&text).map_err(|e| format!("{path}: {e}"))?;
+        .ok_or_else(|| TrainError::usage("import needs a FILE.json"))?;
+    let text = std::fs::read_to_string(path).map_err(|e| TrainError::io(path.as_str(), e))?;
+    let (file, model) = model_from_json(&text).map_err(|e| e.in_file(path.as_str()))?;
     let which = match flag_value(args, "--sensor")? {
         Some(name) => parse_sensor(name)?,
         None => SensorChoice::ALL
             .into_iter()
             .find(|&w| baked_of(w).metadata().checksum == file.checksum)
-            .ok_or("these weights are not a baked model's: say which sensor to grade them on with --sensor clinic|range")?,
+            .ok_or_else(|| TrainError::usage("these weights are not a baked model's: say which sensor to grade them on with --sensor clinic|range"))?,
     };
     println!(
         "{path}: valid inloop-beamnet-v1 file; hidden {}, max_range {}, lambda_short {}, temperature {}, checksum {}",
@@ -184,10 +204,8 @@ fn import(args: &[String]) -> Result<(), String> {
     );
     let config = LearnConfig::committed(which);
     let splits = sample_sensor_splits(which, &config.data);
-    let grade = |m: &LearnedBeamModel| {
-        calibrate(m, &splits.test, &mut Rng::seed_from_u64(config.pit_seed))
-            .map_err(|e| e.to_string())
-    };
+    let grade =
+        |m: &LearnedBeamModel| calibrate(m, &splits.test, &mut Rng::seed_from_u64(config.pit_seed));
     println!(
         "calibration report on the {} sensor's test split:",
         which.name()
@@ -218,7 +236,10 @@ fn main() -> ExitCode {
         Some("export") => export(&args[1..]),
         Some("import") => import(&args[1..]),
         Some(a) if a.starts_with("--") => bake(&args),
-        Some(other) => Err(format!("unknown command '{other}'\n{}", usage())),
+        Some(other) => Err(TrainError::usage(format!(
+            "unknown command '{other}'\n{}",
+            usage()
+        ))),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

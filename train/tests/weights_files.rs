@@ -13,7 +13,7 @@ fn exported() -> Value {
 fn error_of(value: &Value) -> String {
     match model_from_json(&value.to_string()) {
         Ok(_) => panic!("a malformed file was accepted"),
-        Err(e) => e,
+        Err(e) => e.to_string(),
     }
 }
 
@@ -41,7 +41,7 @@ fn malformed_files_are_rejected_with_messages() {
     let text = exported()
         .to_string()
         .replacen("\"params\":[", "\"params\":[NaN,", 1);
-    let e = model_from_json(&text).err().unwrap();
+    let e = model_from_json(&text).err().unwrap().to_string();
     assert!(e.contains("not valid"), "{e}");
     let mut v = exported();
     v["params"][3] = Value::Null;
@@ -90,5 +90,8 @@ fn malformed_files_are_rejected_with_messages() {
     let mut v = exported();
     v["temperature"] = serde_json::json!(-1.0);
     let e = error_of(&v);
-    assert!(e.starts_with("temperature = -1 is out of range"), "{e}");
+    assert!(
+        e.starts_with("weights file field 'temperature': temperature = -1 is out of range"),
+        "{e}"
+    );
 }

@@ -15,10 +15,6 @@ use crate::tempering::{TemperingConfig, TemperingVm};
 use crate::trainer::{LossKind, TrainerConfig, TrainerVm};
 use crate::weights::JsonWeights;
 
-fn js(e: WidgetError) -> JsError {
-    JsError::new(&e.0)
-}
-
 fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
     value
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
@@ -73,41 +69,39 @@ impl FilterTrainer {
     /// field optional, unknown fields rejected).
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<FilterTrainer, JsError> {
-        let config: TrainerConfig = from_js(config).map_err(js)?;
+        let config: TrainerConfig = from_js(config)?;
         Ok(FilterTrainer {
-            vm: TrainerVm::new(config).map_err(js)?,
+            vm: TrainerVm::new(config)?,
         })
     }
 
     /// Runs `epochs` gradient epochs over the whole log.
     pub fn step(&mut self, epochs: f64) -> Result<(), JsError> {
-        self.vm.step(epochs).map_err(js)
+        Ok(self.vm.step(epochs)?)
     }
 
     /// Back to epoch 0 and the initial (wrong) noises.
     pub fn reset(&mut self) -> Result<(), JsError> {
-        self.vm.reset().map_err(js)
+        Ok(self.vm.reset()?)
     }
 
     /// Sets the learning rate (per time step).
     #[wasm_bindgen(js_name = setLr)]
     pub fn set_lr(&mut self, lr: f64) -> Result<(), JsError> {
-        self.vm.set_lr(lr).map_err(js)
+        Ok(self.vm.set_lr(lr)?)
     }
 
     /// Chooses the loss: `"evidence"` (F4, no ground truth) or `"state_nll"` (the
     /// "cheat", which needs the truth); switching restarts the run.
     #[wasm_bindgen(js_name = setLoss)]
     pub fn set_loss(&mut self, loss: JsValue) -> Result<(), JsError> {
-        let name = string_arg("loss", &loss).map_err(js)?;
-        self.vm
-            .set_loss(LossKind::parse(&name).map_err(js)?)
-            .map_err(js)
+        let name = string_arg("loss", &loss)?;
+        Ok(self.vm.set_loss(LossKind::parse(&name)?)?)
     }
 
     /// The tiles' numbers: epoch, loss, r, q, truths, mean NEES, coverage.
     pub fn snapshot(&self) -> Result<JsValue, JsError> {
-        to_js(&self.vm.snapshot().map_err(js)?)
+        to_js(&self.vm.snapshot()?)
     }
 
     /// The configuration in use (after defaults were filled in).
@@ -124,10 +118,10 @@ impl FilterTrainer {
         dpr: f64,
         dark: bool,
     ) -> Result<(), JsError> {
-        let dpr = check_dpr(dpr).map_err(js)?;
-        draw::trainer_series(&self.vm, series, dpr, dark).map_err(js)?;
-        draw::trainer_loss(&self.vm, loss, dpr, dark).map_err(js)?;
-        draw::trainer_params(&self.vm, params, dpr, dark).map_err(js)
+        let dpr = check_dpr(dpr)?;
+        draw::trainer_series(&self.vm, series, dpr, dark)?;
+        draw::trainer_loss(&self.vm, loss, dpr, dark)?;
+        Ok(draw::trainer_params(&self.vm, params, dpr, dark)?)
     }
 }
 
@@ -144,20 +138,20 @@ impl Clinic {
     #[wasm_bindgen(constructor)]
     pub fn new(seed: f64, sigma_hit: f64) -> Result<Clinic, JsError> {
         Ok(Clinic {
-            vm: ClinicVm::new(seed, sigma_hit).map_err(js)?,
+            vm: ClinicVm::new(seed, sigma_hit)?,
         })
     }
 
     /// Re-scores the hand-tuned family at a new claimed width (metres, 0.01-0.30).
     #[wasm_bindgen(js_name = setSigmaHit)]
     pub fn set_sigma_hit(&mut self, sigma_hit: f64) -> Result<(), JsError> {
-        self.vm.set_sigma_hit(sigma_hit).map_err(js)
+        Ok(self.vm.set_sigma_hit(sigma_hit)?)
     }
 
     /// Computes every row of the table (EM and the fits), once.
     #[wasm_bindgen(js_name = computeTable)]
     pub fn compute_table(&mut self) -> Result<(), JsError> {
-        self.vm.compute_table().map_err(js)
+        Ok(self.vm.compute_table()?)
     }
 
     /// Shows one table row by id (`hand_tuned`, `em`, `best_nll_width`,
@@ -165,8 +159,8 @@ impl Clinic {
     /// `true_sensor`).
     #[wasm_bindgen(js_name = loadRow)]
     pub fn load_row(&mut self, id: JsValue) -> Result<(), JsError> {
-        let id = string_arg("row id", &id).map_err(js)?;
-        self.vm.load_row(&id).map_err(js)
+        let id = string_arg("row id", &id)?;
+        Ok(self.vm.load_row(&id)?)
     }
 
     /// Every row of the table in its order: `{id, label, short_label}`.
@@ -180,15 +174,15 @@ impl Clinic {
     pub fn load_weights(&mut self, file: JsValue) -> Result<(), JsError> {
         let json: JsonWeights = serde_wasm_bindgen::from_value(file)
             .map_err(|e| JsError::new(&format!("weights file is not valid: {e}")))?;
-        let file = json.to_file().map_err(js)?;
-        self.vm.load_weights(&file).map_err(js)
+        let file = json.to_file()?;
+        Ok(self.vm.load_weights(&file)?)
     }
 
     /// A baked model (`"clinic"` or `"range"`) as a weights-file object, for download.
     #[wasm_bindgen(js_name = bakedWeights)]
     pub fn baked_weights(which: JsValue) -> Result<JsValue, JsError> {
-        let which = string_arg("baked model", &which).map_err(js)?;
-        to_js(&crate::weights::baked(&which).map_err(js)?)
+        let which = string_arg("baked model", &which)?;
+        to_js(&crate::weights::baked(&which)?)
     }
 
     /// The tiles' and plots' numbers for what is on show.
@@ -210,12 +204,12 @@ impl Clinic {
         dpr: f64,
         dark: bool,
     ) -> Result<(), JsError> {
-        let dpr = check_dpr(dpr).map_err(js)?;
+        let dpr = check_dpr(dpr)?;
         let snap = self.vm.snapshot();
-        draw::clinic_reliability(&snap, reliability, dpr, dark).map_err(js)?;
-        draw::clinic_pit(&snap, pit, dpr, dark).map_err(js)?;
-        let clouds = self.vm.clouds().map_err(js)?;
-        draw::clinic_map(self.vm.map(), &clouds, map, dpr, dark).map_err(js)
+        draw::clinic_reliability(&snap, reliability, dpr, dark)?;
+        draw::clinic_pit(&snap, pit, dpr, dark)?;
+        let clouds = self.vm.clouds()?;
+        Ok(draw::clinic_map(self.vm.map(), &clouds, map, dpr, dark)?)
     }
 }
 
@@ -230,14 +224,14 @@ pub fn book_seed() -> f64 {
 #[cfg(feature = "report-json")]
 #[wasm_bindgen]
 pub fn clinic_json(seed: f64) -> Result<String, JsError> {
-    report_json(seed, 20.0).map_err(js)
+    Ok(report_json(seed, 20.0)?)
 }
 
 /// [`clinic_json`] with a chosen number of robustness seeds.
 #[cfg(feature = "report-json")]
 #[wasm_bindgen(js_name = clinicJsonSeeds)]
 pub fn clinic_json_seeds(seed: f64, extra_seeds: f64) -> Result<String, JsError> {
-    report_json(seed, extra_seeds).map_err(js)
+    Ok(report_json(seed, extra_seeds)?)
 }
 
 /// The Tempering Lab (F3): MCL with p(z|x)^kappa on a kidnapped robot.
@@ -251,15 +245,15 @@ impl TemperingHandle {
     /// A lab from a preset object (`{seed, nParticles, kappa}`; every field optional).
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<TemperingHandle, JsError> {
-        let config: TemperingConfig = from_js(config).map_err(js)?;
+        let config: TemperingConfig = from_js(config)?;
         Ok(TemperingHandle {
-            vm: TemperingVm::new(config).map_err(js)?,
+            vm: TemperingVm::new(config)?,
         })
     }
 
     /// Runs `steps` steps (drive, kidnap when due, weight, resample).
     pub fn step(&mut self, steps: f64) -> Result<(), JsError> {
-        self.vm.step(steps).map_err(js)
+        Ok(self.vm.step(steps)?)
     }
 
     /// Back to step 0 with the same seed, keeping kappa.
@@ -270,7 +264,7 @@ impl TemperingHandle {
     /// Sets kappa (0.1-5) from the next step on.
     #[wasm_bindgen(js_name = setKappa)]
     pub fn set_kappa(&mut self, kappa: f64) -> Result<(), JsError> {
-        self.vm.set_kappa(kappa).map_err(js)
+        Ok(self.vm.set_kappa(kappa)?)
     }
 
     /// The tiles' numbers.
@@ -286,8 +280,8 @@ impl TemperingHandle {
         dpr: f64,
         dark: bool,
     ) -> Result<(), JsError> {
-        let dpr = check_dpr(dpr).map_err(js)?;
-        draw::tempering_map(&self.vm, map, dpr, dark).map_err(js)?;
-        draw::tempering_ess(&self.vm, ess, dpr, dark).map_err(js)
+        let dpr = check_dpr(dpr)?;
+        draw::tempering_map(&self.vm, map, dpr, dark)?;
+        Ok(draw::tempering_ess(&self.vm, ess, dpr, dark)?)
     }
 }

@@ -266,10 +266,11 @@ impl TrainerVm {
         let loss = self.loss();
         for _ in 0..epochs {
             let before = self.kf;
-            let total = self.kf.sgd_step(&self.log, loss, rate);
-            if !(total.is_finite() && self.kf.log_r.is_finite() && self.kf.log_q.is_finite())
-                || self.kf.log_r.abs() > 30.0
-                || self.kf.log_q.abs() > 30.0
+            let total = self.kf.sgd_step_unchecked(&self.log, loss, rate);
+            let (log_r, log_q) = (self.kf.log_r(), self.kf.log_q());
+            if !(total.is_finite() && log_r.is_finite() && log_q.is_finite())
+                || log_r.abs() > 30.0
+                || log_q.abs() > 30.0
             {
                 self.kf = before;
                 self.refilter()?;
@@ -323,7 +324,7 @@ impl TrainerVm {
 
     /// The numbers of the tiles for the current θ.
     pub fn snapshot(&self) -> WidgetResult<TrainerSnapshot> {
-        let (total, _, _) = self.kf.try_loss_and_grad(&self.log, self.loss())?;
+        let (total, _, _) = self.kf.loss_and_grad(&self.log, self.loss())?;
         let n = self.filtered.len().max(1) as f64;
         let mut nees = 0.0;
         let mut inside = 0usize;

@@ -4,7 +4,7 @@
 use alloc::vec::Vec;
 
 use super::{run_clinic, ClinicConfig, ClinicResult, ClinicRow, RowEval};
-use inloop_core::error::Result;
+use inloop_core::error::{Result, ResultExt};
 
 /// Relative tolerance for a claim the chapter states as "about X": |ours - X| <= 20% of |X|.
 pub const ABOUT_REL_TOL: f64 = 0.20;
@@ -222,22 +222,22 @@ pub fn chapter_claims(r: &ClinicResult) -> Vec<Claim> {
         "em_sigma_hit",
         "EM moves sigma_hit from 0.050 m to",
         "about 0.112 m",
-        r.em.model.sigma_hit,
-        about(r.em.model.sigma_hit, 0.112),
+        r.em.model.sigma_hit(),
+        about(r.em.model.sigma_hit(), 0.112),
     );
     claim(
         "em_z_rand",
         "EM inflates z_rand from 0.05 to",
         "about 0.142",
-        r.em.model.z_rand,
-        about(r.em.model.z_rand, 0.142),
+        r.em.model.z_rand(),
+        about(r.em.model.z_rand(), 0.142),
     );
     claim(
         "em_z_short_zero",
         "EM leaves z_short at exactly 0 (zero-weight trap)",
         "0 exactly",
-        r.em.model.z_short,
-        r.em.model.z_short == 0.0,
+        r.em.model.z_short(),
+        r.em.model.z_short() == 0.0,
     );
     claim(
         "em_ece",
@@ -423,7 +423,11 @@ pub fn robustness_seeds(n: usize) -> Vec<u64> {
 pub fn claims_over_seeds(config: &ClinicConfig, n: usize) -> Result<Vec<ClaimStats>> {
     let per_seed = robustness_seeds(n)
         .into_iter()
-        .map(|seed| run_clinic(&config.with_seed(seed)).map(|r| claims(&r)))
+        .map(|seed| {
+            run_clinic(&config.with_seed(seed))
+                .map(|r| claims(&r))
+                .context(|| alloc::format!("robustness seed {seed}"))
+        })
         .collect::<Result<Vec<_>>>()?;
     Ok(claim_stats(&per_seed))
 }

@@ -15,7 +15,7 @@ use crate::sensor::{sample_splits, RangeDependentSensor, RangeSensor};
 use crate::world::{
     apartment, beam_angles, sample_free_pose, LikelihoodField, OccGrid, Scene, Se2,
 };
-use inloop_core::error::{Error, Result};
+use inloop_core::error::{Error, Result, ResultExt};
 use inloop_core::Rng;
 use inloop_core::{calibrate, randomized_pit, CalibrationReport, ObservationModel, N_BINS};
 use inloop_core::{ess_fraction_from_log_weights, normalized_weights_from_log};
@@ -39,27 +39,19 @@ pub const BOOK_SEED: u64 = 25;
 
 /// The chapter's true sensor: sigma_hit 0.11 m and z_short 0.08 are the chapter's; z_hit
 /// 0.82, z_max 0.04, z_rand 0.06 and lambda_short 1 / m are ours (README).
-pub const BOOK_TRUE_SENSOR: BeamModel = BeamModel {
-    z_hit: 0.82,
-    z_short: 0.08,
-    z_max: 0.04,
-    z_rand: 0.06,
-    sigma_hit: 0.11,
-    lambda_short: 1.0,
-    max_range: 8.0,
-};
+pub const BOOK_TRUE_SENSOR: BeamModel =
+    match BeamModel::from_normalized(0.82, 0.08, 0.04, 0.06, 0.11, 1.0, 8.0) {
+        Some(model) => model,
+        None => panic!("BOOK_TRUE_SENSOR's constants are not a beam model"),
+    };
 
 /// The engineer's Tuesday-afternoon model: the datasheet's 5 cm, a small dropout spike, a
 /// thin floor, no z_short.
-pub const BOOK_HAND_TUNED: BeamModel = BeamModel {
-    z_hit: 0.92,
-    z_short: 0.0,
-    z_max: 0.03,
-    z_rand: 0.05,
-    sigma_hit: 0.05,
-    lambda_short: 1.0,
-    max_range: 8.0,
-};
+pub const BOOK_HAND_TUNED: BeamModel =
+    match BeamModel::from_normalized(0.92, 0.0, 0.03, 0.05, 0.05, 1.0, 8.0) {
+        Some(model) => model,
+        None => panic!("BOOK_HAND_TUNED's constants are not a beam model"),
+    };
 
 /// The sensor that generates a clinic's readings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,7 +66,7 @@ impl ClinicSensor {
     /// The sensor's maximum range (m).
     pub fn max_range(&self) -> f64 {
         match self {
-            ClinicSensor::Beam(m) => m.max_range,
+            ClinicSensor::Beam(m) => m.max_range(),
             ClinicSensor::RangeDependent(m) => m.max_range(),
         }
     }
@@ -246,21 +238,6 @@ impl ClinicConfig {
                     max: 100_000.0,
                 });
             }
-        }
-        let mut beams = alloc::vec![self.hand_tuned];
-        if let ClinicSensor::Beam(m) = self.true_sensor {
-            beams.push(m);
-        }
-        for sensor in &beams {
-            BeamModel::new(
-                sensor.z_hit,
-                sensor.z_short,
-                sensor.z_max,
-                sensor.z_rand,
-                sensor.sigma_hit,
-                sensor.lambda_short,
-                sensor.max_range,
-            )?;
         }
         inloop_core::error::check_range("cloud_offset", self.cloud_offset, 0.0, 5.0)?;
         inloop_core::error::check_range("cloud_sigma_xy", self.cloud_sigma_xy, 0.0, 5.0)?;
@@ -457,10 +434,10 @@ impl RowModel {
                 / readings.len().max(1) as f64
         };
         match self {
-            RowModel::Beam(m) | RowModel::Sensor(ClinicSensor::Beam(m)) => m.sigma_hit,
-            RowModel::Learned(m) => mean_over(&|z_star| m.beam_at(z_star).sigma_hit),
+            RowModel::Beam(m) | RowModel::Sensor(ClinicSensor::Beam(m)) => m.sigma_hit(),
+            RowModel::Learned(m) => mean_over(&|z_star| m.beam_at(z_star).sigma_hit()),
             RowModel::Sensor(ClinicSensor::RangeDependent(m)) => {
-                mean_over(&|z_star| m.at(z_star).sigma_hit)
+                mean_over(&|z_star| m.at(z_star).sigma_hit())
             }
         }
     }
@@ -545,10 +522,7 @@ impl ClinicScene {
     /// The hand-tuned family at another width: what the opening slider shows.
     pub fn hand_tuned(&self, sigma_hit: f64) -> Result<BeamModel> {
         inloop_core::error::check_range("sigma_hit", sigma_hit, 0.001, 2.0)?;
-        Ok(BeamModel {
-            sigma_hit,
-            ..self.config.hand_tuned
-        })
+        self.config.hand_tuned.with_sigma_hit(sigma_hit)
     }
 
     /// The calibration report of `model` on the held-out readings (common random numbers:
@@ -770,21 +744,25 @@ pub fn run_clinic_on(scene: &ClinicScene) -> Result<ClinicResult> {
     let config = &scene.config;
     let hand = config.hand_tuned;
     let seed = scene.pit_seed;
-    let em = learn_intrinsic_parameters(&scene.train, &hand, config.em_iterations)?;
+    let em = learn_intrinsic_parameters(&scene.train, &hand, config.em_iterations)
+        .context(|| "the clinic's EM fit")?;
     let best_width = fit_temperature(
         &hand,
         &scene.evaluation,
         TemperatureObjective::HeldOutNll,
         seed,
-    )?;
+    )
+    .context(|| "the clinic's width-only fit")?;
     let temperature_nll = fit_temperature(
         &hand,
         &scene.validation,
         TemperatureObjective::HeldOutNll,
         seed,
-    )?;
+    )
+    .context(|| "the clinic's temperature fit by NLL")?;
     let temperature_ece =
-        fit_temperature(&hand, &scene.validation, TemperatureObjective::Ece, seed)?;
+        fit_temperature(&hand, &scene.validation, TemperatureObjective::Ece, seed)
+            .context(|| "the clinic's temperature fit by ECE")?;
 
     let baked = config.true_sensor.baked();
     let learned = baked.model();
@@ -803,14 +781,16 @@ pub fn run_clinic_on(scene: &ClinicScene) -> Result<ClinicResult> {
             }
             ClinicRow::TrueSensor => RowModel::Sensor(config.true_sensor),
         };
-        let eval = scene.evaluate(&model, model.claimed_sigma_hit(&scene.evaluation))?;
+        let eval = scene
+            .evaluate(&model, model.claimed_sigma_hit(&scene.evaluation))
+            .context(|| alloc::format!("clinic row '{}'", row.id()))?;
         rows.push(ClinicRowResult { row, model, eval });
     }
 
     let lf_model = LikelihoodField::new(
         LF_Z_HIT,
         LF_Z_RAND,
-        BOOK_TRUE_SENSOR.sigma_hit,
+        BOOK_TRUE_SENSOR.sigma_hit(),
         config.true_sensor.max_range(),
     )?;
     let lf_report = scene.calibration(&lf_model)?;

@@ -37,17 +37,18 @@ const INV_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
 /// `1 / sqrt(2)`.
 const INV_SQRT_2: f64 = core::f64::consts::FRAC_1_SQRT_2;
 
-/// Chapter 10's likelihood field model. Build it with [`LikelihoodField::new`].
+/// Chapter 10's likelihood field model. Build it with [`LikelihoodField::new`], which
+/// checks the parameters and makes the two weights sum to one; the accessors read them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LikelihoodField {
     /// Weight of the Gaussian "hit" part.
-    pub z_hit: f64,
+    pub(crate) z_hit: f64,
     /// Weight of the uniform floor.
-    pub z_rand: f64,
+    pub(crate) z_rand: f64,
     /// Standard deviation of the hit Gaussian, metres.
-    pub sigma_hit: f64,
+    pub(crate) sigma_hit: f64,
     /// The sensor's maximum range, metres (the floor is uniform on `[0, max_range)`).
-    pub max_range: f64,
+    pub(crate) max_range: f64,
 }
 
 /// Unit direction `(cos a, sin a)` of each beam angle, computed once per scan layout.
@@ -93,10 +94,29 @@ impl LikelihoodField {
         })
     }
 
-    /// `(z_hit, z_rand)` divided by their sum.
+    /// Weight of the Gaussian "hit" part.
+    pub fn z_hit(&self) -> f64 {
+        self.z_hit
+    }
+
+    /// Weight of the uniform floor.
+    pub fn z_rand(&self) -> f64 {
+        self.z_rand
+    }
+
+    /// Standard deviation of the hit Gaussian, metres.
+    pub fn sigma_hit(&self) -> f64 {
+        self.sigma_hit
+    }
+
+    /// The sensor's maximum range, metres.
+    pub fn max_range(&self) -> f64 {
+        self.max_range
+    }
+
+    /// `(z_hit, z_rand)`, which sum to one.
     fn weights(&self) -> (f64, f64) {
-        let total = self.z_hit + self.z_rand;
-        (self.z_hit / total, self.z_rand / total)
+        (self.z_hit, self.z_rand)
     }
 
     /// The filter's per-endpoint log density `log(z_hit N(d; 0, sigma^2) + z_rand / max_range)`
