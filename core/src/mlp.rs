@@ -228,11 +228,11 @@ impl BeamNet {
 #[derive(Debug, Clone, PartialEq)]
 pub struct LearnedBeamModel {
     /// The network that maps an expected range to mixture weights and hit width.
-    pub net: BeamNet,
-    /// Rate of the short exponential, 1/metres (fixed, not learned).
-    pub lambda_short: f64,
+    net: BeamNet,
+    /// Rate of the short exponential, 1/metres (fixed, not learned; checked by `new`).
+    lambda_short: f64,
     /// Temperature: sigma_hit is multiplied by it (F3, fit_temperature line 2).
-    pub scale: f64,
+    scale: f64,
 }
 
 impl LearnedBeamModel {
@@ -245,6 +245,29 @@ impl LearnedBeamModel {
             lambda_short,
             scale: 1.0,
         })
+    }
+
+    /// The network.
+    pub fn net(&self) -> &BeamNet {
+        &self.net
+    }
+
+    /// Rate of the short exponential, 1 / metres.
+    pub fn lambda_short(&self) -> f64 {
+        self.lambda_short
+    }
+
+    /// The temperature multiplying the net's sigma_hit (1 = none).
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// The same model without its temperature (`scale = 1`).
+    pub fn unscaled(&self) -> LearnedBeamModel {
+        LearnedBeamModel {
+            scale: 1.0,
+            ..self.clone()
+        }
     }
 
     /// The beam mixture the model states at expected range `z_star`: the net's weights,

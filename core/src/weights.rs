@@ -11,6 +11,7 @@ use alloc::vec::Vec;
 
 use crate::error::{check_range, Error, Result, ResultExt};
 use crate::mlp::{checksum, BeamNet, LearnedBeamModel};
+use crate::model::ScaleFamily;
 use crate::temperature::{TEMPERATURE_SCALE_MAX, TEMPERATURE_SCALE_MIN};
 
 /// The `format` tag of a JSON weights file this crate can read.
@@ -128,10 +129,7 @@ pub fn load_weights(file: &WeightsFile) -> Result<LearnedBeamModel> {
             ),
         });
     }
-    Ok(LearnedBeamModel {
-        scale: file.temperature,
-        ..model
-    })
+    Ok(model.scaled(file.temperature))
 }
 
 #[cfg(test)]
@@ -163,9 +161,9 @@ mod tests {
     fn a_well_formed_file_loads_with_its_temperature() {
         let f = file();
         let model = load_weights(&f).unwrap();
-        assert_eq!(model.scale, 0.99);
-        assert_eq!(model.lambda_short, 1.0);
-        assert_eq!(model.net.to_flat(), f.params);
+        assert_eq!(model.scale(), 0.99);
+        assert_eq!(model.lambda_short(), 1.0);
+        assert_eq!(model.net().to_flat(), f.params);
     }
 
     #[test]

@@ -71,7 +71,7 @@ pub fn module_source(learned: &Learned, command: &str, comparison: &[ComparisonR
         text,
         "lambda_short by validation NLL: {}; kept {}.",
         grid.join(", "),
-        learned.model.lambda_short
+        learned.model.lambda_short()
     );
     let _ = writeln!(
         text,
@@ -110,12 +110,12 @@ pub fn module_source(learned: &Learned, command: &str, comparison: &[ComparisonR
         (
             "MAX_RANGE",
             "f64",
-            format!("{:?}", learned.model.net.max_range()),
+            format!("{:?}", learned.model.net().max_range()),
         ),
         (
             "LAMBDA_SHORT",
             "f64",
-            format!("{:?}", learned.model.lambda_short),
+            format!("{:?}", learned.model.lambda_short()),
         ),
         (
             "TEMPERATURE",

@@ -50,7 +50,7 @@ fn print_learned(learned: &Learned) {
     }
     println!(
         "  kept lambda_short {}; temperature s = {:.6} ({} evaluations, validation NLL {:.5})",
-        learned.model.lambda_short,
+        learned.model.lambda_short(),
         learned.temperature.scale,
         learned.temperature.evaluations,
         learned.temperature.objective
@@ -210,13 +210,7 @@ fn import(args: &[String]) -> TrainResult<()> {
         "calibration report on the {} sensor's test split:",
         which.name()
     );
-    print_report(
-        "without temperature",
-        &grade(&LearnedBeamModel {
-            scale: 1.0,
-            ..model.clone()
-        })?,
-    );
+    print_report("without temperature", &grade(&model.unscaled())?);
     print_report("with the file's", &grade(&model)?);
     Ok(())
 }

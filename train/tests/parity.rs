@@ -33,7 +33,7 @@ fn forward_pass_agrees_on_1000_ranges() {
             .unwrap();
         let mut worst = 0.0_f64;
         for (zs, row) in z_star.iter().zip(&out) {
-            let core_out = model.net.forward(*zs);
+            let core_out = model.net().forward(*zs);
             for (c, k) in row.iter().zip(core_out) {
                 worst = worst.max((c - k).abs());
             }

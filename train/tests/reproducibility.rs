@@ -28,7 +28,7 @@ fn retraining_reproduces_the_committed_models() {
         assert!((learned.test_before.mean_nll - meta.test_nll).abs() < 1e-9);
         assert!((learned.test_after.mean_nll - meta.test_nll_tempered).abs() < 1e-9);
         assert!((learned.temperature.scale - meta.temperature).abs() < 1e-6);
-        assert_eq!(learned.model.lambda_short, meta.lambda_short);
+        assert_eq!(learned.model.lambda_short(), meta.lambda_short);
         // The parity of the two NLL implementations, on the whole test split.
         assert!((learned.candle_test_nll - learned.test_before.mean_nll).abs() < 1e-12);
     }

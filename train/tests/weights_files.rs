@@ -25,8 +25,8 @@ fn export_then_import_is_exact() {
         assert_eq!(back, file);
         let bits = |v: &[f64]| v.iter().map(|p| p.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&back.params), bits(which.params()));
-        assert_eq!(model.scale, which.metadata().temperature);
-        assert_eq!(model.net, which.model().net);
+        assert_eq!(model.scale(), which.metadata().temperature);
+        assert_eq!(model.net(), which.model().net());
     }
 }
 

@@ -108,12 +108,9 @@ impl BakedSensor {
     /// that both load through [`load_weights`] (shape, finiteness, checksum), so the
     /// `expect` below cannot fire in a build that passed them.
     pub fn model(self) -> LearnedBeamModel {
-        let model = load_weights(&self.weights_file())
-            .expect("baked weights are validated by the weights tests");
-        LearnedBeamModel {
-            scale: 1.0,
-            ..model
-        }
+        load_weights(&self.weights_file())
+            .expect("baked weights are validated by the weights tests")
+            .unscaled()
     }
 }
 
@@ -132,11 +129,11 @@ mod tests {
             assert_eq!(which.params().len(), 8 * meta.hidden + 5);
             assert_eq!(checksum(which.params()), meta.checksum);
             let model = which.model();
-            assert_eq!(model.scale, 1.0);
-            assert_eq!(model.lambda_short, meta.lambda_short);
-            assert_eq!(model.net.to_flat(), which.params());
+            assert_eq!(model.scale(), 1.0);
+            assert_eq!(model.lambda_short(), meta.lambda_short);
+            assert_eq!(model.net().to_flat(), which.params());
             let loaded = load_weights(&which.weights_file()).unwrap();
-            assert_eq!(loaded.scale, baked_temperature(which));
+            assert_eq!(loaded.scale(), baked_temperature(which));
             // A temperature is a small correction to a model trained by a proper score.
             assert!((0.8..1.25).contains(&meta.temperature), "{meta:?}");
         }

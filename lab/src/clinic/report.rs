@@ -31,9 +31,9 @@ fn write_row_model(w: &mut JsonWriter, m: &RowModel) {
         RowModel::Learned(l) => {
             w.key("model").begin_object();
             w.field_string("kind", "learned_beam_net")
-                .field_integer("hidden", l.net.hidden() as u64)
-                .field_number("lambda_short", l.lambda_short)
-                .field_number("scale", l.scale);
+                .field_integer("hidden", l.net().hidden() as u64)
+                .field_number("lambda_short", l.lambda_short())
+                .field_number("scale", l.scale());
             w.end_object();
         }
         RowModel::Sensor(ClinicSensor::RangeDependent(_)) => {
