@@ -216,6 +216,96 @@ impl CalibrationReport {
     }
 }
 
+/// The calibrate box as written: every randomized PIT collected, sorted, and each bin's
+/// coverage read off the sorted list (`acc(b) = |{i : v_i <= b/B}| / N`). The fast
+/// [`calibrate`] counts in one pass without sorting or allocating and must return the same
+/// report, bit for bit (the tests check it).
+pub mod textbook {
+    use alloc::vec::Vec;
+
+    use super::{edge, randomized_pit, CalibrationReport, ReliabilityBin, N_BINS};
+    use crate::error::{check_finite, Error, Result};
+    use crate::model::ObservationModel;
+    use crate::rng::Rng;
+
+    /// The box's `calibrate(model, D, B)` with `B = N_BINS`, drawing one `u` per
+    /// observation from `rng` in order, as [`super::calibrate`] does.
+    pub fn calibrate<M: ObservationModel + ?Sized>(
+        model: &M,
+        eval: &[(f64, f64)],
+        rng: &mut Rng,
+    ) -> Result<CalibrationReport> {
+        if eval.is_empty() {
+            return Err(Error::Empty {
+                what: "evaluation set",
+            });
+        }
+        for &(z_star, z) in eval {
+            check_finite("z_star", z_star)?;
+            check_finite("z", z)?;
+        }
+        // Lines 1-4: the PITs and the log scores.
+        let mut pit: Vec<f64> = Vec::with_capacity(eval.len());
+        let mut log_score = 0.0;
+        for &(z_star, z) in eval {
+            pit.push(randomized_pit(model, z, z_star, rng));
+            log_score += model.beam_log_density(z, z_star);
+        }
+        pit.sort_by(f64::total_cmp);
+        let n = pit.len();
+        let n_f = n as f64;
+        // Lines 5-9: coverage of each claimed level b / B, and the ECE.
+        let mut bins = [ReliabilityBin {
+            nominal: 0.0,
+            empirical: 0.0,
+            count: 0,
+        }; N_BINS];
+        let (mut gap_sum, mut worst) = (0.0, 0.0_f64);
+        for (b, bin) in bins.iter_mut().enumerate() {
+            let nominal = edge(b + 1);
+            let count = pit.partition_point(|&v| v <= nominal);
+            let empirical = count as f64 / n_f;
+            let gap = (empirical - nominal).abs();
+            gap_sum += gap;
+            worst = worst.max(gap);
+            *bin = ReliabilityBin {
+                nominal,
+                empirical,
+                count,
+            };
+        }
+        // Line 10: the histogram of v, bin k holding k/B <= v < (k+1)/B (the last one also
+        // v = 1), and its chi-square against a flat histogram.
+        let below = |e: f64| pit.partition_point(|&v| v < e);
+        let mut pit_histogram = [0usize; N_BINS];
+        for (k, count) in pit_histogram.iter_mut().enumerate() {
+            let upper = if k + 1 == N_BINS {
+                n
+            } else {
+                below(edge(k + 1))
+            };
+            *count = upper - below(edge(k));
+        }
+        let expected = n_f / N_BINS as f64;
+        let pit_chi2 = pit_histogram
+            .iter()
+            .map(|&c| {
+                let d = c as f64 - expected;
+                d * d / expected
+            })
+            .sum();
+        Ok(CalibrationReport {
+            bins,
+            ece: gap_sum / N_BINS as f64,
+            max_calibration_error: worst,
+            mean_nll: -log_score / n_f,
+            pit_chi2,
+            pit_histogram,
+            n,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]
@@ -297,8 +387,8 @@ mod tests {
 
     #[test]
     fn counting_equals_the_sorted_definition() {
-        // The box's definition by brute force: the PITs from randomized_pit with the same
-        // stream, sorted, then counted per edge — must agree exactly with calibrate.
+        // The box by sorting against the one-pass count, for a smooth model, for the beam
+        // mixture with its atom, and for PITs sitting exactly on the bin edges.
         let model = GaussianModel::new(0.8).unwrap();
         let mut data_rng = Rng::seed_from_u64(4);
         let eval: Vec<(f64, f64)> = (0..3000)
@@ -308,33 +398,31 @@ mod tests {
             })
             .collect();
         let report = calibrate(&model, &eval, &mut Rng::seed_from_u64(5)).unwrap();
-        let mut rng = Rng::seed_from_u64(5);
-        let mut pit: Vec<f64> = eval
-            .iter()
-            .map(|&(zs, z)| randomized_pit(&model, z, zs, &mut rng))
-            .collect();
-        pit.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        let n = pit.len() as f64;
-        let mut ece = 0.0;
-        for b in 0..N_BINS {
-            let nominal = (b + 1) as f64 / N_BINS as f64;
-            let count = pit.partition_point(|&v| v <= nominal);
-            assert_eq!(report.bins[b].count, count);
-            ece += (count as f64 / n - nominal).abs();
-        }
-        assert!((report.ece - ece / N_BINS as f64).abs() < 1e-15);
-        let mut hist = [0usize; N_BINS];
-        for &v in &pit {
-            hist[((v * N_BINS as f64) as usize).min(N_BINS - 1)] += 1;
-        }
-        assert_eq!(report.pit_histogram, hist);
+        let sorted = textbook::calibrate(&model, &eval, &mut Rng::seed_from_u64(5)).unwrap();
+        assert_eq!(report, sorted);
+        let hist = report.pit_histogram;
         // sigma 0.8 against data of spread 1 is too narrow (overconfident), so the histogram
         // is a U: P(v < 1/15) = Phi(-1.50 / 1.25) = 0.115, the middle bin 2 Phi(0.067) - 1 = 0.053.
         assert!(hist[0] > hist[7] && hist[14] > hist[7]);
-        // Deterministic: the same seed gives the same report.
+
+        let beam = crate::beam::BeamModel::new(0.8, 0.1, 0.05, 0.05, 0.1, 1.0, 8.0).unwrap();
+        let eval: Vec<(f64, f64)> = (0..3000)
+            .map(|_| {
+                let z_star = data_rng.uniform(0.2, 8.0);
+                (z_star, beam.sample(z_star, &mut data_rng))
+            })
+            .collect();
+        let fast = calibrate(&beam, &eval, &mut Rng::seed_from_u64(6)).unwrap();
         assert_eq!(
-            report,
-            calibrate(&model, &eval, &mut Rng::seed_from_u64(5)).unwrap()
+            fast,
+            textbook::calibrate(&beam, &eval, &mut Rng::seed_from_u64(6)).unwrap()
+        );
+
+        let edges: Vec<(f64, f64)> = (0..=N_BINS).map(|b| (0.0, edge(b))).collect();
+        let fast = calibrate(&Identity, &edges, &mut Rng::seed_from_u64(7)).unwrap();
+        assert_eq!(
+            fast,
+            textbook::calibrate(&Identity, &edges, &mut Rng::seed_from_u64(7)).unwrap()
         );
     }
 

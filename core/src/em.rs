@@ -283,7 +283,7 @@ mod tests {
     use crate::model::ObservationModel;
     use crate::rng::Rng;
 
-    /// 4000 readings from a true sensor like the clinic's (sigma_hit 0.11, z_short 0.08),
+    /// 4000 readings from a true sensor like the chapter's (sigma_hit 0.11, z_short 0.08),
     /// expected ranges spread over [0.3, 8) with one in twenty a ray that hits nothing.
     fn true_data(truth: &BeamModel, seed: u64) -> Vec<(f64, f64)> {
         let mut rng = Rng::seed_from_u64(seed);

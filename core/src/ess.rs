@@ -188,6 +188,40 @@ pub fn log_likelihood_spread(log_lik: &[f64]) -> Result<f64> {
     Ok(libm::sqrt(sum_sq / (n - 1.0)))
 }
 
+/// F3's effective sample size as the derivation writes it, `(sum w)^2 / sum w^2`, with
+/// the two sums taken one weight after another. The fast [`ess_from_weights`] sums in four
+/// interleaved lanes (a fixed order, four independent chains) and must agree to within the
+/// rounding of an `M`-term sum of non-negative numbers, `M eps` relative (the tests check
+/// it); the lanes change the order of the additions, not the arithmetic.
+pub mod textbook {
+    use crate::error::{Error, Result};
+
+    /// `(sum w)^2 / sum w^2` over finite, non-negative weights, not all zero.
+    pub fn ess_from_weights(weights: &[f64]) -> Result<f64> {
+        if weights.is_empty() {
+            return Err(Error::Empty { what: "weights" });
+        }
+        if weights.iter().any(|w| !(0.0..=f64::MAX).contains(w)) {
+            return Err(Error::NonFinite { what: "weights" });
+        }
+        // Divided by the largest so neither sum can overflow or underflow.
+        let max = weights.iter().copied().fold(0.0, f64::max);
+        if max == 0.0 {
+            return Err(Error::Invalid {
+                what: "weights",
+                why: "every weight is zero, so the effective sample size is undefined".into(),
+            });
+        }
+        let (mut sum_w, mut sum_w2) = (0.0, 0.0);
+        for &w in weights {
+            let w = w / max;
+            sum_w += w;
+            sum_w2 += w * w;
+        }
+        Ok(sum_w * sum_w / sum_w2)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]
@@ -253,6 +287,20 @@ mod tests {
         assert!(ess_from_weights(&[1.0, -1.0]).is_err());
         assert!(ess_from_weights(&[0.0, 0.0]).is_err());
         assert!(ess_from_weights(&[]).is_err());
+    }
+
+    #[test]
+    fn lanes_agree_with_the_textbook_sums() {
+        let mut rng = Rng::seed_from_u64(13);
+        for n in [1usize, 2, 3, 5, 8, 1000, 100_000] {
+            let w: Vec<f64> = (0..n).map(|_| libm::exp(rng.gaussian(-3.0, 2.0))).collect();
+            let fast = ess_from_weights(&w).unwrap();
+            let plain = textbook::ess_from_weights(&w).unwrap();
+            let bound = 4.0 * n as f64 * f64::EPSILON * plain;
+            assert!((fast - plain).abs() <= bound, "n = {n}: {fast} vs {plain}");
+        }
+        assert!(textbook::ess_from_weights(&[0.0, 0.0]).is_err());
+        assert!(textbook::ess_from_weights(&[1.0, f64::NAN]).is_err());
     }
 
     #[test]

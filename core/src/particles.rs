@@ -248,6 +248,66 @@ pub fn weighted_mean(values: &[f64], weights: &[f64]) -> Result<f64> {
     Ok(weights.iter().zip(values).map(|(w, v)| w * v).sum::<f64>() / total)
 }
 
+/// F6's `soft_resample` box as written: the comb walked tooth by tooth (`while U > c do
+/// i = i + 1`), each survivor given `w / q(i)`, and the transmission as the box defines it,
+/// the mean over survivors of `((1 - lambda) / M) / q(i)`. The fast [`soft_resample`]
+/// replaces the walk by a tally with no data-dependent branch and must pick the same
+/// survivors with the same weights, bit for bit (the tests check it).
+pub mod textbook {
+    use alloc::vec::Vec;
+
+    use super::{cumulative_weights, Particle};
+    use crate::error::Result;
+    use crate::rng::Rng;
+
+    /// The box's `soft_resample(X_t, lambda, rng)`, one tooth at a time. Draws the same
+    /// offset `r` in `(0, 1/M]` as the fast path and computes each cumulative mass
+    /// `c_i = lambda W_i / W + (i + 1)(1 - lambda) / M` the same way, so the two agree to
+    /// the bit; the walk never passes the last index with positive mass.
+    pub fn soft_resample<S: Clone>(
+        particles: &mut Vec<Particle<S>>,
+        lambda: f64,
+        rng: &mut Rng,
+    ) -> Result<f64> {
+        crate::error::check_range("lambda", lambda, 0.0, 1.0)?;
+        let (cumulative, last_positive) = cumulative_weights(particles, |p| p.weight)?;
+        let m = cumulative.len();
+        let inv_total = 1.0 / cumulative[m - 1];
+        let floor = (1.0 - lambda) / m as f64;
+        let last = if floor > 0.0 { m - 1 } else { last_positive };
+        let teeth = m as f64;
+        let r = (1.0 - rng.next_f64()) / teeth;
+        // Tooth k is covered by index i once (c_i - r) M >= k, i.e. U = r + k/M <= c_i.
+        let covered = |i: usize| {
+            let c = lambda * (cumulative[i] * inv_total) + (i + 1) as f64 * floor;
+            let x = (c - r) * teeth;
+            if x < 0.0 {
+                0
+            } else {
+                (libm::floor(x) as usize + 1).min(m)
+            }
+        };
+        let mut survivors = Vec::with_capacity(m);
+        let mut transmission = 0.0;
+        let mut i = 0;
+        for k in 0..m {
+            while i < m && covered(i) <= k {
+                i += 1;
+            }
+            let source = &particles[i.min(last)];
+            let w = source.weight * inv_total;
+            let q = lambda * w + floor;
+            transmission += floor / q;
+            survivors.push(Particle {
+                state: source.state.clone(),
+                weight: w / q,
+            });
+        }
+        *particles = survivors;
+        Ok(transmission / teeth)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]
@@ -282,60 +342,8 @@ mod tests {
         cloud.iter().map(|p| p.weight / total * f(p.state)).sum()
     }
 
-    /// Table 4.4 as a walk: the comb's teeth taken one by one, each advancing the index
-    /// while the tooth is beyond it, with the same covered-teeth arithmetic as the
-    /// resamplers; survivors built one at a time and their weights summed in lanes of 4.
-    fn walked_comb(
-        cloud: &[Particle<usize>],
-        lambda: f64,
-        seed: u64,
-    ) -> (Vec<Particle<usize>>, f64) {
-        let m = cloud.len();
-        let mut total = 0.0;
-        let cumulative: Vec<f64> = cloud
-            .iter()
-            .map(|p| {
-                total += p.weight;
-                total
-            })
-            .collect();
-        let inv_total = 1.0 / total;
-        let floor = (1.0 - lambda) / m as f64;
-        let last_positive = cloud.iter().rposition(|p| p.weight > 0.0).unwrap();
-        let last = if floor > 0.0 { m - 1 } else { last_positive };
-        let teeth = m as f64;
-        let r = (1.0 - Rng::seed_from_u64(seed).next_f64()) / teeth;
-        let covered = |i: usize| {
-            let c = lambda * (cumulative[i] * inv_total) + (i + 1) as f64 * floor;
-            let x = (c - r) * teeth;
-            if x < 0.0 {
-                0
-            } else {
-                (libm::floor(x) as usize + 1).min(m)
-            }
-        };
-        let mut survivors = Vec::new();
-        let mut lanes = [0.0; 4];
-        let mut i = 0;
-        for k in 0..m {
-            while i < m && covered(i) <= k {
-                i += 1;
-            }
-            let source = &cloud[i.min(last)];
-            let w = source.weight * inv_total;
-            let weight = w / (lambda * w + floor);
-            lanes[k % 4] += weight;
-            survivors.push(Particle {
-                state: source.state,
-                weight,
-            });
-        }
-        let transmission = 1.0 - lambda * (((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) / teeth);
-        (survivors, transmission)
-    }
-
     #[test]
-    fn tally_and_gather_equal_the_walked_comb_bit_for_bit() {
+    fn tally_and_gather_equal_the_textbook_walk_bit_for_bit() {
         let mut rng = Rng::seed_from_u64(404);
         for trial in 0..300 {
             let m = 1 + rng.below(if trial % 10 == 0 { 3000 } else { 50 });
@@ -356,15 +364,24 @@ mod tests {
                 let seed = rng.next_u64();
                 let mut out = cloud.clone();
                 let t = soft_resample(&mut out, lambda, &mut Rng::seed_from_u64(seed)).unwrap();
-                let (walked, t_walked) = walked_comb(&cloud, lambda, seed);
+                let mut walked = cloud.clone();
+                let t_walked =
+                    textbook::soft_resample(&mut walked, lambda, &mut Rng::seed_from_u64(seed))
+                        .unwrap();
                 assert_eq!(out, walked, "m = {m}, lambda = {lambda}");
-                assert_eq!(t.to_bits(), t_walked.to_bits());
+                // The box's transmission, mean of ((1 - lambda)/M)/q(i), against the fast
+                // path's 1 - lambda mean(w'): equal up to the rounding of an M-term mean.
+                assert!(
+                    (t - t_walked).abs() <= 4.0 * m as f64 * f64::EPSILON,
+                    "{t} vs {t_walked}"
+                );
             }
             // Low variance: the lambda = 1 comb with every weight 1/M.
             let seed = rng.next_u64();
             let mut out = cloud.clone();
             low_variance_resample(&mut out, &mut Rng::seed_from_u64(seed)).unwrap();
-            let (walked, _) = walked_comb(&cloud, 1.0, seed);
+            let mut walked = cloud.clone();
+            textbook::soft_resample(&mut walked, 1.0, &mut Rng::seed_from_u64(seed)).unwrap();
             let states: Vec<usize> = walked.iter().map(|p| p.state).collect();
             assert_eq!(out.iter().map(|p| p.state).collect::<Vec<_>>(), states);
             assert!(out.iter().all(|p| p.weight == 1.0 / m as f64));
