@@ -27,8 +27,8 @@ mod claims;
 mod report;
 
 pub use claims::{
-    chapter_claims, claim_stats, claims, claims_over_seeds, learned_claims, robustness_seeds,
-    Claim, ClaimStats, ABOUT_REL_TOL, EM_ROUNDING, LEARNED_ECE_MARGIN,
+    chapter_claims, claim_stats, claims, claims_over_seeds, learned_claims, robustness_seeds, Book,
+    Claim, ClaimStats, Figure, ABOUT_REL_TOL, EM_ROUNDING, LEARNED_ECE_MARGIN,
 };
 pub use report::{
     clinic_report_json, markdown_claims, markdown_table, readme_block, README_BEGIN, README_END,

@@ -91,7 +91,7 @@ fn write_claims(w: &mut JsonWriter, claims: &[Claim]) {
         w.begin_object()
             .field_string("id", c.id)
             .field_string("text", c.text)
-            .field_string("book", c.book)
+            .field_string("book", &c.book.text())
             .field_number("ours", c.ours)
             .field_bool("pass", c.pass)
             .end_object();
