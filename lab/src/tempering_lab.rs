@@ -40,6 +40,18 @@ use inloop_core::Rng;
 use inloop_core::{ess_from_weights, log_likelihood_spread, predicted_ess_fraction};
 use inloop_core::{low_variance_resample, Particle};
 
+/// One weighting step's numbers (F3).
+struct Weighted {
+    /// Normalized tempered weights, one per particle.
+    weights: Vec<f64>,
+    /// Spread `s` of the untempered log-likelihoods.
+    spread: f64,
+    /// F3's predicted ESS / M, `exp(-kappa^2 s^2)`.
+    predicted: f64,
+    /// Observed ESS / M of the tempered weights.
+    ess_fraction: f64,
+}
+
 /// Median of finite values (mean of the two middle ones for an even count); 0 if empty.
 fn median(values: &[f64]) -> f64 {
     if values.is_empty() {
@@ -557,50 +569,98 @@ impl TemperingLab {
     pub fn step(&mut self) -> StepReport {
         self.step += 1;
         let (odometry, kidnapped) = self.advance_world();
+        self.predict(&odometry);
+        let scan = self.sense();
+        let beams_used = self.score(&scan);
+        let weighted = self.weigh();
+        let estimate = weighted_mean_pose(&self.particles, &weighted.weights);
+        let error = estimate.distance(&self.truth);
+        let injection_probability = self.watch_for_kidnaps(beams_used);
+        let injected = self.resample_and_inject(&weighted.weights, injection_probability);
+        self.book_keep(
+            kidnapped,
+            error,
+            weighted.ess_fraction,
+            weighted.predicted,
+            weighted.spread,
+            injected,
+        );
+        StepReport {
+            step: self.step,
+            truth: self.truth,
+            estimate,
+            error,
+            ess_fraction: weighted.ess_fraction,
+            predicted_ess_fraction: weighted.predicted,
+            spread: weighted.spread,
+            beams_used,
+            injection_probability,
+            injected,
+            kidnapped,
+            phase: self.phase,
+        }
+    }
 
-        // Prediction.
+    /// The prediction: every particle moved by the odometry through the motion model.
+    fn predict(&mut self, odometry: &OdometryDelta) {
         for p in self.particles.iter_mut() {
             p.state = sample_motion_model_odometry(
                 &p.state,
-                &odometry,
+                odometry,
                 &self.config.alphas,
                 &mut self.filter_rng,
             );
         }
+    }
 
-        // The true LiDAR scan.
+    /// The true LiDAR's scan at the truth.
+    fn sense(&mut self) -> Vec<f64> {
         let z_star = expected_ranges(&self.grid, &self.truth, &self.angles, self.config.max_range);
-        let scan: Vec<f64> = z_star
+        z_star
             .iter()
             .map(|&zs| self.config.sensor.sample(zs, &mut self.world_rng))
-            .collect();
+            .collect()
+    }
 
-        // Untempered log-likelihoods from the likelihood-field table.
+    /// Every particle's untempered log-likelihood of `scan` from the likelihood-field
+    /// table, into `log_lik`; returns how many beams scored (the same for every particle).
+    fn score(&mut self, scan: &[f64]) -> usize {
         self.log_lik.clear();
         let mut beams_used = 0;
         for p in &self.particles {
-            let (ll, used) = self.table.score_scan(&p.state, &self.dirs, &scan);
+            let (ll, used) = self.table.score_scan(&p.state, &self.dirs, scan);
             self.log_lik.push(ll);
             beams_used = used;
         }
+        beams_used
+    }
+
+    /// F3 on this cloud: the tempered weights, the spread `s`, the predicted
+    /// `exp(-kappa^2 s^2)` and the observed ESS / M.
+    fn weigh(&self) -> Weighted {
         let kappa = self.config.kappa;
         // Log-likelihoods are floored sums of finite terms, so these cannot fail; fall
         // back to neutral values rather than panic.
         let spread = log_likelihood_spread(&self.log_lik).unwrap_or(0.0);
-        let predicted = predicted_ess_fraction(kappa, spread);
         let m = self.particles.len();
         let weights = tempered_weights(&self.log_lik, kappa)
             .unwrap_or_else(|_| alloc::vec![1.0 / m as f64; m]);
-        // F3's ESS of the tempered cloud, from the weights just computed (no second pass
+        // The ESS of the tempered cloud, from the weights just computed (no second pass
         // of exponentials over the log-weights).
         let ess_fraction = ess_from_weights(&weights).map_or(1.0, |ess| ess / m as f64);
-        let estimate = weighted_mean_pose(&self.particles, &weights);
-        let error = estimate.distance(&self.truth);
+        Weighted {
+            weights,
+            spread,
+            predicted: predicted_ess_fraction(kappa, spread),
+            ess_fraction,
+        }
+    }
 
-        // Augmented MCL: the average per-beam (geometric-mean) likelihood of the cloud,
-        // untempered, so that moving the kappa slider does not itself fire the detector
-        // and the number of usable beams in a scan does not move it either.
-        let injection_probability = if beams_used > 0 {
+    /// Augmented MCL's detector: the cloud's average per-beam (geometric-mean) likelihood,
+    /// untempered, so that moving the kappa slider does not itself fire it and the number
+    /// of usable beams in a scan does not move it either; returns the injection rate.
+    fn watch_for_kidnaps(&mut self, beams_used: usize) -> f64 {
+        if beams_used > 0 {
             let per_beam: Vec<f64> = self
                 .log_lik
                 .iter()
@@ -609,10 +669,13 @@ impl TemperingLab {
             self.monitor.update(log_mean_exp(&per_beam))
         } else {
             self.monitor.injection_probability()
-        };
+        }
+    }
 
-        // Resample by the tempered weights, then inject.
-        for (p, &w) in self.particles.iter_mut().zip(&weights) {
+    /// Low-variance resampling by the tempered weights, then each particle replaced by a
+    /// random free pose with probability `injection_probability`; returns how many were.
+    fn resample_and_inject(&mut self, weights: &[f64], injection_probability: f64) -> usize {
+        for (p, &w) in self.particles.iter_mut().zip(weights) {
             p.weight = w;
         }
         // Weights are finite, non-negative and sum to one, so this cannot fail.
@@ -624,22 +687,7 @@ impl TemperingLab {
                 injected += 1;
             }
         }
-
-        self.book_keep(kidnapped, error, ess_fraction, predicted, spread, injected);
-        StepReport {
-            step: self.step,
-            truth: self.truth,
-            estimate,
-            error,
-            ess_fraction,
-            predicted_ess_fraction: predicted,
-            spread,
-            beams_used,
-            injection_probability,
-            injected,
-            kidnapped,
-            phase: self.phase,
-        }
+        injected
     }
 
     /// Advances the recovery state machine and the running sums.
