@@ -34,9 +34,6 @@ fn doc_lines(out: &mut String, text: &str) {
 /// The generated module for `learned`: a header recording how it was made and what
 /// it scored, the metadata constants, and the parameters.
 pub fn module_source(learned: &Learned, command: &str, comparison: &[ComparisonRow]) -> String {
-    let c = &learned.config;
-    let sum = checksum(&learned.params);
-    let hidden = c.train.hidden;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -49,6 +46,20 @@ pub fn module_source(learned: &Learned, command: &str, comparison: &[ComparisonR
         "//! Made by: `{command}` (run from the workspace root; `./build.sh weights` runs it)."
     );
     out.push_str("//!\n");
+    doc_lines(&mut out, &provenance(learned, comparison));
+    out.push_str("\n// Generated numbers: any resemblance to a named constant is chance.\n");
+    out.push_str("#![allow(clippy::approx_constant, clippy::excessive_precision)]\n\n");
+    out.push_str(&metadata_constants(learned));
+    out.push_str(&parameter_array(learned));
+    out
+}
+
+/// The header's account: data, net, lambda_short grid, temperature, test scores,
+/// checksum, and the comparison table.
+fn provenance(learned: &Learned, comparison: &[ComparisonRow]) -> String {
+    let c = &learned.config;
+    let sum = checksum(&learned.params);
+    let hidden = c.train.hidden;
     let mut text = String::new();
     let d = &c.data;
     let t = &c.train;
@@ -102,9 +113,14 @@ pub fn module_source(learned: &Learned, command: &str, comparison: &[ComparisonR
         "\nCalibrated with respect to the simulator that generated its data, and nothing more\n\
          (the circularity the chapter flags after learn_observation_model).\n",
     );
-    doc_lines(&mut out, &text);
-    out.push_str("\n// Generated numbers: any resemblance to a named constant is chance.\n");
-    out.push_str("#![allow(clippy::approx_constant, clippy::excessive_precision)]\n\n");
+    text
+}
+
+/// The metadata constants, one documented `pub const` each.
+fn metadata_constants(learned: &Learned) -> String {
+    let sum = checksum(&learned.params);
+    let hidden = learned.config.train.hidden;
+    let mut out = String::new();
     let consts: [(&str, &str, String); 9] = [
         ("HIDDEN", "usize", format!("{hidden}")),
         (
@@ -154,6 +170,13 @@ pub fn module_source(learned: &Learned, command: &str, comparison: &[ComparisonR
     for ((name, ty, value), doc) in consts.iter().zip(docs) {
         let _ = writeln!(out, "/// {doc}\npub const {name}: {ty} = {value};");
     }
+    out
+}
+
+/// `PARAMS`: the flat parameters, one per line at round-trip precision, by block.
+fn parameter_array(learned: &Learned) -> String {
+    let hidden = learned.config.train.hidden;
+    let mut out = String::new();
     out.push_str("\n/// The 8 x HIDDEN + 5 parameters in core's flat layout: w1 (HIDDEN x 2), b1, w2 (5 x HIDDEN), b2.\n");
     out.push_str("pub const PARAMS: &[f64] = &[\n");
     let blocks = [
