@@ -6,6 +6,7 @@
 //! `run_clinic_on` computation the `clinic` example prints.
 
 use inloop_core::weights::{load_weights, WeightsFile};
+use inloop_lab::clinic::weighted_mean_position;
 use inloop_lab::world::Se2;
 use inloop_lab::{
     run_clinic_on, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, RowEval, RowModel,
@@ -127,6 +128,8 @@ pub struct CloudView<'a> {
     pub particles: &'a [Se2],
     /// Normalized weights after one update with the shown model.
     pub weights: Vec<f64>,
+    /// The weighted mean position after the update: the cloud's estimate.
+    pub mean: (f64, f64),
     /// The true pose.
     pub truth: Se2,
 }
@@ -290,9 +293,11 @@ impl ClinicVm {
         (0..self.scene.clouds.len())
             .map(|i| {
                 let c = &self.scene.clouds[i];
+                let weights = self.scene.cloud_weights(&self.model, i)?;
                 Ok(CloudView {
                     particles: c.scene.particles(),
-                    weights: self.scene.cloud_weights(&self.model, i)?,
+                    mean: weighted_mean_position(c.scene.particles(), &weights),
+                    weights,
                     truth: c.scene.truth(),
                 })
             })

@@ -16,7 +16,7 @@ use crate::clinic::{ClinicSnapshot, CloudView};
 use crate::error::{WidgetError, WidgetResult};
 use crate::map::MapRects;
 use crate::paint;
-use crate::tempering::TemperingVm;
+use crate::tempering_lab::TemperingLabVm;
 use crate::trainer::TrainerVm;
 
 /// Colours of one theme (light or dark, following `prefers-color-scheme`).
@@ -99,6 +99,47 @@ pub(crate) fn area(
     Ok(root)
 }
 
+/// One canvas ready for a chart: its drawing area cleared to the theme's background, the
+/// theme, and the device pixel ratio every size is scaled by. Every chart starts here.
+pub(crate) struct Frame {
+    root: DrawingArea<CanvasBackend, Shift>,
+    pal: Palette,
+    dpr: f64,
+}
+
+impl Frame {
+    /// The canvas cleared for a chart in the light (`dark = false`) or dark theme.
+    pub(crate) fn new(canvas: &HtmlCanvasElement, dpr: f64, dark: bool) -> WidgetResult<Frame> {
+        let pal = palette(dark);
+        let root = area(canvas, &pal)?;
+        Ok(Frame { root, pal, dpr })
+    }
+
+    /// A chart over the whole canvas in the shared style (8 px margin, 13 px caption);
+    /// `label_areas` are the CSS sizes of the x and y label areas, sized per chart to its
+    /// tick labels.
+    fn chart<X: AsRangedCoord, Y: AsRangedCoord>(
+        &self,
+        caption: impl AsRef<str>,
+        label_areas: (f64, f64),
+        x: X,
+        y: Y,
+    ) -> WidgetResult<Chart<'_, X::CoordDescType, Y::CoordDescType>> {
+        ChartBuilder::on(&self.root)
+            .margin(px(self.dpr, 8.0))
+            .x_label_area_size(px(self.dpr, label_areas.0))
+            .y_label_area_size(px(self.dpr, label_areas.1))
+            .caption(caption, font(self.dpr, 13.0).color(&self.pal.fg))
+            .build_cartesian_2d(x, y)
+            .map_err(plot_err)
+    }
+
+    /// Hands the finished picture to the canvas.
+    fn present(&self) -> WidgetResult<()> {
+        self.root.present().map_err(plot_err)
+    }
+}
+
 /// Scaled pixel size for the given CSS size.
 pub(crate) fn px(dpr: f64, css: f64) -> u32 {
     (css * dpr).round().max(1.0) as u32
@@ -132,38 +173,17 @@ pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
 /// A 2-D cartesian chart on a canvas.
 type Chart<'a, X, Y> = ChartContext<'a, CanvasBackend, Cartesian2d<X, Y>>;
 
-/// A chart over the whole canvas in the shared style (8 px margin, 13 px caption);
-/// `label_areas` are the CSS sizes of the x and y label areas, sized per chart to its
-/// tick labels.
-fn chart_on<'a, X: AsRangedCoord, Y: AsRangedCoord>(
-    root: &'a DrawingArea<CanvasBackend, Shift>,
-    pal: &Palette,
-    dpr: f64,
-    caption: impl AsRef<str>,
-    label_areas: (f64, f64),
-    x: X,
-    y: Y,
-) -> WidgetResult<Chart<'a, X::CoordDescType, Y::CoordDescType>> {
-    ChartBuilder::on(root)
-        .margin(px(dpr, 8.0))
-        .x_label_area_size(px(dpr, label_areas.0))
-        .y_label_area_size(px(dpr, label_areas.1))
-        .caption(caption, font(dpr, 13.0).color(&pal.fg))
-        .build_cartesian_2d(x, y)
-        .map_err(plot_err)
-}
-
 /// The shared axis style: major grid only, axes and 11 px tick labels in the text
 /// colour. The caller adds descriptions, label counts and formatters, then draws.
 fn mesh<'a, 'b, X, Y>(
     chart: &'b mut Chart<'a, X, Y>,
-    pal: &Palette,
-    dpr: f64,
+    frame: &Frame,
 ) -> MeshStyle<'a, 'b, X, Y, CanvasBackend>
 where
     X: Ranged + ValueFormatter<X::ValueType>,
     Y: Ranged + ValueFormatter<Y::ValueType>,
 {
+    let (pal, dpr) = (&frame.pal, frame.dpr);
     let mut mesh = chart.configure_mesh();
     mesh.light_line_style(TRANSPARENT)
         .bold_line_style(pal.grid)
@@ -174,12 +194,12 @@ where
 
 /// The axes of the trainer's two plots against epochs (loss, and r and q): whole
 /// epochs along x, three decimals along y.
-fn epoch_axes<X, Y>(chart: &mut Chart<'_, X, Y>, pal: &Palette, dpr: f64) -> WidgetResult<()>
+fn epoch_axes<X, Y>(chart: &mut Chart<'_, X, Y>, frame: &Frame) -> WidgetResult<()>
 where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
-    mesh(chart, pal, dpr)
+    mesh(chart, frame)
         .x_desc("epoch")
         .x_labels(5)
         .x_label_formatter(&|v| format!("{v:.0}"))
@@ -220,9 +240,9 @@ where
 fn draw_legend<CT: CoordTranslate>(
     chart: &mut ChartContext<'_, CanvasBackend, CT>,
     position: SeriesLabelPosition,
-    pal: &Palette,
-    dpr: f64,
+    frame: &Frame,
 ) -> WidgetResult<()> {
+    let (pal, dpr) = (&frame.pal, frame.dpr);
     chart
         .configure_series_labels()
         .position(position)
@@ -243,8 +263,8 @@ pub fn trainer_series(
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let pal = palette(dark);
-    let root = area(canvas, &pal)?;
+    let frame = Frame::new(canvas, dpr, dark)?;
+    let pal = frame.pal;
     let (lw, lh, _) = legend_sizes(dpr);
     let log = vm.log();
     let steps = vm.filtered();
@@ -257,16 +277,13 @@ pub fn trainer_series(
         }
     }
     let (lo, hi) = padded(lo, hi);
-    let mut chart = chart_on(
-        &root,
-        &pal,
-        dpr,
+    let mut chart = frame.chart(
         "state x_t over time",
         (28.0, 40.0),
         0f64..n.max(2) as f64,
         lo..hi,
     )?;
-    mesh(&mut chart, &pal, dpr)
+    mesh(&mut chart, &frame)
         .x_desc("time step t")
         .x_label_formatter(&|v| format!("{v:.0}"))
         .y_label_formatter(&|v| format!("{v:.1}"))
@@ -319,8 +336,8 @@ pub fn trainer_series(
         .map_err(plot_err)?
         .label("truth x (never seen by the evidence)")
         .legend(legend_line(pal.truth, dpr));
-    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, &pal, dpr)?;
-    root.present().map_err(plot_err)
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, &frame)?;
+    frame.present()
 }
 
 /// The loss curve against epochs.
@@ -330,8 +347,8 @@ pub fn trainer_loss(
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let pal = palette(dark);
-    let root = area(canvas, &pal)?;
+    let frame = Frame::new(canvas, dpr, dark)?;
+    let pal = frame.pal;
     let hist = vm.history();
     let last = hist.last().map_or(1.0, |p| p.epoch.max(1.0));
     let (lo, hi) = hist
@@ -345,15 +362,15 @@ pub fn trainer_loss(
     } else {
         "evidence loss per step (nats)"
     };
-    let mut chart = chart_on(&root, &pal, dpr, title, (28.0, 48.0), 0f64..last, lo..hi)?;
-    epoch_axes(&mut chart, &pal, dpr)?;
+    let mut chart = frame.chart(title, (28.0, 48.0), 0f64..last, lo..hi)?;
+    epoch_axes(&mut chart, &frame)?;
     chart
         .draw_series(LineSeries::new(
             hist.iter().map(|p| (p.epoch, p.loss)),
             pal.mean.stroke_width(px(dpr, 2.0)),
         ))
         .map_err(plot_err)?;
-    root.present().map_err(plot_err)
+    frame.present()
 }
 
 /// r and q against epochs on a log axis, with the true values dashed.
@@ -363,8 +380,8 @@ pub fn trainer_params(
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let pal = palette(dark);
-    let root = area(canvas, &pal)?;
+    let frame = Frame::new(canvas, dpr, dark)?;
+    let pal = frame.pal;
     let hist = vm.history();
     let cfg = vm.config();
     let last = hist.last().map_or(1.0, |p| p.epoch.max(1.0));
@@ -374,16 +391,13 @@ pub fn trainer_params(
         lo = lo.min(p.r).min(p.q);
         hi = hi.max(p.r).max(p.q);
     }
-    let mut chart = chart_on(
-        &root,
-        &pal,
-        dpr,
+    let mut chart = frame.chart(
         "r and q against truth (log scale)",
         (28.0, 48.0),
         0f64..last,
         (lo * 0.7..hi * 1.4).log_scale(),
     )?;
-    epoch_axes(&mut chart, &pal, dpr)?;
+    epoch_axes(&mut chart, &frame)?;
     for (truth, color) in [(cfg.r_true, pal.mean), (cfg.q_true, pal.band)] {
         chart
             .draw_series(DashedLineSeries::new(
@@ -410,8 +424,8 @@ pub fn trainer_params(
         "q (measurement noise)",
         dpr,
     )?;
-    draw_legend(&mut chart, SeriesLabelPosition::UpperRight, &pal, dpr)?;
-    root.present().map_err(plot_err)
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight, &frame)?;
+    frame.present()
 }
 
 /// The reliability diagram: empirical against nominal coverage, with the diagonal.
@@ -421,18 +435,15 @@ pub fn clinic_reliability(
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let pal = palette(dark);
-    let root = area(canvas, &pal)?;
-    let mut chart = chart_on(
-        &root,
-        &pal,
-        dpr,
+    let frame = Frame::new(canvas, dpr, dark)?;
+    let pal = frame.pal;
+    let mut chart = frame.chart(
         format!("reliability (ECE {:.4})", snap.ece),
         (30.0, 40.0),
         0f64..1f64,
         0f64..1f64,
     )?;
-    mesh(&mut chart, &pal, dpr)
+    mesh(&mut chart, &frame)
         .x_desc("claimed coverage b/B")
         .y_desc("observed")
         .x_labels(6)
@@ -471,7 +482,7 @@ pub fn clinic_reliability(
                 .map(|&p| Circle::new(p, px(dpr, 3.0), pal.band.filled())),
         )
         .map_err(plot_err)?;
-    root.present().map_err(plot_err)
+    frame.present()
 }
 
 /// The PIT histogram with the uniform expectation and its chi2.
@@ -481,8 +492,8 @@ pub fn clinic_pit(
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let pal = palette(dark);
-    let root = area(canvas, &pal)?;
+    let frame = Frame::new(canvas, dpr, dark)?;
+    let pal = frame.pal;
     let bins = snap.pit_histogram.len().max(1);
     let expected = snap.n as f64 / bins as f64;
     let top = snap
@@ -491,16 +502,13 @@ pub fn clinic_pit(
         .map(|&c| c as f64)
         .fold(expected, f64::max)
         * 1.12;
-    let mut chart = chart_on(
-        &root,
-        &pal,
-        dpr,
+    let mut chart = frame.chart(
         format!("PIT histogram (chi2 {:.1}, 14 d.o.f.)", snap.pit_chi2),
         (30.0, 44.0),
         0f64..1f64,
         0f64..top.max(1.0),
     )?;
-    mesh(&mut chart, &pal, dpr)
+    mesh(&mut chart, &frame)
         .x_desc("PIT value v")
         .y_desc("readings")
         .x_labels(6)
@@ -526,7 +534,32 @@ pub fn clinic_pit(
             pal.truth.stroke_width(px(dpr, 1.5)),
         ))
         .map_err(plot_err)?;
-    root.present().map_err(plot_err)
+    frame.present()
+}
+
+/// One canvas ready for direct painting ([`crate::paint`]): its 2-D context cleared to the
+/// theme's background, the theme, the device pixel ratio, and the backing-store size.
+struct PaintFrame {
+    ctx: web_sys::CanvasRenderingContext2d,
+    pal: Palette,
+    dpr: f64,
+    width: f64,
+    height: f64,
+}
+
+impl PaintFrame {
+    fn new(canvas: &HtmlCanvasElement, dpr: f64, dark: bool) -> WidgetResult<PaintFrame> {
+        let pal = palette(dark);
+        let ctx = paint::context(canvas)?;
+        paint::clear(&ctx, canvas, pal.bg);
+        Ok(PaintFrame {
+            ctx,
+            pal,
+            dpr,
+            width: canvas.width() as f64,
+            height: canvas.height() as f64,
+        })
+    }
 }
 
 /// The twelve clouds before (left) and after (right) one weighting step; the dot
@@ -539,10 +572,13 @@ pub fn clinic_map(
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let pal = palette(dark);
-    let ctx = paint::context(canvas)?;
-    paint::clear(&ctx, canvas, pal.bg);
-    let (w, h) = (canvas.width() as f64, canvas.height() as f64);
+    let PaintFrame {
+        ctx,
+        pal,
+        dpr,
+        width: w,
+        height: h,
+    } = PaintFrame::new(canvas, dpr, dark)?;
     let (title, margin) = (22.0 * dpr, 6.0 * dpr);
     let left = paint::MapPanel::fit(map, 0.0, 0.0, w / 2.0, h, title, margin);
     let right = paint::MapPanel::fit(map, w / 2.0, 0.0, w / 2.0, h, title, margin);
@@ -581,11 +617,7 @@ pub fn clinic_map(
     )?;
     let mean_color = paint::css(pal.mean, 1.0);
     for c in clouds {
-        let (mut mx, mut my) = (0.0, 0.0);
-        for (p, &w) in c.particles.iter().zip(&c.weights) {
-            mx += w * p.x;
-            my += w * p.y;
-        }
+        let (mx, my) = c.mean;
         paint::cross(&ctx, &right, mx, my, 4.0 * dpr, 2.0 * dpr, &mean_color);
     }
     for panel in [&left, &right] {
@@ -603,16 +635,19 @@ pub fn clinic_map(
 /// The Tempering Lab's map: walls, the particles, the estimate (cross) and the true
 /// robot (disc with a heading tick). Painted directly ([`crate::paint`]).
 pub fn tempering_map(
-    vm: &TemperingVm,
+    vm: &TemperingLabVm,
     canvas: &HtmlCanvasElement,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let pal = palette(dark);
-    let ctx = paint::context(canvas)?;
-    paint::clear(&ctx, canvas, pal.bg);
+    let PaintFrame {
+        ctx,
+        pal,
+        dpr,
+        width: w,
+        height: h,
+    } = PaintFrame::new(canvas, dpr, dark)?;
     let map = vm.map();
-    let (w, h) = (canvas.width() as f64, canvas.height() as f64);
     let panel = paint::MapPanel::fit(map, 0.0, 0.0, w, h, 22.0 * dpr, 6.0 * dpr);
     let text = match vm.last() {
         Some(r) => format!(
@@ -667,27 +702,24 @@ pub fn tempering_map(
 /// Observed ESS / M against F3's exp(-kappa^2 s^2) over the recent steps (log axis),
 /// with the kidnaps marked.
 pub fn tempering_ess(
-    vm: &TemperingVm,
+    vm: &TemperingLabVm,
     canvas: &HtmlCanvasElement,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let pal = palette(dark);
-    let root = area(canvas, &pal)?;
+    let frame = Frame::new(canvas, dpr, dark)?;
+    let pal = frame.pal;
     let hist = vm.history();
     const FLOOR: f64 = 1e-4;
     let first = hist.front().map_or(0.0, |p| p.step);
     let last = hist.back().map_or(1.0, |p| p.step).max(first + 1.0);
-    let mut chart = chart_on(
-        &root,
-        &pal,
-        dpr,
+    let mut chart = frame.chart(
         "ESS / M: observed vs exp(-k^2 s^2)",
         (28.0, 48.0),
         first..last,
         (FLOOR..1.5).log_scale(),
     )?;
-    mesh(&mut chart, &pal, dpr)
+    mesh(&mut chart, &frame)
         .x_desc("step")
         .x_labels(5)
         .x_label_formatter(&|v| format!("{v:.0}"))
@@ -716,6 +748,6 @@ pub fn tempering_ess(
         "observed ESS / M",
         dpr,
     )?;
-    draw_legend(&mut chart, SeriesLabelPosition::LowerLeft, &pal, dpr)?;
-    root.present().map_err(plot_err)
+    draw_legend(&mut chart, SeriesLabelPosition::LowerLeft, &frame)?;
+    frame.present()
 }

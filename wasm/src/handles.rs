@@ -11,7 +11,7 @@ use crate::clinic::report_json;
 use crate::clinic::ClinicVm;
 use crate::draw;
 use crate::error::{WidgetError, WidgetResult};
-use crate::tempering::{TemperingConfig, TemperingVm};
+use crate::tempering_lab::{TemperingLabPreset, TemperingLabVm};
 use crate::trainer::{LossKind, TrainerConfig, TrainerVm};
 use crate::weights::JsonWeights;
 
@@ -237,7 +237,7 @@ pub fn clinic_json_seeds(seed: f64, extra_seeds: f64) -> Result<String, JsError>
 /// The Tempering Lab (F3): MCL with p(z|x)^kappa on a kidnapped robot.
 #[wasm_bindgen(js_name = TemperingLab)]
 pub struct TemperingHandle {
-    vm: TemperingVm,
+    vm: TemperingLabVm,
 }
 
 #[wasm_bindgen(js_class = TemperingLab)]
@@ -245,9 +245,9 @@ impl TemperingHandle {
     /// A lab from a preset object (`{seed, nParticles, kappa}`; every field optional).
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<TemperingHandle, JsError> {
-        let config: TemperingConfig = from_js(config)?;
+        let config: TemperingLabPreset = from_js(config)?;
         Ok(TemperingHandle {
-            vm: TemperingVm::new(config)?,
+            vm: TemperingLabVm::new(config)?,
         })
     }
 

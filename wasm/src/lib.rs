@@ -23,7 +23,7 @@ pub mod error;
 pub mod handles;
 pub mod map;
 pub mod paint;
-pub mod tempering;
+pub mod tempering_lab;
 pub mod trainer;
 pub mod weights;
 

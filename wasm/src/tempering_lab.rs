@@ -33,7 +33,7 @@ pub fn check_kappa(kappa: f64) -> WidgetResult<f64> {
 /// The lab's preset, as the page's attributes or URL hash give it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields, rename_all = "camelCase")]
-pub struct TemperingConfig {
+pub struct TemperingLabPreset {
     /// Seed of the run (robot, scans, kidnaps and the filter's draws).
     pub seed: f64,
     /// Particles M.
@@ -42,9 +42,9 @@ pub struct TemperingConfig {
     pub kappa: f64,
 }
 
-impl Default for TemperingConfig {
-    fn default() -> TemperingConfig {
-        TemperingConfig {
+impl Default for TemperingLabPreset {
+    fn default() -> TemperingLabPreset {
+        TemperingLabPreset {
             seed: 25.0,
             n_particles: 1000.0,
             kappa: 1.0,
@@ -67,7 +67,7 @@ pub struct EssPoint {
 
 /// The numbers of the tiles, the live summary and the aria labels.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TemperingSnapshot {
+pub struct TemperingLabSnapshot {
     /// Steps run since the last reset.
     pub step: f64,
     /// The exponent in force.
@@ -102,16 +102,16 @@ pub struct TemperingSnapshot {
 
 /// The lab widget's state.
 #[derive(Debug, Clone)]
-pub struct TemperingVm {
+pub struct TemperingLabVm {
     lab: TemperingLab,
     last: Option<StepReport>,
     history: VecDeque<EssPoint>,
     map: MapRects,
 }
 
-impl TemperingVm {
+impl TemperingLabVm {
     /// Builds the lab for `config` (map, likelihood table, free space, first cloud).
-    pub fn new(config: TemperingConfig) -> WidgetResult<TemperingVm> {
+    pub fn new(config: TemperingLabPreset) -> WidgetResult<TemperingLabVm> {
         let seed = check_seed(config.seed)?;
         let n_particles = check_count("particles", config.n_particles, 10, 20_000)?;
         let kappa = check_kappa(config.kappa)?;
@@ -122,7 +122,7 @@ impl TemperingVm {
         };
         let lab = TemperingLab::new(lab_config, seed)?;
         let map = MapRects::from_grid(lab.grid());
-        Ok(TemperingVm {
+        Ok(TemperingLabVm {
             lab,
             last: None,
             history: VecDeque::with_capacity(HISTORY_STEPS + 1),
@@ -184,7 +184,7 @@ impl TemperingVm {
     }
 
     /// The tiles' numbers.
-    pub fn snapshot(&self) -> TemperingSnapshot {
+    pub fn snapshot(&self) -> TemperingLabSnapshot {
         let s = self.lab.summary();
         let (ess, predicted, spread, error) = self
             .last
@@ -196,7 +196,7 @@ impl TemperingVm {
             Some(LabPhase::Recovering { .. }) => "recovering",
             Some(LabPhase::Lost { .. }) => "lost",
         };
-        TemperingSnapshot {
+        TemperingLabSnapshot {
             step: s.steps as f64,
             kappa: self.lab.config().kappa,
             n_particles: self.lab.config().n_particles as f64,
@@ -231,38 +231,41 @@ mod tests {
 
     use super::*;
 
-    fn small(kappa: f64) -> TemperingConfig {
-        TemperingConfig {
+    fn small(kappa: f64) -> TemperingLabPreset {
+        TemperingLabPreset {
             n_particles: 200.0,
             kappa,
-            ..TemperingConfig::default()
+            ..TemperingLabPreset::default()
         }
     }
 
     #[test]
     fn kappa_outside_the_slider_range_is_an_error_with_a_message() {
         for bad in [0.05, 5.5, f64::NAN, f64::INFINITY, -1.0] {
-            let e = TemperingVm::new(small(bad)).unwrap_err();
+            let e = TemperingLabVm::new(small(bad)).unwrap_err();
             assert!(e.0.contains("kappa"), "{e}");
         }
-        let mut vm = TemperingVm::new(small(1.0)).unwrap();
+        let mut vm = TemperingLabVm::new(small(1.0)).unwrap();
         assert!(vm.set_kappa(0.09).is_err());
         assert_eq!(vm.snapshot().kappa, 1.0);
         vm.set_kappa(2.5).unwrap();
         assert_eq!(vm.snapshot().kappa, 2.5);
         assert!(vm.step(0.0).is_err());
-        let bad = TemperingConfig {
+        let bad = TemperingLabPreset {
             n_particles: 1.5,
             ..small(1.0)
         };
-        assert!(TemperingVm::new(bad).unwrap_err().0.contains("particles"));
+        assert!(TemperingLabVm::new(bad)
+            .unwrap_err()
+            .0
+            .contains("particles"));
     }
 
     /// Stepping advances the count and fills the ESS history with fractions in
     /// (0, 1]; the predicted tile is F3's exp(-kappa^2 s^2) of the reported spread.
     #[test]
     fn steps_fill_the_history_and_the_tiles() {
-        let mut vm = TemperingVm::new(small(1.0)).unwrap();
+        let mut vm = TemperingLabVm::new(small(1.0)).unwrap();
         assert!(vm.snapshot().ess_fraction.is_nan());
         vm.step(20.0).unwrap();
         let s = vm.snapshot();
@@ -282,11 +285,11 @@ mod tests {
     /// The history window stays bounded however long the lab runs.
     #[test]
     fn history_is_bounded() {
-        let cfg = TemperingConfig {
+        let cfg = TemperingLabPreset {
             n_particles: 20.0,
-            ..TemperingConfig::default()
+            ..TemperingLabPreset::default()
         };
-        let mut vm = TemperingVm::new(cfg).unwrap();
+        let mut vm = TemperingLabVm::new(cfg).unwrap();
         vm.step((HISTORY_STEPS + 40) as f64).unwrap();
         assert_eq!(vm.history().len(), HISTORY_STEPS);
         assert_eq!(vm.history()[0].step, 41.0);

@@ -451,6 +451,17 @@ impl RowModel {
     }
 }
 
+/// The weighted mean position `(sum w_i x_i, sum w_i y_i)` of particles whose weights are
+/// already normalized, summed in particle order: the posterior estimate of one cloud.
+pub fn weighted_mean_position(particles: &[Se2], weights: &[f64]) -> (f64, f64) {
+    let (mut mx, mut my) = (0.0, 0.0);
+    for (p, w) in particles.iter().zip(weights) {
+        mx += w * p.x;
+        my += w * p.y;
+    }
+    (mx, my)
+}
+
 /// Draws a cloud of `n` particles about a centre displaced `offset` from the truth in a
 /// random direction; positions inside obstacles are redrawn (a particle in a wall is not
 /// a pose anyone would propose).
@@ -563,11 +574,7 @@ impl ClinicScene {
             ess_fraction += fraction;
             ess_particles += fraction * log_w.len() as f64;
             let w = normalized_weights_from_log(&log_w)?;
-            let (mut mx, mut my) = (0.0, 0.0);
-            for (p, wi) in c.scene.particles().iter().zip(&w) {
-                mx += wi * p.x;
-                my += wi * p.y;
-            }
+            let (mx, my) = weighted_mean_position(c.scene.particles(), &w);
             let truth = c.scene.truth();
             error += libm::hypot(mx - truth.x, my - truth.y);
         }
