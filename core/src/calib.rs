@@ -3,7 +3,7 @@
 //!
 //! Grading is model-agnostic: anything that states a per-beam density, CDF and atom is an
 //! [`ObservationModel`] and can be graded by [`calibrate`] — the beam mixture, a learned
-//! model, or a Kalman filter's Gaussian innovations ([`GaussianModel`]).
+//! model, or a Kalman filter's Gaussian innovations ([`GaussianModel`](crate::GaussianModel)).
 
 use crate::error::{check_finite, Error, Result};
 use crate::model::{BeamScore, ObservationModel};
@@ -21,6 +21,20 @@ fn pit_from(cdf: f64, atom: f64, u: f64) -> f64 {
 /// Randomized PIT of one observation: spreads an atom uniformly over the jump it makes, so
 /// an honest dropout does not pile up at v = 1 ("Calibration, PIT, and ECE"). Always draws
 /// exactly one `u` from `rng`, atom or not.
+///
+/// ```
+/// use inloop_core::{randomized_pit, BeamModel, GaussianModel, Rng};
+///
+/// // A reading at the forecast's median has PIT 1/2, whatever u is drawn.
+/// let g = GaussianModel::new(0.2).unwrap();
+/// let mut rng = Rng::seed_from_u64(1);
+/// assert_eq!(randomized_pit(&g, 3.0, 3.0, &mut rng), 0.5);
+/// // A dropout under a beam model with a 4% atom at max range lands uniformly on the
+/// // jump [F(8^-), F(8)] = [0.96, 1].
+/// let beam = BeamModel::new(0.9, 0.0, 0.04, 0.06, 0.1, 1.0, 8.0).unwrap();
+/// let v = randomized_pit(&beam, 8.0, 5.0, &mut rng);
+/// assert!((0.96 - 1e-12..=1.0).contains(&v));
+/// ```
 pub fn randomized_pit<M: ObservationModel + ?Sized>(
     model: &M,
     z: f64,
@@ -100,6 +114,31 @@ fn bins_of(v: f64) -> (usize, usize) {
 /// observation, drawn in order from `rng`, then the reliability diagram, ECE, mean NLL, PIT
 /// histogram and chi-square. Counts cumulatively instead of sorting, with the box's exact
 /// `v <= b/B` comparisons, so it allocates nothing. Errors on empty or non-finite input.
+///
+/// ```
+/// use inloop_core::{calibrate, ObservationModel, Rng, N_BINS};
+///
+/// /// The uniform forecast on [0, 1]: F(z) = z, so a reading's PIT is the reading.
+/// struct Uniform;
+/// impl ObservationModel for Uniform {
+///     fn beam_log_density(&self, _z: f64, _z_star: f64) -> f64 {
+///         0.0
+///     }
+///     fn beam_cdf(&self, z: f64, _z_star: f64) -> f64 {
+///         z.clamp(0.0, 1.0)
+///     }
+/// }
+///
+/// // One reading at the centre of each of the 15 bins: every claimed coverage b/15 is met
+/// // exactly and the histogram is flat, so ECE = 0 and chi2 = 0; log 1 = 0 gives NLL 0.
+/// let eval: Vec<(f64, f64)> = (0..N_BINS)
+///     .map(|k| (0.0, (k as f64 + 0.5) / N_BINS as f64))
+///     .collect();
+/// let report = calibrate(&Uniform, &eval, &mut Rng::seed_from_u64(7)).unwrap();
+/// assert!(report.ece.abs() < 1e-15 && report.pit_chi2.abs() < 1e-12);
+/// assert_eq!(report.pit_histogram, [1; N_BINS]);
+/// assert_eq!(report.mean_nll, 0.0);
+/// ```
 pub fn calibrate<M: ObservationModel + ?Sized>(
     model: &M,
     eval: &[(f64, f64)],

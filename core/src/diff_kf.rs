@@ -285,6 +285,18 @@ impl DiffKf1d {
 
     /// Loss and its exact gradient `(loss, d_log_r, d_log_q)` in one forward pass (F4 for
     /// the loss, F5 for the gradient), after checking the log for `loss`.
+    ///
+    /// ```
+    /// use inloop_core::{DiffKf1d, DkfLoss, TrajLog1d};
+    ///
+    /// // The chapter's worked example: one step from a known state, r = q = 1, z_1 = 2.
+    /// // S = 2 and nu = 2, so L = (ln 4 pi + 2) / 2, and both gradients are -1/4.
+    /// let log = TrajLog1d { a: 1.0, b: 0.0, u: vec![0.0], z: vec![2.0], x: vec![0.0], mu0: 0.0, sigma0: 0.0 };
+    /// let kf = DiffKf1d::new(0.0, 0.0).unwrap();
+    /// let (loss, d_log_r, d_log_q) = kf.loss_and_grad(&log, DkfLoss::Evidence).unwrap();
+    /// assert!((loss - 0.5 * ((4.0 * std::f64::consts::PI).ln() + 2.0)).abs() < 1e-12);
+    /// assert!((d_log_r + 0.25).abs() < 1e-12 && (d_log_q + 0.25).abs() < 1e-12);
+    /// ```
     pub fn loss_and_grad(&self, log: &TrajLog1d, loss: DkfLoss) -> Result<(f64, f64, f64)> {
         log.validate_for(loss)?;
         Ok(self.loss_and_grad_unchecked(log, loss))

@@ -201,6 +201,22 @@ fn m_step_lambda(model: &BeamModel, shares: &[Share], r_short: f64) -> f64 {
 /// by `iterations` EM steps from `init` (Table 6.2; "Learning, 1999 style"). `max_range` is
 /// fixed. Errors on empty data, non-finite or negative ranges, an invalid `init`, more than
 /// `EM_MAX_ITERATIONS` iterations, or data `init` calls impossible in every reading.
+///
+/// ```
+/// use inloop_core::{learn_intrinsic_parameters, BeamModel};
+///
+/// // 5 dropouts among 100 readings. Under the measure convention a max-range reading
+/// // belongs to the max atom alone, so one M-step sets z_max to their share, 5/100; and a
+/// // component that starts at weight 0 (z_short) stays at exactly 0.
+/// let mut data: Vec<(f64, f64)> = (0..95)
+///     .map(|i| (4.0, 4.0 + 0.01 * (i as f64 - 47.0)))
+///     .collect();
+/// data.extend([(4.0, 8.0); 5]);
+/// let init = BeamModel::new(0.9, 0.0, 0.05, 0.05, 0.2, 1.0, 8.0).unwrap();
+/// let fit = learn_intrinsic_parameters(&data, &init, 1).unwrap();
+/// assert!((fit.model.z_max() - 0.05).abs() < 1e-12);
+/// assert_eq!(fit.model.z_short(), 0.0);
+/// ```
 pub fn learn_intrinsic_parameters(
     data: &[(f64, f64)],
     init: &BeamModel,

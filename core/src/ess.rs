@@ -49,6 +49,15 @@ fn max_log_weight(log_w: &[f64]) -> Result<f64> {
 /// The shifted weights `exp(l_i - max)` lie in [0, 1] with at least one equal to 1, so
 /// both sums are at least 1 and the ratio is exact up to rounding. The result lies in
 /// [1, M].
+///
+/// ```
+/// use inloop_core::ess_from_log_weights;
+///
+/// // Weights 1, 1, 2 (log-weights near -5000, far below exp's range): (1+1+2)^2 / (1+1+4)
+/// // = 8/3 particles.
+/// let log_w = [-5000.0, -5000.0, -5000.0 + 2f64.ln()];
+/// assert!((ess_from_log_weights(&log_w).unwrap() - 8.0 / 3.0).abs() < 1e-12);
+/// ```
 pub fn ess_from_log_weights(log_w: &[f64]) -> Result<f64> {
     let max = max_log_weight(log_w)?;
     let (mut sum_w, mut sum_w2) = (0.0, 0.0);
@@ -68,6 +77,14 @@ pub fn ess_from_log_weights(log_w: &[f64]) -> Result<f64> {
 /// beyond about 1e154 or below 1e-140) is the sum redone with the weights divided by
 /// their largest. Errors: empty, NaN or infinite, negative, all zero (for a set with
 /// several bad weights, the first one names the error).
+///
+/// ```
+/// use inloop_core::ess_from_weights;
+///
+/// // Equal weights: every particle counts; one non-zero weight: one particle.
+/// assert!((ess_from_weights(&[0.25; 4]).unwrap() - 4.0).abs() < 1e-12);
+/// assert_eq!(ess_from_weights(&[0.0, 3.0, 0.0]).unwrap(), 1.0);
+/// ```
 pub fn ess_from_weights(weights: &[f64]) -> Result<f64> {
     if weights.is_empty() {
         return Err(Error::Empty { what: "weights" });
@@ -164,6 +181,13 @@ pub fn normalized_weights_from_log(log_w: &[f64]) -> Result<Vec<f64>> {
 ///
 /// `kappa` is the tempering exponent and `s` the spread of the per-particle
 /// log-likelihoods (see [`log_likelihood_spread`]). Non-finite inputs give NaN or 0.
+///
+/// ```
+/// use inloop_core::predicted_ess_fraction;
+///
+/// // F3, Step 4: a spread of 2 nats at kappa = 1 leaves e^-4 = 1.8% of the cloud.
+/// assert!((predicted_ess_fraction(1.0, 2.0) - 0.0183).abs() < 1e-4);
+/// ```
 pub fn predicted_ess_fraction(kappa: f64, s: f64) -> f64 {
     libm::exp(-(kappa * kappa) * (s * s))
 }
@@ -174,6 +198,13 @@ pub fn predicted_ess_fraction(kappa: f64, s: f64) -> f64 {
 /// Two passes (mean, then squared deviations) so that a cloud whose log-likelihoods are
 /// all near -5000 does not lose its spread to cancellation. Needs at least two finite
 /// values.
+///
+/// ```
+/// use inloop_core::log_likelihood_spread;
+///
+/// // -3001, -3000, -2999: mean -3000, squared deviations 1 + 0 + 1 over n - 1 = 2.
+/// assert!((log_likelihood_spread(&[-3001.0, -3000.0, -2999.0]).unwrap() - 1.0).abs() < 1e-12);
+/// ```
 pub fn log_likelihood_spread(log_lik: &[f64]) -> Result<f64> {
     crate::error::check_all_finite("log_lik", log_lik)?;
     if log_lik.len() < 2 {

@@ -24,7 +24,8 @@ pub trait ObservationModel {
     fn beam_atom(&self, _z: f64, _z_star: f64) -> f64 {
         0.0
     }
-    /// Whole-scan log-likelihood from cached expected ranges: sum_k beam_log_density(z[k], z_star[k]).
+    /// Whole-scan log-likelihood from cached expected ranges:
+    /// `sum_k beam_log_density(z[k], z_star[k])`.
     /// Summed in index order; pairs beyond the shorter slice are ignored (callers check lengths).
     fn scan_log_likelihood(&self, z: &[f64], z_star: &[f64]) -> f64 {
         z.iter()

@@ -193,6 +193,25 @@ pub fn low_variance_resample<S: Clone>(
 /// (up to rounding); `lambda = 0` keeps every particle once with weight `M w_i`.
 /// Errors: lambda outside [0, 1] or non-finite; empty set; non-finite or negative
 /// weights; all weights zero. On error the set is left unchanged.
+///
+/// ```
+/// use inloop_core::{soft_resample, Particle, Rng};
+///
+/// // At lambda = 0 the proposal is uniform: each particle survives once with weight M w_i,
+/// // and the whole gradient gets through (transmission 1 - lambda = 1).
+/// let mut cloud: Vec<Particle<u32>> = [0.1, 0.2, 0.3, 0.4]
+///     .iter()
+///     .zip(0..)
+///     .map(|(&weight, state)| Particle { state, weight })
+///     .collect();
+/// let transmission = soft_resample(&mut cloud, 0.0, &mut Rng::seed_from_u64(3)).unwrap();
+/// assert_eq!(transmission, 1.0);
+/// let states: Vec<u32> = cloud.iter().map(|p| p.state).collect();
+/// assert_eq!(states, [0, 1, 2, 3]);
+/// for (p, m_w) in cloud.iter().zip([0.4, 0.8, 1.2, 1.6]) {
+///     assert!((p.weight - m_w).abs() < 1e-12);
+/// }
+/// ```
 pub fn soft_resample<S: Clone>(
     particles: &mut Vec<Particle<S>>,
     lambda: f64,

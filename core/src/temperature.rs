@@ -53,6 +53,20 @@ fn mean_nll<M: ObservationModel>(model: &M, validation: &[(f64, f64)]) -> f64 {
 /// fit_temperature). The ECE objective draws its randomized-PIT `u`s from
 /// `Rng::seed_from_u64(seed)` afresh at every evaluation: common random numbers make the
 /// objective a deterministic function of `s`. Errors on an empty or non-finite validation set.
+///
+/// ```
+/// use inloop_core::{fit_temperature, GaussianModel, TemperatureObjective};
+///
+/// // Residuals of +-0.3 under a forecast of width 1: the NLL-optimal width of a Gaussian
+/// // is the root mean square residual, so the temperature is 0.3.
+/// let validation: Vec<(f64, f64)> = (0..200)
+///     .map(|i| (0.0, if i % 2 == 0 { 0.3 } else { -0.3 }))
+///     .collect();
+/// let model = GaussianModel::new(1.0).unwrap();
+/// let fit = fit_temperature(&model, &validation, TemperatureObjective::HeldOutNll, 0).unwrap();
+/// assert!((fit.scale - 0.3).abs() < 1e-6);
+/// assert_eq!(fit.evaluations, 44);
+/// ```
 pub fn fit_temperature<M: ObservationModel + ScaleFamily>(
     model: &M,
     validation: &[(f64, f64)],

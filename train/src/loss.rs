@@ -121,7 +121,7 @@ impl Batch {
     }
 }
 
-/// The network's hit width sigma_hit = exp(out[4]) + 1e-3, shape (N, 1).
+/// The network's hit width `sigma_hit = exp(out[4]) + 1e-3`, shape (N, 1).
 pub fn sigma_hit(out: &Tensor) -> Result<Tensor> {
     out.narrow(1, 4, 1)?.exp()? + SIGMA_FLOOR
 }

@@ -1,7 +1,8 @@
 //! The classes and functions JavaScript sees.
 //!
 //! Each handle owns one view model; methods validate, delegate, and convert a
-//! [`WidgetError`](crate::error::WidgetError) into a `JsError` carrying its message.
+//! [`WidgetError`] into a `JsError` carrying its message (by `?`:
+//! `JsError` takes any error type).
 
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;

@@ -251,7 +251,7 @@ impl TrainerVm {
         &self.filtered
     }
 
-    /// The training history (thinned to at most [`HISTORY_CAP`] points).
+    /// The training history (thinned 2:1 whenever it outgrows its cap of 4096 points).
     pub fn history(&self) -> &[HistoryPoint] {
         &self.history
     }
