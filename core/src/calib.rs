@@ -5,6 +5,8 @@
 //! [`ObservationModel`] and can be graded by [`calibrate`] — the beam mixture, a learned
 //! model, or a Kalman filter's Gaussian innovations ([`GaussianModel`](crate::GaussianModel)).
 
+use alloc::vec::Vec;
+
 use crate::error::{check_finite, Error, Result};
 use crate::model::{BeamScore, ObservationModel};
 use crate::rng::Rng;
@@ -153,12 +155,7 @@ pub fn calibrate<M: ObservationModel + ?Sized>(
         check_finite("z_star", z_star)?;
         check_finite("z", z)?;
     }
-    // first[b - 1]: PIT values whose first covering reliability bin is b.
-    let mut first = [0usize; N_BINS];
-    let mut pit_histogram = [0usize; N_BINS];
-    // A plain sum of logs, in order: the golden report pins mean_nll's bits, and a
-    // one-log product (LogDensitySum) would move them in the last places.
-    let mut log_score = 0.0;
+    let mut tally = Tally::new();
     // Scored a chunk at a time into a buffer on the stack (no allocation), then graded
     // in order: the same PIT draws, counts and sum as one observation at a time.
     const CHUNK: usize = 64;
@@ -171,53 +168,190 @@ pub fn calibrate<M: ObservationModel + ?Sized>(
         let scores = &mut buffer[..chunk.len()];
         model.beam_scores(chunk, scores);
         for score in scores.iter() {
-            let v = pit_from(score.cdf, score.atom, rng.next_f64());
-            let (b, k) = bins_of(v);
-            first[b - 1] += 1;
-            pit_histogram[k] += 1;
-            log_score += score.log_density;
+            tally.add(
+                pit_from(score.cdf, score.atom, rng.next_f64()),
+                score.log_density,
+            );
         }
     }
-    let n = eval.len();
-    let n_f = n as f64;
+    Ok(tally.report())
+}
 
-    let mut bins = [ReliabilityBin {
-        nominal: 0.0,
-        empirical: 0.0,
-        count: 0,
-    }; N_BINS];
-    let (mut gap_sum, mut worst, mut count) = (0.0, 0.0_f64, 0usize);
-    for (b, bin) in bins.iter_mut().enumerate() {
-        count += first[b];
-        let nominal = edge(b + 1);
-        let empirical = count as f64 / n_f;
-        let gap = (empirical - nominal).abs();
-        gap_sum += gap;
-        worst = worst.max(gap);
-        *bin = ReliabilityBin {
-            nominal,
-            empirical,
-            count,
-        };
+/// The running counts calibrate keeps (lines 5-10 of the box, without a sort): how many
+/// PITs first fall under each claimed level, the histogram, and the sum of log scores.
+#[derive(Debug, Clone, Copy)]
+struct Tally {
+    /// `first[b - 1]`: PIT values whose first covering reliability bin is `b`.
+    first: [usize; N_BINS],
+    pit_histogram: [usize; N_BINS],
+    /// A plain sum of logs, in order: the golden report pins mean_nll's bits, and a
+    /// one-log product (`LogDensitySum`) would move them in the last places.
+    log_score: f64,
+    n: usize,
+}
+
+impl Tally {
+    fn new() -> Tally {
+        Tally {
+            first: [0; N_BINS],
+            pit_histogram: [0; N_BINS],
+            log_score: 0.0,
+            n: 0,
+        }
     }
 
-    let expected = n_f / N_BINS as f64;
-    let pit_chi2 = pit_histogram
-        .iter()
-        .map(|&c| {
-            let d = c as f64 - expected;
-            d * d / expected
-        })
-        .sum();
+    fn add(&mut self, v: f64, log_density: f64) {
+        let (b, k) = bins_of(v);
+        self.first[b - 1] += 1;
+        self.pit_histogram[k] += 1;
+        self.log_score += log_density;
+        self.n += 1;
+    }
 
-    Ok(CalibrationReport {
-        bins,
-        ece: gap_sum / N_BINS as f64,
-        max_calibration_error: worst,
-        mean_nll: -log_score / n_f,
-        pit_chi2,
-        pit_histogram,
-        n,
+    fn report(&self) -> CalibrationReport {
+        let n_f = self.n as f64;
+        let mut bins = [ReliabilityBin {
+            nominal: 0.0,
+            empirical: 0.0,
+            count: 0,
+        }; N_BINS];
+        let (mut gap_sum, mut worst, mut count) = (0.0, 0.0_f64, 0usize);
+        for (b, bin) in bins.iter_mut().enumerate() {
+            count += self.first[b];
+            let nominal = edge(b + 1);
+            let empirical = count as f64 / n_f;
+            let gap = (empirical - nominal).abs();
+            gap_sum += gap;
+            worst = worst.max(gap);
+            *bin = ReliabilityBin {
+                nominal,
+                empirical,
+                count,
+            };
+        }
+        let expected = n_f / N_BINS as f64;
+        let pit_chi2 = self
+            .pit_histogram
+            .iter()
+            .map(|&c| {
+                let d = c as f64 - expected;
+                d * d / expected
+            })
+            .sum();
+        CalibrationReport {
+            bins,
+            ece: gap_sum / N_BINS as f64,
+            max_calibration_error: worst,
+            mean_nll: -self.log_score / n_f,
+            pit_chi2,
+            pit_histogram: self.pit_histogram,
+            n: self.n,
+        }
+    }
+}
+
+/// How many resamples [`bootstrap_calibration`] draws (chosen before any result).
+pub const BOOTSTRAP_RESAMPLES: usize = 1000;
+
+/// A bootstrap interval of one statistic: the percentile interval of the resamples, moved
+/// by the bootstrap's own bias (`report - mean of the resamples`) and kept at or above 0.
+/// ECE and chi-square are biased upward on a resample (a resample of a flat histogram is
+/// less flat: its chi-square is about the sample's plus `N_BINS - 1`), so the plain
+/// percentile interval would miss the very value it is meant to surround.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    /// The lower end (the `(1 - level) / 2` quantile).
+    pub lo: f64,
+    /// The upper end (the `(1 + level) / 2` quantile).
+    pub hi: f64,
+}
+
+/// Bootstrap intervals of a calibration report's noisy statistics: how far ECE, the PIT
+/// chi-square and the NLL could move had another draw of the same size been graded.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CalibrationIntervals {
+    /// Nominal coverage of each interval (0.95).
+    pub level: f64,
+    /// Resamples drawn.
+    pub resamples: usize,
+    /// ECE.
+    pub ece: Interval,
+    /// PIT chi-square.
+    pub pit_chi2: Interval,
+    /// Mean NLL.
+    pub mean_nll: Interval,
+}
+
+/// Bias-corrected bootstrap intervals (see [`Interval`]) at `level` for [`calibrate`]'s
+/// ECE, chi-square and NLL on
+/// `eval`: the PIT of each reading is drawn once, from `pit_rng` exactly as `calibrate`
+/// draws it (so the report at the centre is `calibrate`'s), then `resamples` sets of
+/// `eval.len()` readings are drawn with replacement from `resample_rng` and graded. Errors
+/// as `calibrate` does, and on `resamples = 0` or a level outside (0, 1).
+pub fn bootstrap_calibration<M: ObservationModel + ?Sized>(
+    model: &M,
+    eval: &[(f64, f64)],
+    pit_rng: &mut Rng,
+    resamples: usize,
+    level: f64,
+    resample_rng: &mut Rng,
+) -> Result<CalibrationIntervals> {
+    crate::error::check_range("bootstrap level", level, 1e-9, 1.0 - 1e-9)?;
+    if resamples == 0 {
+        return Err(Error::Empty {
+            what: "bootstrap resamples",
+        });
+    }
+    if eval.is_empty() {
+        return Err(Error::Empty {
+            what: "evaluation set",
+        });
+    }
+    let mut pits = Vec::with_capacity(eval.len());
+    for &(z_star, z) in eval {
+        check_finite("z_star", z_star)?;
+        check_finite("z", z)?;
+        let s = model.beam_score(z, z_star);
+        pits.push((pit_from(s.cdf, s.atom, pit_rng.next_f64()), s.log_density));
+    }
+    let n = pits.len();
+    let (mut ece, mut chi2, mut nll) = (
+        Vec::with_capacity(resamples),
+        Vec::with_capacity(resamples),
+        Vec::with_capacity(resamples),
+    );
+    for _ in 0..resamples {
+        let mut tally = Tally::new();
+        for _ in 0..n {
+            let (v, log_density) = pits[resample_rng.below(n)];
+            tally.add(v, log_density);
+        }
+        let r = tally.report();
+        ece.push(r.ece);
+        chi2.push(r.pit_chi2);
+        nll.push(r.mean_nll);
+    }
+    let mut centre = Tally::new();
+    for &(v, log_density) in &pits {
+        centre.add(v, log_density);
+    }
+    let report = centre.report();
+    let interval = |values: &mut Vec<f64>, at_sample: f64, floor: f64| {
+        let mean = values.iter().sum::<f64>() / resamples as f64;
+        let shift = at_sample - mean;
+        values.sort_by(f64::total_cmp);
+        let at = |q: f64| values[((q * resamples as f64) as usize).min(resamples - 1)];
+        Interval {
+            lo: (at((1.0 - level) / 2.0) + shift).max(floor),
+            hi: (at((1.0 + level) / 2.0) + shift).max(floor),
+        }
+    };
+    Ok(CalibrationIntervals {
+        level,
+        resamples,
+        ece: interval(&mut ece, report.ece, 0.0),
+        pit_chi2: interval(&mut chi2, report.pit_chi2, 0.0),
+        mean_nll: interval(&mut nll, report.mean_nll, f64::NEG_INFINITY),
     })
 }
 
@@ -463,6 +597,60 @@ mod tests {
             fast,
             textbook::calibrate(&Identity, &edges, &mut Rng::seed_from_u64(7)).unwrap()
         );
+    }
+
+    #[test]
+    fn bootstrap_intervals_hold_the_sampling_spread() {
+        // A calibrated Gaussian forecast graded on 1200 readings. The intervals surround
+        // the report's own values, and their widths are the sampling spread: other data
+        // sets of the same size land within one width of this one's ECE.
+        let model = GaussianModel::new(1.0).unwrap();
+        let data = |seed: u64| -> Vec<(f64, f64)> {
+            let mut rng = Rng::seed_from_u64(seed);
+            (0..1200).map(|_| (0.0, rng.normal())).collect()
+        };
+        let eval = data(1);
+        let report = calibrate(&model, &eval, &mut Rng::seed_from_u64(2)).unwrap();
+        let b = bootstrap_calibration(
+            &model,
+            &eval,
+            &mut Rng::seed_from_u64(2),
+            BOOTSTRAP_RESAMPLES,
+            0.95,
+            &mut Rng::seed_from_u64(3),
+        )
+        .unwrap();
+        assert!(
+            b.ece.lo <= report.ece && report.ece <= b.ece.hi,
+            "{b:?} {report:?}"
+        );
+        assert!(b.pit_chi2.lo <= report.pit_chi2 && report.pit_chi2 <= b.pit_chi2.hi);
+        assert!(b.mean_nll.lo <= report.mean_nll && report.mean_nll <= b.mean_nll.hi);
+        let covered = (10..50)
+            .filter(|&seed| {
+                let other = calibrate(&model, &data(seed), &mut Rng::seed_from_u64(seed)).unwrap();
+                (other.ece - report.ece).abs() <= b.ece.hi - b.ece.lo
+            })
+            .count();
+        assert!(covered >= 30, "{covered} of 40");
+        assert!(bootstrap_calibration(
+            &model,
+            &eval,
+            &mut Rng::seed_from_u64(2),
+            0,
+            0.95,
+            &mut Rng::seed_from_u64(3)
+        )
+        .is_err());
+        assert!(bootstrap_calibration(
+            &model,
+            &eval,
+            &mut Rng::seed_from_u64(2),
+            10,
+            1.5,
+            &mut Rng::seed_from_u64(3)
+        )
+        .is_err());
     }
 
     #[test]
