@@ -1,0 +1,160 @@
+//! One whole clinic run: EM, the width and temperature fits, every row of the table,
+//! the sweep points and Exercise 6, on a scene built once.
+
+use alloc::vec::Vec;
+
+use super::config::{ClinicConfig, BOOK_TRUE_SENSOR};
+use super::rows::{ClinicRow, RowModel};
+use super::scene::{ClinicScene, RowEval, SweepPoint};
+
+use crate::baked::baked_temperature;
+use crate::world::LikelihoodField;
+use inloop_core::error::{Result, ResultExt};
+use inloop_core::{fit_temperature, ScaleFamily, TemperatureFit, TemperatureObjective};
+use inloop_core::{learn_intrinsic_parameters, EmFit};
+use inloop_core::{CalibrationReport, N_BINS};
+
+/// One computed row of the table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClinicRowResult {
+    /// Which row.
+    pub row: ClinicRow,
+    /// The model the row grades.
+    pub model: RowModel,
+    /// Its numbers.
+    pub eval: RowEval,
+}
+
+/// Exercise 6: the likelihood field graded by PIT on the same held-out readings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LikelihoodFieldGrade {
+    /// The model graded.
+    pub model: LikelihoodField,
+    /// Its calibration report.
+    pub report: CalibrationReport,
+    /// Bins whose count exceeds the uniform expectation by more than three standard deviations.
+    pub bulges: Vec<usize>,
+}
+
+/// Exercise 6's likelihood field: z_hit (a proportion of the mixture).
+pub const LF_Z_HIT: f64 = 0.9;
+/// Exercise 6's likelihood field: z_rand; its width is the true sensor's 0.11 m.
+pub const LF_Z_RAND: f64 = 0.1;
+
+/// Everything one clinic run computes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClinicResult {
+    /// The configuration.
+    pub config: ClinicConfig,
+    /// The rows, in the chapter's order.
+    pub rows: Vec<ClinicRowResult>,
+    /// EM's fit and its log-likelihood trace.
+    pub em: EmFit,
+    /// The width-only fit on the held-out readings (as a scale of the hand-tuned sigma_hit).
+    pub best_width: TemperatureFit,
+    /// Temperature fitted on validation by NLL.
+    pub temperature_nll: TemperatureFit,
+    /// Temperature fitted on validation by ECE.
+    pub temperature_ece: TemperatureFit,
+    /// Mean distance from each cloud's prior mean to the truth (m).
+    pub prior_error: f64,
+    /// Coverage of the hand-tuned model's central 50% interval.
+    pub hand_tuned_half_coverage: f64,
+    /// The sweep at 1, 3 and 11 cm (for the claims); the full sweep is [`ClinicScene::sweep`].
+    pub sweep_points: Vec<SweepPoint>,
+    /// Exercise 6.
+    pub likelihood_field: LikelihoodFieldGrade,
+}
+
+impl ClinicResult {
+    /// The row `row`.
+    pub fn row(&self, row: ClinicRow) -> &ClinicRowResult {
+        // Every run fills every row in ALL's order.
+        let index = ClinicRow::ALL.iter().position(|&r| r == row).unwrap_or(0);
+        &self.rows[index]
+    }
+}
+
+/// Runs the whole clinic on a freshly built scene.
+pub fn run_clinic(config: &ClinicConfig) -> Result<ClinicResult> {
+    let scene = ClinicScene::build(config)?;
+    run_clinic_on(&scene)
+}
+
+/// Runs the whole clinic on a scene already built (the widget keeps its scene).
+pub fn run_clinic_on(scene: &ClinicScene) -> Result<ClinicResult> {
+    let config = &scene.config;
+    let hand = config.hand_tuned;
+    let seed = scene.pit_seed;
+    let em = learn_intrinsic_parameters(&scene.train, &hand, config.em_iterations)
+        .context(|| "the clinic's EM fit")?;
+    let best_width = fit_temperature(
+        &hand,
+        &scene.evaluation,
+        TemperatureObjective::HeldOutNll,
+        seed,
+    )
+    .context(|| "the clinic's width-only fit")?;
+    let temperature_nll = fit_temperature(
+        &hand,
+        &scene.validation,
+        TemperatureObjective::HeldOutNll,
+        seed,
+    )
+    .context(|| "the clinic's temperature fit by NLL")?;
+    let temperature_ece =
+        fit_temperature(&hand, &scene.validation, TemperatureObjective::Ece, seed)
+            .context(|| "the clinic's temperature fit by ECE")?;
+
+    let baked = config.true_sensor.baked();
+    let learned = baked.model();
+
+    let mut rows = Vec::with_capacity(ClinicRow::ALL.len());
+    for row in ClinicRow::ALL {
+        let model = match row {
+            ClinicRow::HandTuned => RowModel::Beam(hand),
+            ClinicRow::Em => RowModel::Beam(em.model),
+            ClinicRow::BestNllWidth => RowModel::Beam(hand.scaled(best_width.scale)),
+            ClinicRow::TemperatureNll => RowModel::Beam(hand.scaled(temperature_nll.scale)),
+            ClinicRow::TemperatureEce => RowModel::Beam(hand.scaled(temperature_ece.scale)),
+            ClinicRow::Learned => RowModel::Learned(learned.clone()),
+            ClinicRow::LearnedTemperature => {
+                RowModel::Learned(learned.scaled(baked_temperature(baked)))
+            }
+            ClinicRow::TrueSensor => RowModel::Sensor(config.true_sensor),
+        };
+        let eval = scene
+            .evaluate(&model, model.claimed_sigma_hit(&scene.evaluation))
+            .context(|| alloc::format!("clinic row '{}'", row.id()))?;
+        rows.push(ClinicRowResult { row, model, eval });
+    }
+
+    let lf_model = LikelihoodField::new(
+        LF_Z_HIT,
+        LF_Z_RAND,
+        BOOK_TRUE_SENSOR.sigma_hit(),
+        config.true_sensor.max_range(),
+    )?;
+    let lf_report = scene.calibration(&lf_model)?;
+    let expected = lf_report.n as f64 / N_BINS as f64;
+    let bulges = (0..N_BINS)
+        .filter(|&b| lf_report.pit_histogram[b] as f64 > expected + 3.0 * libm::sqrt(expected))
+        .collect();
+
+    Ok(ClinicResult {
+        config: config.clone(),
+        rows,
+        em,
+        best_width,
+        temperature_nll,
+        temperature_ece,
+        prior_error: scene.prior_error(),
+        hand_tuned_half_coverage: scene.central_coverage(&hand, 0.5)?,
+        sweep_points: scene.sweep(&[0.01, 0.03, 0.11])?,
+        likelihood_field: LikelihoodFieldGrade {
+            model: lf_model,
+            report: lf_report,
+            bulges,
+        },
+    })
+}
