@@ -250,6 +250,29 @@ impl Tally {
     }
 }
 
+/// The PIT histogram of `pits` (bin `k` holds `k/B <= v < (k+1)/B`, the last also `v = 1`;
+/// values outside `[0, 1]` are clamped into it): the box's "histogram of v" on its own.
+pub fn pit_histogram(pits: &[f64]) -> [usize; N_BINS] {
+    let mut histogram = [0usize; N_BINS];
+    for &v in pits {
+        histogram[bins_of(v.clamp(0.0, 1.0)).1] += 1;
+    }
+    histogram
+}
+
+/// Pearson's chi-square of a histogram against a flat one with the same total.
+pub fn chi2_against_flat(histogram: &[usize]) -> f64 {
+    let n: usize = histogram.iter().sum();
+    let expected = n as f64 / histogram.len().max(1) as f64;
+    histogram
+        .iter()
+        .map(|&c| {
+            let d = c as f64 - expected;
+            d * d / expected
+        })
+        .sum()
+}
+
 /// How many resamples [`bootstrap_calibration`] draws (chosen before any result).
 pub const BOOTSTRAP_RESAMPLES: usize = 1000;
 
@@ -651,6 +674,24 @@ mod tests {
             &mut Rng::seed_from_u64(3)
         )
         .is_err());
+    }
+
+    #[test]
+    fn histogram_and_chi2_of_pits_equal_calibrates() {
+        let model = GaussianModel::new(0.7).unwrap();
+        let mut data = Rng::seed_from_u64(21);
+        let eval: Vec<(f64, f64)> = (0..500).map(|_| (0.0, data.normal())).collect();
+        let report = calibrate(&model, &eval, &mut Rng::seed_from_u64(22)).unwrap();
+        let mut rng = Rng::seed_from_u64(22);
+        let pits: Vec<f64> = eval
+            .iter()
+            .map(|&(zs, z)| randomized_pit(&model, z, zs, &mut rng))
+            .collect();
+        assert_eq!(pit_histogram(&pits), report.pit_histogram);
+        assert_eq!(
+            chi2_against_flat(&report.pit_histogram).to_bits(),
+            report.pit_chi2.to_bits()
+        );
     }
 
     #[test]

@@ -63,8 +63,9 @@ pub use beam::{
     Z_STAR_MIN_FRACTION,
 };
 pub use calib::{
-    bootstrap_calibration, calibrate, chi2_survival_even, randomized_pit, CalibrationIntervals,
-    CalibrationReport, Interval, ReliabilityBin, BOOTSTRAP_RESAMPLES, N_BINS,
+    bootstrap_calibration, calibrate, chi2_against_flat, chi2_survival_even, pit_histogram,
+    randomized_pit, CalibrationIntervals, CalibrationReport, Interval, ReliabilityBin,
+    BOOTSTRAP_RESAMPLES, N_BINS,
 };
 pub use diff_kf::{
     finite_diff_grad, simulate_traj_1d, simulated_control, DiffKf1d, DkfLoss, FilterStep, TrajLog1d,

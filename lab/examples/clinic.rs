@@ -5,14 +5,17 @@
 //!
 //! Flags: `--seed N` (default: the book seed), `--seeds N` (robustness seeds, default 20),
 //! `--sweep` (the opening slider's curve), `--json` (the whole report as JSON, schema in the
-//! README), `--markdown` (the README's generated block), `--svg DIR` (reliability diagram and PIT histogram of each row).
+//! README), `--markdown` (the README's generated block), `--register` / `--register-json` (the
+//! rest of the claims register: the instruments', the filters' and the exercises' claims),
+//! `--svg DIR` (reliability diagram and PIT histogram of each row).
 
 use std::process::ExitCode;
 
 use inloop_core::{CalibrationReport, N_BINS};
+use inloop_lab::clinic::book_row;
 use inloop_lab::{
-    claims, claims_over_seeds, clinic_report_json, default_sweep_sigmas, readme_block, run_clinic,
-    run_clinic_on, ClinicConfig, ClinicResult, ClinicScene, BOOK_SEED,
+    claims, claims_over_seeds, clinic_report_json, default_sweep_sigmas, readme_block, register,
+    register_json, run_clinic, run_clinic_on, ClinicConfig, ClinicResult, ClinicScene, BOOK_SEED,
 };
 
 struct Args {
@@ -21,11 +24,12 @@ struct Args {
     sweep: bool,
     json: bool,
     markdown: bool,
+    register: bool,
+    register_json: bool,
     svg: Option<String>,
 }
 
-const USAGE: &str =
-    "usage: clinic [--seed N] [--seeds N] [--sweep] [--json] [--markdown] [--svg DIR]";
+const USAGE: &str = "usage: clinic [--seed N] [--seeds N] [--sweep] [--json] [--markdown] [--register] [--register-json] [--svg DIR]";
 
 fn parse_args() -> Result<Args, String> {
     let mut args = Args {
@@ -34,6 +38,8 @@ fn parse_args() -> Result<Args, String> {
         sweep: false,
         json: false,
         markdown: false,
+        register: false,
+        register_json: false,
         svg: None,
     };
     let mut it = std::env::args().skip(1);
@@ -62,6 +68,8 @@ fn parse_args() -> Result<Args, String> {
             "--sweep" => args.sweep = true,
             "--json" => args.json = true,
             "--markdown" => args.markdown = true,
+            "--register" => args.register = true,
+            "--register-json" => args.register_json = true,
             "--svg" => args.svg = Some(value("--svg")?),
             "-h" | "--help" => return Err(USAGE.to_string()),
             other => return Err(format!("unknown argument '{other}'\n{USAGE}")),
@@ -88,7 +96,7 @@ fn print_table(r: &ClinicResult) {
     );
     for row in &r.rows {
         let e = &row.eval;
-        let book = row.row.book().filter(|_| show_book);
+        let book = book_row(row.row).filter(|_| show_book);
         let cell = |ours: String, book: Option<String>| match book {
             Some(b) => format!("{ours} [{b}]"),
             None => ours,
@@ -98,23 +106,23 @@ fn print_table(r: &ClinicResult) {
             row.row.label(),
             cell(
                 format!("{:.3}", e.claimed_sigma_hit),
-                book.map(|b| format!("{:.3}", b.sigma_hit))
+                book.map(|b| b.sigma_hit.printed.to_string())
             ),
             cell(
                 format!("{:.3}", e.report.mean_nll),
-                book.map(|b| format!("{:.3}", b.nll))
+                book.map(|b| b.nll.printed.to_string())
             ),
             cell(
                 format!("{:.4}", e.report.ece),
-                book.map(|b| format!("{:.4}", b.ece))
+                book.map(|b| b.ece.printed.to_string())
             ),
             cell(
                 format!("{:.2}%", e.ess_percent),
-                book.map(|b| format!("{:.2}%", b.ess_percent))
+                book.map(|b| format!("{}%", b.ess_percent.printed))
             ),
             cell(
                 format!("{:.3}", e.posterior_error),
-                book.map(|b| format!("{:.3}", b.posterior_error))
+                book.map(|b| b.posterior_error.printed.to_string())
             ),
         );
     }
@@ -165,18 +173,32 @@ fn print_claims(r: &ClinicResult, seeds: usize) -> Result<(), String> {
             .get(i)
             .map(|s| {
                 format!(
-                    "{} seeds: {:.4} +- {:.4}, holds {}/{}",
-                    s.seeds, s.mean, s.sd, s.holds, s.seeds
+                    "{} seeds: {:.4} +- {:.4} (median {:.4}), holds {}/{}",
+                    s.seeds, s.spread.mean, s.spread.sd, s.spread.median, s.holds, s.seeds
                 )
             })
             .unwrap_or_default();
+        let itself = match (c.book_itself, c.book_itself_holds()) {
+            (Some(v), Some(ok)) => {
+                format!("book itself {:.4} {}", v, if ok { "PASS" } else { "FAIL" })
+            }
+            _ => String::new(),
+        };
+        let reading = if c.reading.is_empty() {
+            String::new()
+        } else {
+            format!(" [reading: {}]", c.reading)
+        };
         println!(
-            "{} {:<24} {:<80} book {:<26} ours {:>10.4}   {}",
+            "{} line {:>3} {:<30} {}{}\n          book {:<28} ours {:>10.4}   {}   {}",
             if c.pass { "PASS" } else { "FAIL" },
+            c.line,
             c.id,
             c.text,
+            reading,
             c.book,
             c.ours,
+            itself,
             across
         );
     }
@@ -185,6 +207,36 @@ fn print_claims(r: &ClinicResult, seeds: usize) -> Result<(), String> {
         r.config.seed
     );
     Ok(())
+}
+
+fn print_register(r: &inloop_lab::Register) {
+    for (title, claims) in [
+        ("instruments and filters", &r.engine),
+        ("exercises", &r.exercises),
+    ] {
+        println!("\nThe register: {title}\n");
+        for c in claims.iter() {
+            let reading = if c.reading.is_empty() {
+                String::new()
+            } else {
+                format!(" [reading: {}]", c.reading)
+            };
+            println!(
+                "{} line {:>3} {:<34} {}{}\n          book {:<28} ours {:>14.6e}",
+                if c.pass { "PASS" } else { "FAIL" },
+                c.line,
+                c.id,
+                c.text,
+                reading,
+                c.book,
+                c.ours
+            );
+        }
+    }
+    println!("\nNot tested here:");
+    for u in inloop_lab::register::UNTESTED {
+        println!("  line {:>3}: {} ({})", u.line, u.text, u.why);
+    }
 }
 
 fn print_lf(r: &ClinicResult) {
@@ -327,6 +379,15 @@ fn run() -> Result<(), String> {
     if args.json {
         let json = clinic_report_json(&config, args.seeds).map_err(|e| e.to_string())?;
         println!("{json}");
+        return Ok(());
+    }
+    if args.register || args.register_json {
+        let r = register().map_err(|e| e.to_string())?;
+        if args.register_json {
+            println!("{}", register_json(&r));
+        } else {
+            print_register(&r);
+        }
         return Ok(());
     }
     let scene = ClinicScene::build(&config).map_err(|e| e.to_string())?;

@@ -26,21 +26,23 @@ pub mod baked;
 pub mod clinic;
 pub mod json;
 pub mod mcl;
+pub mod register;
 pub mod sensor;
 pub mod tempering_lab;
 pub mod world;
 
 pub use baked::{baked_temperature, BakedMetadata, BakedSensor};
 pub use clinic::{
-    claims, claims_over_seeds, clinic_report_json, default_sweep_sigmas, readme_block, run_clinic,
-    run_clinic_on, Claim, ClaimStats, ClinicConfig, ClinicResult, ClinicRow, ClinicScene,
-    ClinicSensor, RowEval, RowModel, BOOK_HAND_TUNED, BOOK_SEED, BOOK_TRUE_SENSOR,
+    claims, claims_over_seeds, clinic_report_json, default_sweep_sigmas, run_clinic, run_clinic_on,
+    Claim, ClaimStats, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, ClinicSensor, RowEval,
+    RowModel, BOOK_HAND_TUNED, BOOK_SEED, BOOK_TRUE_SENSOR,
 };
 pub use json::JsonWriter;
 pub use mcl::{
     log_mean_exp, sample_motion_model_odometry, tempered_weights, MotionNoise, OdometryDelta,
     RecoveryMonitor,
 };
+pub use register::{readme_block, register, register_json, Register, README_BEGIN, README_END};
 pub use sensor::{sample_readings, sample_splits, RangeDependentSensor, RangeSensor};
 pub use tempering_lab::{LabPhase, LabSummary, StepReport, TemperingLab, TemperingLabConfig};
 pub use world::{

@@ -50,7 +50,7 @@ fn orderings_the_chapter_states_hold_on_the_book_seed() {
     // chapter's table.)
     for other in ClinicRow::ALL
         .into_iter()
-        .filter(|&o| o != TrueSensor && o.book().is_some())
+        .filter(|&o| o != TrueSensor && inloop_lab::clinic::book_row(o).is_some())
     {
         assert!(nll(TrueSensor) < nll(other), "{other:?}");
     }

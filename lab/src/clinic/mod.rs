@@ -8,26 +8,36 @@
 //! The constants the chapter leaves open are fixed in [`ClinicConfig::book`] and listed
 //! in the README; they were chosen before any result was seen and are not tuned.
 
+mod book;
 mod claims;
 mod config;
+mod probes;
 mod report;
 mod rows;
 mod run;
 mod scene;
+mod seeds;
 
+pub use book::{book_row, Book, BookRow, Column, Figure, ABOUT_REL_TOL, BOOK_TABLE_LINE};
+pub(crate) use claims::ClaimSpec;
 pub use claims::{
-    chapter_claims, claim_stats, claims, claims_over_seeds, learned_claims, robustness_seeds, Book,
-    Claim, ClaimStats, Figure, ABOUT_REL_TOL, EM_ROUNDING, LEARNED_ECE_MARGIN,
+    chapter_claims, claims, learned_claims, Claim, EM_ROUNDING, LEARNED_ECE_MARGIN,
+    WIDTH_RESOLUTION,
 };
 pub use config::{ClinicConfig, ClinicSensor, BOOK_HAND_TUNED, BOOK_SEED, BOOK_TRUE_SENSOR};
-pub use report::{
-    clinic_report_json, markdown_claims, markdown_table, readme_block, README_BEGIN, README_END,
-};
-pub use rows::{BookRow, ClinicRow, RowModel};
+pub use probes::{Probes, DETECTION_BLOCKS, DETECTION_LEVEL, DETECTION_SHARE};
+pub use report::{clinic_report_json, markdown_claims, markdown_table};
+pub use rows::{ClinicRow, RowModel};
 pub use run::{
     run_clinic, run_clinic_on, ClinicResult, ClinicRowResult, LikelihoodFieldGrade, LF_Z_HIT,
     LF_Z_RAND,
 };
+pub(crate) use scene::median;
 pub use scene::{
-    default_sweep_sigmas, weighted_mean_position, ClinicScene, Cloud, RowEval, SweepPoint,
+    default_sweep_sigmas, weighted_mean_position, ClinicScene, Cloud, Downstream, RowEval,
+    SweepPoint,
+};
+pub use seeds::{
+    claim_stats, claims_over_seeds, over_seeds, robustness_seeds, row_intervals, ClaimStats,
+    OverSeeds, RowStats, Spread, BOOTSTRAP_LEVEL, CELL_COLUMNS,
 };

@@ -3,15 +3,17 @@
 
 use alloc::string::String;
 
+use super::run::run_clinic_on;
 use super::{
-    claims, claims_over_seeds, default_sweep_sigmas, run_clinic, run_clinic_on, Claim, ClaimStats,
-    ClinicConfig, ClinicResult, ClinicScene, ClinicSensor, RowModel, SweepPoint,
+    book_row, claims, default_sweep_sigmas, over_seeds, row_intervals, Claim, ClaimStats,
+    ClinicConfig, ClinicResult, ClinicRow, ClinicScene, ClinicSensor, Column, OverSeeds, RowModel,
+    SweepPoint, CELL_COLUMNS,
 };
 use crate::json::JsonWriter;
 use inloop_core::error::Result;
 use inloop_core::BeamModel;
-use inloop_core::CalibrationReport;
 use inloop_core::TemperatureFit;
+use inloop_core::{CalibrationIntervals, CalibrationReport};
 
 fn write_model(w: &mut JsonWriter, key: &str, m: &BeamModel) {
     w.key(key).begin_object();
@@ -81,6 +83,7 @@ fn write_sweep_point(w: &mut JsonWriter, p: &SweepPoint) {
         .field_number("nll", p.mean_nll)
         .field_number("ess_percent", p.ess_percent)
         .field_number("ess_particles", p.ess_particles)
+        .field_number("ess_particles_median", p.ess_particles_median)
         .field_number("posterior_error", p.posterior_error)
         .end_object();
 }
@@ -90,13 +93,46 @@ fn write_claims(w: &mut JsonWriter, claims: &[Claim]) {
     for c in claims {
         w.begin_object()
             .field_string("id", c.id)
+            .field_integer("line", c.line as u64)
             .field_string("text", c.text)
+            .field_string("reading", c.reading)
             .field_string("book", &c.book.text())
+            .field_number("book_value", c.book.figure().value())
             .field_number("ours", c.ours)
-            .field_bool("pass", c.pass)
-            .end_object();
+            .field_bool("pass", c.pass);
+        w.key("book_itself");
+        match (c.book_itself, c.book_itself_holds()) {
+            (Some(value), Some(pass)) => {
+                w.begin_object()
+                    .field_number("value", value)
+                    .field_bool("pass", pass)
+                    .end_object();
+            }
+            _ => {
+                w.null();
+            }
+        }
+        w.end_object();
     }
     w.end_array();
+}
+
+fn write_intervals(w: &mut JsonWriter, i: &CalibrationIntervals) {
+    w.key("bootstrap").begin_object();
+    w.field_number("level", i.level)
+        .field_integer("resamples", i.resamples as u64);
+    for (key, interval) in [
+        ("ece", i.ece),
+        ("pit_chi2", i.pit_chi2),
+        ("nll", i.mean_nll),
+    ] {
+        w.key(key)
+            .begin_array()
+            .number(interval.lo)
+            .number(interval.hi)
+            .end_array();
+    }
+    w.end_object();
 }
 
 impl ClinicResult {
@@ -110,13 +146,14 @@ impl ClinicResult {
         w.field_number("hand_tuned_half_coverage", self.hand_tuned_half_coverage);
         w.key("rows").begin_array();
         for r in &self.rows {
-            let book = r.row.book();
+            let book = book_row(r.row);
             w.begin_object()
                 .field_string("id", r.row.id())
                 .field_string("label", r.row.label())
                 .field_number("claimed_sigma_hit", r.eval.claimed_sigma_hit)
                 .field_number("ess_percent", r.eval.ess_percent)
                 .field_number("ess_particles", r.eval.ess_particles)
+                .field_number("ess_particles_median", r.eval.ess_particles_median)
                 .field_number("posterior_error", r.eval.posterior_error);
             write_report(w, &r.eval.report);
             write_row_model(w, &r.model);
@@ -124,11 +161,10 @@ impl ClinicResult {
             match book {
                 Some(book) => {
                     w.begin_object();
-                    w.field_number("sigma_hit", book.sigma_hit)
-                        .field_number("nll", book.nll)
-                        .field_number("ece", book.ece)
-                        .field_number("ess_percent", book.ess_percent)
-                        .field_number("posterior_error", book.posterior_error);
+                    w.field_integer("line", book.line as u64);
+                    for column in Column::ALL {
+                        w.field_number(column.id(), book.get(column).value());
+                    }
                     w.end_object();
                 }
                 None => {
@@ -147,6 +183,18 @@ impl ClinicResult {
         write_fit(w, "best_width", &self.best_width);
         write_fit(w, "nll", &self.temperature_nll);
         write_fit(w, "ece", &self.temperature_ece);
+        write_fit(w, "best_ece_width", &self.probes.best_ece_width);
+        w.end_object();
+        let p = &self.probes;
+        w.key("probes").begin_object();
+        w.key("hand_detection").begin_array();
+        for &(n, share) in &p.hand_detection {
+            w.begin_array().integer(n as u64).number(share).end_array();
+        }
+        w.end_array();
+        w.field_number("true_plain_pit_chi2", p.true_plain_pit.pit_chi2)
+            .field_number("temperature_reorders", p.temperature_reorders)
+            .field_number("unit_shift", p.unit_shift);
         w.end_object();
         w.key("likelihood_field").begin_object();
         let lf = &self.likelihood_field;
@@ -172,85 +220,151 @@ impl ClinicResult {
     }
 }
 
-fn write_claim_stats(w: &mut JsonWriter, key: &str, count: usize, stats: &[ClaimStats]) {
+fn write_over_seeds(w: &mut JsonWriter, key: &str, o: &OverSeeds) {
     w.key(key).begin_object();
-    w.field_integer("count", count as u64);
+    w.field_integer("count", o.seeds as u64);
     w.key("claims").begin_array();
-    for s in stats {
+    for s in &o.claims {
         w.begin_object()
             .field_string("id", s.id)
-            .field_number("mean", s.mean)
-            .field_number("sd", s.sd)
+            .field_number("mean", s.spread.mean)
+            .field_number("sd", s.spread.sd)
+            .field_number("median", s.spread.median)
             .field_integer("holds", s.holds as u64)
             .field_integer("seeds", s.seeds as u64)
             .end_object();
     }
     w.end_array();
+    w.key("rows").begin_array();
+    for r in &o.rows {
+        w.begin_object().field_string("id", r.row.id());
+        for (column, spread) in CELL_COLUMNS.iter().zip(&r.cells) {
+            w.key(column)
+                .begin_object()
+                .field_number("mean", spread.mean)
+                .field_number("sd", spread.sd)
+                .field_number("median", spread.median)
+                .end_object();
+        }
+        w.end_object();
+    }
+    w.end_array();
     w.end_object();
 }
 
+fn write_row_intervals(w: &mut JsonWriter, key: &str, rows: &[(ClinicRow, CalibrationIntervals)]) {
+    w.key(key).begin_array();
+    for (row, intervals) in rows {
+        w.begin_object().field_string("id", row.id());
+        write_intervals(w, intervals);
+        w.end_object();
+    }
+    w.end_array();
+}
+
 /// The full report the example prints with `--json` and the widget can reproduce: the
-/// run on `config`, its full sweep and the claims over `extra_seeds` further seeds, then the
-/// same clinic with the range-dependent LiDAR. Schema `inloop-clinic-v1` (README).
+/// run on `config`, its full sweep, its bootstrap intervals and its record over
+/// `extra_seeds` further seeds, then the same clinic with the range-dependent LiDAR.
+/// Schema `inloop-clinic-v2` (README).
 pub fn clinic_report_json(config: &ClinicConfig, extra_seeds: usize) -> Result<String> {
-    let scene = ClinicScene::build(config)?;
-    let book = run_clinic_on(&scene)?;
-    let sweep = scene.sweep(&default_sweep_sigmas())?;
-    let book_stats = claims_over_seeds(config, extra_seeds)?;
     let range_config = ClinicConfig {
         true_sensor: ClinicConfig::range_dependent().true_sensor,
         ..config.clone()
     };
-    let range = run_clinic(&range_config)?;
-    let range_stats = claims_over_seeds(&range_config, extra_seeds)?;
-
     let mut w = JsonWriter::new();
-    w.begin_object().field_string("schema", "inloop-clinic-v1");
-    w.key("book_run");
-    book.write_json(&mut w);
-    w.key("sweep").begin_array();
-    for p in &sweep {
-        write_sweep_point(&mut w, p);
+    w.begin_object().field_string("schema", "inloop-clinic-v2");
+    for (prefix, cfg) in [("book", config), ("range_dependent", &range_config)] {
+        let scene = ClinicScene::build(cfg)?;
+        let run = run_clinic_on(&scene)?;
+        w.key(&alloc::format!("{prefix}_run"));
+        run.write_json(&mut w);
+        write_row_intervals(
+            &mut w,
+            &alloc::format!("{prefix}_bootstrap"),
+            &row_intervals(&scene, &run)?,
+        );
+        write_over_seeds(
+            &mut w,
+            &alloc::format!("{prefix}_seeds"),
+            &over_seeds(cfg, extra_seeds)?,
+        );
+        if prefix == "book" {
+            w.key("sweep").begin_array();
+            for p in &scene.sweep(&default_sweep_sigmas())? {
+                write_sweep_point(&mut w, p);
+            }
+            w.end_array();
+        }
     }
-    w.end_array();
-    write_claim_stats(&mut w, "seeds", extra_seeds, &book_stats);
-    w.key("range_dependent_run");
-    range.write_json(&mut w);
-    write_claim_stats(&mut w, "range_dependent_seeds", extra_seeds, &range_stats);
     w.end_object();
     Ok(w.finish())
 }
 
-/// The table as Markdown, ours beside the book's (in parentheses, for the chapter's own
+/// The table as Markdown: each cell ours on the report's seed, `±` its standard deviation
+/// over the robustness seeds, the 95% bootstrap interval of ECE and chi2 on the seed's own
+/// readings in brackets, and the chapter's figure in parentheses (for the chapter's own
 /// sensor and rows), exactly as the README shows it.
-pub fn markdown_table(r: &ClinicResult) -> String {
+pub fn markdown_table(
+    r: &ClinicResult,
+    seeds: &OverSeeds,
+    intervals: &[(ClinicRow, CalibrationIntervals)],
+) -> String {
     use core::fmt::Write;
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| model | claimed σ_hit | held-out NLL | ECE | ESS after one update | posterior error |"
+        "| model | claimed σ_hit | held-out NLL | ECE | PIT χ² | ESS after one update | posterior error |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     let show_book = r.config.is_book_sensor();
     for row in &r.rows {
         let e = &row.eval;
+        let spread = seeds
+            .rows
+            .iter()
+            .find(|x| x.row == row.row)
+            .map(|x| x.cells);
+        let sd = |k: usize, digits: usize| {
+            spread.map_or(String::new(), |c| {
+                alloc::format!(" ±{:.*}", digits, c[k].sd)
+            })
+        };
+        let boot = intervals
+            .iter()
+            .find(|(x, _)| *x == row.row)
+            .map(|(_, i)| *i);
+        let interval = |pick: fn(&CalibrationIntervals) -> inloop_core::Interval, digits: usize| {
+            boot.map_or(String::new(), |b| {
+                let i = pick(&b);
+                alloc::format!(" [{:.*}, {:.*}]", digits, i.lo, digits, i.hi)
+            })
+        };
         let mut cells = [
-            alloc::format!("{:.3} m", e.claimed_sigma_hit),
-            alloc::format!("{:.3}", e.report.mean_nll),
-            alloc::format!("{:.4}", e.report.ece),
-            alloc::format!("{:.2}%", e.ess_percent),
-            alloc::format!("{:.3} m", e.posterior_error),
+            alloc::format!("{:.3} m{}", e.claimed_sigma_hit, sd(0, 3)),
+            alloc::format!("{:.3}{}", e.report.mean_nll, sd(1, 3)),
+            alloc::format!("{:.4}{}{}", e.report.ece, sd(2, 4), interval(|b| b.ece, 4)),
+            alloc::format!(
+                "{:.0}{}{}",
+                e.report.pit_chi2,
+                sd(3, 0),
+                interval(|b| b.pit_chi2, 0)
+            ),
+            alloc::format!("{:.2}%{}", e.ess_percent, sd(4, 2)),
+            alloc::format!("{:.3} m{}", e.posterior_error, sd(5, 3)),
         ];
-        if let (true, Some(b)) = (show_book, row.row.book()) {
-            let book = [
-                alloc::format!(" (book {:.3})", b.sigma_hit),
-                alloc::format!(" ({:.3})", b.nll),
-                alloc::format!(" ({:.4})", b.ece),
-                alloc::format!(" ({:.2}%)", b.ess_percent),
-                alloc::format!(" ({:.3})", b.posterior_error),
+        if let (true, Some(b)) = (show_book, book_row(row.row)) {
+            let columns = [
+                Some(Column::SigmaHit),
+                Some(Column::Nll),
+                Some(Column::Ece),
+                None,
+                Some(Column::EssPercent),
+                Some(Column::PosteriorError),
             ];
-            for (cell, b) in cells.iter_mut().zip(book) {
-                cell.push_str(&b);
+            for (cell, column) in cells.iter_mut().zip(columns) {
+                if let Some(column) = column {
+                    cell.push_str(&alloc::format!(" ({})", b.get(column).printed));
+                }
             }
         }
         let _ = writeln!(s, "| {} | {} |", row.row.label(), cells.join(" | "));
@@ -258,63 +372,47 @@ pub fn markdown_table(r: &ClinicResult) -> String {
     s
 }
 
-/// The claims report as Markdown: the book seed's verdict and the record over the seeds.
+/// The claims register as Markdown: each claim with its line in the chapter, the reading
+/// it tests, the chapter's figure, ours and the verdict on the report's seed, the same test
+/// on the chapter's own numbers, and the record over the seeds (mean ± sd, median, how
+/// often it holds).
 pub fn markdown_claims(seed: u64, book: &[Claim], stats: &[ClaimStats]) -> String {
     use core::fmt::Write;
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| claim | book | ours (seed {seed}) | verdict | over {} seeds |",
+        "| line | claim | book | ours (seed {seed}) | verdict | book against itself | over {} seeds |",
         stats.first().map_or(0, |x| x.seeds)
     );
-    let _ = writeln!(s, "|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for (c, st) in book.iter().zip(stats) {
+        let reading = if c.reading.is_empty() {
+            String::new()
+        } else {
+            alloc::format!(" (reading: {})", c.reading)
+        };
+        let itself = match (c.book_itself, c.book_itself_holds()) {
+            (Some(v), Some(true)) => alloc::format!("{v:.4} PASS"),
+            (Some(v), Some(false)) => alloc::format!("{v:.4} **FAIL**"),
+            _ => String::from("-"),
+        };
         let _ = writeln!(
             s,
-            "| `{}` {} | {} | {:.4} | {} | {:.4} ± {:.4}, holds {}/{} |",
+            "| {} | `{}` {}{} | {} | {:.4} | {} | {} | {:.4} ± {:.4}, median {:.4}, holds {}/{} |",
+            c.line,
             c.id,
             c.text,
+            reading,
             c.book,
             c.ours,
             if c.pass { "PASS" } else { "**FAIL**" },
-            st.mean,
-            st.sd,
+            itself,
+            st.spread.mean,
+            st.spread.sd,
+            st.spread.median,
             st.holds,
             st.seeds
         );
     }
     s
 }
-
-/// The README's generated block: for the chapter's sensor and for the range-dependent
-/// LiDAR, the table and the claims report on `config`'s seed and `extra_seeds` robustness
-/// seeds, between markers a test compares against the README.
-pub fn readme_block(config: &ClinicConfig, extra_seeds: usize) -> Result<String> {
-    let mut s = String::from(README_BEGIN);
-    let range_config = ClinicConfig {
-        true_sensor: ClinicConfig::range_dependent().true_sensor,
-        ..config.clone()
-    };
-    for (title, cfg) in [
-        ("The chapter's sensor (book numbers in parentheses)", config),
-        ("The range-dependent LiDAR (`RangeDependentSensor::lidar()`; the chapter prints no numbers for it)", &range_config),
-    ] {
-        let run = run_clinic(cfg)?;
-        let stats = claims_over_seeds(cfg, extra_seeds)?;
-        s.push_str("\n\n**");
-        s.push_str(title);
-        s.push_str("**\n\n");
-        s.push_str(&markdown_table(&run));
-        s.push('\n');
-        s.push_str(&markdown_claims(cfg.seed, &claims(&run), &stats));
-    }
-    s.push('\n');
-    s.push_str(README_END);
-    Ok(s)
-}
-
-/// Marks the start of the README's generated block.
-pub const README_BEGIN: &str =
-    "<!-- clinic:begin — generated by `cargo run --release --example clinic -- --markdown`; do not edit -->";
-/// Marks the end of the README's generated block.
-pub const README_END: &str = "<!-- clinic:end -->";

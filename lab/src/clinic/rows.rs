@@ -30,21 +30,6 @@ pub enum ClinicRow {
     TrueSensor,
 }
 
-/// The chapter's printed numbers for one row.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BookRow {
-    /// Claimed sigma_hit (m).
-    pub sigma_hit: f64,
-    /// Held-out NLL (nats per beam).
-    pub nll: f64,
-    /// ECE.
-    pub ece: f64,
-    /// ESS after one update (% of particles).
-    pub ess_percent: f64,
-    /// Posterior error (m).
-    pub posterior_error: f64,
-}
-
 impl ClinicRow {
     /// Every row, in the table's order (the chapter's six, the learned two before the truth).
     pub const ALL: [ClinicRow; 8] = [
@@ -108,27 +93,6 @@ impl ClinicRow {
                 "'{}' is not a row; the rows are hand_tuned, em, best_nll_width, temperature_nll, temperature_ece, learned, learned_temperature, true_sensor",
                 inloop_core::error::clip(id)
             ),
-        })
-    }
-
-    /// The chapter's printed numbers for this row (none for the learned rows: the chapter's
-    /// table has no learned row).
-    pub fn book(self) -> Option<BookRow> {
-        let (sigma_hit, nll, ece, ess_percent, posterior_error) = match self {
-            ClinicRow::HandTuned => (0.050, 0.937, 0.107, 0.99, 0.292),
-            ClinicRow::Em => (0.112, 0.290, 0.028, 1.20, 0.170),
-            ClinicRow::BestNllWidth => (0.113, 0.352, 0.024, 1.20, 0.172),
-            ClinicRow::TemperatureNll => (0.115, 0.352, 0.022, 1.23, 0.171),
-            ClinicRow::TemperatureEce => (0.142, 0.381, 0.0143, 1.62, 0.162),
-            ClinicRow::TrueSensor => (0.110, 0.223, 0.0209, 1.18, 0.157),
-            ClinicRow::Learned | ClinicRow::LearnedTemperature => return None,
-        };
-        Some(BookRow {
-            sigma_hit,
-            nll,
-            ece,
-            ess_percent,
-            posterior_error,
         })
     }
 }

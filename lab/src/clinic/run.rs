@@ -4,6 +4,7 @@
 use alloc::vec::Vec;
 
 use super::config::{ClinicConfig, BOOK_TRUE_SENSOR};
+use super::probes::Probes;
 use super::rows::{ClinicRow, RowModel};
 use super::scene::{ClinicScene, RowEval, SweepPoint};
 
@@ -64,6 +65,8 @@ pub struct ClinicResult {
     pub sweep_points: Vec<SweepPoint>,
     /// Exercise 6.
     pub likelihood_field: LikelihoodFieldGrade,
+    /// The register's other measurements on this scene.
+    pub probes: Probes,
 }
 
 impl ClinicResult {
@@ -156,5 +159,7 @@ pub fn run_clinic_on(scene: &ClinicScene) -> Result<ClinicResult> {
             report: lf_report,
             bulges,
         },
+        probes: Probes::measure(scene, temperature_ece.scale)
+            .context(|| "the register's probes")?,
     })
 }

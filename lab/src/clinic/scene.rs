@@ -53,8 +53,36 @@ pub struct RowEval {
     pub ess_percent: f64,
     /// Mean over clouds of ESS after one update, in particles.
     pub ess_particles: f64,
+    /// Median over clouds of ESS after one update, in particles (a mean over twelve
+    /// clouds can be carried by one).
+    pub ess_particles_median: f64,
     /// Mean over clouds of the distance from the weighted mean position to the truth (m).
     pub posterior_error: f64,
+}
+
+/// The downstream tiles of one model: means over the clouds of one weighting step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Downstream {
+    /// Mean ESS / M.
+    pub ess_fraction: f64,
+    /// Mean ESS in particles.
+    pub ess_particles: f64,
+    /// Median ESS in particles.
+    pub ess_particles_median: f64,
+    /// Mean distance from the weighted mean position to the truth (m).
+    pub posterior_error: f64,
+}
+
+/// The median of `values` (the mean of the middle two for an even count; NaN if empty),
+/// sorting them in place.
+pub(crate) fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    match n {
+        0 => f64::NAN,
+        _ if n % 2 == 1 => values[n / 2],
+        _ => 0.5 * (values[n / 2 - 1] + values[n / 2]),
+    }
 }
 
 /// The weighted mean position `(sum w_i x_i, sum w_i y_i)` of particles whose weights are
@@ -170,22 +198,29 @@ impl ClinicScene {
         normalized_weights_from_log(&c.scene.log_likelihoods(model, &c.scan))
     }
 
-    /// The downstream tiles: (ESS fraction, ESS in particles, posterior error), each the
-    /// mean over clouds of one importance-weighting step with one scan.
-    pub fn downstream<M: ObservationModel + ?Sized>(&self, model: &M) -> Result<(f64, f64, f64)> {
+    /// The downstream tiles, from one importance-weighting step with one scan per cloud.
+    pub fn downstream<M: ObservationModel + ?Sized>(&self, model: &M) -> Result<Downstream> {
         let (mut ess_fraction, mut ess_particles, mut error) = (0.0, 0.0, 0.0);
+        let mut per_cloud = Vec::with_capacity(self.clouds.len());
         for c in &self.clouds {
             let log_w = c.scene.log_likelihoods(model, &c.scan);
             let fraction = ess_fraction_from_log_weights(&log_w)?;
             ess_fraction += fraction;
-            ess_particles += fraction * log_w.len() as f64;
+            let particles = fraction * log_w.len() as f64;
+            ess_particles += particles;
+            per_cloud.push(particles);
             let w = normalized_weights_from_log(&log_w)?;
             let (mx, my) = weighted_mean_position(c.scene.particles(), &w);
             let truth = c.scene.truth();
             error += libm::hypot(mx - truth.x, my - truth.y);
         }
         let n = self.clouds.len() as f64;
-        Ok((ess_fraction / n, ess_particles / n, error / n))
+        Ok(Downstream {
+            ess_fraction: ess_fraction / n,
+            ess_particles: ess_particles / n,
+            ess_particles_median: median(&mut per_cloud),
+            posterior_error: error / n,
+        })
     }
 
     /// Mean distance from each cloud's unweighted mean to the truth: the prior error.
@@ -209,13 +244,14 @@ impl ClinicScene {
         claimed_sigma_hit: f64,
     ) -> Result<RowEval> {
         let report = self.calibration(model)?;
-        let (fraction, ess_particles, posterior_error) = self.downstream(model)?;
+        let d = self.downstream(model)?;
         Ok(RowEval {
             claimed_sigma_hit,
             report,
-            ess_percent: 100.0 * fraction,
-            ess_particles,
-            posterior_error,
+            ess_percent: 100.0 * d.ess_fraction,
+            ess_particles: d.ess_particles,
+            ess_particles_median: d.ess_particles_median,
+            posterior_error: d.posterior_error,
         })
     }
 
@@ -254,6 +290,7 @@ impl ClinicScene {
                     mean_nll: eval.report.mean_nll,
                     ess_percent: eval.ess_percent,
                     ess_particles: eval.ess_particles,
+                    ess_particles_median: eval.ess_particles_median,
                     posterior_error: eval.posterior_error,
                 })
             })
@@ -276,6 +313,8 @@ pub struct SweepPoint {
     pub ess_percent: f64,
     /// ESS after one update, particles.
     pub ess_particles: f64,
+    /// Median over the clouds of the ESS after one update, particles.
+    pub ess_particles_median: f64,
     /// Posterior error (m).
     pub posterior_error: f64,
 }

@@ -1,0 +1,371 @@
+//! The exercises' companions: for each of the chapter's seven exercises, the measurements
+//! it asks for (never its prose answer), and the register's claims among them.
+//!
+//! Exercises 5 and 6 are answered on the clinic's scene (`clinic::probes`, and the
+//! `ex5_*`, `ex6_*` claims); 3 and 4 by the Tempering Lab; 1, 2 and 7 here.
+
+use alloc::vec::Vec;
+
+use super::hallway::{gradient_magnitudes, train_width, SENSOR_SD};
+use super::spec;
+use crate::clinic::{Book, Claim, ClinicConfig, ClinicScene, Figure};
+use crate::tempering_lab::{TemperingLab, TemperingLabConfig};
+use inloop_core::error::Result;
+use inloop_core::{
+    fit_temperature, golden_section_minimize, BeamModel, DiffKf1d, DkfLoss, GaussianModel,
+    ObservationModel, Rng, TemperatureObjective, TrajLog1d,
+};
+
+const ZERO: Figure = Figure::new("0");
+
+/// Exercise 1's gameable score: the density a forecast claims at its own mode, whatever
+/// the reading (`S(q, z) = -q(mode of q)`); for the beam mixture the mode is the hit peak
+/// at `z = z*`.
+pub fn mode_score(model: &BeamModel, pairs: &[(f64, f64)]) -> f64 {
+    -pairs
+        .iter()
+        .map(|&(z_star, _)| libm::exp(model.beam_log_density(z_star, z_star)))
+        .sum::<f64>()
+        / pairs.len() as f64
+}
+
+/// Exercise 1, measured: the width each score drives the hand-tuned family to on the
+/// clinic's training readings (golden section on log sigma over 1 mm to 1 m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exercise1 {
+    /// The width minimizing the mean log score (m).
+    pub log_score_width: f64,
+    /// The width minimizing the mode score (m).
+    pub mode_score_width: f64,
+    /// `E_p[S(q)] - E_p[S(p)]` for the mode score, with `p` the true sensor and `q` the same
+    /// model at half the width (negative: the lie scores better).
+    pub gain_from_lying: f64,
+}
+
+/// Runs Exercise 1 on `scene`'s training readings.
+pub fn exercise_1(scene: &ClinicScene) -> Result<Exercise1> {
+    let hand = scene.config.hand_tuned;
+    let fit = |score: &dyn Fn(&BeamModel) -> f64| -> Result<f64> {
+        let mut failure = None;
+        let best = golden_section_minimize(
+            |log_sigma| match hand.with_sigma_hit(libm::exp(log_sigma)) {
+                Ok(m) => score(&m),
+                Err(e) => {
+                    failure = Some(e);
+                    f64::NAN
+                }
+            },
+            libm::log(1e-3),
+            0.0,
+            1e-8,
+        );
+        match failure {
+            Some(e) => Err(e),
+            None => Ok(libm::exp(best.x)),
+        }
+    };
+    let nll = |m: &BeamModel| {
+        -scene
+            .train
+            .iter()
+            .map(|&(z_star, z)| m.beam_log_density(z, z_star))
+            .sum::<f64>()
+            / scene.train.len() as f64
+    };
+    let truth = match scene.config.true_sensor {
+        crate::clinic::ClinicSensor::Beam(m) => m,
+        crate::clinic::ClinicSensor::RangeDependent(_) => crate::clinic::BOOK_TRUE_SENSOR,
+    };
+    let liar = truth.with_sigma_hit(0.5 * truth.sigma_hit())?;
+    Ok(Exercise1 {
+        log_score_width: fit(&nll)?,
+        mode_score_width: fit(&|m| mode_score(m, &scene.train))?,
+        gain_from_lying: mode_score(&liar, &scene.train) - mode_score(&truth, &scene.train),
+    })
+}
+
+/// Exercise 2, measured: at theta = (-1.5, 0.4), on a two-step log from a known state, the
+/// gradient in log q derived by hand (two steps of F5 written out), the engine's, and
+/// central differences; and the two gradients of one step and of two.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exercise2 {
+    /// d L / d log q from the hand derivation.
+    pub by_hand: f64,
+    /// The engine's (`DiffKf1d::loss_and_grad`).
+    pub engine: f64,
+    /// Central differences with step 1e-5.
+    pub central: f64,
+    /// `d L / d log r - d L / d log q` after one step.
+    pub one_step_difference: f64,
+    /// The same after two steps.
+    pub two_step_difference: f64,
+}
+
+/// The two-step log of Exercise 2: a = 1, b = 0, a known initial state, z = (0.7, 1.9).
+fn two_step_log() -> TrajLog1d {
+    TrajLog1d {
+        a: 1.0,
+        b: 0.0,
+        u: alloc::vec![0.0, 0.0],
+        z: alloc::vec![0.7, 1.9],
+        x: alloc::vec![0.0, 0.0],
+        mu0: 0.0,
+        sigma0: 0.0,
+    }
+}
+
+/// `d L / d log q` for two steps of the scalar filter with a = 1, b = 0 and a known initial
+/// state, derived by hand: S1 = r + q, nu1 = z1, mu1 = r z1 / S1, sigma1^2 = r q / S1,
+/// S2 = sigma1^2 + r + q, nu2 = z2 - mu1, and the chain rule through each, times q.
+pub fn two_step_d_log_q(r: f64, q: f64, z1: f64, z2: f64) -> f64 {
+    let s1 = r + q;
+    let mu1 = r * z1 / s1;
+    let var1 = r * q / s1;
+    let s2 = var1 + r + q;
+    let nu2 = z2 - mu1;
+    // d/dq of each piece.
+    let d_s1 = 1.0;
+    let d_var1 = r * r / (s1 * s1);
+    let d_s2 = d_var1 + 1.0;
+    let d_nu2 = r * z1 / (s1 * s1);
+    // L = 1/2 [ln 2 pi S1 + z1^2 / S1 + ln 2 pi S2 + nu2^2 / S2].
+    let d_l = 0.5 * (d_s1 / s1 - z1 * z1 * d_s1 / (s1 * s1))
+        + 0.5 * (d_s2 / s2 - nu2 * nu2 * d_s2 / (s2 * s2) + 2.0 * nu2 * d_nu2 / s2);
+    q * d_l
+}
+
+/// Runs Exercise 2.
+pub fn exercise_2() -> Result<Exercise2> {
+    let (log_r, log_q) = (-1.5, 0.4);
+    let kf = DiffKf1d::new(log_r, log_q)?;
+    let log = two_step_log();
+    let (_, g_r, g_q) = kf.loss_and_grad(&log, DkfLoss::Evidence)?;
+    let (_, central) = inloop_core::finite_diff_grad(&kf, &log, DkfLoss::Evidence, 1e-5);
+    let one = TrajLog1d {
+        u: alloc::vec![0.0],
+        z: alloc::vec![0.7],
+        x: alloc::vec![0.0],
+        ..log.clone()
+    };
+    let (_, o_r, o_q) = kf.loss_and_grad(&one, DkfLoss::Evidence)?;
+    Ok(Exercise2 {
+        by_hand: two_step_d_log_q(kf.r(), kf.q(), 0.7, 1.9),
+        engine: g_q,
+        central,
+        one_step_difference: o_r - o_q,
+        two_step_difference: g_r - g_q,
+    })
+}
+
+/// Exercise 3, measured: the largest spread kappa = 1 tolerates before fewer than 5% of
+/// M = 1000 particles are effective (`sqrt(ln 20)` by the lemma), and the spread the
+/// Tempering Lab reports for its 16-beam likelihood-field scans.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exercise3 {
+    /// `sqrt(-ln 0.05)`.
+    pub tolerable_spread: f64,
+    /// The lab's mean spread over its first 300 steps at kappa = 1 (seed 25).
+    pub lab_spread: f64,
+    /// The lab's mean observed ESS / M over the same steps.
+    pub lab_ess_fraction: f64,
+}
+
+/// Runs Exercise 3.
+pub fn exercise_3() -> Result<Exercise3> {
+    let mut lab = TemperingLab::new(TemperingLabConfig::default(), 25)?;
+    let steps = lab.run(300);
+    let n = steps.len() as f64;
+    Ok(Exercise3 {
+        tolerable_spread: libm::sqrt(-libm::log(0.05)),
+        lab_spread: steps.iter().map(|s| s.spread).sum::<f64>() / n,
+        lab_ess_fraction: steps.iter().map(|s| s.ess_fraction).sum::<f64>() / n,
+    })
+}
+
+/// Exercise 4 and F3 Step 5, measured: kidnap recovery and tracking error over six kidnap
+/// cycles (seed 25, the Tempering Lab's defaults) at each kappa.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Exercise4 {
+    /// `(kappa, recovered share, tracking median error m)`.
+    pub runs: Vec<(f64, f64, f64)>,
+}
+
+/// Runs Exercise 4 at kappa = 0.5, 1, 3 and 5.
+pub fn exercise_4() -> Result<Exercise4> {
+    let base = TemperingLabConfig::default();
+    let steps = base.kidnap_every * 6 + base.recovery_window;
+    let mut runs = Vec::new();
+    for kappa in [0.5, 1.0, 3.0, 5.0] {
+        let mut lab = TemperingLab::new(
+            TemperingLabConfig {
+                kappa,
+                ..base.clone()
+            },
+            25,
+        )?;
+        lab.run(steps);
+        let s = lab.summary();
+        runs.push((kappa, s.recovery_percent / 100.0, s.tracking_median_error));
+    }
+    Ok(Exercise4 { runs })
+}
+
+/// Exercise 7, measured for each lambda of {0, 0.25, 0.5, 0.75, 1}: the mean gradient
+/// magnitude reaching the width, and the mean and variance of the width learned end to end
+/// over repeated runs; beside them the width `fit_temperature` finds on the same sensor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Exercise7 {
+    /// Per lambda, in order.
+    pub sweep: Vec<Exercise7Row>,
+    /// fit_temperature's width (NLL on 2000 of the sensor's readings).
+    pub temperature_width: f64,
+}
+
+/// One lambda of Exercise 7's sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exercise7Row {
+    /// The soft-resampling mixture weight.
+    pub lambda: f64,
+    /// Median |dL / d ln sigma| over 400 episodes at the true width.
+    pub gradient: f64,
+    /// Median magnitude of the part of it that crossed a resampler.
+    pub gradient_through_resampling: f64,
+    /// Mean width learned end to end over the runs (m).
+    pub learned_mean: f64,
+    /// Variance of the learned width over the runs (m^2).
+    pub learned_variance: f64,
+}
+
+/// Training runs per lambda, SGD iterations per run, episodes per iteration, and the step.
+const EX7_RUNS: usize = 8;
+const EX7_ITERATIONS: usize = 150;
+const EX7_BATCH: usize = 8;
+const EX7_LR: f64 = 0.1;
+
+/// Runs Exercise 7.
+pub fn exercise_7() -> Result<Exercise7> {
+    let mut sweep = Vec::new();
+    for (k, lambda) in [0.0, 0.25, 0.5, 0.75, 1.0].into_iter().enumerate() {
+        let (gradient, crossed) =
+            gradient_magnitudes(lambda, 400, &mut Rng::seed_from_u64(700 + k as u64));
+        let widths: Vec<f64> = (0..EX7_RUNS)
+            .map(|run| {
+                let mut rng = Rng::seed_from_u64(7000 + 100 * k as u64 + run as u64);
+                train_width(lambda, EX7_ITERATIONS, EX7_BATCH, EX7_LR, &mut rng)
+            })
+            .collect();
+        let n = widths.len() as f64;
+        let mean = widths.iter().sum::<f64>() / n;
+        let var = widths.iter().map(|w| (w - mean) * (w - mean)).sum::<f64>() / (n - 1.0);
+        sweep.push(Exercise7Row {
+            lambda,
+            gradient,
+            gradient_through_resampling: crossed,
+            learned_mean: mean,
+            learned_variance: var,
+        });
+    }
+    let mut rng = Rng::seed_from_u64(77);
+    let readings: Vec<(f64, f64)> = (0..2000)
+        .map(|_| {
+            let x = rng.gaussian(0.0, 1.0);
+            (x, x + rng.gaussian(0.0, SENSOR_SD))
+        })
+        .collect();
+    let fit = fit_temperature(
+        &GaussianModel::new(1.0)?,
+        &readings,
+        TemperatureObjective::HeldOutNll,
+        0,
+    )?;
+    Ok(Exercise7 {
+        sweep,
+        temperature_width: fit.scale,
+    })
+}
+
+/// The register's claims among the exercises (1, 2, 4, 7); 5 and 6 are the clinic's.
+pub fn exercise_claims() -> Result<Vec<Claim>> {
+    let scene = ClinicScene::build(&ClinicConfig::book())?;
+    let e1 = exercise_1(&scene)?;
+    let e2 = exercise_2()?;
+    let e4 = exercise_4()?;
+    let e7 = exercise_7()?;
+    let recovery = |kappa: f64| {
+        e4.runs
+            .iter()
+            .find(|r| r.0 == kappa)
+            .map_or(f64::NAN, |r| r.1)
+    };
+    let crossed = |lambda: f64| {
+        e7.sweep
+            .iter()
+            .find(|s| s.lambda == lambda)
+            .map_or(f64::NAN, |s| s.gradient_through_resampling)
+    };
+    Ok(alloc::vec![
+        spec(
+            "ex1_gameable",
+            782,
+            "a score a beam model can game: E_p[S(q)] - E_p[S(p)] for the mode score, q = p at half the width",
+            Book::Below(ZERO),
+        )
+        .on(e1.gain_from_lying),
+        spec(
+            "ex1_drives_sigma",
+            782,
+            "training on it drives sigma_hit toward 0: the width it picks (m; the search stops at 0.001)",
+            Book::Below(Figure::new("0.01").unit("m")),
+        )
+        .on(e1.mode_score_width),
+        spec(
+            "ex2_by_hand",
+            786,
+            "the hand-derived two-step d L / d log q against the engine's (relative difference)",
+            Book::AtMost(Figure::new("1e-12")),
+        )
+        .on((e2.by_hand - e2.engine).abs() / e2.engine.abs()),
+        spec(
+            "ex2_central",
+            786,
+            "against central differences at theta = (-1.5, 0.4) (relative difference)",
+            Book::AtMost(Figure::new("1e-5")),
+        )
+        .on((e2.central - e2.engine).abs() / e2.engine.abs()),
+        spec(
+            "ex2_two_steps_differ",
+            786,
+            "after two steps the gradients in log r and log q differ (absolute difference)",
+            Book::Above(ZERO),
+        )
+        .on(e2.two_step_difference.abs()),
+        spec(
+            "recovery_impossible",
+            186,
+            "with ESS near one, kidnap recovery becomes impossible: recovered share at kappa = 5",
+            Book::Exactly(ZERO),
+        )
+        .on(recovery(5.0)),
+        spec(
+            "recovery_costs",
+            794,
+            "overconfidence costs recovery (F3, Exercise 4): recovered share at kappa = 3 minus at 1",
+            Book::Below(ZERO),
+        )
+        .on(recovery(3.0) - recovery(1.0)),
+        spec(
+            "ex7_gradient_dies",
+            350,
+            "at lambda = 1 no gradient crosses the resampler (F6, Exercise 7): median magnitude of the part that does",
+            Book::Exactly(ZERO),
+        )
+        .on(crossed(1.0)),
+        spec(
+            "ex7_gradient_falls",
+            350,
+            "the gradient through the resampler shrinks as lambda grows: at lambda = 0.75 over lambda = 0.25",
+            Book::Below(Figure::new("1")),
+        )
+        .on(crossed(0.75) / crossed(0.25)),
+    ])
+}

@@ -1,0 +1,233 @@
+//! The claims register beyond one clinic run: the chapter's claims about its instruments
+//! and filters (`engine`), the exercises' measurements and claims (`exercises`, with
+//! Exercise 7's hallway filter in `hallway`), and the sentences that cannot be tested here
+//! with the reason. With the clinic's claims (`clinic::claims`) it covers every
+//! quantitative or ordinal sentence of the chapter, each with its line.
+
+pub mod engine;
+pub mod exercises;
+pub mod hallway;
+
+use alloc::string::String;
+use alloc::vec::Vec;
+
+use crate::clinic::{
+    claims, markdown_claims, markdown_table, over_seeds, row_intervals, run_clinic_on, Book, Claim,
+    ClaimSpec, ClinicConfig, ClinicScene,
+};
+use crate::json::JsonWriter;
+use inloop_core::error::Result;
+
+/// A claim's description for the register's builders.
+pub(crate) fn spec(id: &'static str, line: u32, text: &'static str, book: Book) -> ClaimSpec {
+    ClaimSpec::new(id, line, text, book)
+}
+
+/// A sentence of the chapter that states a number or an ordering the engine cannot check,
+/// with the reason.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Untested {
+    /// Its line.
+    pub line: u32,
+    /// What it says, in our words.
+    pub text: &'static str,
+    /// Why it is not checked.
+    pub why: &'static str,
+}
+
+/// The chapter's sentences the register does not test.
+pub const UNTESTED: [Untested; 5] = [
+    Untested {
+        line: 23,
+        text: "the robot loses itself inside twenty seconds, committing to a pose 30 cm wrong",
+        why: "the chapter gives no run to repeat: not the robot's speed, scan rate, filter or map",
+    },
+    Untested {
+        line: 53,
+        text: "resampling clones that single particle four hundred times",
+        why: "an illustration of M = 400 particles, not a measurement of any setup",
+    },
+    Untested {
+        line: 55,
+        text:
+            "K correlated beams counted as independent multiply every log-odds by about K / K_eff",
+        why: "Chapter 10's result; this chapter only cites it",
+    },
+    Untested {
+        line: 742,
+        text: "the TypeScript port's eleven invariants all pass",
+        why: "the chapter's own port, not this engine",
+    },
+    Untested {
+        line: 776,
+        text:
+            "a diffusion policy keeps both ways around an obstacle where a regressed mean hits it",
+        why: "the chapter gives it no widget or setup, and the engine has no policy",
+    },
+];
+
+/// The register's claims that do not depend on a clinic seed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Register {
+    /// The instruments' and filters' claims.
+    pub engine: Vec<Claim>,
+    /// The exercises' claims.
+    pub exercises: Vec<Claim>,
+}
+
+/// Measures every claim of the register that does not depend on a clinic seed.
+pub fn register() -> Result<Register> {
+    Ok(Register {
+        engine: engine::engine_claims(),
+        exercises: exercises::exercise_claims()?,
+    })
+}
+
+/// One register table as Markdown: line, claim and reading, book, ours, verdict, and the
+/// same test on the chapter's own numbers.
+pub fn markdown_register(claims: &[Claim]) -> String {
+    use core::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| line | claim | book | ours | verdict | book against itself |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    for c in claims {
+        let reading = if c.reading.is_empty() {
+            String::new()
+        } else {
+            alloc::format!(" (reading: {})", c.reading)
+        };
+        let itself = match (c.book_itself, c.book_itself_holds()) {
+            (Some(v), Some(true)) => alloc::format!("{} PASS", number(v)),
+            (Some(v), Some(false)) => alloc::format!("{} **FAIL**", number(v)),
+            _ => String::from("-"),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | `{}` {}{} | {} | {} | {} | {} |",
+            c.line,
+            c.id,
+            c.text,
+            reading,
+            c.book,
+            number(c.ours),
+            if c.pass { "PASS" } else { "**FAIL**" },
+            itself
+        );
+    }
+    s
+}
+
+/// The untested sentences as Markdown.
+pub fn markdown_untested() -> String {
+    use core::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| line | the chapter says | why the register does not test it |"
+    );
+    let _ = writeln!(s, "|---|---|---|");
+    for u in UNTESTED {
+        let _ = writeln!(s, "| {} | {} | {} |", u.line, u.text, u.why);
+    }
+    s
+}
+
+/// A figure for a table: four decimals, or four significant digits in e-notation where
+/// four decimals would hide it.
+fn number(v: f64) -> String {
+    if v != 0.0 && v.abs() < 1e-3 && v.is_finite() {
+        alloc::format!("{v:.3e}")
+    } else {
+        alloc::format!("{v:.4}")
+    }
+}
+
+/// The register as JSON (schema `inloop-register-v1`).
+pub fn register_json(r: &Register) -> String {
+    let mut w = JsonWriter::new();
+    w.begin_object()
+        .field_string("schema", "inloop-register-v1");
+    for (key, claims) in [("engine", &r.engine), ("exercises", &r.exercises)] {
+        w.key(key).begin_array();
+        for c in claims.iter() {
+            w.begin_object()
+                .field_string("id", c.id)
+                .field_integer("line", c.line as u64)
+                .field_string("text", c.text)
+                .field_string("reading", c.reading)
+                .field_string("book", &c.book.text())
+                .field_number("ours", c.ours)
+                .field_bool("pass", c.pass)
+                .end_object();
+        }
+        w.end_array();
+    }
+    w.key("untested").begin_array();
+    for u in UNTESTED {
+        w.begin_object()
+            .field_integer("line", u.line as u64)
+            .field_string("text", u.text)
+            .field_string("why", u.why)
+            .end_object();
+    }
+    w.end_array();
+    w.end_object();
+    w.finish()
+}
+
+/// The README's generated block: for the chapter's sensor and for the range-dependent
+/// LiDAR, the table and the clinic's claims on `config`'s seed and `extra_seeds`
+/// robustness seeds; then the rest of the register (the engine's claims, the exercises'
+/// and the untested sentences), between markers a test compares against the README.
+pub fn readme_block(config: &ClinicConfig, extra_seeds: usize) -> Result<String> {
+    let mut s = String::from(README_BEGIN);
+    let range_config = ClinicConfig {
+        true_sensor: ClinicConfig::range_dependent().true_sensor,
+        ..config.clone()
+    };
+    for (title, cfg) in [
+        ("The chapter's sensor (book numbers in parentheses)", config),
+        ("The range-dependent LiDAR (`RangeDependentSensor::lidar()`; the chapter prints no numbers for it)", &range_config),
+    ] {
+        let scene = ClinicScene::build(cfg)?;
+        let run = run_clinic_on(&scene)?;
+        let seeds = over_seeds(cfg, extra_seeds)?;
+        let intervals = row_intervals(&scene, &run)?;
+        s.push_str("\n\n**");
+        s.push_str(title);
+        s.push_str("**\n\n");
+        s.push_str(&markdown_table(&run, &seeds, &intervals));
+        s.push('\n');
+        s.push_str(&markdown_claims(cfg.seed, &claims(&run), &seeds.claims));
+    }
+    let register = register()?;
+    for (title, claims) in [
+        (
+            "The instruments and the filters (fixed seeds; no clinic run)",
+            &register.engine,
+        ),
+        (
+            "The exercises (`cargo run --release --example exercises` prints their measurements)",
+            &register.exercises,
+        ),
+    ] {
+        s.push_str("\n\n**");
+        s.push_str(title);
+        s.push_str("**\n\n");
+        s.push_str(&markdown_register(claims));
+    }
+    s.push_str("\n\n**Sentences the register does not test**\n\n");
+    s.push_str(&markdown_untested());
+    s.push('\n');
+    s.push_str(README_END);
+    Ok(s)
+}
+
+/// Marks the start of the README's generated block.
+pub const README_BEGIN: &str =
+    "<!-- clinic:begin — generated by `cargo run --release --example clinic -- --markdown`; do not edit -->";
+/// Marks the end of the README's generated block.
+pub const README_END: &str = "<!-- clinic:end -->";
