@@ -97,6 +97,63 @@ impl Rng {
     }
 }
 
+/// `Rng` as a `rand_core` generator (feature `rand`): the same stream through rand's API,
+/// so rand's distributions and shuffles draw from the engine's one PRNG.
+#[cfg(feature = "rand")]
+mod rand_traits {
+    use core::convert::Infallible;
+
+    use super::Rng;
+
+    impl rand_core::TryRng for Rng {
+        type Error = Infallible;
+
+        /// The high half of the next 64 bits (xoshiro's low bits are its weakest).
+        fn try_next_u32(&mut self) -> Result<u32, Infallible> {
+            Ok((self.next_u64() >> 32) as u32)
+        }
+
+        fn try_next_u64(&mut self) -> Result<u64, Infallible> {
+            Ok(self.next_u64())
+        }
+
+        /// Little-endian bytes of successive `next_u64` words.
+        fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Infallible> {
+            for chunk in dst.chunks_mut(8) {
+                let word = self.next_u64().to_le_bytes();
+                chunk.copy_from_slice(&word[..chunk.len()]);
+            }
+            Ok(())
+        }
+    }
+
+    impl rand_core::SeedableRng for Rng {
+        type Seed = [u8; 32];
+
+        /// The four state words, little-endian; an all-zero seed (xoshiro's one fixed
+        /// point) is replaced by `seed_from_u64(0)`'s state.
+        fn from_seed(seed: [u8; 32]) -> Rng {
+            let mut s = [0u64; 4];
+            for (word, bytes) in s.iter_mut().zip(seed.chunks_exact(8)) {
+                let mut b = [0u8; 8];
+                b.copy_from_slice(bytes);
+                *word = u64::from_le_bytes(b);
+            }
+            if s == [0; 4] {
+                Rng::seed_from_u64(0)
+            } else {
+                Rng { s }
+            }
+        }
+
+        /// The engine's own seeding (splitmix64), so `SeedableRng::seed_from_u64(k)` and
+        /// `Rng::seed_from_u64(k)` are the same generator.
+        fn seed_from_u64(seed: u64) -> Rng {
+            Rng::seed_from_u64(seed)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]
@@ -122,6 +179,28 @@ mod tests {
         assert_eq!(rng.next_u64(), 41_943_041);
         assert_eq!(rng.next_u64(), 58_720_359);
         assert_eq!(rng.next_u64(), 3_588_806_011_781_223);
+    }
+
+    #[cfg(feature = "rand")]
+    #[test]
+    fn rand_traits_give_the_same_stream() {
+        use rand_core::{Rng as _, SeedableRng};
+        let mut ours = Rng::seed_from_u64(9);
+        let mut theirs = <Rng as SeedableRng>::seed_from_u64(9);
+        assert_eq!(ours, theirs);
+        for _ in 0..100 {
+            assert_eq!(theirs.next_u64(), ours.next_u64());
+        }
+        assert_eq!(theirs.next_u32(), (ours.next_u64() >> 32) as u32);
+        let mut bytes = [0u8; 13];
+        theirs.fill_bytes(&mut bytes);
+        let (a, b) = (ours.next_u64().to_le_bytes(), ours.next_u64().to_le_bytes());
+        assert_eq!(&bytes[..8], &a);
+        assert_eq!(&bytes[8..], &b[..5]);
+        assert_eq!(
+            <Rng as SeedableRng>::from_seed([0; 32]),
+            Rng::seed_from_u64(0)
+        );
     }
 
     #[test]

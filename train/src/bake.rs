@@ -50,7 +50,26 @@ pub fn module_source(learned: &Learned, command: &str, comparison: &[ComparisonR
     out.push_str("\n// Generated numbers: any resemblance to a named constant is chance.\n");
     out.push_str("#![allow(clippy::approx_constant, clippy::excessive_precision)]\n\n");
     out.push_str(&metadata_constants(learned));
+    out.push_str(&comparison_array(comparison));
     out.push_str(&parameter_array(learned));
+    out
+}
+
+/// `COMPARISON`: the header's table as data (model, test NLL, test ECE), so the README's
+/// table of it is generated from the baked module rather than copied by hand.
+fn comparison_array(comparison: &[ComparisonRow]) -> String {
+    let mut out = String::from(
+        "\n/// Every model on the trainer's test split: (model, NLL in nats per beam, ECE).\n\
+         pub const COMPARISON: &[(&str, f64, f64)] = &[\n",
+    );
+    for row in comparison {
+        let _ = writeln!(
+            out,
+            "    ({:?}, {:?}, {:?}),",
+            row.name, row.report.mean_nll, row.report.ece
+        );
+    }
+    out.push_str("];\n");
     out
 }
 

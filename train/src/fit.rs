@@ -1,7 +1,7 @@
 //! The descent itself: learn_observation_model, line 9, with AdamW in candle.
 //!
 //! Minibatch AdamW on the mean mixture NLL of the training split, in f64 on the CPU,
-//! from an initialization drawn with core's `Rng` and minibatches shuffled by core's
+//! from an initialization drawn and minibatches shuffled through rand's API on core's
 //! `Rng`: every step is a fixed sequence of floating-point operations, so the same
 //! configuration gives the same weights on every run on the same machine.
 
@@ -10,6 +10,7 @@ use std::io::Write;
 use candle_core::{Device, Result};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW};
 use inloop_core::Rng;
+use rand::seq::SliceRandom;
 
 use crate::loss::{mean_nll, Batch};
 use crate::net::{CandleBeamNet, N_OUT};
@@ -114,11 +115,9 @@ pub fn train_beam_net(
     })
 }
 
-/// Fisher-Yates with core's `Rng`: the same permutation on every platform.
+/// rand's shuffle on core's `Rng`: the same permutation on every platform.
 fn shuffle(order: &mut [u32], rng: &mut Rng) {
-    for i in (1..order.len()).rev() {
-        order.swap(i, rng.below(i + 1));
-    }
+    order.shuffle(rng);
 }
 
 /// `label [#####.....] step/steps  loss` on one stderr line, redrawn in place.

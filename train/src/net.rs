@@ -8,6 +8,7 @@
 
 use candle_core::{DType, Device, Result, Tensor, Var};
 use inloop_core::Rng;
+use rand::RngExt;
 
 /// The number of network outputs: four mixture logits (hit, short, max, rand) and
 /// the log-width of the hit Gaussian.
@@ -38,10 +39,10 @@ pub fn n_params(hidden: usize) -> usize {
 }
 
 impl CandleBeamNet {
-    /// Weights drawn from core's `Rng`, not candle's, so the initialization is a
-    /// fixed function of `seed` on every platform: every weight and bias of a layer
-    /// with fan-in `n` is uniform on [-1/sqrt(n), 1/sqrt(n)] (PyTorch's and candle's
-    /// default bias bound, used here for the weights too).
+    /// Weights drawn by rand's uniform distribution from core's `Rng`, not candle's
+    /// generator, so the initialization is a fixed function of `seed` on every platform:
+    /// every weight and bias of a layer with fan-in `n` is uniform on [-1/sqrt(n),
+    /// 1/sqrt(n)) (PyTorch's and candle's default bias bound, used here for the weights too).
     pub fn init(hidden: usize, max_range: f64, seed: u64, device: &Device) -> Result<Self> {
         Self::init_at(hidden, max_range, seed, 1.0, None, device)
     }
@@ -61,7 +62,9 @@ impl CandleBeamNet {
         let mut rng = Rng::seed_from_u64(seed);
         let mut draw = |count: usize, fan_in: usize| -> Vec<f64> {
             let bound = 1.0 / (fan_in as f64).sqrt();
-            (0..count).map(|_| rng.uniform(-bound, bound)).collect()
+            (0..count)
+                .map(|_| rng.random_range(-bound..bound))
+                .collect()
         };
         let w1 = draw(2 * hidden, 2);
         let b1 = draw(hidden, 2);
