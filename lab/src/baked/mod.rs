@@ -54,6 +54,35 @@ impl BakedSensor {
         }
     }
 
+    /// Every model the trainer graded on its test split beside this one: (model, NLL, ECE).
+    pub fn comparison(self) -> &'static [(&'static str, f64, f64)] {
+        match self {
+            BakedSensor::Clinic => clinic_sensor::COMPARISON,
+            BakedSensor::RangeDependent => range_sensor::COMPARISON,
+        }
+    }
+
+    /// The README's table of both comparisons, model by model (a test keeps the README's
+    /// copy equal to it).
+    pub fn comparison_markdown() -> alloc::string::String {
+        use core::fmt::Write;
+        let mut s = alloc::string::String::from(
+            "| model | clinic sensor NLL / ECE | range-dependent LiDAR NLL / ECE |\n|---|---|---|\n",
+        );
+        let (clinic, range) = (
+            BakedSensor::Clinic.comparison(),
+            BakedSensor::RangeDependent.comparison(),
+        );
+        for &(name, nll, ece) in clinic {
+            let other = range.iter().find(|r| r.0 == name);
+            let range_cell = other.map_or(alloc::string::String::from("-"), |&(_, n, e)| {
+                alloc::format!("{n:.4} / {e:.4}")
+            });
+            let _ = writeln!(s, "| {name} | {nll:.4} / {ece:.4} | {range_cell} |");
+        }
+        s
+    }
+
     /// The trainer's record of this model.
     pub fn metadata(self) -> BakedMetadata {
         macro_rules! meta {
