@@ -1,6 +1,6 @@
 // The timing page: wall-clock times of the widgets' hot paths, measured in the page.
 // Results are shown and left in window.benchResults for the browser test to print.
-import { loadWasm } from "./inloop.mjs";
+import { loadWasm } from "./lib/wasm.mjs";
 
 function quantile(sorted, q) {
   if (!sorted.length) return NaN;
