@@ -143,19 +143,11 @@ cmd_serve() {
     esac
   done
   [[ "$port" =~ ^[0-9]+$ ]] || die "serve: port must be a number, got '$port'"
-  command -v python3 >/dev/null || apt_install python3
+  ensure_node
   build_web
   say "serving web/ at http://127.0.0.1:$port/ (Ctrl-C stops)"
-  echo "http://127.0.0.1:$port/"
-  cd web
-  exec python3 -c '
-import http.server, sys
-class Handler(http.server.SimpleHTTPRequestHandler):
-    extensions_map = {**http.server.SimpleHTTPRequestHandler.extensions_map,
-                      ".wasm": "application/wasm", ".mjs": "text/javascript",
-                      ".js": "text/javascript", ".json": "application/json"}
-http.server.ThreadingHTTPServer(("127.0.0.1", int(sys.argv[1])), Handler).serve_forever()
-' "$port"
+  # tools/serve.mjs prints the URL once it listens (the browser tests use the same server).
+  exec node tools/serve.mjs --port "$port" web </dev/null
 }
 
 # ---- weights: filled in by the trainer's engineer ---------------------------
