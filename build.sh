@@ -204,8 +204,10 @@ stage_browser() {
   build_web
   # Always fresh: the page is compared with what the engine computes now.
   cargo run --release -p inloop-core --example clinic -- --json >"$WORK/clinic-native.json"
-  (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error </dev/null)
-  CHROMIUM="$CHROMIUM" CLINIC_JSON="$WORK/clinic-native.json" node tests/browser/run.mjs
+  cd tests/browser
+  npm ci --no-audit --no-fund --loglevel=error </dev/null
+  # node --test over tests/browser/*.test.mjs (package.json's "test" script).
+  CHROMIUM="$CHROMIUM" CLINIC_JSON="$WORK/clinic-native.json" npm test --silent </dev/null
 }
 
 ONLY=""
