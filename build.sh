@@ -5,8 +5,7 @@
 #   ./build.sh build              install what is missing and build the wasm into web/pkg
 #   ./build.sh weights [ARGS...]  run the native trainer (inloop-train) with ARGS
 #   ./build.sh test               every check, in order, failing fast; ends with "N passed, N failed"
-#   ./build.sh test --only a,b    only the named stages (fmt, clippy, cargo-test, wasm-test-core,
-#                                 wasm-test-wasm, determinism, browser): a developer's shortcut
+#   ./build.sh test --only a,b    only the named stages (listed below): a developer's shortcut
 #
 # Needs no standard input and may be run any number of times.
 set -euo pipefail
@@ -156,9 +155,35 @@ cmd_weights() {
 }
 # -----------------------------------------------------------------------------
 
-# Test stages. Each runs with no standard input; the first failure stops the run.
+# Test stages, in order, as "name:function": the runner, the result table, the check of
+# --only and the usage text all read this one list. --only spells a name with dashes for
+# its spaces ("cargo-test"). Each stage runs with no standard input; the first failure
+# stops the run.
+STAGE_LIST=(
+  "fmt:stage_fmt"
+  "clippy:stage_clippy"
+  "cargo test:stage_cargo_test"
+  "wasm test core:stage_wasm_test_core"
+  "wasm test wasm:stage_wasm_test_wasm"
+  "determinism:stage_determinism"
+  "browser:stage_browser"
+)
 STAGES=()
 RESULTS=()
+FAILED=""
+
+stage_name() { printf '%s' "${1%%:*}"; }
+stage_fn() { printf '%s' "${1#*:}"; }
+stage_key() {
+  local name="${1%%:*}"
+  printf '%s' "${name// /-}"
+}
+# The --only names of every stage, in order, separated by ", ".
+stage_keys() {
+  local entry keys=""
+  for entry in "${STAGE_LIST[@]}"; do keys+="${keys:+, }$(stage_key "$entry")"; done
+  printf '%s' "$keys"
+}
 
 stage_fmt() { cargo fmt --all --check; }
 stage_clippy() { cargo clippy --workspace --all-targets --all-features -- -D warnings; }
@@ -167,11 +192,15 @@ stage_cargo_test() { cargo test --workspace --release; }
 # wasm-pack test, then insist that at least one test actually ran on wasm32.
 wasm_pack_test() {
   local crate="$1" log="$WORK/wasm-test-$1.log"
-  wasm-pack test --node "$crate" 2>&1 | tee "$log"
-  local n
-  n=$(grep -Eo 'test result: ok\. [0-9]+ passed' "$log" | awk '{s += $4} END {print s + 0}')
+  local status=0 n
+  wasm-pack test --node "$crate" 2>&1 | tee "$log" || status=$?
+  n=$({ grep -Eo 'test result: ok\. [0-9]+ passed' "$log" || true; } | awk '{s += $4} END {print s + 0}')
   if grep -Eq 'test result: FAILED' "$log"; then
     echo "wasm-pack test --node $crate: a test failed" >&2
+    return 1
+  fi
+  if [ "$status" != 0 ]; then
+    echo "wasm-pack test --node $crate: failed with exit status $status" >&2
     return 1
   fi
   if [ "$n" -eq 0 ]; then
@@ -193,7 +222,7 @@ stage_determinism() {
     echo "native and wasm32 clinic JSON identical ($(wc -c <"$WORK/clinic-native.json") bytes)"
   else
     echo "native and wasm32 clinic JSON differ:" >&2
-    diff <(tr ',' '\n' <"$WORK/clinic-native.json") <(tr ',' '\n' <"$WORK/clinic-wasm.json") | head -40 >&2
+    diff <(tr ',' '\n' <"$WORK/clinic-native.json") <(tr ',' '\n' <"$WORK/clinic-wasm.json") | head -40 >&2 || true
     return 1
   fi
 }
@@ -211,45 +240,62 @@ stage_browser() {
 }
 
 ONLY=""
+
+# Dies unless every name in $ONLY is a stage's --only name.
+check_only() {
+  local want entry found
+  local -a wanted
+  IFS=, read -ra wanted <<<"$ONLY"
+  [ "${#wanted[@]}" -gt 0 ] || die "test: --only needs stage names; the stages are: $(stage_keys)"
+  for want in "${wanted[@]}"; do
+    found=0
+    for entry in "${STAGE_LIST[@]}"; do
+      if [ "$(stage_key "$entry")" = "$want" ]; then found=1; fi
+    done
+    [ "$found" = 1 ] || die "test: --only: no stage is called '$want'; the stages are: $(stage_keys)"
+  done
+}
+
+# Runs one stage and records its result; a failed stage's name goes to $FAILED.
+# run_stage must not be called inside a conditional (`a && b`, `if`, `||`): bash ignores
+# `set -e` in everything such a call runs, the stage's subshell included, and a stage
+# would then only fail when its last command does.
 run_stage() {
-  local name="$1" fn="$2" start end
+  local name="$1" fn="$2" start end rc
+  STAGES+=("$name")
   if [ -n "$ONLY" ] && [[ ",$ONLY," != *",${name// /-},"* ]]; then
-    STAGES+=("$name")
     RESULTS+=("skipped (--only)")
     return 0
   fi
-  STAGES+=("$name")
   say "stage: $name"
   start=$(date +%s)
-  # A subshell outside any conditional, so `set -e` stays in force inside the stage.
   set +e
   (set -e; "$fn") </dev/null
-  local rc=$?
+  rc=$?
   set -e
   end=$(date +%s)
   if [ "$rc" = 0 ]; then
     RESULTS+=("passed $((end - start))s")
   else
     RESULTS+=("FAILED $((end - start))s")
+    FAILED="$name"
   fi
-  return "$rc"
 }
 
 print_table() {
-  local total=("fmt" "clippy" "cargo test" "wasm test core" "wasm test wasm" "determinism" "browser")
   local passed=0 failed=0 i
   printf '\n%-18s %s\n' "stage" "result"
   printf '%-18s %s\n' "-----" "------"
-  for i in "${!total[@]}"; do
+  for i in "${!STAGE_LIST[@]}"; do
     if [ "$i" -lt "${#RESULTS[@]}" ]; then
-      printf '%-18s %s\n' "${total[$i]}" "${RESULTS[$i]}"
+      printf '%-18s %s\n' "$(stage_name "${STAGE_LIST[$i]}")" "${RESULTS[$i]}"
       case "${RESULTS[$i]}" in
         passed*) passed=$((passed + 1)) ;;
         skipped*) ;;
         *) failed=$((failed + 1)) ;;
       esac
     else
-      printf '%-18s %s\n' "${total[$i]}" "not run"
+      printf '%-18s %s\n' "$(stage_name "${STAGE_LIST[$i]}")" "not run"
     fi
   done
   echo
@@ -260,30 +306,31 @@ cmd_test() {
   while [ $# -gt 0 ]; do
     case "$1" in
       --only) ONLY="${2:?--only needs stage names}"; shift 2 ;;
-      --only=*) ONLY="${1#--only=}"; shift ;;
+      --only=*) ONLY="${1#--only=}"; [ -n "$ONLY" ] || die "test: --only needs stage names"; shift ;;
       *) die "test: unknown argument '$1'" ;;
     esac
   done
+  [ -z "$ONLY" ] || check_only
   export CI="${CI:-true}"
   ensure_rust_tools
   ensure_node
-  local ok=1
-  run_stage "fmt" stage_fmt &&
-    run_stage "clippy" stage_clippy &&
-    run_stage "cargo test" stage_cargo_test &&
-    run_stage "wasm test core" stage_wasm_test_core &&
-    run_stage "wasm test wasm" stage_wasm_test_wasm &&
-    run_stage "determinism" stage_determinism &&
-    run_stage "browser" stage_browser || ok=0
+  local entry
+  for entry in "${STAGE_LIST[@]}"; do
+    run_stage "$(stage_name "$entry")" "$(stage_fn "$entry")"
+    [ -z "$FAILED" ] || break
+  done
   print_table
-  if [ "$ok" = 0 ]; then
-    echo "build.sh test: stage '${STAGES[-1]}' failed (see its output above)" >&2
+  if [ -n "$FAILED" ]; then
+    echo "build.sh test: stage '$FAILED' failed (see its output above)" >&2
     exit 1
   fi
 }
 
+# The header comment above, then the stages.
 usage() {
-  sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+  awk 'NR == 1 { next } /^#/ { sub(/^# ?/, ""); print; next } { exit }' "$0"
+  echo
+  echo "Stages, in order (names for --only): $(stage_keys)"
 }
 
 cmd="${1:-}"
