@@ -9,7 +9,8 @@
 // wires controls, canvases and text. One module per element under elements/, the
 // shared base in elements/base.mjs, helpers under lib/. Those modules have no side
 // effect on import: a page that wants other tag names imports a class and defines it
-// itself; this module defines the three usual names, each only if it is still free.
+// itself; this module defines the three usual names, each only if the name is still free
+// and the class not yet registered under another one.
 
 import { InloopWidget } from "./elements/base.mjs";
 import { InloopTrainer } from "./elements/trainer.mjs";
@@ -23,7 +24,7 @@ for (const [name, cls] of [
   ["inloop-tempering", InloopTempering],
   ["inloop-clinic", InloopClinic],
 ]) {
-  if (!customElements.get(name)) customElements.define(name, cls);
+  if (!customElements.get(name) && !customElements.getName?.(cls)) customElements.define(name, cls);
 }
 
 export { InloopWidget, InloopTrainer, InloopTempering, InloopClinic };
