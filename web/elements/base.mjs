@@ -29,10 +29,12 @@ function mediaQueries() {
  *   below (`slider`, `button`, `tile`, `canvas`, `transportButtons`, `linkButtons`),
  *   read its presets with `preset()`, and append them to `this`. The base appends the
  *   error box and the live summary after them. Must not use `this.wasm` or `this.handle`.
- * - `setup()`: called once, when the widget first scrolls into view, after `this.wasm`
- *   is set. Must set `this.handle` to the widget's wasm object (built from the presets).
- *   The base then sizes the canvases, calls `refresh()`, sets `data-ready="true"` and,
- *   unless reduced motion is requested, starts playing if `autoplay()` says so.
+ * - `setup()`: called once by the base, when the widget first scrolls into view, after
+ *   `this.wasm` is set. Must set `this.handle` to the widget's wasm object (built from the
+ *   presets); a subclass may call it again to rebuild the handle (the trainer's and the
+ *   lab's `resetToPresets` do). The base then sizes the canvases, calls `refresh()`, sets
+ *   `data-ready="true"` and, unless reduced motion is requested, starts playing if
+ *   `autoplay()` says so.
  * - `draw(dpr, dark)`: called whenever the pixels may be stale: by `refresh()`, after a
  *   canvas backing store was resized, and when the colour scheme changes; only once
  *   `this.handle` is set. Must paint every canvas from the handle at device-pixel ratio
@@ -53,7 +55,9 @@ function mediaQueries() {
  *   default plays unless the element has a `paused` attribute.
  *
  * Public state: `this.wasm` (the wasm module, read-only, set before `setup()`),
- * `this.handle` (the widget's wasm object, set by `setup()`), `this.playing`.
+ * `this.handle` (the widget's wasm object, set by `setup()`), `this.playing`; and
+ * `refresh()`, which a subclass (or a script holding the element) calls after changing
+ * the handle. The rest of the machinery is private to this class.
  */
 export class InloopWidget extends HTMLElement {
   #built = false;
