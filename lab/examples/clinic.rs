@@ -5,7 +5,7 @@
 //!
 //! Flags: `--seed N` (default: the book seed), `--seeds N` (robustness seeds, default 20),
 //! `--sweep` (the opening slider's curve), `--json` (the whole report as JSON, schema in the
-//! README), `--markdown` (the README's generated block), `--register` / `--register-json` (the
+//! README), `--markdown` (the clinic tables and register as markdown; the README takes them from the `readme` example), `--register` / `--register-json` (the
 //! rest of the claims register: the instruments', the filters' and the exercises' claims),
 //! `--svg DIR` (reliability diagram and PIT histogram of each row).
 
@@ -14,8 +14,8 @@ use std::process::ExitCode;
 use inloop_core::{CalibrationReport, N_BINS};
 use inloop_lab::clinic::book_row;
 use inloop_lab::{
-    claims, claims_over_seeds, clinic_report_json, default_sweep_sigmas, readme_block, register,
-    register_json, run_clinic, run_clinic_on, ClinicConfig, ClinicResult, ClinicScene, BOOK_SEED,
+    claims, claims_over_seeds, clinic_report_json, default_sweep_sigmas, register, register_json,
+    run_clinic, run_clinic_on, ClinicConfig, ClinicResult, ClinicScene, BOOK_SEED,
 };
 
 struct Args {
@@ -370,10 +370,9 @@ fn run() -> Result<(), String> {
     let args = parse_args()?;
     let config = ClinicConfig::book().with_seed(args.seed);
     if args.markdown {
-        println!(
-            "{}",
-            readme_block(&config, args.seeds).map_err(|e| e.to_string())?
-        );
+        let body = inloop_lab::register::clinic_block_body(&config, args.seeds)
+            .map_err(|e| e.to_string())?;
+        println!("{body}");
         return Ok(());
     }
     if args.json {

@@ -4,7 +4,8 @@
 //! work. The Apartment and its occupancy grid, ray casting, the distance transform and the
 //! likelihood field (`world`); the simulated range sensors and `sample_readings` (`sensor`);
 //! MCL's parts (`mcl`) and the Tempering Lab built from them (`tempering_lab`); the
-//! calibration clinic, its claims register and its reports (`clinic`); the two BeamNets the
+//! calibration clinic, its claims register and its reports (`clinic`, `register`); the README's generated blocks
+//! (`readme`); the two BeamNets the
 //! trainer baked (`baked`); and the deterministic JSON writer the reports use (`json`).
 //!
 //! Dependencies point one way: this crate uses `inloop-core`, never the reverse, so the
@@ -26,6 +27,7 @@ pub mod baked;
 pub mod clinic;
 pub mod json;
 pub mod mcl;
+pub mod readme;
 pub mod register;
 pub mod sensor;
 pub mod tempering_lab;
@@ -42,7 +44,8 @@ pub use mcl::{
     log_mean_exp, sample_motion_model_odometry, tempered_weights, MotionNoise, OdometryDelta,
     RecoveryMonitor,
 };
-pub use register::{readme_block, register, register_json, Register, README_BEGIN, README_END};
+pub use readme::{readme_blocks, splice, ReadmeBlock, README_COMMAND};
+pub use register::{register, register_json, Register};
 pub use sensor::{sample_readings, sample_splits, RangeDependentSensor, RangeSensor};
 pub use tempering_lab::{LabPhase, LabSummary, StepReport, TemperingLab, TemperingLabConfig};
 pub use world::{

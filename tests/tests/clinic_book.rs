@@ -2,25 +2,64 @@
 //! the claims code), and the README's honesty: its errata list exactly the claims that
 //! fail, and its generated table is the one the engine computes today.
 
-use inloop_lab::{claims, readme_block, run_clinic, ClinicConfig, ClinicResult, ClinicRow};
+use inloop_lab::{
+    claims, readme_blocks, register, run_clinic, ClinicConfig, ClinicResult, ClinicRow,
+    README_COMMAND,
+};
 
-/// Claims of the chapter that fail in our computation on the book seed. Each has an entry
-/// in the README's "Errata" section giving the numbers and the reason.
+/// Clinic claims of the chapter that fail in our computation on the book seed, in the
+/// order `claims` lists them. Each has an entry in the README's "Errata" section giving
+/// the numbers and the reason.
 const ERRATA: &[&str] = &[
     "hand_chi2",
+    "hand_half_interval_about",
+    "hand_below_diagonal",
+    "sweep_3cm_one_particle",
+    "sweep_ess_collapses",
     "em_ll_end",
     "em_ece",
     "true_ece",
+    "unit_shift",
+    "plain_pit_piles_in_histogram",
+    "temperature_keeps_order",
+    "cell_hand_tuned_posterior_error",
+    "cell_em_nll",
+    "cell_em_ece",
+    "cell_best_nll_width_nll",
+    "cell_temperature_nll_nll",
+    "cell_temperature_ece_sigma_hit",
+    "cell_temperature_ece_nll",
+    "cell_temperature_ece_ece",
+    "cell_temperature_ece_ess_percent",
+    "cell_true_sensor_nll",
+    "cell_true_sensor_ece",
+    "cal_widened",
     "cal_lowest_ece",
-    "cal_largest_ess",
     "cal_lowest_error",
     "nll_gap",
+    "cal_largest_ess",
     "cal_ess_gain",
     "cal_error_gain",
     "hand_ece_ratio",
     "hand_correction",
-    "sweep_3cm_one_particle",
-    "sweep_ess_collapses",
+    "family_largest",
+    "ex6_bulge_max",
+];
+
+/// The rest of the register's failing claims (instruments, filters, exercises).
+const REGISTER_ERRATA: &[&str] = &[
+    "overcount_covariance",
+    "lemma_kappa_2",
+    "identifiable_few_hundred",
+    "recovery_impossible",
+];
+
+/// Claims whose book figure fails against the chapter's own numbers.
+const BOOK_ITSELF_FAILS: &[&str] = &[
+    "lemma_kappa_2",
+    "cal_ess_gain",
+    "hand_ece_ratio",
+    "family_largest",
 ];
 
 fn book() -> ClinicResult {
@@ -76,24 +115,47 @@ fn orderings_the_chapter_states_hold_on_the_book_seed() {
     }
 }
 
+fn readme_errata() -> &'static str {
+    include_str!("../../README.md")
+        .split_once("\n## Errata\n")
+        .map(|(_, rest)| rest.split_once("\n## ").map_or(rest, |(errata, _)| errata))
+        .expect("the README has an Errata section")
+}
+
 #[test]
 fn failing_claims_are_exactly_the_documented_errata() {
     let r = book();
-    let failing: Vec<&str> = claims(&r)
-        .iter()
-        .filter(|c| !c.pass)
-        .map(|c| c.id)
-        .collect();
+    let clinic = claims(&r);
+    let failing: Vec<&str> = clinic.iter().filter(|c| !c.pass).map(|c| c.id).collect();
     assert_eq!(
         failing, ERRATA,
         "update the README's errata and this list together"
     );
-    let readme = include_str!("../../README.md");
-    let errata = readme
-        .split("## Errata")
-        .nth(1)
-        .expect("the README has an Errata section");
-    for id in ERRATA {
+    let reg = register().expect("the register runs");
+    let rest: Vec<&str> = reg
+        .engine
+        .iter()
+        .chain(&reg.exercises)
+        .filter(|c| !c.pass)
+        .map(|c| c.id)
+        .collect();
+    assert_eq!(
+        rest, REGISTER_ERRATA,
+        "update the README's errata and this list together"
+    );
+    let mut itself: Vec<&str> = clinic
+        .iter()
+        .chain(&reg.engine)
+        .chain(&reg.exercises)
+        .filter(|c| c.book_itself_holds() == Some(false))
+        .map(|c| c.id)
+        .collect();
+    itself.sort_unstable();
+    let mut want = BOOK_ITSELF_FAILS.to_vec();
+    want.sort_unstable();
+    assert_eq!(itself, want, "claims the chapter's own numbers contradict");
+    let errata = readme_errata();
+    for id in ERRATA.iter().chain(REGISTER_ERRATA) {
         assert!(
             errata.contains(&format!("`{id}`")),
             "the errata do not explain `{id}`"
@@ -102,11 +164,13 @@ fn failing_claims_are_exactly_the_documented_errata() {
 }
 
 #[test]
-fn the_readme_shows_the_table_the_engine_computes() {
-    let block = readme_block(&ClinicConfig::book(), 20).expect("runs");
+fn the_readme_shows_what_the_engine_computes() {
     let readme = include_str!("../../README.md");
-    assert!(
-        readme.contains(&block),
-        "README.md's generated block is stale: regenerate it with\n  cargo run --release --example clinic -- --markdown\nand paste it between the markers"
-    );
+    for block in readme_blocks().expect("the blocks compute") {
+        assert!(
+            readme.contains(&block.marked()),
+            "README.md's generated block `{}` is stale: rewrite it with\n  {README_COMMAND}",
+            block.name
+        );
+    }
 }

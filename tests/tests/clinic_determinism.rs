@@ -14,7 +14,7 @@ fn same_seed_gives_identical_json() {
         .expect("the book configuration runs")
         .to_json();
     assert_eq!(first, second);
-    assert!(first.starts_with("{\"schema\":\"inloop-clinic-run-v1\""));
+    assert!(first.starts_with("{\"schema\":\"inloop-clinic-run-v2\""));
 }
 
 #[test]

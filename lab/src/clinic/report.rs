@@ -1,4 +1,4 @@
-//! The clinic's outputs: the JSON report (schemas `inloop-clinic-run-v1` and
+//! The clinic's outputs: the JSON report (schemas `inloop-clinic-run-v2` and
 //! `inloop-clinic-v1`, documented in the README) and the README's generated Markdown.
 
 use alloc::string::String;
@@ -136,10 +136,10 @@ fn write_intervals(w: &mut JsonWriter, i: &CalibrationIntervals) {
 }
 
 impl ClinicResult {
-    /// This run as JSON (schema `inloop-clinic-run-v1`, documented in the README).
+    /// This run as JSON (schema `inloop-clinic-run-v2`, documented in the README).
     pub fn write_json(&self, w: &mut JsonWriter) {
         w.begin_object();
-        w.field_string("schema", "inloop-clinic-run-v1")
+        w.field_string("schema", "inloop-clinic-run-v2")
             .field_integer("seed", self.config.seed)
             .field_string("sensor", self.config.true_sensor.id());
         w.field_number("prior_error", self.prior_error);

@@ -358,16 +358,13 @@ fn chained_transmission(lambda: f64, steps: usize) -> f64 {
 
 /// Every engine claim of the register.
 pub fn engine_claims() -> Vec<Claim> {
-    let mut out = Vec::new();
-    out.push(
-        spec(
-            "propriety",
-            95,
-            "the log score is strictly proper: the least excess NLL of a perturbed true sensor",
-            Book::Above(ZERO),
-        )
-        .on(propriety()),
-    );
+    let mut out = alloc::vec![spec(
+        "propriety",
+        95,
+        "the log score is strictly proper: the least excess NLL of a perturbed true sensor",
+        Book::Above(ZERO),
+    )
+    .on(propriety()),];
     out.push(
         spec(
             "unit_shift_gaussian",
