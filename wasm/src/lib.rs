@@ -27,4 +27,6 @@ pub mod tempering_lab;
 pub mod trainer;
 pub mod weights;
 
-pub use handles::*;
+pub use handles::{book_seed, start, Clinic, FilterTrainer, TemperingHandle};
+#[cfg(feature = "report-json")]
+pub use handles::{clinic_json, clinic_json_seeds};

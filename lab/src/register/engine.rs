@@ -460,6 +460,16 @@ pub fn engine_claims() -> Vec<Claim> {
 
 /// F4 and F5: the worked example, the gradient checks, the trainer and its failure modes.
 fn kalman_claims() -> Vec<Claim> {
+    let mut out = worked_example_claims();
+    out.extend(gradient_claims());
+    out.extend(trainer_claims());
+    out.extend(misspecified_claims());
+    out
+}
+
+/// Lines 289-297, F5's worked example: the one-step loss and gradients, and what a few
+/// hundred steps add (the identifiability remark).
+fn worked_example_claims() -> Vec<Claim> {
     let mut out = Vec::new();
     let one = one_step_log();
     let kf = DiffKf1d::new(0.0, 0.0).ok();
@@ -544,7 +554,12 @@ fn kalman_claims() -> Vec<Claim> {
         .reading("10 steps do not")
         .on(identifiability(10)),
     );
-    // Line 723: the chapter's central-difference check at its three thetas, both losses.
+    out
+}
+
+/// Line 723: the chapter's central-difference check at its three thetas, both losses.
+fn gradient_claims() -> Vec<Claim> {
+    let mut out = Vec::new();
     let log = simulate_traj_1d(120, 0.96, 0.1, 0.05, 0.4, &mut Rng::seed_from_u64(2025));
     let mut worst: f64 = 0.0;
     for loss in [DkfLoss::Evidence, DkfLoss::StateNll] {
@@ -567,6 +582,13 @@ fn kalman_claims() -> Vec<Claim> {
         )
         .on(worst),
     );
+    out
+}
+
+/// Lines 277-320 and 738-742: the Filter Trainer's landing point, its band and NEES after
+/// training, and the state-NLL "cheat". Empty when the trainer cannot run.
+fn trainer_claims() -> Vec<Claim> {
+    let mut out = Vec::new();
     if let Some(t) = Trainer::run() {
         let (r, q) = (t.evidence.r(), t.evidence.q());
         let (coverage_start, _) = t.consistency(&t.start);
@@ -668,8 +690,13 @@ fn kalman_claims() -> Vec<Claim> {
             .on(apart),
         );
     }
+    out
+}
+
+/// Line 247, F4: a structurally wrong filter trained on the evidence.
+fn misspecified_claims() -> Vec<Claim> {
     let (inflation, nis) = misspecified();
-    out.push(
+    alloc::vec![
         spec(
             "misspecified_inflates",
             247,
@@ -677,8 +704,6 @@ fn kalman_claims() -> Vec<Claim> {
             Book::Above(Figure::new("1")),
         )
         .on(inflation),
-    );
-    out.push(
         spec(
             "misspecified_honest",
             247,
@@ -686,8 +711,7 @@ fn kalman_claims() -> Vec<Claim> {
             Book::about("1"),
         )
         .on(nis),
-    );
-    out
+    ]
 }
 
 /// F6 (lines 336-350): soft resampling is unbiased and transmits 1 - lambda per resample.
