@@ -10,7 +10,7 @@ use std::process::ExitCode;
 
 use inloop_core::{BeamModel, ObservationModel};
 use inloop_lab::register::exercises::{
-    exercise_1, exercise_2, exercise_3, exercise_4, exercise_7, mode_score, Exercise7,
+    exercise_1, exercise_2, exercise_3, exercise_4, exercise_7, mode_score, Exercise2, Exercise7,
 };
 use inloop_lab::{run_clinic_on, ClinicConfig, ClinicScene};
 
@@ -75,9 +75,20 @@ fn run() -> Result<(), String> {
                 println!("  DiffKf1d::loss_and_grad:          {:.15}", r.engine);
                 println!("  central differences (h = 1e-5):   {:.15}", r.central);
                 println!(
-                    "  d/d log r - d/d log q: one step {:.3e}, two steps {:.6}",
-                    r.one_step_difference, r.two_step_difference
+                    "  (dL/dr - dL/dq) / |dL/dq|: one step {:.3e}, two steps {:.6}",
+                    r.one_step_raw_difference, r.two_step_raw_difference
                 );
+                println!(
+                    "  one step, (dL/d log r) / (dL/d log q) = {:.6} = r / q: equal in log only where r = q",
+                    r.one_step_log_ratio
+                );
+                println!("  a 12-step seeded log from a known state:  T   dL/dr        dL/dq");
+                for &(t, d_r, d_q) in &r.by_steps {
+                    println!("                                          {t:>2}   {d_r:>+.6}   {d_q:>+.6}");
+                }
+                if let Some(dir) = &svg {
+                    figure_2(dir, &r)?;
+                }
             }
             3 => {
                 let r = exercise_3().map_err(e)?;
@@ -260,6 +271,20 @@ fn figure_1(dir: &str, scene: &ClinicScene) -> Result<(), String> {
             ("mean NLL (log score)", log_score),
             ("mode score (floored at -50)", mode),
         ],
+        &[],
+    )
+}
+
+/// Exercise 2's figure: dL/dr and dL/dq against the number of steps, equal only at T = 1.
+fn figure_2(dir: &str, r: &Exercise2) -> Result<(), String> {
+    let curve = |pick: fn(&(usize, f64, f64)) -> f64| -> Vec<(f64, f64)> {
+        r.by_steps.iter().map(|p| (p.0 as f64, pick(p))).collect()
+    };
+    plot_curves(
+        &format!("{dir}/exercise2.svg"),
+        "Exercise 2: the evidence gradient in r and in q",
+        "steps T",
+        &[("dL/dr", curve(|p| p.1)), ("dL/dq", curve(|p| p.2))],
         &[],
     )
 }

@@ -12,8 +12,8 @@ use crate::clinic::{Book, Claim, ClinicConfig, ClinicScene, Figure};
 use crate::tempering_lab::{TemperingLab, TemperingLabConfig};
 use inloop_core::error::Result;
 use inloop_core::{
-    fit_temperature, golden_section_minimize, BeamModel, DiffKf1d, DkfLoss, GaussianModel,
-    ObservationModel, Rng, TemperatureObjective, TrajLog1d,
+    fit_temperature, golden_section_minimize, simulate_traj_1d, BeamModel, DiffKf1d, DkfLoss,
+    GaussianModel, ObservationModel, Rng, TemperatureObjective, TrajLog1d,
 };
 
 const ZERO: Figure = Figure::new("0");
@@ -87,7 +87,7 @@ pub fn exercise_1(scene: &ClinicScene) -> Result<Exercise1> {
 /// Exercise 2, measured: at theta = (-1.5, 0.4), on a two-step log from a known state, the
 /// gradient in log q derived by hand (two steps of F5 written out), the engine's, and
 /// central differences; and the two gradients of one step and of two.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Exercise2 {
     /// d L / d log q from the hand derivation.
     pub by_hand: f64,
@@ -95,10 +95,17 @@ pub struct Exercise2 {
     pub engine: f64,
     /// Central differences with step 1e-5.
     pub central: f64,
-    /// `d L / d log r - d L / d log q` after one step.
-    pub one_step_difference: f64,
-    /// The same after two steps.
-    pub two_step_difference: f64,
+    /// `(dL/dr - dL/dq) / |dL/dq|` after one step: 0, since one step from a known state
+    /// sees r and q only through S1 = r + q.
+    pub one_step_raw_difference: f64,
+    /// `(dL/d log r) / (dL/d log q)` after one step: r / q, so the log-gradients are equal
+    /// only where r = q, as in the worked example at theta = (0, 0).
+    pub one_step_log_ratio: f64,
+    /// `(dL/dr - dL/dq) / |dL/dq|` after two steps: no longer 0.
+    pub two_step_raw_difference: f64,
+    /// `(T, dL/dr, dL/dq)` for T = 1..=12 steps of a seeded trajectory from a known state:
+    /// equal at T = 1, apart from T = 2 on.
+    pub by_steps: Vec<(usize, f64, f64)>,
 }
 
 /// The two-step log of Exercise 2: a = 1, b = 0, a known initial state, z = (0.7, 1.9).
@@ -148,12 +155,31 @@ pub fn exercise_2() -> Result<Exercise2> {
         ..log.clone()
     };
     let (_, o_r, o_q) = kf.loss_and_grad(&one, DkfLoss::Evidence)?;
+    // Chain rule: dL/d log r = r dL/dr, so the raw derivatives are the log ones over r, q.
+    let raw = |d_log_r: f64, d_log_q: f64| {
+        let (d_r, d_q) = (d_log_r / kf.r(), d_log_q / kf.q());
+        (d_r - d_q) / d_q.abs()
+    };
+    let long = simulate_traj_1d(12, 1.0, 0.0, 0.08, 0.25, &mut Rng::seed_from_u64(786));
+    let mut by_steps = Vec::with_capacity(long.z.len());
+    for t in 1..=long.z.len() {
+        let prefix = TrajLog1d {
+            u: long.u[..t].to_vec(),
+            z: long.z[..t].to_vec(),
+            x: long.x[..t].to_vec(),
+            ..long.clone()
+        };
+        let (_, d_log_r, d_log_q) = kf.loss_and_grad(&prefix, DkfLoss::Evidence)?;
+        by_steps.push((t, d_log_r / kf.r(), d_log_q / kf.q()));
+    }
     Ok(Exercise2 {
         by_hand: two_step_d_log_q(kf.r(), kf.q(), 0.7, 1.9),
         engine: g_q,
         central,
-        one_step_difference: o_r - o_q,
-        two_step_difference: g_r - g_q,
+        one_step_raw_difference: raw(o_r, o_q),
+        one_step_log_ratio: o_r / o_q,
+        two_step_raw_difference: raw(g_r, g_q),
+        by_steps,
     })
 }
 
@@ -333,12 +359,20 @@ pub fn exercise_claims() -> Result<Vec<Claim>> {
         )
         .on((e2.central - e2.engine).abs() / e2.engine.abs()),
         spec(
+            "ex2_one_step_equal",
+            786,
+            "after one step from a known state dL/dr = dL/dq (relative difference at theta = (-1.5, 0.4))",
+            Book::AtMost(Figure::new("1e-12")),
+        )
+        .reading("in r and q; in log r and log q they are equal only where r = q, the worked example's theta = (0, 0)")
+        .on(e2.one_step_raw_difference.abs()),
+        spec(
             "ex2_two_steps_differ",
             786,
-            "after two steps the gradients in log r and log q differ (absolute difference)",
+            "after two steps dL/dr and dL/dq differ (relative difference)",
             Book::Above(ZERO),
         )
-        .on(e2.two_step_difference.abs()),
+        .on(e2.two_step_raw_difference.abs()),
         spec(
             "recovery_impossible",
             186,
