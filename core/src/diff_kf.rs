@@ -241,31 +241,36 @@ impl DiffKf1d {
                 d: [sigma2_bar.d[LOG_R], sigma2_bar.d[LOG_Q] + q],
             };
 
-            // F5 Step 3, the gain K = sigma_bar^2 / S by the quotient rule:
-            // dK = (d sigma_bar^2 - K dS) / S.
+            // F5 Step 3, the gain K = sigma_bar^2 / S by the quotient rule, dK = (d sigma_bar^2
+            // - K dS) / S, written as ((1 - K) d sigma_bar^2 - K dq) / S with 1 - K = q / S:
+            // the same quantities without the cancellation of 1 - K when q << sigma_bar^2.
             let inv_s = 1.0 / s.value;
             let k_value = sigma2_bar.value * inv_s;
+            let one_minus_k = q * inv_s;
+            let dq = [0.0, q];
             let mut k = Tangent {
                 value: k_value,
                 d: [0.0; 2],
             };
             for p in [LOG_R, LOG_Q] {
-                k.d[p] = (sigma2_bar.d[p] - k_value * s.d[p]) * inv_s;
+                k.d[p] = (one_minus_k * sigma2_bar.d[p] - k_value * dq[p]) * inv_s;
             }
 
             // F5 Step 4, the update and its derivative: mu = mu_bar + K nu, sigma^2 =
-            // (1 - K) sigma_bar^2. These feed the next step: that is the recursion.
+            // (1 - K) sigma_bar^2, whose derivative (1 - K) d sigma_bar^2 - sigma_bar^2 dK is
+            // (1 - K)^2 d sigma_bar^2 + K^2 dq. These feed the next step: that is the recursion.
             let mut mu_post = Tangent {
                 value: mu_bar.value + k.value * nu.value,
                 d: [0.0; 2],
             };
             let mut sigma2_post = Tangent {
-                value: (1.0 - k.value) * sigma2_bar.value,
+                value: one_minus_k * sigma2_bar.value,
                 d: [0.0; 2],
             };
             for p in [LOG_R, LOG_Q] {
                 mu_post.d[p] = mu_bar.d[p] + nu.value * k.d[p] + k.value * nu.d[p];
-                sigma2_post.d[p] = (1.0 - k.value) * sigma2_bar.d[p] - sigma2_bar.value * k.d[p];
+                sigma2_post.d[p] =
+                    one_minus_k * one_minus_k * sigma2_bar.d[p] + k_value * k_value * dq[p];
             }
 
             visit(
