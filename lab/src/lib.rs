@@ -29,6 +29,7 @@ pub mod json;
 pub mod mcl;
 pub mod readme;
 pub mod register;
+pub mod robot;
 pub mod sensor;
 pub mod tempering_lab;
 pub mod world;

@@ -1,0 +1,39 @@
+//! Robot file formats: what a roboticist brings to grade their own robot's beam model.
+//!
+//! - [`map`] and [`pgm`]: a ROS map_server map (YAML + PGM) into [`map::RosMap`] cells,
+//!   with nav2's occupancy rule, and writers producing what map_saver writes;
+//! - [`scans`]: logged scans with the laser's pose (CSV), streamed or whole, each reading
+//!   classified by REP 117; [`pairs`]: the simple `z_star,z` form;
+//! - [`amcl`]: nav2 AMCL laser-model parameters, read with nav2's defaults, and written
+//!   back in place;
+//! - [`yaml`]: the YAML subset the two YAML formats need;
+//! - [`error`]: [`RobotFileError`], which names the file, line and field at fault, and
+//!   [`Warning`].
+//!
+//! Pure `core` + `alloc`, no dependencies and no panics on any input, so the browser and
+//! the command line read the same bytes into the same values.
+
+pub mod amcl;
+pub mod error;
+pub mod map;
+pub mod pairs;
+pub mod pgm;
+pub mod scans;
+mod text;
+pub mod yaml;
+
+#[cfg(test)]
+mod tests;
+
+pub use amcl::{
+    parse_amcl_params, update_amcl_params, write_amcl_params, AmclFile, AmclKey, AmclParams,
+    AmclUpdate, LaserModel,
+};
+pub use error::{ErrorKind, Field, RobotFileError, Warning};
+pub use map::{
+    load_map, parse_map_yaml, write_map_yaml, write_pgm, Cell, MapMode, MapYaml, OccupancyRule,
+    RosMap,
+};
+pub use pairs::{Pair, PairStream};
+pub use pgm::{parse_pgm, Pgm, MAX_MAP_CELLS};
+pub use scans::{Reading, Scan, ScanLimits, ScanStream};

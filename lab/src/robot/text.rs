@@ -1,0 +1,328 @@
+//! Small text helpers shared by the formats: quoting values in messages, shortest
+//! round-trip float formatting, number grammar checks, CSV cells, and the chunked line
+//! assembler behind the streaming CSV parsers.
+
+use alloc::format;
+use alloc::string::String;
+use alloc::vec::Vec;
+use core::fmt::Write;
+
+use super::error::{ErrorKind, RobotFileError};
+
+/// At most this many characters of a user's value are quoted back in a message.
+const SHOW_CHARS: usize = 40;
+
+/// Quotes `s` for a message, escaped like a Rust string and cut to 40 characters.
+pub(crate) fn show(s: &str) -> String {
+    let mut out = String::new();
+    let mut chars = s.chars();
+    let head: String = chars.by_ref().take(SHOW_CHARS).collect();
+    let _ = write!(out, "{head:?}");
+    if chars.next().is_some() {
+        out.insert_str(out.len().saturating_sub(1), "...");
+    }
+    out
+}
+
+/// Quotes raw bytes for a message: printable ASCII as is, the rest as `\xNN`.
+pub(crate) fn show_bytes(b: &[u8]) -> String {
+    let mut out = String::from("\"");
+    for &c in b.iter().take(SHOW_CHARS) {
+        if (0x20..0x7f).contains(&c) && c != b'"' && c != b'\\' {
+            out.push(char::from(c));
+        } else {
+            let _ = write!(out, "\\x{c:02x}");
+        }
+    }
+    if b.len() > SHOW_CHARS {
+        out.push_str("...");
+    }
+    out.push('"');
+    out
+}
+
+/// Rust's shortest round-trip text for `x` (`0.5`, `100.0`, `1e-7`): parsing it gives back
+/// the same bits, on every platform.
+pub(crate) fn fmt_f64(x: f64) -> String {
+    format!("{x:?}")
+}
+
+/// Is `s` a decimal integer: an optional sign, then one or more digits?
+pub(crate) fn is_decimal_int(s: &str) -> bool {
+    let digits = s.strip_prefix(['+', '-']).unwrap_or(s);
+    !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit())
+}
+
+/// Is `s` a decimal float in YAML 1.2's core grammar:
+/// `[-+]? ( \. [0-9]+ | [0-9]+ ( \. [0-9]* )? ) ( [eE] [-+]? [0-9]+ )?`?
+pub(crate) fn is_decimal_float(s: &str) -> bool {
+    let b = s.as_bytes();
+    let mut i = 0;
+    if matches!(b.first(), Some(b'+' | b'-')) {
+        i = 1;
+    }
+    let int_start = i;
+    while b.get(i).is_some_and(u8::is_ascii_digit) {
+        i += 1;
+    }
+    let int_digits = i - int_start;
+    let mut frac_digits = 0;
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        let frac_start = i;
+        while b.get(i).is_some_and(u8::is_ascii_digit) {
+            i += 1;
+        }
+        frac_digits = i - frac_start;
+    }
+    if int_digits == 0 && frac_digits == 0 {
+        return false;
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        if matches!(b.get(i), Some(b'+' | b'-')) {
+            i += 1;
+        }
+        let exp_start = i;
+        while b.get(i).is_some_and(u8::is_ascii_digit) {
+            i += 1;
+        }
+        if i == exp_start {
+            return false;
+        }
+    }
+    i == b.len()
+}
+
+/// Parses a CSV number: a decimal float (`1`, `-2.5`, `.5`, `1e-3`) or one of REP 117's
+/// special values `inf`, `+inf`, `-inf`, `infinity`, `nan` (any case). A decimal that
+/// overflows to infinity (`1e400`) is refused, so it cannot pass for a no-return.
+pub(crate) fn parse_csv_number(s: &str) -> Option<f64> {
+    if is_decimal_float(s) {
+        let v: f64 = s.parse().ok()?;
+        return v.is_finite().then_some(v);
+    }
+    let body = s.strip_prefix(['+', '-']).unwrap_or(s);
+    let negative = s.starts_with('-');
+    if body.eq_ignore_ascii_case("inf") || body.eq_ignore_ascii_case("infinity") {
+        Some(if negative {
+            f64::NEG_INFINITY
+        } else {
+            f64::INFINITY
+        })
+    } else if body.eq_ignore_ascii_case("nan") {
+        Some(f64::NAN)
+    } else {
+        None
+    }
+}
+
+/// Rounds half away from zero, for finite `x` with `|x| < 2^52` (callers check).
+pub(crate) fn round_half_away(x: f64) -> f64 {
+    let t = trunc(x);
+    let frac = x - t;
+    if frac >= 0.5 {
+        t + 1.0
+    } else if frac <= -0.5 {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
+/// Truncates toward zero, for finite `x` with `|x| < 2^52` (callers check).
+pub(crate) fn trunc(x: f64) -> f64 {
+    // The `as` casts saturate, so even an unchecked caller cannot panic here.
+    (x as i64) as f64
+}
+
+/// The largest integer not above `x`, for finite `x` with `|x| < 2^52` (callers check).
+pub(crate) fn floor(x: f64) -> f64 {
+    let t = trunc(x);
+    if t > x {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
+/// Splits one CSV line into trimmed cells; a cell wrapped in double quotes is unwrapped
+/// (quoted cells may not contain commas or line breaks).
+pub(crate) fn csv_cells(line: &str) -> impl Iterator<Item = &str> {
+    line.split(',').map(|raw| {
+        let t = raw.trim();
+        if t.len() >= 2 && t.starts_with('"') && t.ends_with('"') {
+            t.get(1..t.len() - 1).unwrap_or(t).trim()
+        } else {
+            t
+        }
+    })
+}
+
+/// What a line-oriented parser does with each complete line the assembler hands it.
+pub(crate) trait LineSink {
+    /// Handles line number `line` (1-based), already stripped of its `\r\n`/`\n`, its
+    /// UTF-8 checked and, for line 1, its byte-order mark removed.
+    fn line(&mut self, line: usize, text: &str) -> Result<(), RobotFileError>;
+}
+
+/// Turns chunks of bytes into whole lines, whatever the chunk boundaries: a line split
+/// across chunks is buffered (up to `max_line_bytes`), so results never depend on how
+/// the input was sliced.
+#[derive(Debug)]
+pub(crate) struct LineAssembler {
+    pending: Vec<u8>,
+    lines: usize,
+    bytes: u64,
+    max_line_bytes: usize,
+    file: String,
+}
+
+impl LineAssembler {
+    pub(crate) fn new(file: &str, max_line_bytes: usize) -> Self {
+        Self {
+            pending: Vec::new(),
+            lines: 0,
+            bytes: 0,
+            max_line_bytes,
+            file: String::from(file),
+        }
+    }
+
+    /// Bytes pushed so far.
+    pub(crate) fn bytes(&self) -> u64 {
+        self.bytes
+    }
+
+    /// Complete lines handed on so far.
+    pub(crate) fn lines(&self) -> usize {
+        self.lines
+    }
+
+    fn too_long(&self) -> RobotFileError {
+        RobotFileError::new(
+            ErrorKind::Limit,
+            &self.file,
+            Some(self.lines.saturating_add(1)),
+            None,
+            format!(
+                "line is longer than {} bytes (the limit); is this really a CSV file with one \
+                 row per line?",
+                self.max_line_bytes
+            ),
+        )
+    }
+
+    fn emit<S: LineSink>(&mut self, sink: &mut S, raw: &[u8]) -> Result<(), RobotFileError> {
+        self.lines = self.lines.saturating_add(1);
+        let mut raw = raw.strip_suffix(b"\r").unwrap_or(raw);
+        if self.lines == 1 {
+            raw = raw.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(raw);
+        }
+        match core::str::from_utf8(raw) {
+            Ok(text) => sink.line(self.lines, text),
+            Err(e) => Err(RobotFileError::new(
+                ErrorKind::Syntax,
+                &self.file,
+                Some(self.lines),
+                None,
+                format!(
+                    "not valid UTF-8 text (bad byte at column {})",
+                    e.valid_up_to() + 1
+                ),
+            )),
+        }
+    }
+
+    /// Feeds a chunk: every line it completes goes to `sink`, the unfinished tail waits.
+    pub(crate) fn push<S: LineSink>(
+        &mut self,
+        sink: &mut S,
+        bytes: &[u8],
+    ) -> Result<(), RobotFileError> {
+        self.bytes = self.bytes.saturating_add(bytes.len() as u64);
+        let mut rest = bytes;
+        while let Some(pos) = rest.iter().position(|&b| b == b'\n') {
+            let (head, tail) = rest.split_at(pos);
+            rest = tail.get(1..).unwrap_or(&[]);
+            if self.pending.len().saturating_add(head.len()) > self.max_line_bytes {
+                return Err(self.too_long());
+            }
+            if self.pending.is_empty() {
+                self.emit(sink, head)?;
+            } else {
+                let mut line = core::mem::take(&mut self.pending);
+                line.extend_from_slice(head);
+                let result = self.emit(sink, &line);
+                line.clear();
+                self.pending = line;
+                result?;
+            }
+        }
+        if self.pending.len().saturating_add(rest.len()) > self.max_line_bytes {
+            return Err(self.too_long());
+        }
+        self.pending.extend_from_slice(rest);
+        Ok(())
+    }
+
+    /// Hands on the last line if the input did not end with a line break.
+    pub(crate) fn finish<S: LineSink>(&mut self, sink: &mut S) -> Result<(), RobotFileError> {
+        if self.pending.is_empty() {
+            return Ok(());
+        }
+        let line = core::mem::take(&mut self.pending);
+        self.emit(sink, &line)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    #[test]
+    fn float_grammar() {
+        for ok in [
+            "1", "-1", "+1.5", ".5", "1.", "1e-3", "1E+3", "-.5e2", "0.05",
+        ] {
+            assert!(is_decimal_float(ok), "{ok}");
+        }
+        for bad in [
+            "", ".", "-", "e3", "1e", "1.2.3", "abc", "1_0", " 1", "0x10", ".inf",
+        ] {
+            assert!(!is_decimal_float(bad), "{bad}");
+        }
+    }
+
+    #[test]
+    fn csv_numbers() {
+        assert_eq!(parse_csv_number("2.5"), Some(2.5));
+        assert_eq!(parse_csv_number("inf"), Some(f64::INFINITY));
+        assert_eq!(parse_csv_number("+Inf"), Some(f64::INFINITY));
+        assert_eq!(parse_csv_number("-inf"), Some(f64::NEG_INFINITY));
+        assert!(parse_csv_number("NaN").is_some_and(f64::is_nan));
+        assert_eq!(parse_csv_number("1e400"), None);
+        assert_eq!(parse_csv_number("1.2.3"), None);
+    }
+
+    #[test]
+    fn rounding_helpers() {
+        assert_eq!(round_half_away(2.5), 3.0);
+        assert_eq!(round_half_away(-2.5), -3.0);
+        assert_eq!(round_half_away(2.4999), 2.0);
+        assert_eq!(floor(-0.5), -1.0);
+        assert_eq!(floor(3.0), 3.0);
+    }
+
+    #[test]
+    fn show_truncates_and_escapes() {
+        assert_eq!(show("abc"), "\"abc\"");
+        let long = "x".repeat(100);
+        let s = show(&long);
+        assert!(s.ends_with("...\"") && s.len() < 50, "{s}");
+        assert_eq!(show_bytes(b"P\x00"), "\"P\\x00\"");
+    }
+}
