@@ -60,6 +60,7 @@ use super::error::{ErrorKind, Field, RobotFileError, Warning};
 use super::pgm::{parse_pgm, write_pgm8, Pgm};
 use super::text::{fmt_f64, show};
 use super::yaml::{describe, parse_yaml, yaml_string, Resolved, YamlNode, YamlValue};
+use crate::world::OccGrid;
 
 /// How map_server turns grey levels into occupancy (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -159,7 +160,9 @@ impl RosMap {
     }
 
     /// The cell containing world point `(x, y)` under the map_server/costmap convention
-    /// (`col = floor((x − ox)/res)`), if inside the map.
+    /// (`col = floor((x − ox)/res)`), if inside the map: the convention of the lab's
+    /// [`OccGrid`] and its ray caster, after shifting by the origin (nav2's AMCL puts its
+    /// cell centres half a cell off this, a quirk of `convertMap` not reproduced here).
     pub fn world_to_cell(&self, x: f64, y: f64) -> Option<(u32, u32)> {
         let fx = (x - self.origin.0) / self.resolution;
         let fy = (y - self.origin.1) / self.resolution;
@@ -168,25 +171,34 @@ impl RosMap {
         (inside(fx, self.width) && inside(fy, self.height)).then_some((fx as u32, fy as u32))
     }
 
-    /// The cell nav2's AMCL looks up for `(x, y)`: its `MAP_GXWX`/`MAP_GYWY` macros after
-    /// `convertMap`, which put cell centres at `origin + i·res`, half a cell away from
-    /// [`RosMap::world_to_cell`]. Mirrors AMCL's arithmetic step by step.
-    pub fn amcl_world_to_cell(&self, x: f64, y: f64) -> Option<(u32, u32)> {
-        let axis = |w: f64, o: f64, n: u32| -> Option<u32> {
-            let half = f64::from(n / 2);
-            let origin = o + half * self.resolution;
-            let f = (w - origin) / self.resolution + 0.5;
-            // Beyond ±2^52 the rounding helpers are inexact; such points are far off-map.
-            if !(-4.5e15..=4.5e15).contains(&f) {
-                return None;
-            }
-            let i = super::text::floor(f) + half;
-            (i >= 0.0 && i < f64::from(n)).then_some(i as u32)
-        };
-        Some((
-            axis(x, self.origin.0, self.width)?,
-            axis(y, self.origin.1, self.height)?,
-        ))
+    /// The map as the lab's ray caster sees it, AMCL's way (`map_calc_range` treats
+    /// unknown and off-map cells as occupied): an [`OccGrid`] whose cell `(col, row)` is
+    /// occupied unless it is [`Cell::Free`]. The grid's corner is the map's origin, so a
+    /// world point `(x, y)` is the grid point `(x − ox, y − oy)`.
+    pub fn occupancy_grid(&self) -> inloop_core::Result<OccGrid> {
+        let occupied = self.cells.iter().map(|&c| c != Cell::Free).collect();
+        OccGrid::from_cells(
+            self.width as usize,
+            self.height as usize,
+            self.resolution,
+            occupied,
+        )
+    }
+
+    /// A map of `grid`'s cells (occupied or free, none unknown) with its corner at
+    /// `(origin_x, origin_y)`: what [`write_map_yaml`] and [`write_pgm`] turn into files.
+    pub fn from_grid(grid: &OccGrid, origin_x: f64, origin_y: f64) -> RosMap {
+        RosMap {
+            width: grid.width() as u32,
+            height: grid.height() as u32,
+            resolution: grid.resolution(),
+            origin: (origin_x, origin_y, 0.0),
+            cells: grid
+                .cells()
+                .iter()
+                .map(|&o| if o { Cell::Occupied } else { Cell::Free })
+                .collect(),
+        }
     }
 
     /// The world coordinates of the centre of cell `(col, row)`.
@@ -197,6 +209,11 @@ impl RosMap {
         )
     }
 }
+
+/// The finest map resolution accepted, metres per pixel (the lab's `OccGrid` limit).
+pub const MIN_RESOLUTION: f64 = 1e-4;
+/// The coarsest map resolution accepted, metres per pixel (the lab's `OccGrid` limit).
+pub const MAX_RESOLUTION: f64 = 10.0;
 
 const MAP_KEYS: [&str; 7] = [
     "image",
@@ -291,8 +308,8 @@ pub fn parse_map_yaml(text: &str, file: &str) -> Result<MapYaml, RobotFileError>
         node,
         file,
         "resolution",
-        "a positive number (metres per pixel)",
-        |v| v > 0.0,
+        "a positive number of metres per pixel, from 0.0001 to 10",
+        |v| (MIN_RESOLUTION..=MAX_RESOLUTION).contains(&v),
     )?;
 
     let node = required(m, file, "origin", "[x, y, yaw] of the lower-left corner")?;
@@ -717,7 +734,7 @@ mod tests {
                 YAML.replace("0.05", "abc"),
                 Some(2),
                 "resolution",
-                "'resolution' must be a positive number (metres per pixel), got \"abc\"",
+                "'resolution' must be a positive number of metres per pixel, from 0.0001 to 10, got \"abc\"",
             ),
             (
                 YAML.replace("0.05", "-1"),
@@ -815,7 +832,7 @@ mod tests {
         let e = err(&YAML.replace("0.05", "abc"));
         assert_eq!(
             e.to_string(),
-            "map.yaml line 2: 'resolution' must be a positive number (metres per pixel), got \"abc\""
+            "map.yaml line 2: 'resolution' must be a positive number of metres per pixel, from 0.0001 to 10, got \"abc\""
         );
     }
 
@@ -958,11 +975,34 @@ mod tests {
         assert_eq!(map.world_to_cell(1.0, 2.0), None);
         assert_eq!(map.world_to_cell(-1.01, 2.0), None);
         assert_eq!(map.world_to_cell(f64::NAN, 2.0), None);
-        // AMCL: cell i is centred at origin + i * res.
-        assert_eq!(map.amcl_world_to_cell(-1.0, 2.0), Some((0, 0)));
-        assert_eq!(map.amcl_world_to_cell(-0.74, 2.0), Some((1, 0)));
-        assert_eq!(map.amcl_world_to_cell(-1.26, 2.0), None);
         assert_eq!(map.cell_center(0, 0), (-0.75, 2.25));
+    }
+
+    /// The Apartment written as map_saver would and read back is the same grid, cell for
+    /// cell; unknown cells become occupied for the ray caster, as in AMCL.
+    #[test]
+    fn grids_round_trip_and_unknown_stops_rays() {
+        let grid = crate::world::apartment();
+        let map = RosMap::from_grid(&grid, 0.0, 0.0);
+        let (back, _) = load_map(
+            &write_map_yaml(&map, "apartment.pgm"),
+            "apartment.yaml",
+            &write_pgm(&map),
+            "apartment.pgm",
+            OccupancyRule::Nav2Jazzy,
+        )
+        .unwrap();
+        assert_eq!(back.occupancy_grid().unwrap(), grid);
+        let odd = RosMap {
+            width: 3,
+            height: 1,
+            resolution: 0.5,
+            origin: (0.0, 0.0, 0.0),
+            cells: vec![Cell::Free, Cell::Unknown, Cell::Occupied],
+        };
+        let g = odd.occupancy_grid().unwrap();
+        assert_eq!(g.cells(), &[false, true, true]);
+        assert_eq!(crate::world::cast_ray(&g, 0.25, 0.25, 0.0, 10.0), 0.25);
     }
 
     #[test]

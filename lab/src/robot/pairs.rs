@@ -13,7 +13,10 @@
 //! `max_range` comes from a `# max_range: <number>` comment before the header, or from the
 //! caller; if both are given they must agree exactly, and one of them is required. Other
 //! comments and blank lines are skipped anywhere. The header must name `z_star` and `z`
-//! (any order; other columns are ignored with a warning). `z_star` must be finite, in
+//! (any order). Two more columns are optional: `scan`, a whole number naming the scan a
+//! reading came from (consecutive rows with one number form one scan, which a grade keeps
+//! together when it splits the readings), and `split` (`fit`, `validation`, `held_out`;
+//! see [`SplitTag`]). Other columns are ignored with a warning. `z_star` must be finite, in
 //! `0..=max_range`. `z` is classified like a scan's reading ([`Reading`]) against
 //! `[0, max_range]`: `inf` no return, `-inf` too close, `nan` invalid, finite values below 0
 //! or above `max_range` invalid. Limits: [`ScanLimits::max_readings`] rows and
@@ -26,8 +29,8 @@ use alloc::vec::Vec;
 
 use super::error::{ErrorKind, Field, RobotFileError, Warning};
 use super::scans::{
-    classify, col_err, finite_cell, is_skippable, range_cell, Progress, Reading, ReadingCounts,
-    ScanLimits,
+    classify, col_err, finite_cell, is_skippable, range_cell, split_cell, Progress, Reading,
+    ReadingCounts, ScanLimits, SplitTag,
 };
 use super::text::{csv_cells, fmt_f64, parse_csv_number, show, LineAssembler, LineSink};
 
@@ -40,6 +43,10 @@ pub struct Pair {
     pub z_star: f64,
     /// The measured reading, classified.
     pub z: Reading,
+    /// The scan the reading belongs to (its `scan` cell), if the file groups readings.
+    pub scan: Option<u64>,
+    /// The part of a grade the file assigns the reading's scan to (its `split` cell).
+    pub split: Option<SplitTag>,
 }
 
 /// Where the `max_range` in force came from.
@@ -83,14 +90,29 @@ pub struct PairFile {
     pub summary: PairSummary,
 }
 
+/// What the header fixed: the max range and where each column is.
+#[derive(Debug, Clone, Copy)]
+struct PairHeader {
+    max_range: f64,
+    source: MaxRangeSource,
+    z_star: usize,
+    z: usize,
+    scan: Option<usize>,
+    split: Option<usize>,
+    /// Every column's name is kept only as its index; this is the count.
+    columns: usize,
+}
+
 #[derive(Debug)]
 struct PairSink {
     file: String,
     limits: ScanLimits,
     caller_max: Option<f64>,
     file_max: Option<(f64, usize)>,
-    /// Resolved at the header: max range, source, z_star column, z column, column count.
-    header: Option<(f64, MaxRangeSource, usize, usize, usize)>,
+    /// Resolved at the header.
+    header: Option<PairHeader>,
+    /// The header's column names, for naming a missing cell.
+    names: Vec<String>,
     queue: VecDeque<Pair>,
     rows: usize,
     counts: ReadingCounts,
@@ -204,6 +226,8 @@ impl PairSink {
         let names: Vec<&str> = csv_cells(text).collect();
         let mut z_star = None;
         let mut z = None;
+        let mut scan = None;
+        let mut split = None;
         for (i, &name) in names.iter().enumerate() {
             if names.get(..i).is_some_and(|before| before.contains(&name)) {
                 return Err(col_err(
@@ -217,6 +241,8 @@ impl PairSink {
             match name {
                 "z_star" => z_star = Some(i),
                 "z" => z = Some(i),
+                "scan" => scan = Some(i),
+                "split" => split = Some(i),
                 _ => self.warnings.push(Warning::new(
                     file,
                     Some(line),
@@ -236,19 +262,20 @@ impl PairSink {
         };
         let z_star = z_star.ok_or_else(|| missing("z_star"))?;
         let z = z.ok_or_else(|| missing("z"))?;
-        self.header = Some((max_range, source, z_star, z, names.len()));
+        self.header = Some(PairHeader {
+            max_range,
+            source,
+            z_star,
+            z,
+            scan,
+            split,
+            columns: names.len(),
+        });
+        self.names = names.iter().map(|n| n.to_string()).collect();
         Ok(())
     }
 
-    fn row(
-        &mut self,
-        line: usize,
-        text: &str,
-        max_range: f64,
-        zs_col: usize,
-        z_col: usize,
-        n: usize,
-    ) -> Result<(), RobotFileError> {
+    fn row(&mut self, line: usize, text: &str, h: PairHeader) -> Result<(), RobotFileError> {
         let file = self.file.as_str();
         if self.rows >= self.limits.max_readings {
             return Err(RobotFileError::new(
@@ -259,28 +286,49 @@ impl PairSink {
                 format!("more than {} rows (the limit)", self.limits.max_readings),
             ));
         }
-        let mut zs_cell = None;
-        let mut z_cell = None;
+        let mut cells: [Option<&str>; 4] = [None; 4];
         let mut count = 0;
         for (i, cell) in csv_cells(text).enumerate() {
-            if i == zs_col {
-                zs_cell = Some(cell);
-            } else if i == z_col {
-                z_cell = Some(cell);
+            for (slot, col) in cells
+                .iter_mut()
+                .zip([Some(h.z_star), Some(h.z), h.scan, h.split])
+            {
+                if col == Some(i) {
+                    *slot = Some(cell);
+                }
             }
             count = i + 1;
         }
-        if count != n {
+        if count != h.columns {
+            let (column, message) = if count < h.columns {
+                (
+                    self.names.get(count).cloned().unwrap_or_default(),
+                    format!(
+                        "the row ends before this column: it has {count} cells, the header names {} columns",
+                        h.columns
+                    ),
+                )
+            } else {
+                (
+                    String::new(),
+                    format!(
+                        "the row has {count} cells, more than the header's {} columns",
+                        h.columns
+                    ),
+                )
+            };
+            let field = (!column.is_empty()).then_some(Field::Column(column));
             return Err(RobotFileError::new(
                 ErrorKind::Length,
                 file,
                 Some(line),
-                None,
-                format!("the row has {count} cells, the header names {n} columns"),
+                field,
+                message,
             ));
         }
+        let [zs_cell, z_cell, scan_cell, split_cell_text] = cells;
         let zs = finite_cell(file, line, "z_star", zs_cell.unwrap_or(""))?;
-        if !(0.0..=max_range).contains(&zs) {
+        if !(0.0..=h.max_range).contains(&zs) {
             return Err(col_err(
                 ErrorKind::Value,
                 file,
@@ -289,18 +337,39 @@ impl PairSink {
                 format!(
                     "z_star {} is outside 0..=max_range ({})",
                     fmt_f64(zs),
-                    fmt_f64(max_range)
+                    fmt_f64(h.max_range)
                 ),
             ));
         }
         let z = range_cell(file, line, "z", z_cell.unwrap_or(""))?;
-        let z = classify(z, 0.0, max_range);
+        let z = classify(z, 0.0, h.max_range);
+        let scan = match scan_cell {
+            None => None,
+            Some(cell) => Some(cell.parse::<u64>().map_err(|_| {
+                col_err(
+                    ErrorKind::Type,
+                    file,
+                    line,
+                    "scan",
+                    format!(
+                        "{} is not a scan number (a whole number, 0 or more)",
+                        show(cell)
+                    ),
+                )
+            })?),
+        };
+        let split = match split_cell_text {
+            None => None,
+            Some(cell) => Some(split_cell(file, line, "split", cell)?),
+        };
         self.counts.add(&z);
         self.rows += 1;
         self.queue.push_back(Pair {
             line,
             z_star: zs,
             z,
+            scan,
+            split,
         });
         Ok(())
     }
@@ -316,7 +385,7 @@ impl LineSink for PairSink {
         }
         match self.header {
             None => self.header(line, text),
-            Some((max, _, zs, z, n)) => self.row(line, text, max, zs, z, n),
+            Some(h) => self.row(line, text, h),
         }
     }
 }
@@ -346,6 +415,7 @@ impl PairStream {
                 caller_max: max_range,
                 file_max: None,
                 header: None,
+                names: Vec::new(),
                 queue: VecDeque::new(),
                 rows: 0,
                 counts: ReadingCounts::default(),
@@ -408,7 +478,12 @@ impl PairStream {
         self.finished = true;
         let r = self.lines.finish(&mut self.sink).and_then(|()| {
             let file = self.sink.file.as_str();
-            let Some((max_range, max_range_source, ..)) = self.sink.header else {
+            let Some(PairHeader {
+                max_range,
+                source: max_range_source,
+                ..
+            }) = self.sink.header
+            else {
                 return Err(RobotFileError::new(
                     ErrorKind::Missing,
                     file,
@@ -497,6 +572,25 @@ mod tests {
         assert_eq!(f.summary.warnings.len(), 1);
         let f = parse_all("# max_range: 5\nz_star,z\n", "p.csv", Some(5.0)).unwrap();
         assert_eq!(f.summary.max_range_source, MaxRangeSource::Both { line: 1 });
+        // The optional scan and split columns, in any position.
+        let f = parse_all(
+            "split,z_star,scan,z\nfit,1,7,1.5\nheld_out,2,8,inf\n",
+            "p.csv",
+            Some(5.0),
+        )
+        .unwrap();
+        assert!(f.summary.warnings.is_empty(), "{:?}", f.summary.warnings);
+        assert_eq!(
+            f.pairs
+                .iter()
+                .map(|p| (p.scan, p.split, p.z_star))
+                .collect::<Vec<_>>(),
+            vec![
+                (Some(7), Some(SplitTag::Fit), 1.0),
+                (Some(8), Some(SplitTag::HeldOut), 2.0)
+            ]
+        );
+        assert_eq!(f.pairs[0].z, Reading::Range(1.5));
     }
 
     #[test]
@@ -586,9 +680,33 @@ mod tests {
                 "z_star,z\n1\n",
                 Some(8.0),
                 Some(2),
+                "z",
+                ErrorKind::Length,
+                "ends before this column: it has 1 cells",
+            ),
+            (
+                "z_star,z\n1,2,3\n",
+                Some(8.0),
+                Some(2),
                 "",
                 ErrorKind::Length,
-                "1 cells",
+                "more than the header's 2 columns",
+            ),
+            (
+                "z_star,z,scan,split\n1,1,x,fit\n",
+                Some(8.0),
+                Some(2),
+                "scan",
+                ErrorKind::Type,
+                "\"x\" is not a scan number",
+            ),
+            (
+                "z_star,z,scan,split\n1,1,3,test\n",
+                Some(8.0),
+                Some(2),
+                "split",
+                ErrorKind::Value,
+                "write fit, validation or held_out",
             ),
             (
                 "z_star,z\n1.2.3,1\n",

@@ -272,7 +272,7 @@ pub fn parse_pgm_with_limit(
                 Some(_) => r.pos += 1,
                 None => {}
             }
-            binary_raster(&r, width, height, cells, maxval16, cr_delimiter)?
+            binary_raster(&r, (width, height, hline), cells, maxval16, cr_delimiter)?
         }
         PgmFormat::Ascii => ascii_raster(&mut r, width, cells, maxval16)?,
     };
@@ -285,14 +285,16 @@ pub fn parse_pgm_with_limit(
     })
 }
 
+/// `size` is the header's `(width, height, line of height)`: a raster of the wrong length
+/// is reported against that line, where the size it disagrees with is declared.
 fn binary_raster(
     r: &Reader<'_, '_>,
-    width: u32,
-    height: u32,
+    size: (u32, u32, usize),
     cells: usize,
     maxval: u16,
     cr_delimiter: bool,
 ) -> Result<Vec<u16>, RobotFileError> {
+    let (width, height, size_line) = size;
     let bps = if maxval < 256 { 1 } else { 2 };
     let expected = cells * bps; // ≤ 2 × MAX-ish cells: no overflow for any usize ≥ 32 bits.
     let data = r.b.get(r.pos..).unwrap_or(&[]);
@@ -311,11 +313,11 @@ fn binary_raster(
         return Err(RobotFileError::new(
             ErrorKind::Length,
             r.file,
-            None,
+            Some(size_line),
             Some(Field::Header("pixels".to_string())),
             format!(
-                "PGM pixel data: expected {expected} bytes ({width} × {height} × {bps} byte{}), \
-                 found {} ({diff}){hint}",
+                "PGM pixel data disagrees with the header's size: expected {expected} bytes \
+                 ({width} × {height} × {bps} byte{}), found {} ({diff}){hint}",
                 if bps == 1 { "" } else { "s" },
                 data.len()
             ),
@@ -598,7 +600,19 @@ mod tests {
         );
         let e = err(b"P5\n1 1\n255\r\n\0");
         assert!(e.message.contains("Windows"), "{e}");
-        assert!(e.to_string().starts_with("map.pgm: PGM pixel data"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("map.pgm line 2: PGM pixel data disagrees with the header's size"),
+            "{e}"
+        );
+        // The size is reported against the line that declares it.
+        let e = err(b"P5
+# by hand
+3
+2
+255
+\0\0\0\0\0");
+        assert_eq!(e.line, Some(4), "{e}");
     }
 
     #[test]

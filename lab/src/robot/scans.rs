@@ -14,6 +14,8 @@
 //! - `range_min`, `range_max`: the sensor's valid interval (m, `0 ≤ range_min < range_max`);
 //! - optionally `angle_max`: if present, each row's ray count must equal
 //!   `round((angle_max − angle_min) / angle_increment) + 1`;
+//! - optionally `split`: `fit`, `validation` or `held_out` on every row, the part of a
+//!   grade the scan belongs to ([`SplitTag`]), in place of a seeded random split;
 //! - other columns (a `stamp`, say) are ignored with a warning;
 //!
 //! and then the ranges, last, in one of two ways:
@@ -198,6 +200,59 @@ impl ReadingCounts {
     }
 }
 
+/// Which part of a grade a scan's readings go to, when the file says so itself (an
+/// optional `split` column: `fit`, `validation` or `held_out`), in place of a seeded
+/// random split: to hold out a whole run, or to reproduce someone else's split.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SplitTag {
+    /// EM's readings (the chapter's D_train).
+    Fit,
+    /// The temperature's readings (D_val).
+    Validation,
+    /// Graded only (D_test).
+    HeldOut,
+}
+
+impl SplitTag {
+    /// Every tag, in the order fit, validation, held out.
+    pub const ALL: [SplitTag; 3] = [SplitTag::Fit, SplitTag::Validation, SplitTag::HeldOut];
+
+    /// The spelling in a file and in reports: `fit`, `validation`, `held_out`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SplitTag::Fit => "fit",
+            SplitTag::Validation => "validation",
+            SplitTag::HeldOut => "held_out",
+        }
+    }
+
+    /// Reads a spelling of [`SplitTag::as_str`].
+    pub fn parse(text: &str) -> Option<SplitTag> {
+        SplitTag::ALL.into_iter().find(|t| t.as_str() == text)
+    }
+}
+
+/// Parses a `split` cell, naming the column on failure.
+pub(crate) fn split_cell(
+    file: &str,
+    line: usize,
+    col: &str,
+    cell: &str,
+) -> Result<SplitTag, RobotFileError> {
+    SplitTag::parse(cell).ok_or_else(|| {
+        col_err(
+            ErrorKind::Value,
+            file,
+            line,
+            col,
+            format!(
+                "{} is not a split: write fit, validation or held_out",
+                show(cell)
+            ),
+        )
+    })
+}
+
 /// The laser's pose in the map frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose2 {
@@ -224,6 +279,8 @@ pub struct Scan {
     pub range_min: f64,
     /// The sensor's maximum range (m).
     pub range_max: f64,
+    /// The part of the grade the file assigns this scan to (its `split` cell), if any.
+    pub split: Option<SplitTag>,
     /// One classified reading per beam, beam 0 first.
     pub readings: Vec<Reading>,
 }
@@ -291,6 +348,7 @@ enum Col {
     RangeMin,
     RangeMax,
     AngleMax,
+    Split,
     Ignored,
 }
 
@@ -490,10 +548,14 @@ impl ScanSink {
                 }
                 ranges = Some(RangeLayout::Named(1));
             } else {
-                let col = NAMED
-                    .iter()
-                    .find(|(_, n)| *n == name)
-                    .map_or(Col::Ignored, |(c, _)| *c);
+                let col = if name == "split" {
+                    Col::Split
+                } else {
+                    NAMED
+                        .iter()
+                        .find(|(_, n)| *n == name)
+                        .map_or(Col::Ignored, |(c, _)| *c)
+                };
                 if col == Col::Ignored {
                     self.warnings.push(Warning::new(
                         file,
@@ -553,6 +615,7 @@ impl ScanSink {
         let mut cells = csv_cells(text);
         let mut vals = [f64::NAN; 8];
         let mut has_angle_max = false;
+        let mut split = None;
         for (i, (col, name)) in layout.fixed.iter().enumerate() {
             let Some(cell) = cells.next() else {
                 return Err(col_err(
@@ -564,6 +627,10 @@ impl ScanSink {
                 ));
             };
             if *col == Col::Ignored {
+                continue;
+            }
+            if *col == Col::Split {
+                split = Some(split_cell(file, line, name, cell)?);
                 continue;
             }
             let v = finite_cell(file, line, name, cell)?;
@@ -748,6 +815,7 @@ impl ScanSink {
             angle_increment: inc,
             range_min,
             range_max,
+            split,
             readings,
         });
         Ok(())
@@ -994,6 +1062,24 @@ mod tests {
         assert_eq!(f.scans[1].readings, vec![Reading::Range(4.0)]);
         assert_eq!(f.summary.layout, RangeLayout::Trailing);
         assert!(f.summary.warnings.is_empty());
+        assert_eq!(f.scans[0].split, None);
+    }
+
+    #[test]
+    fn a_split_column_assigns_scans() {
+        let text =
+            format!("{HEAD},split,r0\n0,0,0,0,0.1,0,5,validation,1\n0,0,0,0,0.1,0,5,held_out,2\n");
+        let f = parse_all(&text, "s.csv").unwrap();
+        assert!(f.summary.warnings.is_empty(), "{:?}", f.summary.warnings);
+        let tags: Vec<_> = f.scans.iter().map(|s| s.split).collect();
+        assert_eq!(tags, [Some(SplitTag::Validation), Some(SplitTag::HeldOut)]);
+        let e = parse_all(&text.replace("held_out", "test"), "s.csv").unwrap_err();
+        assert_eq!((e.line, e.field_name()), (Some(3), "split"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("s.csv line 3, column 'split': \"test\" is not a split"),
+            "{e}"
+        );
     }
 
     #[test]
