@@ -25,6 +25,7 @@ extern crate std;
 
 pub mod baked;
 pub mod clinic;
+pub mod grade;
 pub mod json;
 pub mod mcl;
 pub mod readme;
@@ -47,7 +48,10 @@ pub use mcl::{
 };
 pub use readme::{readme_blocks, splice, ReadmeBlock, README_COMMAND};
 pub use register::{register, register_json, Register};
-pub use sensor::{sample_readings, sample_splits, RangeDependentSensor, RangeSensor};
+pub use sensor::{
+    sample_readings, sample_scan_splits, sample_scans, sample_splits, PosedScan,
+    RangeDependentSensor, RangeSensor,
+};
 pub use tempering_lab::{LabPhase, LabSummary, StepReport, TemperingLab, TemperingLabConfig};
 pub use world::{
     apartment, beam_angles, cast_ray, expected_ranges, LikelihoodField, OccGrid, Scene, Se2,

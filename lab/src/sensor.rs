@@ -8,7 +8,7 @@
 
 use alloc::vec::Vec;
 
-use crate::world::{expected_ranges, sample_free_pose, OccGrid};
+use crate::world::{expected_ranges, sample_free_pose, OccGrid, Se2};
 use inloop_core::error::{check_range, Error, Result};
 use inloop_core::BeamModel;
 use inloop_core::Rng;
@@ -215,13 +215,37 @@ pub fn sample_readings<S: RangeSensor + ?Sized>(
     rng: &mut Rng,
 ) -> Vec<(f64, f64)> {
     let mut pairs = Vec::with_capacity(n_poses.saturating_mul(angles.len()));
-    for _ in 0..n_poses {
-        let pose = sample_free_pose(grid, clearance, rng);
-        for z_star in expected_ranges(grid, &pose, angles, max_range) {
-            pairs.push((z_star, sensor.sample(z_star, rng)));
-        }
+    for (_, scan) in sample_scans(grid, sensor, n_poses, angles, max_range, clearance, rng) {
+        pairs.extend(scan);
     }
     pairs
+}
+
+/// One simulated scan: the pose it was taken from and its `(z*, z)` pairs, beam by beam.
+pub type PosedScan = (Se2, Vec<(f64, f64)>);
+
+/// [`sample_readings`] with each pose kept beside its scan: the same draws in the same
+/// order (the pose, then one reading per beam), so flattening the scans gives exactly
+/// `sample_readings`'s pairs. What a simulated robot's log is made of.
+pub fn sample_scans<S: RangeSensor + ?Sized>(
+    grid: &OccGrid,
+    sensor: &S,
+    n_poses: usize,
+    angles: &[f64],
+    max_range: f64,
+    clearance: f64,
+    rng: &mut Rng,
+) -> Vec<PosedScan> {
+    let mut scans = Vec::with_capacity(n_poses);
+    for _ in 0..n_poses {
+        let pose = sample_free_pose(grid, clearance, rng);
+        let scan = expected_ranges(grid, &pose, angles, max_range)
+            .into_iter()
+            .map(|z_star| (z_star, sensor.sample(z_star, rng)))
+            .collect();
+        scans.push((pose, scan));
+    }
+    scans
 }
 
 /// learn_observation_model, line 8: three disjoint sets of readings (train, validation,
@@ -236,9 +260,23 @@ pub fn sample_splits<S: RangeSensor + ?Sized>(
     clearance: f64,
     rng: &mut Rng,
 ) -> [Vec<(f64, f64)>; 3] {
+    sample_scan_splits(grid, sensor, poses, angles, max_range, clearance, rng)
+        .map(|scans| scans.into_iter().flat_map(|(_, scan)| scan).collect())
+}
+
+/// [`sample_splits`] with each pose kept beside its scan (the same draws).
+pub fn sample_scan_splits<S: RangeSensor + ?Sized>(
+    grid: &OccGrid,
+    sensor: &S,
+    poses: [usize; 3],
+    angles: &[f64],
+    max_range: f64,
+    clearance: f64,
+    rng: &mut Rng,
+) -> [Vec<PosedScan>; 3] {
     poses.map(|n_poses| {
         let mut sub = rng.fork();
-        sample_readings(
+        sample_scans(
             grid, sensor, n_poses, angles, max_range, clearance, &mut sub,
         )
     })

@@ -462,6 +462,11 @@ impl PairStream {
         self.sink.queue.drain(..)
     }
 
+    /// The max range in force, once the header has been read.
+    pub fn max_range(&self) -> Option<f64> {
+        self.sink.header.map(|h| h.max_range)
+    }
+
     /// Bytes, lines and rows so far (`readings` equals `rows`).
     pub fn progress(&self) -> Progress {
         Progress {

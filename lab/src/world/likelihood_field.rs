@@ -94,6 +94,30 @@ impl LikelihoodField {
         })
     }
 
+    /// [`LikelihoodField::new`] for weights that already sum to one (within
+    /// `WEIGHT_SUM_TOLERANCE`), kept bit for bit, so a field written to a file and read
+    /// back is the same field. Errors on weights that do not sum to one.
+    pub fn from_normalized(
+        z_hit: f64,
+        z_rand: f64,
+        sigma_hit: f64,
+        max_range: f64,
+    ) -> Result<LikelihoodField> {
+        let normalized = LikelihoodField::new(z_hit, z_rand, sigma_hit, max_range)?;
+        let sum = z_hit + z_rand;
+        if (sum - 1.0).abs() > inloop_core::WEIGHT_SUM_TOLERANCE {
+            return Err(Error::Invalid {
+                what: "likelihood field weights",
+                why: alloc::format!("z_hit + z_rand must sum to 1 (got {sum})"),
+            });
+        }
+        Ok(LikelihoodField {
+            z_hit,
+            z_rand,
+            ..normalized
+        })
+    }
+
     /// Weight of the Gaussian "hit" part.
     pub fn z_hit(&self) -> f64 {
         self.z_hit
@@ -404,6 +428,20 @@ mod tests {
         assert_eq!(m.beam_cdf(8.0, 3.0), 1.0);
         // Far from the hit the density is the uniform floor.
         assert!((m.beam_density(7.0, 1.0) - 0.1 / 8.0).abs() < 1e-15);
+    }
+
+    /// Weights that sum to one keep their bits (a file written and read back is the same
+    /// field); `new` divides by the sum, which can move the last bit.
+    #[test]
+    fn from_normalized_keeps_the_bits() {
+        let (a, b) = (0.7, 0.30000000000000004);
+        let m = LikelihoodField::from_normalized(a, b, 0.2, 8.0).unwrap();
+        assert_eq!(
+            (m.z_hit().to_bits(), m.z_rand().to_bits()),
+            (a.to_bits(), b.to_bits())
+        );
+        assert!(LikelihoodField::from_normalized(0.5, 0.6, 0.2, 8.0).is_err());
+        assert!(LikelihoodField::from_normalized(0.5, 0.5, -1.0, 8.0).is_err());
     }
 
     #[test]

@@ -1,0 +1,476 @@
+//! The model a grade grades, as the user names it: the opening slider's family (the
+//! engineer's hand-tuned model at a chosen width), a beam-model parameter set typed in, an
+//! nav2 AMCL parameter file (`laser_model_type: beam | likelihood_field`, graded as it
+//! stands), or a model file this grade wrote (`inloop-beam-model-v1`).
+//!
+//! What is graded is Chapter 10's density with those parameters: the four-part
+//! [`BeamModel`] (weights that do not sum to one are normalized, with a warning) or the
+//! [`LikelihoodField`]'s per-beam face (Exercise 6). nav2's own code scores beams with the
+//! same parameters but without the densities' normalizing constants; a PIT needs a proper
+//! CDF, so the proper density is what can be graded.
+
+use alloc::format;
+use alloc::string::{String, ToString};
+use alloc::vec::Vec;
+
+use super::data::RangeWindow;
+use super::error::GradeResult;
+use super::input::{check_file_size, FileKind};
+use crate::clinic::BOOK_HAND_TUNED;
+use crate::robot::amcl::{parse_amcl_params, AmclFile, AmclParams, LaserModel};
+use crate::robot::yaml::{parse_yaml, YamlValue};
+use crate::robot::{ErrorKind, Field, RobotFileError, Warning};
+use crate::world::LikelihoodField;
+use inloop_core::{BeamModel, BeamScore, ObservationModel, ScaleFamily, WEIGHT_SUM_TOLERANCE};
+
+/// The tag of a model file ([`super::model_json`] writes it).
+pub const MODEL_FORMAT: &str = "inloop-beam-model-v1";
+
+/// A model a grade can grade and fit: one of Chapter 10's two laser models.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GradeModel {
+    /// The four-part beam mixture (`laser_model_type: beam`).
+    Beam(BeamModel),
+    /// The likelihood field's per-beam face (`laser_model_type: likelihood_field`).
+    LikelihoodField(LikelihoodField),
+}
+
+impl GradeModel {
+    /// AMCL's name for the model's type.
+    pub fn laser_model(&self) -> LaserModel {
+        match self {
+            GradeModel::Beam(_) => LaserModel::Beam,
+            GradeModel::LikelihoodField(_) => LaserModel::LikelihoodField,
+        }
+    }
+
+    /// The width of the hit Gaussian, metres.
+    pub fn sigma_hit(&self) -> f64 {
+        match self {
+            GradeModel::Beam(m) => m.sigma_hit(),
+            GradeModel::LikelihoodField(m) => m.sigma_hit(),
+        }
+    }
+
+    /// The maximum range, metres.
+    pub fn max_range(&self) -> f64 {
+        match self {
+            GradeModel::Beam(m) => m.max_range(),
+            GradeModel::LikelihoodField(m) => m.max_range(),
+        }
+    }
+}
+
+macro_rules! forward {
+    ($self:ident, $m:ident => $e:expr) => {
+        match $self {
+            GradeModel::Beam($m) => $e,
+            GradeModel::LikelihoodField($m) => $e,
+        }
+    };
+}
+
+impl ObservationModel for GradeModel {
+    fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
+        forward!(self, m => m.beam_log_density(z, z_star))
+    }
+    fn beam_cdf(&self, z: f64, z_star: f64) -> f64 {
+        forward!(self, m => m.beam_cdf(z, z_star))
+    }
+    fn beam_atom(&self, z: f64, z_star: f64) -> f64 {
+        forward!(self, m => m.beam_atom(z, z_star))
+    }
+    fn beam_score(&self, z: f64, z_star: f64) -> BeamScore {
+        forward!(self, m => m.beam_score(z, z_star))
+    }
+    fn beam_scores(&self, eval: &[(f64, f64)], out: &mut [BeamScore]) {
+        forward!(self, m => m.beam_scores(eval, out))
+    }
+}
+
+impl ScaleFamily for GradeModel {
+    /// The temperature widens the hit Gaussian of either model.
+    fn scaled(&self, s: f64) -> GradeModel {
+        match self {
+            GradeModel::Beam(m) => GradeModel::Beam(m.scaled(s)),
+            GradeModel::LikelihoodField(m) => GradeModel::LikelihoodField(m.scaled(s)),
+        }
+    }
+}
+
+/// Beam-model parameters typed in (the maximum range comes from the readings).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BeamParams {
+    /// Weight of the hit Gaussian.
+    pub z_hit: f64,
+    /// Weight of the short exponential.
+    pub z_short: f64,
+    /// Weight of the max-range atom.
+    pub z_max: f64,
+    /// Weight of the uniform floor.
+    pub z_rand: f64,
+    /// Width of the hit Gaussian, metres.
+    pub sigma_hit: f64,
+    /// Rate of the short exponential, 1 / m.
+    pub lambda_short: f64,
+}
+
+/// The model to grade, as named before the readings fix the maximum range.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModelChoice {
+    /// The opening slider's family: the chapter's hand-tuned model at this `sigma_hit`.
+    HandTuned {
+        /// Claimed width, metres.
+        sigma_hit: f64,
+    },
+    /// A beam model typed in.
+    Beam(BeamParams),
+    /// An nav2 AMCL parameter file, graded as it stands.
+    Amcl {
+        /// The file's label.
+        file: String,
+        /// Its text (the calibrated file is written as an edit of it).
+        text: String,
+        /// What it says.
+        parsed: AmclFile,
+    },
+    /// A model file this grade wrote (`inloop-beam-model-v1`).
+    ModelFile {
+        /// The file's label.
+        file: String,
+        /// The model, at the maximum range the file states.
+        model: GradeModel,
+    },
+}
+
+/// A model resolved against the readings' maximum range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResolvedModel {
+    /// The model graded.
+    pub model: GradeModel,
+    /// The short exponential's rate EM starts from when the model has none (a
+    /// likelihood field: the AMCL file's `lambda_short`).
+    pub lambda_short: f64,
+    /// Notes on how the model was read (weights normalized, a maximum range changed).
+    pub warnings: Vec<Warning>,
+}
+
+fn weights_sum_to_one(sum: f64) -> bool {
+    (sum - 1.0).abs() <= WEIGHT_SUM_TOLERANCE
+}
+
+/// A beam model from possibly unnormalized weights: kept bit for bit when they already
+/// sum to one, normalized (with a warning against `file`) otherwise.
+fn beam_model(
+    p: &BeamParams,
+    max_range: f64,
+    file: &str,
+    warnings: &mut Vec<Warning>,
+) -> GradeResult<BeamModel> {
+    let sum = p.z_hit + p.z_short + p.z_max + p.z_rand;
+    if weights_sum_to_one(sum) {
+        if let Some(m) = BeamModel::from_normalized(
+            p.z_hit,
+            p.z_short,
+            p.z_max,
+            p.z_rand,
+            p.sigma_hit,
+            p.lambda_short,
+            max_range,
+        ) {
+            return Ok(m);
+        }
+    } else {
+        warnings.push(Warning::new(
+            file,
+            None,
+            None,
+            format!("the beam model's weights sum to {sum}; they are graded divided by that sum"),
+        ));
+    }
+    Ok(BeamModel::new(
+        p.z_hit,
+        p.z_short,
+        p.z_max,
+        p.z_rand,
+        p.sigma_hit,
+        p.lambda_short,
+        max_range,
+    )?)
+}
+
+/// A likelihood field from possibly unnormalized weights: kept bit for bit when they
+/// already sum to one, normalized (with a warning against `file`) otherwise.
+fn likelihood_field(
+    z_hit: f64,
+    z_rand: f64,
+    sigma_hit: f64,
+    max_range: f64,
+    file: &str,
+    warnings: &mut Vec<Warning>,
+) -> GradeResult<LikelihoodField> {
+    let sum = z_hit + z_rand;
+    if weights_sum_to_one(sum) {
+        return Ok(LikelihoodField::from_normalized(
+            z_hit, z_rand, sigma_hit, max_range,
+        )?);
+    }
+    warnings.push(Warning::new(
+        file,
+        None,
+        None,
+        format!("the likelihood field's z_hit + z_rand sum to {sum}; they are graded divided by that sum"),
+    ));
+    Ok(LikelihoodField::new(z_hit, z_rand, sigma_hit, max_range)?)
+}
+
+impl ModelChoice {
+    /// Reads a model file: an AMCL parameter file, or a model file a grade wrote (told
+    /// apart by its `format` key).
+    pub fn from_file(text: &str, file: &str) -> GradeResult<ModelChoice> {
+        check_file_size(file, FileKind::Yaml, text.len() as u64)?;
+        if let Some(model) = read_model_file(text, file)? {
+            return Ok(ModelChoice::ModelFile {
+                file: file.to_string(),
+                model,
+            });
+        }
+        Ok(ModelChoice::Amcl {
+            file: file.to_string(),
+            text: text.to_string(),
+            parsed: parse_amcl_params(text, file)?,
+        })
+    }
+
+    /// The window an AMCL file puts on the readings (its positive `laser_max_range` and
+    /// `laser_min_range`); none for the other choices.
+    pub fn range_window(&self) -> RangeWindow {
+        match self {
+            ModelChoice::Amcl { parsed, .. } => RangeWindow {
+                max_cap: (parsed.params.laser_max_range > 0.0)
+                    .then_some(parsed.params.laser_max_range),
+                min_floor: (parsed.params.laser_min_range > 0.0)
+                    .then_some(parsed.params.laser_min_range),
+            },
+            _ => RangeWindow::default(),
+        }
+    }
+
+    /// A one-line description for reports.
+    pub fn describe(&self) -> String {
+        match self {
+            ModelChoice::HandTuned { sigma_hit } => {
+                format!("the chapter's hand-tuned beam model at sigma_hit = {sigma_hit} m")
+            }
+            ModelChoice::Beam(_) => "a beam model typed in".to_string(),
+            ModelChoice::Amcl { file, parsed, .. } => format!(
+                "the AMCL parameter file {file} (laser_model_type {})",
+                parsed.params.laser_model_type.as_str()
+            ),
+            ModelChoice::ModelFile { file, .. } => format!("the model file {file}"),
+        }
+    }
+
+    /// The file the choice came from, if any.
+    pub fn file(&self) -> Option<&str> {
+        match self {
+            ModelChoice::Amcl { file, .. } | ModelChoice::ModelFile { file, .. } => Some(file),
+            _ => None,
+        }
+    }
+
+    /// A stable identifier of the kind of choice (reports, the page).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ModelChoice::HandTuned { .. } => "hand_tuned",
+            ModelChoice::Beam(_) => "typed",
+            ModelChoice::Amcl { .. } => "amcl",
+            ModelChoice::ModelFile { .. } => "model_file",
+        }
+    }
+
+    /// The model at the readings' maximum range `max_range`.
+    pub fn resolve(&self, max_range: f64) -> GradeResult<ResolvedModel> {
+        let mut warnings = Vec::new();
+        let (model, lambda_short) = match self {
+            ModelChoice::HandTuned { sigma_hit } => {
+                let m = BOOK_HAND_TUNED
+                    .with_sigma_hit(*sigma_hit)?
+                    .with_max_range(max_range)?;
+                (GradeModel::Beam(m), m.lambda_short())
+            }
+            ModelChoice::Beam(p) => (
+                GradeModel::Beam(beam_model(p, max_range, "the typed model", &mut warnings)?),
+                p.lambda_short,
+            ),
+            ModelChoice::Amcl { file, parsed, .. } => {
+                let a: &AmclParams = &parsed.params;
+                match a.laser_model_type {
+                    LaserModel::Beam => {
+                        let p = BeamParams {
+                            z_hit: a.z_hit,
+                            z_short: a.z_short,
+                            z_max: a.z_max,
+                            z_rand: a.z_rand,
+                            sigma_hit: a.sigma_hit,
+                            lambda_short: a.lambda_short,
+                        };
+                        (
+                            GradeModel::Beam(beam_model(&p, max_range, file, &mut warnings)?),
+                            a.lambda_short,
+                        )
+                    }
+                    LaserModel::LikelihoodField => {
+                        let lf = likelihood_field(
+                            a.z_hit,
+                            a.z_rand,
+                            a.sigma_hit,
+                            max_range,
+                            file,
+                            &mut warnings,
+                        )?;
+                        (GradeModel::LikelihoodField(lf), a.lambda_short)
+                    }
+                }
+            }
+            ModelChoice::ModelFile { file, model } => {
+                if model.max_range().to_bits() != max_range.to_bits() {
+                    warnings.push(Warning::new(
+                        file,
+                        None,
+                        Some(Field::Key("max_range".to_string())),
+                        format!(
+                            "the model's max_range {} m is replaced by the readings' {max_range} m",
+                            model.max_range()
+                        ),
+                    ));
+                }
+                let m = match model {
+                    GradeModel::Beam(b) => GradeModel::Beam(b.with_max_range(max_range)?),
+                    GradeModel::LikelihoodField(lf) => {
+                        GradeModel::LikelihoodField(LikelihoodField::from_normalized(
+                            lf.z_hit(),
+                            lf.z_rand(),
+                            lf.sigma_hit(),
+                            max_range,
+                        )?)
+                    }
+                };
+                let lambda = match model {
+                    GradeModel::Beam(b) => b.lambda_short(),
+                    GradeModel::LikelihoodField(_) => BOOK_HAND_TUNED.lambda_short(),
+                };
+                (m, lambda)
+            }
+        };
+        Ok(ResolvedModel {
+            model,
+            lambda_short,
+            warnings,
+        })
+    }
+}
+
+/// A model file (`{"format": "inloop-beam-model-v1", ...}`, JSON, which the YAML subset
+/// reads), or `None` if the text has no `format` key (then it is an AMCL file).
+fn read_model_file(text: &str, file: &str) -> GradeResult<Option<GradeModel>> {
+    let Ok(doc) = parse_yaml(text, file) else {
+        return Ok(None);
+    };
+    let YamlValue::Map(root) = &doc.root.value else {
+        return Ok(None);
+    };
+    let Some(format_entry) = root.get("format") else {
+        return Ok(None);
+    };
+    let tag = format_entry.value.as_str(file, "format")?;
+    if tag != MODEL_FORMAT {
+        return Err(RobotFileError::new(
+            ErrorKind::Value,
+            file,
+            Some(format_entry.value.line),
+            Some(Field::Key("format".to_string())),
+            format!("'format' is {tag:?}; a model file is {MODEL_FORMAT:?}"),
+        )
+        .into());
+    }
+    let number = |key: &str| -> GradeResult<f64> {
+        let entry = root.get(key).ok_or_else(|| {
+            RobotFileError::new(
+                ErrorKind::Missing,
+                file,
+                None,
+                Some(Field::Key(key.to_string())),
+                format!("'{key}' is missing from the model file"),
+            )
+        })?;
+        Ok(entry.value.as_finite_f64(file, key)?)
+    };
+    let kind_entry = root.get("laser_model_type").ok_or_else(|| {
+        RobotFileError::new(
+            ErrorKind::Missing,
+            file,
+            None,
+            Some(Field::Key("laser_model_type".to_string())),
+            "'laser_model_type' is missing from the model file".to_string(),
+        )
+    })?;
+    let kind = kind_entry.value.as_str(file, "laser_model_type")?;
+    let at = |key: &str, e: inloop_core::Error| {
+        RobotFileError::new(
+            ErrorKind::Value,
+            file,
+            root.get(key).map(|e| e.value.line),
+            Some(Field::Key(key.to_string())),
+            format!("{e}"),
+        )
+    };
+    let model = match kind {
+        "beam" => {
+            let p = BeamParams {
+                z_hit: number("z_hit")?,
+                z_short: number("z_short")?,
+                z_max: number("z_max")?,
+                z_rand: number("z_rand")?,
+                sigma_hit: number("sigma_hit")?,
+                lambda_short: number("lambda_short")?,
+            };
+            let max_range = number("max_range")?;
+            let mut ignored = Vec::new();
+            GradeModel::Beam(beam_model(&p, max_range, file, &mut ignored).map_err(
+                |e| match e {
+                    super::error::GradeError::Compute(c) => at("z_hit", c).into(),
+                    other => other,
+                },
+            )?)
+        }
+        "likelihood_field" => {
+            let mut ignored = Vec::new();
+            GradeModel::LikelihoodField(
+                likelihood_field(
+                    number("z_hit")?,
+                    number("z_rand")?,
+                    number("sigma_hit")?,
+                    number("max_range")?,
+                    file,
+                    &mut ignored,
+                )
+                .map_err(|e| match e {
+                    super::error::GradeError::Compute(c) => at("sigma_hit", c).into(),
+                    other => other,
+                })?,
+            )
+        }
+        other => {
+            return Err(RobotFileError::new(
+                ErrorKind::Value,
+                file,
+                Some(kind_entry.value.line),
+                Some(Field::Key("laser_model_type".to_string())),
+                format!("'laser_model_type' is {other:?}; write beam or likelihood_field"),
+            )
+            .into())
+        }
+    };
+    Ok(Some(model))
+}
