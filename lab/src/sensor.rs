@@ -215,8 +215,11 @@ pub fn sample_readings<S: RangeSensor + ?Sized>(
     rng: &mut Rng,
 ) -> Vec<(f64, f64)> {
     let mut pairs = Vec::with_capacity(n_poses.saturating_mul(angles.len()));
-    for (_, scan) in sample_scans(grid, sensor, n_poses, angles, max_range, clearance, rng) {
-        pairs.extend(scan);
+    for _ in 0..n_poses {
+        let pose = sample_free_pose(grid, clearance, rng);
+        for z_star in expected_ranges(grid, &pose, angles, max_range) {
+            pairs.push((z_star, sensor.sample(z_star, rng)));
+        }
     }
     pairs
 }
@@ -226,7 +229,8 @@ pub type PosedScan = (Se2, Vec<(f64, f64)>);
 
 /// [`sample_readings`] with each pose kept beside its scan: the same draws in the same
 /// order (the pose, then one reading per beam), so flattening the scans gives exactly
-/// `sample_readings`'s pairs. What a simulated robot's log is made of.
+/// `sample_readings`'s pairs (a test holds them to that). What a simulated robot's log is
+/// made of.
 pub fn sample_scans<S: RangeSensor + ?Sized>(
     grid: &OccGrid,
     sensor: &S,
@@ -260,11 +264,16 @@ pub fn sample_splits<S: RangeSensor + ?Sized>(
     clearance: f64,
     rng: &mut Rng,
 ) -> [Vec<(f64, f64)>; 3] {
-    sample_scan_splits(grid, sensor, poses, angles, max_range, clearance, rng)
-        .map(|scans| scans.into_iter().flat_map(|(_, scan)| scan).collect())
+    poses.map(|n_poses| {
+        let mut sub = rng.fork();
+        sample_readings(
+            grid, sensor, n_poses, angles, max_range, clearance, &mut sub,
+        )
+    })
 }
 
-/// [`sample_splits`] with each pose kept beside its scan (the same draws).
+/// [`sample_splits`] with each pose kept beside its scan (the same draws; a test holds
+/// the two together).
 pub fn sample_scan_splits<S: RangeSensor + ?Sized>(
     grid: &OccGrid,
     sensor: &S,
@@ -383,6 +392,30 @@ mod tests {
             alloc::format!("{err}").contains("z_hit below 0.01"),
             "{err}"
         );
+    }
+
+    /// The posed versions draw exactly what the plain ones draw.
+    #[test]
+    fn posed_scans_flatten_to_the_plain_readings() {
+        let grid = apartment();
+        let angles = beam_angles(8);
+        let sensor = RangeDependentSensor::lidar();
+        let mut a = Rng::seed_from_u64(3);
+        let mut b = a.clone();
+        let plain = sample_splits(&grid, &sensor, [30, 5, 7], &angles, 8.0, 0.3, &mut a);
+        let posed = sample_scan_splits(&grid, &sensor, [30, 5, 7], &angles, 8.0, 0.3, &mut b);
+        for (p, s) in plain.iter().zip(&posed) {
+            let flat: Vec<(f64, f64)> = s.iter().flat_map(|(_, scan)| scan.clone()).collect();
+            assert!(p == &flat);
+        }
+        assert_eq!(a.next_u64(), b.next_u64());
+        // Each pose is the one its readings were cast from.
+        for (pose, scan) in &posed[0] {
+            assert!(expected_ranges(&grid, pose, &angles, 8.0)
+                .iter()
+                .zip(scan)
+                .all(|(z, p)| *z == p.0));
+        }
     }
 
     /// The data loop is "sample a free pose, ray-cast, read": replaying the same
