@@ -23,6 +23,7 @@
 use alloc::format;
 use alloc::string::{String, ToString};
 use alloc::vec::Vec;
+use core::borrow::Borrow;
 
 use super::error::GradeResult;
 use super::input::GradeMap;
@@ -286,9 +287,12 @@ struct FixedMax {
 
 /// Reads a scan CSV in chunks, ray casting each scan on the map as it completes (one
 /// streaming pass: only the graded `(z*, z)` pairs are kept).
+///
+/// The map is held as any `M: Borrow<GradeMap>`: a reference on the command line, the map
+/// itself where the reader must own it (the page's worker).
 #[derive(Debug)]
-pub struct ScanReader<'m> {
-    map: &'m GradeMap,
+pub struct ScanReader<M: Borrow<GradeMap>> {
+    map: M,
     window: RangeWindow,
     stream: ScanStream,
     file: String,
@@ -299,9 +303,9 @@ pub struct ScanReader<'m> {
     failed: Option<RobotFileError>,
 }
 
-impl<'m> ScanReader<'m> {
+impl<M: Borrow<GradeMap>> ScanReader<M> {
     /// A reader of the scan file labelled `file`, casting on `map` within `window`.
-    pub fn new(file: &str, map: &'m GradeMap, window: RangeWindow) -> ScanReader<'m> {
+    pub fn new(file: &str, map: M, window: RangeWindow) -> ScanReader<M> {
         ScanReader {
             map,
             window,
@@ -363,12 +367,13 @@ impl<'m> ScanReader<'m> {
             }
             Some(_) => {}
         }
-        let (ox, oy) = self.map.origin;
+        let map: &GradeMap = self.map.borrow();
+        let (ox, oy) = map.origin;
         let pose = scan.pose;
         let (gx, gy) = (pose.x - ox, pose.y - oy);
-        let grid = &self.map.grid;
+        let grid = &map.grid;
         let Some((ix, iy)) = grid.world_to_cell(gx, gy) else {
-            let (x0, x1, y0, y1) = self.map.extent();
+            let (x0, x1, y0, y1) = map.extent();
             let column = if (x0..x1).contains(&pose.x) { "y" } else { "x" };
             return Err(RobotFileError::new(
                 ErrorKind::Value,
@@ -377,7 +382,7 @@ impl<'m> ScanReader<'m> {
                 Some(Field::Column(column.to_string())),
                 format!(
                     "the pose ({}, {}) lies outside the map {}, which covers x in [{x0}, {x1}) and y in [{y0}, {y1}) m",
-                    pose.x, pose.y, self.map.yaml_file
+                    pose.x, pose.y, map.yaml_file
                 ),
             ));
         };
@@ -422,15 +427,16 @@ impl<'m> ScanReader<'m> {
             .into());
         };
         self.scans.retain(|s| s.len > 0);
-        let mut warnings = self.map.warnings.clone();
+        let map: &GradeMap = self.map.borrow();
+        let mut warnings = map.warnings.clone();
         // The parser's own counts restate the tally; keep its column notes only.
         warnings.extend(summary.warnings.into_iter().filter(|w| w.field.is_some()));
         warnings.extend(self.tally.warnings(&self.file));
         Ok(Readings {
             source: ReadingSource::Scans {
                 file: self.file,
-                map_yaml: self.map.yaml_file.clone(),
-                map_pgm: self.map.pgm_file.clone(),
+                map_yaml: map.yaml_file.clone(),
+                map_pgm: map.pgm_file.clone(),
                 rows: summary.rows,
             },
             max_range: max.value,

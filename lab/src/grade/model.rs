@@ -23,6 +23,9 @@ use crate::robot::{ErrorKind, Field, RobotFileError, Warning};
 use crate::world::LikelihoodField;
 use inloop_core::{BeamModel, BeamScore, ObservationModel, ScaleFamily, WEIGHT_SUM_TOLERANCE};
 
+/// The label of the file [`ModelChoice::nav2_defaults`] stands for.
+pub const NAV2_DEFAULTS_FILE: &str = "nav2_defaults.yaml";
+
 /// The tag of a model file ([`super::model_json`] writes it).
 pub const MODEL_FORMAT: &str = "inloop-beam-model-v1";
 
@@ -225,6 +228,15 @@ fn likelihood_field(
 }
 
 impl ModelChoice {
+    /// What AMCL runs with when no parameter file is given: nav2's defaults
+    /// ([`AmclParams::NAV2_DEFAULTS`], a likelihood field), as the file
+    /// `nav2_defaults.yaml` that holds them (so the calibrated file is a fresh `amcl:`
+    /// section).
+    pub fn nav2_defaults() -> GradeResult<ModelChoice> {
+        let text = crate::robot::amcl::write_amcl_params(&AmclParams::NAV2_DEFAULTS)?;
+        ModelChoice::from_file(&text, NAV2_DEFAULTS_FILE)
+    }
+
     /// Reads a model file: an AMCL parameter file, or a model file a grade wrote (told
     /// apart by its `format` key).
     pub fn from_file(text: &str, file: &str) -> GradeResult<ModelChoice> {

@@ -89,8 +89,10 @@ pub fn report_json(readings: &Readings, choice: &ModelChoice, grade: &Grade) -> 
     w.field_string("description", &choice.describe());
     w.end_object();
     w.end_object();
+    // A PIT seed is a full 64-bit draw, more than a JSON reader's doubles hold exactly:
+    // it is written as decimal text.
     w.field_integer("seed", grade.config.seed)
-        .field_integer("pit_seed", grade.pit_seed)
+        .field_string("pit_seed", &alloc::format!("{}", grade.pit_seed))
         .field_integer("em_iterations", grade.config.em_iterations as u64)
         .field_number("max_range", grade.max_range);
     w.key("readings").begin_object();

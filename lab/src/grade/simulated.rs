@@ -65,6 +65,25 @@ const TAGS: [SplitTag; 3] = [SplitTag::Fit, SplitTag::Validation, SplitTag::Held
 /// `angle_min = 0`, `angle_increment = 2 pi / n`, `angle_max`, `range_min = 0`,
 /// `range_max`, the split, then `r0 ... r{n-1}`), numbers in shortest round-trip form.
 pub fn clinic_scan_csv(config: &ClinicConfig) -> Result<String> {
+    scan_csv(config, true)
+}
+
+/// A long log of the clinic's sensor with no `split` column (so a grade deals the scans
+/// itself): `n_poses` poses of `beams_per_pose` readings, for trying the streaming pass
+/// and its progress on a million readings (125 000 poses).
+pub fn large_scan_csv(n_poses: usize) -> Result<String> {
+    // The clinic's sets each hold at most 100 000 poses; deal the poses over all three.
+    let third = n_poses / 3;
+    let config = ClinicConfig {
+        train_poses: n_poses - 2 * third,
+        validation_poses: third,
+        evaluation_poses: third,
+        ..ClinicConfig::book()
+    };
+    scan_csv(&config, false)
+}
+
+fn scan_csv(config: &ClinicConfig, with_split: bool) -> Result<String> {
     let sets = clinic_scans(config)?;
     let n = config.beams_per_pose;
     let increment = TAU / n as f64;
@@ -77,7 +96,10 @@ pub fn clinic_scan_csv(config: &ClinicConfig) -> Result<String> {
         config.seed,
         config.true_sensor.id()
     );
-    s.push_str("x,y,theta,angle_min,angle_increment,angle_max,range_min,range_max,split");
+    s.push_str("x,y,theta,angle_min,angle_increment,angle_max,range_min,range_max");
+    if with_split {
+        s.push_str(",split");
+    }
     for k in 0..n {
         let _ = write!(s, ",r{k}");
     }
@@ -86,12 +108,12 @@ pub fn clinic_scan_csv(config: &ClinicConfig) -> Result<String> {
         for (pose, scan) in set {
             let _ = write!(
                 s,
-                "{},{},{},0,{increment},{angle_max},0,{max_range},{}",
-                pose.x,
-                pose.y,
-                pose.theta,
-                tag.as_str()
+                "{},{},{},0,{increment},{angle_max},0,{max_range}",
+                pose.x, pose.y, pose.theta
             );
+            if with_split {
+                let _ = write!(s, ",{}", tag.as_str());
+            }
             for &(_, z) in scan {
                 let _ = write!(s, ",{z}");
             }

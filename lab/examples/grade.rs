@@ -1,0 +1,305 @@
+//! `cargo run --release -p inloop-lab --example grade -- --map m.yaml --scans s.csv
+//! --model amcl.yaml [--out DIR]`: grade your own sensor model on your own robot's log.
+//!
+//! Reads a ROS map_server map and a scan log with poses (or `--pairs p.csv --max-range R`),
+//! grades the model (an nav2 AMCL file or a model file with `--model`, the chapter's
+//! hand-tuned family with `--sigma-hit S`, or a typed beam model with `--beam
+//! z_hit,z_short,z_max,z_rand,sigma_hit,lambda_short`; nav2's defaults if none is named),
+//! fits it (EM, two temperatures), grades every fit, prints the Markdown report and writes
+//! `report.json`, `report.md`, `amcl_calibrated.yaml` and `model.json` into `--out`
+//! (default `grade-out`). Progress goes to stderr. The same functions run in the page.
+
+use std::fs::File;
+use std::io::{IsTerminal, Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use inloop_lab::grade::{
+    check_file_size, file_label, grade, BeamParams, FileKind, GradeConfig, GradeFiles, GradeMap,
+    GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
+};
+use inloop_lab::robot::map::{parse_map_yaml, resolve_image_path};
+
+const USAGE: &str = "usage: grade (--map MAP.yaml --scans SCANS.csv | --pairs PAIRS.csv [--max-range R])\n\
+    \x20            [--model AMCL.yaml|MODEL.json | --sigma-hit S | --beam z_hit,z_short,z_max,z_rand,sigma_hit,lambda_short]\n\
+    \x20            [--out DIR] [--seed N] [--pit-seed N] [--em-iterations N]\n\
+    \x20            [--write given|em|temperature_nll|temperature_ece] [--quiet]";
+
+/// Bytes read from a log between progress updates.
+const CHUNK: usize = 1 << 20;
+
+#[derive(Default)]
+struct Args {
+    map: Option<String>,
+    scans: Option<String>,
+    pairs: Option<String>,
+    max_range: Option<f64>,
+    model: Option<String>,
+    sigma_hit: Option<f64>,
+    beam: Option<BeamParams>,
+    out: Option<String>,
+    config: GradeConfig,
+    quiet: bool,
+}
+
+fn number<T: std::str::FromStr>(flag: &str, v: &str) -> Result<T, String> {
+    v.parse()
+        .map_err(|_| format!("{flag} takes a number, not '{v}'"))
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut a = Args::default();
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut value = || {
+            it.next()
+                .ok_or_else(|| format!("{flag} needs a value\n{USAGE}"))
+        };
+        match flag.as_str() {
+            "--map" => a.map = Some(value()?),
+            "--scans" => a.scans = Some(value()?),
+            "--pairs" => a.pairs = Some(value()?),
+            "--max-range" => a.max_range = Some(number("--max-range", &value()?)?),
+            "--model" => a.model = Some(value()?),
+            "--sigma-hit" => a.sigma_hit = Some(number("--sigma-hit", &value()?)?),
+            "--beam" => {
+                let v = value()?;
+                let p: Vec<f64> = v
+                    .split(',')
+                    .map(|x| number("--beam", x.trim()))
+                    .collect::<Result<_, _>>()?;
+                let [z_hit, z_short, z_max, z_rand, sigma_hit, lambda_short] = p[..] else {
+                    return Err(format!(
+                        "--beam takes six numbers z_hit,z_short,z_max,z_rand,sigma_hit,lambda_short, not '{v}'"
+                    ));
+                };
+                a.beam = Some(BeamParams {
+                    z_hit,
+                    z_short,
+                    z_max,
+                    z_rand,
+                    sigma_hit,
+                    lambda_short,
+                });
+            }
+            "--out" => a.out = Some(value()?),
+            "--seed" => a.config.seed = number("--seed", &value()?)?,
+            "--pit-seed" => a.config.pit_seed = Some(number("--pit-seed", &value()?)?),
+            "--em-iterations" => a.config.em_iterations = number("--em-iterations", &value()?)?,
+            "--write" => {
+                let v = value()?;
+                a.config.write = Some(GradeRow::from_id(&v).ok_or_else(|| {
+                    format!(
+                        "--write takes given, em, temperature_nll or temperature_ece, not '{v}'"
+                    )
+                })?);
+            }
+            "--quiet" => a.quiet = true,
+            "-h" | "--help" => return Err(USAGE.to_string()),
+            other => return Err(format!("unknown argument '{other}'\n{USAGE}")),
+        }
+    }
+    let models = [a.model.is_some(), a.sigma_hit.is_some(), a.beam.is_some()];
+    if models.iter().filter(|&&m| m).count() > 1 {
+        return Err(format!(
+            "name one model: --model, --sigma-hit or --beam\n{USAGE}"
+        ));
+    }
+    match (&a.scans, &a.pairs, &a.map) {
+        (Some(_), None, Some(_)) | (None, Some(_), None) => {}
+        (Some(_), None, None) => return Err(format!("--scans needs --map\n{USAGE}")),
+        (None, Some(_), Some(_)) => {
+            return Err(format!("--pairs carry their own z*: drop --map\n{USAGE}"))
+        }
+        _ => return Err(format!("give --scans (with --map) or --pairs\n{USAGE}")),
+    }
+    Ok(a)
+}
+
+/// Reads a whole file after checking its size against its kind's limit.
+fn read_file(path: &str, kind: FileKind) -> Result<Vec<u8>, String> {
+    let label = file_label(path);
+    let size = std::fs::metadata(path)
+        .map_err(|e| format!("{label}: {e}"))?
+        .len();
+    check_file_size(label, kind, size).map_err(|e| e.to_string())?;
+    std::fs::read(path).map_err(|e| format!("{label}: {e}"))
+}
+
+fn read_text(path: &str) -> Result<String, String> {
+    String::from_utf8(read_file(path, FileKind::Yaml)?)
+        .map_err(|_| format!("{}: not UTF-8 text", file_label(path)))
+}
+
+/// The progress line on stderr: rewritten in place on a terminal, one line per tenth
+/// otherwise.
+struct Progress {
+    quiet: bool,
+    tty: bool,
+    last_tenth: u64,
+    start: std::time::Instant,
+}
+
+impl Progress {
+    fn reading(&mut self, label: &str, done: u64, total: u64, rows: usize) {
+        if self.quiet {
+            return;
+        }
+        let pct = (done * 100).checked_div(total).unwrap_or(100);
+        if self.tty {
+            eprint!(
+                "\rreading {label}: {pct:3}% ({:.1} of {:.1} MB, {rows} rows)",
+                done as f64 / 1e6,
+                total as f64 / 1e6
+            );
+            let _ = std::io::stderr().flush();
+        } else if pct / 10 > self.last_tenth || done == total {
+            self.last_tenth = pct / 10;
+            eprintln!("reading {label}: {pct}% ({rows} rows)");
+        }
+    }
+
+    fn step(&mut self, step: GradeStep) {
+        if self.quiet {
+            return;
+        }
+        if self.tty {
+            eprint!("\r\x1b[K");
+        }
+        eprintln!(
+            "grading: step {} of {}: {} ({:.1} s)",
+            step.index() + 1,
+            GradeStep::ALL.len(),
+            step.describe(),
+            self.start.elapsed().as_secs_f64()
+        );
+    }
+}
+
+/// Streams a log through `push`, `CHUNK` bytes at a time, reporting progress.
+fn stream(
+    path: &str,
+    progress: &mut Progress,
+    mut push: impl FnMut(&[u8]) -> Result<usize, String>,
+) -> Result<(), String> {
+    let label = file_label(path);
+    let total = std::fs::metadata(path)
+        .map_err(|e| format!("{label}: {e}"))?
+        .len();
+    check_file_size(label, FileKind::Log, total).map_err(|e| e.to_string())?;
+    let mut file = File::open(path).map_err(|e| format!("{label}: {e}"))?;
+    let mut buffer = vec![0u8; CHUNK];
+    let mut done = 0u64;
+    loop {
+        let n = file
+            .read(&mut buffer)
+            .map_err(|e| format!("{label}: {e}"))?;
+        if n == 0 {
+            break;
+        }
+        let rows = push(&buffer[..n])?;
+        done += n as u64;
+        progress.reading(label, done, total, rows);
+    }
+    if progress.tty && !progress.quiet {
+        eprintln!();
+    }
+    Ok(())
+}
+
+fn load_readings(
+    a: &Args,
+    choice: &ModelChoice,
+    progress: &mut Progress,
+) -> Result<Readings, String> {
+    let window = choice.range_window();
+    if let Some(pairs) = &a.pairs {
+        let mut reader = PairReader::new(file_label(pairs), a.max_range, window);
+        stream(pairs, progress, |bytes| {
+            reader.push(bytes).map_err(|e| e.to_string())?;
+            Ok(reader.progress().rows)
+        })?;
+        return reader.finish().map_err(|e| e.to_string());
+    }
+    let (Some(map_path), Some(scans)) = (&a.map, &a.scans) else {
+        return Err(USAGE.to_string());
+    };
+    let yaml = read_text(map_path)?;
+    let meta = parse_map_yaml(&yaml, file_label(map_path)).map_err(|e| e.to_string())?;
+    let pgm_path = resolve_image_path(map_path, &meta.image);
+    let pgm = read_file(&pgm_path, FileKind::Pgm)?;
+    let map = GradeMap::load(&yaml, file_label(map_path), &pgm, file_label(&pgm_path))
+        .map_err(|e| e.to_string())?;
+    let mut reader = ScanReader::new(file_label(scans), &map, window);
+    stream(scans, progress, |bytes| {
+        reader.push(bytes).map_err(|e| e.to_string())?;
+        Ok(reader.progress().rows)
+    })?;
+    reader.finish().map_err(|e| e.to_string())
+}
+
+fn model_choice(a: &Args) -> Result<ModelChoice, String> {
+    if let Some(path) = &a.model {
+        return ModelChoice::from_file(&read_text(path)?, file_label(path))
+            .map_err(|e| e.to_string());
+    }
+    if let Some(sigma_hit) = a.sigma_hit {
+        return Ok(ModelChoice::HandTuned { sigma_hit });
+    }
+    if let Some(p) = a.beam {
+        return Ok(ModelChoice::Beam(p));
+    }
+    // No model named: what AMCL runs with no parameter file, nav2's defaults.
+    ModelChoice::nav2_defaults().map_err(|e| e.to_string())
+}
+
+fn write_outputs(dir: &Path, files: &GradeFiles) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut written = Vec::new();
+    for (name, text) in [
+        ("report.json", &files.report_json),
+        ("report.md", &files.report_markdown),
+        ("amcl_calibrated.yaml", &files.amcl_yaml),
+        ("model.json", &files.model_json),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+fn run() -> Result<(), String> {
+    let a = parse_args()?;
+    let mut progress = Progress {
+        quiet: a.quiet,
+        tty: std::io::stderr().is_terminal(),
+        last_tenth: 0,
+        start: std::time::Instant::now(),
+    };
+    let choice = model_choice(&a)?;
+    let readings = load_readings(&a, &choice, &mut progress)?;
+    let g = grade(&readings, &choice, &a.config, &mut |step| {
+        progress.step(step)
+    })
+    .map_err(|e| e.to_string())?;
+    let files = GradeFiles::new(&readings, &choice, &g).map_err(|e| e.to_string())?;
+    print!("{}", files.report_markdown);
+    let out = PathBuf::from(a.out.as_deref().unwrap_or("grade-out"));
+    for path in write_outputs(&out, &files)? {
+        if !a.quiet {
+            eprintln!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("grade: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
