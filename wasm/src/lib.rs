@@ -20,6 +20,7 @@
 pub mod clinic;
 pub mod draw;
 pub mod error;
+pub mod grade;
 pub mod handles;
 pub mod map;
 pub mod paint;

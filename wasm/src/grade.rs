@@ -1,0 +1,634 @@
+//! "Grade your own sensor" in the page: the Clinic on the user's own map and log, with
+//! nothing uploaded. The computation is the lab's `grade` module, the very functions the
+//! `grade` example runs, so the page writes the example's bytes.
+//!
+//! Two halves, because plotters measures text through `window()` and panics in a Worker:
+//! - [`GradeVm`], the state machine the Worker drives (map, model, the log pushed in
+//!   slices, then the grade), exported as the `Grader` class only in the build with the
+//!   `grade` feature (`web/pkg-grade`, loaded by the Worker when a grade starts), so the
+//!   page's own module stays within its size budget;
+//! - `drawGradeRow`, on the page's thread: one graded row's reliability diagram and PIT
+//!   histogram, drawn from the numbers of the report the Worker sent back ([`GradeRowView`]).
+//!   It too is in the `grade` build only, which the page loads beside its own module when
+//!   the first result arrives: the page's module stays within its 150 KB budget.
+
+use inloop_lab::grade::{
+    check_file_size, file_label, grade, BeamParams, FileKind, GradeConfig, GradeFiles, GradeMap,
+    GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
+};
+use serde::{Deserialize, Serialize};
+#[cfg(feature = "grade")]
+use wasm_bindgen::prelude::*;
+#[cfg(feature = "grade")]
+use web_sys::HtmlCanvasElement;
+
+use crate::clinic::ClinicSnapshot;
+#[cfg(feature = "grade")]
+use crate::draw;
+use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
+
+impl From<inloop_lab::grade::GradeError> for WidgetError {
+    fn from(e: inloop_lab::grade::GradeError) -> WidgetError {
+        WidgetError(e.to_string())
+    }
+}
+
+impl From<inloop_lab::robot::RobotFileError> for WidgetError {
+    fn from(e: inloop_lab::robot::RobotFileError) -> WidgetError {
+        WidgetError(e.to_string())
+    }
+}
+
+/// The log being read.
+#[derive(Debug)]
+enum LogReader {
+    Scans(ScanReader<GradeMap>),
+    Pairs(PairReader),
+}
+
+/// How far a log has been read.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ReadProgress {
+    /// Bytes pushed.
+    pub bytes: f64,
+    /// Data rows parsed.
+    pub rows: f64,
+}
+
+/// The four files a grade writes, for download.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GradeOutput {
+    /// The JSON report (`inloop-grade-v1`), which the page also reads its tiles from.
+    pub report_json: String,
+    /// The Markdown report.
+    pub report_markdown: String,
+    /// The calibrated nav2 AMCL file.
+    pub amcl_yaml: String,
+    /// The written model as a model file (`inloop-beam-model-v1`).
+    pub model_json: String,
+}
+
+/// A grade's options as the page sends them.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GradeOptions {
+    /// The split's seed (default 25).
+    pub seed: Option<f64>,
+    /// The PIT seed, as decimal text (64-bit seeds do not fit a JavaScript number).
+    pub pit_seed: Option<String>,
+    /// EM iterations (default 40).
+    pub em_iterations: Option<f64>,
+    /// The row to write back (`given`, `em`, `temperature_nll`, `temperature_ece`).
+    pub write: Option<String>,
+}
+
+impl GradeOptions {
+    /// The lab's configuration, every field checked.
+    pub fn config(&self) -> WidgetResult<GradeConfig> {
+        let mut config = GradeConfig::default();
+        if let Some(seed) = self.seed {
+            config.seed = check_seed(seed)?;
+        }
+        if let Some(text) = self
+            .pit_seed
+            .as_deref()
+            .map(str::trim)
+            .filter(|t| !t.is_empty())
+        {
+            config.pit_seed = Some(text.parse().map_err(|_| {
+                WidgetError::new(format!(
+                    "PIT seed {:?} is not a whole number from 0 to 18446744073709551615",
+                    crate::error::clip(text)
+                ))
+            })?);
+        }
+        if let Some(n) = self.em_iterations {
+            config.em_iterations = check_count("EM iterations", n, 0, 1000)?;
+        }
+        if let Some(id) = &self.write {
+            config.write = Some(GradeRow::from_id(id).ok_or_else(|| {
+                WidgetError::new(format!(
+                    "the row to write back must be given, em, temperature_nll or temperature_ece (got {:?})",
+                    crate::error::clip(id)
+                ))
+            })?);
+        }
+        Ok(config)
+    }
+}
+
+/// The grade's state: a map (for scans), a model, a log read in slices, its readings.
+#[derive(Debug)]
+pub struct GradeVm {
+    map: Option<GradeMap>,
+    model: ModelChoice,
+    reader: Option<LogReader>,
+    readings: Option<Readings>,
+}
+
+impl GradeVm {
+    /// No map, no log, and nav2's defaults as the model.
+    pub fn new() -> WidgetResult<GradeVm> {
+        Ok(GradeVm {
+            map: None,
+            model: ModelChoice::nav2_defaults()?,
+            reader: None,
+            readings: None,
+        })
+    }
+
+    /// Reads the map: its YAML's text and the image's bytes (named as the YAML names it).
+    pub fn set_map(
+        &mut self,
+        yaml: &str,
+        yaml_name: &str,
+        pgm: &[u8],
+        pgm_name: &str,
+    ) -> WidgetResult<()> {
+        self.map = Some(GradeMap::load(
+            yaml,
+            file_label(yaml_name),
+            pgm,
+            file_label(pgm_name),
+        )?);
+        Ok(())
+    }
+
+    /// The model: an AMCL parameter file or a model file.
+    pub fn set_model_file(&mut self, text: &str, name: &str) -> WidgetResult<()> {
+        self.set_model(ModelChoice::from_file(text, file_label(name))?)
+    }
+
+    /// The model: the chapter's hand-tuned family at `sigma_hit` metres (the slider's).
+    pub fn set_hand_tuned(&mut self, sigma_hit: f64) -> WidgetResult<()> {
+        crate::clinic::check_sigma_hit(sigma_hit)?;
+        self.set_model(ModelChoice::HandTuned { sigma_hit })
+    }
+
+    /// The model: a beam model typed in.
+    pub fn set_beam(&mut self, params: BeamParams) -> WidgetResult<()> {
+        self.set_model(ModelChoice::Beam(params))
+    }
+
+    fn set_model(&mut self, model: ModelChoice) -> WidgetResult<()> {
+        if self.reader.is_some() || self.readings.is_some() {
+            return Err(WidgetError::new(
+                "choose the model before the log is read (an AMCL file's range limits apply while reading)",
+            ));
+        }
+        self.model = model;
+        Ok(())
+    }
+
+    /// Starts reading a scan log of `size` bytes (the map must be set).
+    pub fn begin_scans(&mut self, name: &str, size: f64) -> WidgetResult<()> {
+        let label = file_label(name);
+        check_file_size(label, FileKind::Log, checked_size(size)?)?;
+        let map = self.map.take().ok_or_else(|| {
+            WidgetError::new("a scan log needs its map: add the map's .yaml and .pgm")
+        })?;
+        self.readings = None;
+        self.reader = Some(LogReader::Scans(ScanReader::new(
+            label,
+            map,
+            self.model.range_window(),
+        )));
+        Ok(())
+    }
+
+    /// Starts reading a pair file of `size` bytes; `max_range` is the caller's statement of
+    /// it, if any (the file may state it: `# max_range: 8`).
+    pub fn begin_pairs(
+        &mut self,
+        name: &str,
+        size: f64,
+        max_range: Option<f64>,
+    ) -> WidgetResult<()> {
+        let label = file_label(name);
+        check_file_size(label, FileKind::Log, checked_size(size)?)?;
+        self.readings = None;
+        self.reader = Some(LogReader::Pairs(PairReader::new(
+            label,
+            max_range,
+            self.model.range_window(),
+        )));
+        Ok(())
+    }
+
+    /// Feeds the next slice of the log.
+    pub fn push(&mut self, bytes: &[u8]) -> WidgetResult<ReadProgress> {
+        let p = match self.reader.as_mut() {
+            Some(LogReader::Scans(r)) => {
+                r.push(bytes)?;
+                r.progress()
+            }
+            Some(LogReader::Pairs(r)) => {
+                r.push(bytes)?;
+                r.progress()
+            }
+            None => return Err(WidgetError::new("no log is being read")),
+        };
+        Ok(ReadProgress {
+            bytes: p.bytes as f64,
+            rows: p.rows as f64,
+        })
+    }
+
+    /// Ends the log.
+    pub fn finish(&mut self) -> WidgetResult<()> {
+        let readings = match self.reader.take() {
+            Some(LogReader::Scans(r)) => r.finish()?,
+            Some(LogReader::Pairs(r)) => r.finish()?,
+            None => return Err(WidgetError::new("no log is being read")),
+        };
+        self.readings = Some(readings);
+        Ok(())
+    }
+
+    /// Grades the model on the readings; `progress` hears each step as it starts.
+    pub fn grade(
+        &self,
+        config: &GradeConfig,
+        progress: &mut dyn FnMut(GradeStep),
+    ) -> WidgetResult<GradeOutput> {
+        let readings = self.readings.as_ref().ok_or_else(|| {
+            WidgetError::new("read a scan log (with its map) or a pair file first")
+        })?;
+        let g = grade(readings, &self.model, config, progress)?;
+        let files = GradeFiles::new(readings, &self.model, &g)?;
+        Ok(GradeOutput {
+            report_json: files.report_json,
+            report_markdown: files.report_markdown,
+            amcl_yaml: files.amcl_yaml,
+            model_json: files.model_json,
+        })
+    }
+}
+
+/// A file size from JavaScript: a whole number of bytes.
+fn checked_size(size: f64) -> WidgetResult<u64> {
+    if size.is_finite() && size >= 0.0 && size.fract() == 0.0 && size <= 9.0e15 {
+        Ok(size as u64)
+    } else {
+        Err(WidgetError::new(format!(
+            "file size {size} is not a whole number of bytes"
+        )))
+    }
+}
+
+/// A beam model typed in, as the page sends it.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JsBeamParams {
+    /// Weight of the hit Gaussian.
+    pub z_hit: f64,
+    /// Weight of the short exponential.
+    pub z_short: f64,
+    /// Weight of the max-range atom.
+    pub z_max: f64,
+    /// Weight of the uniform floor.
+    pub z_rand: f64,
+    /// Width of the hit Gaussian, metres.
+    pub sigma_hit: f64,
+    /// Rate of the short exponential, 1 / m.
+    pub lambda_short: f64,
+}
+
+/// One graded row's numbers, as the report writes them: what its two charts draw.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GradeRowView<'a> {
+    /// The row's label.
+    pub label: &'a str,
+    /// ECE.
+    pub ece: f64,
+    /// PIT chi2.
+    pub pit_chi2: f64,
+    /// Readings graded.
+    pub n: f64,
+    /// The reliability curve's claimed levels, bin by bin.
+    pub nominal: &'a [f64],
+    /// Its observed coverages, bin by bin.
+    pub empirical: &'a [f64],
+    /// PIT histogram counts.
+    pub histogram: &'a [f64],
+}
+
+impl GradeRowView<'_> {
+    /// The clinic's snapshot of these numbers (what the clinic's two charts draw), after
+    /// checking their shape: 15 bins, finite values, whole counts.
+    pub fn snapshot(&self) -> WidgetResult<ClinicSnapshot> {
+        let bins = inloop_core::N_BINS;
+        let sizes = [
+            self.nominal.len(),
+            self.empirical.len(),
+            self.histogram.len(),
+        ];
+        if sizes != [bins; 3] {
+            return Err(WidgetError::new(
+                "a graded row must have 15 reliability points and 15 PIT bins",
+            ));
+        }
+        let whole = |v: f64| v.is_finite() && v >= 0.0 && v.fract() == 0.0;
+        let finite = [self.ece, self.pit_chi2]
+            .iter()
+            .chain(self.nominal)
+            .chain(self.empirical)
+            .all(|v| v.is_finite());
+        if !finite || !whole(self.n) || !self.histogram.iter().all(|&c| whole(c)) {
+            return Err(WidgetError::new(
+                "a graded row holds a number that is not finite or not a count",
+            ));
+        }
+        Ok(ClinicSnapshot {
+            shown: "grade",
+            label: self.label.to_string(),
+            claimed_sigma_hit: f64::NAN,
+            nll: f64::NAN,
+            ece: self.ece,
+            pit_chi2: self.pit_chi2,
+            pit_p_value: f64::NAN,
+            pit_flat: false,
+            ess_percent: f64::NAN,
+            ess_particles: f64::NAN,
+            posterior_error: f64::NAN,
+            prior_error: f64::NAN,
+            reliability: self
+                .nominal
+                .iter()
+                .copied()
+                .zip(self.empirical.iter().copied())
+                .collect(),
+            pit_histogram: self.histogram.iter().map(|&c| c as usize).collect(),
+            n: self.n as usize,
+        })
+    }
+}
+
+/// Draws one graded row of the report as the clinic draws its own: the reliability
+/// diagram (`nominal`, `empirical`, 15 each, from the row's `reliability`) and the PIT
+/// histogram (`histogram`, its 15 counts).
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = drawGradeRow)]
+#[allow(clippy::too_many_arguments)]
+pub fn draw_grade_row(
+    label: &str,
+    ece: f64,
+    pit_chi2: f64,
+    n: f64,
+    nominal: &[f64],
+    empirical: &[f64],
+    histogram: &[f64],
+    reliability: &HtmlCanvasElement,
+    pit: &HtmlCanvasElement,
+    dpr: f64,
+    dark: bool,
+) -> Result<(), JsError> {
+    let row = GradeRowView {
+        label,
+        ece,
+        pit_chi2,
+        n,
+        nominal,
+        empirical,
+        histogram,
+    };
+    let snap = row.snapshot()?;
+    if !(dpr.is_finite() && (0.25..=8.0).contains(&dpr)) {
+        return Err(JsError::new(
+            "devicePixelRatio is out of range; it must lie in [0.25, 8]",
+        ));
+    }
+    draw::clinic_reliability(&snap, reliability, dpr, dark)?;
+    Ok(draw::clinic_pit(&snap, pit, dpr, dark)?)
+}
+
+/// The Worker's handle on a [`GradeVm`] (only in the `grade` build, `web/pkg-grade`).
+#[cfg(feature = "grade")]
+#[wasm_bindgen]
+pub struct Grader {
+    vm: GradeVm,
+}
+
+#[cfg(feature = "grade")]
+#[wasm_bindgen]
+impl Grader {
+    /// A grader with no files yet and nav2's defaults as the model.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Result<Grader, JsError> {
+        Ok(Grader {
+            vm: GradeVm::new()?,
+        })
+    }
+
+    /// Reads the map (YAML text, image bytes).
+    #[wasm_bindgen(js_name = setMap)]
+    pub fn set_map(
+        &mut self,
+        yaml: &str,
+        yaml_name: &str,
+        pgm: &[u8],
+        pgm_name: &str,
+    ) -> Result<(), JsError> {
+        Ok(self.vm.set_map(yaml, yaml_name, pgm, pgm_name)?)
+    }
+
+    /// The model from an AMCL parameter file or a model file.
+    #[wasm_bindgen(js_name = setModelFile)]
+    pub fn set_model_file(&mut self, text: &str, name: &str) -> Result<(), JsError> {
+        Ok(self.vm.set_model_file(text, name)?)
+    }
+
+    /// The model: the hand-tuned family at `sigma_hit` metres.
+    #[wasm_bindgen(js_name = setHandTuned)]
+    pub fn set_hand_tuned(&mut self, sigma_hit: f64) -> Result<(), JsError> {
+        Ok(self.vm.set_hand_tuned(sigma_hit)?)
+    }
+
+    /// The model: a typed beam model `{z_hit, z_short, z_max, z_rand, sigma_hit, lambda_short}`.
+    #[wasm_bindgen(js_name = setBeam)]
+    pub fn set_beam(&mut self, params: JsValue) -> Result<(), JsError> {
+        let p: JsBeamParams = serde_wasm_bindgen::from_value(params)
+            .map_err(|e| JsError::new(&format!("the typed beam model is not valid: {e}")))?;
+        Ok(self.vm.set_beam(BeamParams {
+            z_hit: p.z_hit,
+            z_short: p.z_short,
+            z_max: p.z_max,
+            z_rand: p.z_rand,
+            sigma_hit: p.sigma_hit,
+            lambda_short: p.lambda_short,
+        })?)
+    }
+
+    /// Starts a scan log of `size` bytes.
+    #[wasm_bindgen(js_name = beginScans)]
+    pub fn begin_scans(&mut self, name: &str, size: f64) -> Result<(), JsError> {
+        Ok(self.vm.begin_scans(name, size)?)
+    }
+
+    /// Starts a pair file of `size` bytes; `max_range` metres, or NaN when the file states it.
+    #[wasm_bindgen(js_name = beginPairs)]
+    pub fn begin_pairs(&mut self, name: &str, size: f64, max_range: f64) -> Result<(), JsError> {
+        let max = (!max_range.is_nan()).then_some(max_range);
+        Ok(self.vm.begin_pairs(name, size, max)?)
+    }
+
+    /// Feeds a slice of the log; returns `{bytes, rows}` read so far.
+    pub fn push(&mut self, bytes: &[u8]) -> Result<JsValue, JsError> {
+        let p = self.vm.push(bytes)?;
+        serde_wasm_bindgen::to_value(&p).map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Ends the log.
+    pub fn finish(&mut self) -> Result<(), JsError> {
+        Ok(self.vm.finish()?)
+    }
+
+    /// Grades; `progress(step, steps, text)` is called as each step starts. Returns
+    /// `{report_json, report_markdown, amcl_yaml, model_json}`.
+    pub fn grade(&self, options: JsValue, progress: &js_sys::Function) -> Result<JsValue, JsError> {
+        let options: GradeOptions = if options.is_undefined() || options.is_null() {
+            GradeOptions::default()
+        } else {
+            serde_wasm_bindgen::from_value(options)
+                .map_err(|e| JsError::new(&format!("invalid grade options: {e}")))?
+        };
+        let config = options.config()?;
+        let mut report = |step: GradeStep| {
+            // A failing progress callback must not stop the grade.
+            let _ = progress.call3(
+                &JsValue::NULL,
+                &JsValue::from(step.index() as f64),
+                &JsValue::from(GradeStep::ALL.len() as f64),
+                &JsValue::from_str(step.describe()),
+            );
+        };
+        let out = self.vm.grade(&config, &mut report)?;
+        out.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+            .map_err(|e| JsError::new(&e.to_string()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+
+    const YAML: &str = include_str!("../../tests/data/apartment.yaml");
+    const PGM: &[u8] = include_bytes!("../../tests/data/apartment.pgm");
+    const SCANS: &str = include_str!("../../tests/data/scans_clinic.csv");
+    const AMCL: &str = include_str!("../../tests/data/amcl_hand_tuned.yaml");
+
+    /// The page's grade, fed in slices as the Worker feeds it, writes exactly the lab's
+    /// files for the same inputs.
+    #[test]
+    fn the_page_grade_writes_the_labs_bytes() {
+        let mut vm = GradeVm::new().unwrap();
+        vm.set_map(YAML, "maps/apartment.yaml", PGM, "apartment.pgm")
+            .unwrap();
+        vm.set_model_file(AMCL, "amcl_hand_tuned.yaml").unwrap();
+        vm.begin_scans("scans_clinic.csv", SCANS.len() as f64)
+            .unwrap();
+        let mut last = 0.0;
+        for slice in SCANS.as_bytes().chunks(40_000) {
+            let p = vm.push(slice).unwrap();
+            assert!(p.bytes > last);
+            last = p.bytes;
+        }
+        vm.finish().unwrap();
+        let mut steps = Vec::new();
+        let out = vm
+            .grade(&GradeConfig::default(), &mut |s| steps.push(s))
+            .unwrap();
+        assert_eq!(steps, GradeStep::ALL);
+
+        let map = GradeMap::load(YAML, "apartment.yaml", PGM, "apartment.pgm").unwrap();
+        let choice = ModelChoice::from_file(AMCL, "amcl_hand_tuned.yaml").unwrap();
+        let mut reader = ScanReader::new("scans_clinic.csv", &map, choice.range_window());
+        reader.push(SCANS.as_bytes()).unwrap();
+        let readings = reader.finish().unwrap();
+        let g = grade(&readings, &choice, &GradeConfig::default(), &mut |_| {}).unwrap();
+        let files = GradeFiles::new(&readings, &choice, &g).unwrap();
+        assert_eq!(out.report_json, files.report_json);
+        assert_eq!(out.report_markdown, files.report_markdown);
+        assert_eq!(out.amcl_yaml, files.amcl_yaml);
+        assert_eq!(out.model_json, files.model_json);
+    }
+
+    #[test]
+    fn bad_files_and_bad_order_are_messages() {
+        let mut vm = GradeVm::new().unwrap();
+        let e = vm.begin_scans("s.csv", 10.0).unwrap_err();
+        assert!(e.0.contains("needs its map"), "{e}");
+        let e = vm
+            .set_map(
+                &YAML.replace("0.05", "x"),
+                "apartment.yaml",
+                PGM,
+                "apartment.pgm",
+            )
+            .unwrap_err();
+        assert!(
+            e.0.starts_with("apartment.yaml line 3: 'resolution'"),
+            "{e}"
+        );
+        let e = vm.grade(&GradeConfig::default(), &mut |_| {}).unwrap_err();
+        assert!(e.0.contains("first"), "{e}");
+        vm.set_map(YAML, "apartment.yaml", PGM, "apartment.pgm")
+            .unwrap();
+        vm.begin_scans("s.csv", SCANS.len() as f64).unwrap();
+        let e = vm.push(b"x,y\n1,2\n").unwrap_err();
+        assert!(e.0.starts_with("s.csv line 1, column 'theta'"), "{e}");
+        let e = vm.set_hand_tuned(0.05).unwrap_err();
+        assert!(e.0.contains("before the log"), "{e}");
+        let e = vm.begin_pairs("p.csv", -1.0, None).unwrap_err();
+        assert!(e.0.contains("file size"), "{e}");
+        let options = GradeOptions {
+            pit_seed: Some("12x".into()),
+            ..GradeOptions::default()
+        };
+        assert!(options.config().unwrap_err().0.contains("PIT seed"));
+        let options = GradeOptions {
+            pit_seed: Some("18446744073709551615".into()),
+            write: Some("em".into()),
+            ..GradeOptions::default()
+        };
+        let c = options.config().unwrap();
+        assert_eq!((c.pit_seed, c.write), (Some(u64::MAX), Some(GradeRow::Em)));
+    }
+
+    #[test]
+    fn a_row_view_must_have_fifteen_finite_bins() {
+        let nominal: Vec<f64> = (1..=15).map(|b| b as f64 / 15.0).collect();
+        let counts = vec![1.0; 15];
+        let row = GradeRowView {
+            label: "x",
+            ece: 0.02,
+            pit_chi2: 10.0,
+            n: 15.0,
+            nominal: &nominal,
+            empirical: &nominal,
+            histogram: &counts,
+        };
+        let snap = row.snapshot().unwrap();
+        assert_eq!(snap.reliability.len(), 15);
+        assert_eq!(snap.pit_histogram, vec![1; 15]);
+        let short = GradeRowView {
+            histogram: &counts[1..],
+            ..row.clone()
+        };
+        assert!(short.snapshot().is_err());
+        let half = vec![0.5; 15];
+        let not_counts = GradeRowView {
+            histogram: &half,
+            ..row.clone()
+        };
+        assert!(not_counts.snapshot().is_err());
+        let bad = GradeRowView {
+            ece: f64::NAN,
+            ..row
+        };
+        assert!(bad.snapshot().is_err());
+    }
+}
