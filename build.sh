@@ -84,15 +84,17 @@ ensure_chromium() {
 
 # ---------------------------------------------------------------- builds
 
+# wasm_size [FILE [NOTE]]: the module's size, raw and gzipped (default: the page's module,
+# against its 150 KB budget).
 wasm_size() {
-  local wasm="web/pkg/inloop_wasm_bg.wasm"
+  local wasm="${1:-web/pkg/inloop_wasm_bg.wasm}" note="${2:-target <= 150 KB}"
   [ -f "$wasm" ] || return 0
   local raw gz
   raw=$(wc -c <"$wasm")
   gz=$(gzip -9 -c "$wasm" | wc -c)
-  awk -v raw="$raw" -v gz="$gz" 'BEGIN {
-    printf "wasm size: %d bytes raw (%.1f KB), %d bytes gzip (%.1f KB; target <= 150 KB)\n",
-      raw, raw / 1024, gz, gz / 1024 }'
+  awk -v raw="$raw" -v gz="$gz" -v file="$wasm" -v note="$note" 'BEGIN {
+    printf "wasm size (%s): %d bytes raw (%.1f KB), %d bytes gzip (%.1f KB; %s)\n",
+      file, raw, raw / 1024, gz, gz / 1024, note }'
 }
 
 # Release settings for the wasm builds only (the native release profile is untouched):
@@ -120,11 +122,16 @@ build_web() {
   wasm_pack_release --target web --out-dir ../web/pkg
   rm -f web/pkg/.gitignore web/pkg/package.json web/pkg/README.md
   wasm_size
+  # The grade's Worker loads its own build (feature grade), only when a grade starts.
+  say "building the grade's Worker module (web/pkg-grade)"
+  WASM_FEATURES=grade wasm_pack_release --target web --out-dir ../web/pkg-grade
+  rm -f web/pkg-grade/.gitignore web/pkg-grade/package.json web/pkg-grade/README.md
+  wasm_size web/pkg-grade/inloop_wasm_bg.wasm "loaded only when a grade runs"
 }
 
 build_node_pkg() {
   ensure_rust_tools
-  WASM_FEATURES=report-json wasm_pack_release --target nodejs --out-dir "$WORK/pkg-node"
+  WASM_FEATURES=report-json,grade wasm_pack_release --target nodejs --out-dir "$WORK/pkg-node"
 }
 
 # ---------------------------------------------------------------- commands
@@ -231,6 +238,28 @@ stage_determinism() {
     diff <(tr ',' '\n' <"$WORK/clinic-native.json") <(tr ',' '\n' <"$WORK/clinic-wasm.json") | head -40 >&2 || true
     return 1
   fi
+  # The grade of tests/data: the example's four files against the same grade run as wasm32.
+  grade_native
+  node tests/browser/grade_node.cjs "$WORK/pkg-node" tests/data "$WORK/grade-wasm"
+  local f
+  for f in report.json report.md amcl_calibrated.yaml model.json; do
+    if ! cmp -s "$WORK/grade-native/$f" "$WORK/grade-wasm/$f"; then
+      echo "native and wasm32 grade differ in $f:" >&2
+      diff "$WORK/grade-native/$f" "$WORK/grade-wasm/$f" | head -20 >&2 || true
+      return 1
+    fi
+  done
+  echo "native and wasm32 grade files identical ($(wc -c <"$WORK/grade-native/report.json") bytes of report.json)"
+}
+
+# The native grades of tests/data (the files the browser test drops): the clinic sensor's
+# scan log into $WORK/grade-native, the LiDAR's pair file into $WORK/grade-native-pairs.
+grade_native() {
+  cargo run --release -p inloop-lab --example grade -- --quiet --out "$WORK/grade-native" \
+    --map tests/data/apartment.yaml --scans tests/data/scans_clinic.csv \
+    --model tests/data/amcl_hand_tuned.yaml >/dev/null
+  cargo run --release -p inloop-lab --example grade -- --quiet --out "$WORK/grade-native-pairs" \
+    --pairs tests/data/pairs_lidar.csv --model tests/data/amcl_hand_tuned.yaml >/dev/null
 }
 
 stage_browser() {
@@ -239,10 +268,14 @@ stage_browser() {
   build_web
   # Always fresh: the page is compared with what the engine computes now.
   cargo run --release -p inloop-lab --example clinic -- --json >"$WORK/clinic-native.json"
+  grade_native
+  # A million readings, for the streaming pass and the page's responsiveness.
+  cargo run --release -p inloop-lab --example grade_data -- --large 125000 --out "$WORK" >/dev/null
   cd tests/browser
   npm ci --no-audit --no-fund --loglevel=error </dev/null
   # node --test over tests/browser/*.test.mjs (package.json's "test" script).
-  CHROMIUM="$CHROMIUM" CLINIC_JSON="$WORK/clinic-native.json" npm test --silent </dev/null
+  CHROMIUM="$CHROMIUM" CLINIC_JSON="$WORK/clinic-native.json" GRADE_NATIVE="$WORK/grade-native" \
+    GRADE_LARGE="$WORK/scans_large.csv" npm test --silent </dev/null
 }
 
 ONLY=""

@@ -3,6 +3,7 @@
 
 import { InloopWidget } from "./base.mjs";
 import { el, fmt } from "../lib/dom.mjs";
+import { ClinicGrade } from "./clinic-grade.mjs";
 
 /** The Calibration Clinic: the opening slider, the PIT instrument and the table. */
 export class InloopClinic extends InloopWidget {
@@ -20,6 +21,8 @@ export class InloopClinic extends InloopWidget {
   #mapCanvas = null;
   #tableBody = null;
   #snap = null;
+  /** The "grade your own sensor" panel (clinic-grade.mjs). */
+  #grade = null;
 
   build() {
     const sigma = Number(this.preset("sigma", this.getAttribute("sigma-hit") || "0.05"));
@@ -78,6 +81,9 @@ export class InloopClinic extends InloopWidget {
       this.#mapCanvas,
       table,
     );
+    // The grade panel for the reader's own files (clinic-grade.mjs).
+    this.#grade = new ClinicGrade(this);
+    this.append(this.#grade.node);
   }
 
   autoplay() {
@@ -100,6 +106,7 @@ export class InloopClinic extends InloopWidget {
       );
       this.#rowGroup.append(...this.#rowButtons);
     }
+    this.#grade.attach(this.wasm);
     this.say("Building the clinic scene (readings and ray casts)…");
     this.handle = new this.wasm.Clinic(this.#seed(), this.#sigma());
     const row = this.preset("row", null);
@@ -206,6 +213,7 @@ export class InloopClinic extends InloopWidget {
 
   draw(dpr, dark) {
     this.handle.draw(this.#relCanvas, this.#pitCanvas, this.#mapCanvas, dpr, dark);
+    this.#grade.draw(dpr, dark);
   }
 
   update() {

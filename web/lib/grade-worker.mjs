@@ -1,0 +1,54 @@
+// The grade's Worker: reads the user's files and grades them off the page's thread, so a
+// million-reading log never freezes the page. Nothing leaves the browser: the files are
+// read here, in slices, and only the four output documents go back.
+//
+// It loads its own build of the wasm module (../pkg-grade, the `grade` feature: the
+// lab's grade module behind the `Grader` class) and draws nothing: plotters measures
+// text through `window()`, which a Worker does not have.
+//
+// Message in: { map: File|null, pgm: File|null, model: {file: File} | {kind: "nav2"} |
+//   {kind: "hand_tuned", sigmaHit} | {kind: "typed", params}, log: {kind: "scans"|"pairs",
+//   file: File, maxRange: number|null}, options: {seed, pit_seed, em_iterations, write} }.
+// Messages out: {type: "read", bytes, total, rows}, {type: "step", step, steps, text},
+//   {type: "done", report_json, report_markdown, amcl_yaml, model_json},
+//   {type: "error", message}.
+
+import init, { Grader } from "../pkg-grade/inloop_wasm.js";
+
+/** Bytes of the log read per slice (a progress message after each). */
+const SLICE = 1 << 20;
+
+let ready = null;
+
+function message(e) {
+  return e && e.message ? e.message : String(e);
+}
+
+async function run({ map, pgm, model, log, options }) {
+  ready ??= init();
+  await ready;
+  const grader = new Grader();
+  try {
+    if (map) grader.setMap(await map.text(), map.name, new Uint8Array(await pgm.arrayBuffer()), pgm.name);
+    if (model.file) grader.setModelFile(await model.file.text(), model.file.name);
+    else if (model.kind === "hand_tuned") grader.setHandTuned(model.sigmaHit);
+    else if (model.kind === "typed") grader.setBeam(model.params);
+    const file = log.file;
+    if (log.kind === "scans") grader.beginScans(file.name, file.size);
+    else grader.beginPairs(file.name, file.size, log.maxRange ?? NaN);
+    for (let at = 0; at < file.size; at += SLICE) {
+      const bytes = new Uint8Array(await file.slice(at, at + SLICE).arrayBuffer());
+      const p = grader.push(bytes);
+      postMessage({ type: "read", bytes: p.bytes, total: file.size, rows: p.rows });
+    }
+    grader.finish();
+    const out = grader.grade(options, (step, steps, text) => postMessage({ type: "step", step, steps, text }));
+    postMessage({ type: "done", ...out });
+  } finally {
+    grader.free();
+  }
+}
+
+self.onmessage = (event) => {
+  run(event.data).catch((e) => postMessage({ type: "error", message: message(e) }));
+};
