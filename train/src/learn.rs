@@ -131,25 +131,63 @@ pub fn core_mean_nll<M: inloop_core::ObservationModel>(model: &M, pairs: &[(f64,
     -total / pairs.len() as f64
 }
 
-/// learn_observation_model for one sensor with `config`; progress on stderr every
-/// `report_every` steps (0 = silent).
-pub fn learn_observation_model(
-    which: SensorChoice,
+/// What learn_observation_model's lines 9-11 give for one data set: the kept net, the
+/// lambda_short trials, the temperature and the two calibration reports on test.
+pub struct Fit {
+    /// The learned model, no temperature (scale 1).
+    pub model: LearnedBeamModel,
+    /// Its flat parameters (core's layout).
+    pub params: Vec<f64>,
+    /// Every lambda_short candidate, in grid order.
+    pub trials: Vec<LambdaTrial>,
+    /// The temperature fitted on validation (held-out NLL).
+    pub temperature: TemperatureFit,
+    /// calibrate on the test split, before the temperature.
+    pub test_before: CalibrationReport,
+    /// calibrate on the test split, after the temperature.
+    pub test_after: CalibrationReport,
+    /// candle's mean NLL of the kept net on the test split.
+    pub candle_test_nll: f64,
+}
+
+impl Fit {
+    /// The learned model with its fitted temperature applied.
+    pub fn tempered(&self) -> LearnedBeamModel {
+        self.model.scaled(self.temperature.scale)
+    }
+}
+
+/// learn_observation_model, lines 9-11, on splits already drawn (the Apartment's, or a
+/// robot's own readings split by scan): BeamNet for every lambda_short of the grid, the
+/// one with the lowest validation NLL kept, its temperature, and `calibrate` on test
+/// with `config.pit_seed`. Progress on stderr every `report_every` steps, labelled `label`.
+pub fn learn_from_splits(
+    splits: &Splits,
+    max_range: f64,
     config: &LearnConfig,
+    label: &str,
     report_every: usize,
-) -> TrainResult<Learned> {
-    let start = Instant::now();
+) -> TrainResult<Fit> {
     let device = Device::Cpu;
-    let max_range = which.max_range();
-    let splits = sample_sensor_splits(which, &config.data);
     if config.lambda_grid.is_empty() {
         return Err(TrainError::Usage("the lambda_short grid is empty".into()));
+    }
+    for (what, split) in [
+        ("train", &splits.train),
+        ("validation", &splits.validation),
+        ("test", &splits.test),
+    ] {
+        if split.is_empty() {
+            return Err(TrainError::Usage(format!(
+                "the {what} split has no readings"
+            )));
+        }
     }
     let mut trials = Vec::with_capacity(config.lambda_grid.len());
     let mut best: Option<(f64, LearnedBeamModel, Vec<f64>, f64)> = None;
     for &lambda_short in &config.lambda_grid {
         let train = Batch::new(&splits.train, lambda_short, max_range, &device)?;
-        let label = format!("{} lambda={lambda_short}", which.name());
+        let label = format!("{label} lambda={lambda_short}");
         let trained = train_beam_net(
             &train,
             max_range,
@@ -187,9 +225,7 @@ pub fn learn_observation_model(
         |m: &LearnedBeamModel| calibrate(m, &splits.test, &mut Rng::seed_from_u64(config.pit_seed));
     let test_before = grade(&model)?;
     let test_after = grade(&model.scaled(temperature.scale))?;
-    Ok(Learned {
-        which,
-        config: config.clone(),
+    Ok(Fit {
         model,
         params,
         trials,
@@ -197,6 +233,35 @@ pub fn learn_observation_model(
         test_before,
         test_after,
         candle_test_nll,
+    })
+}
+
+/// learn_observation_model for one sensor with `config`; progress on stderr every
+/// `report_every` steps (0 = silent).
+pub fn learn_observation_model(
+    which: SensorChoice,
+    config: &LearnConfig,
+    report_every: usize,
+) -> TrainResult<Learned> {
+    let start = Instant::now();
+    let splits = sample_sensor_splits(which, &config.data);
+    let fit = learn_from_splits(
+        &splits,
+        which.max_range(),
+        config,
+        which.name(),
+        report_every,
+    )?;
+    Ok(Learned {
+        which,
+        config: config.clone(),
+        model: fit.model,
+        params: fit.params,
+        trials: fit.trials,
+        temperature: fit.temperature,
+        test_before: fit.test_before,
+        test_after: fit.test_after,
+        candle_test_nll: fit.candle_test_nll,
         splits,
         seconds: start.elapsed().as_secs_f64(),
     })

@@ -6,6 +6,7 @@
 //! candle by minibatch AdamW on the mixture NLL, fits a temperature on validation
 //! with core's `fit_temperature`, grades on test with core's `calibrate`, and writes
 //! the weights into core as generated Rust source. Nothing depends on this crate.
+//! With `--data`, it learns the same model on a robot's own readings instead (`user`).
 
 pub mod bake;
 pub mod compare;
@@ -16,3 +17,4 @@ pub mod json;
 pub mod learn;
 pub mod loss;
 pub mod net;
+pub mod user;

@@ -8,6 +8,10 @@
 //!     write a baked model as an inloop-beamnet-v1 JSON weights file
 //! inloop-train import FILE.json [--sensor clinic|range]
 //!     validate a JSON weights file and grade it on that sensor's test split
+//! inloop-train --data SCANS.csv --map MAP.yaml | --data PAIRS.csv [--max-range R]
+//!              [--model AMCL.yaml] [--seed N] [--pit-seed N] [--steps N] [--out FILE.json] [--quiet]
+//!     learn BeamNet on a robot's own readings (split by scan as the grade splits them),
+//!     print it beside the grade's models on the held-out scans, write the weights file
 //! ```
 
 use std::path::PathBuf;
@@ -15,6 +19,7 @@ use std::process::ExitCode;
 
 use inloop_core::weights::format_checksum_hex;
 use inloop_core::{calibrate, CalibrationReport, LearnedBeamModel, Rng};
+use inloop_lab::grade::GradeConfig;
 use inloop_lab::BakedSensor;
 use inloop_train::bake::{default_weights_dir, module_source, write_module};
 use inloop_train::compare::{check_claims, compare, format_table};
@@ -22,13 +27,14 @@ use inloop_train::data::{sample_sensor_splits, SensorChoice};
 use inloop_train::error::{TrainError, TrainResult};
 use inloop_train::json::{model_from_json, to_json};
 use inloop_train::learn::{learn_observation_model, LearnConfig, Learned};
+use inloop_train::user::{learn_user, load_user_data, user_table, write_weights, UserLog};
 
 /// How far above the true sensor's ECE the learned model's may sit and still count
 /// as "calibrated" in the printed check (fixed before any run).
 const ECE_MARGIN: f64 = 0.01;
 
 fn usage() -> &'static str {
-    "usage:\n  inloop-train [bake] [--out-dir DIR] [--quiet]\n  inloop-train export --sensor clinic|range --out FILE.json\n  inloop-train import FILE.json [--sensor clinic|range]"
+    "usage:\n  inloop-train [bake] [--out-dir DIR] [--quiet]\n  inloop-train export --sensor clinic|range --out FILE.json\n  inloop-train import FILE.json [--sensor clinic|range]\n  inloop-train --data SCANS.csv --map MAP.yaml | --data PAIRS.csv [--max-range R]\n               [--model AMCL.yaml] [--seed N] [--pit-seed N] [--steps N] [--out FILE.json] [--quiet]"
 }
 
 fn print_report(title: &str, r: &CalibrationReport) {
@@ -215,6 +221,120 @@ fn import(args: &[String]) -> TrainResult<()> {
     Ok(())
 }
 
+fn parse_flag<T: std::str::FromStr>(args: &[String], flag: &str) -> TrainResult<Option<T>> {
+    match flag_value(args, flag)? {
+        None => Ok(None),
+        Some(v) => v
+            .parse()
+            .map(Some)
+            .map_err(|_| TrainError::usage(format!("{flag} takes a number, not '{v}'"))),
+    }
+}
+
+/// `--data`: learn_observation_model on a robot's own readings.
+fn learn_on_data(args: &[String]) -> TrainResult<()> {
+    const KNOWN: [&str; 10] = [
+        "--data",
+        "--map",
+        "--max-range",
+        "--model",
+        "--seed",
+        "--pit-seed",
+        "--steps",
+        "--out",
+        "--quiet",
+        "--help",
+    ];
+    let mut i = 0;
+    while i < args.len() {
+        let a = args[i].as_str();
+        if !KNOWN.contains(&a) {
+            return Err(TrainError::usage(format!(
+                "unknown argument '{a}'\n{}",
+                usage()
+            )));
+        }
+        i += if a == "--quiet" { 1 } else { 2 };
+    }
+    let data = flag_value(args, "--data")?
+        .ok_or_else(|| TrainError::usage("--data needs a file"))?
+        .to_string();
+    let log = match flag_value(args, "--map")? {
+        Some(map) => UserLog::Scans {
+            scans: data,
+            map: map.to_string(),
+        },
+        None => UserLog::Pairs {
+            pairs: data,
+            max_range: parse_flag(args, "--max-range")?,
+        },
+    };
+    let mut config = GradeConfig::default();
+    if let Some(seed) = parse_flag(args, "--seed")? {
+        config.seed = seed;
+    }
+    config.pit_seed = parse_flag(args, "--pit-seed")?;
+    let steps: Option<usize> = parse_flag(args, "--steps")?;
+    let out = flag_value(args, "--out")?
+        .unwrap_or("weights.json")
+        .to_string();
+    let quiet = args.iter().any(|a| a == "--quiet");
+    let start = std::time::Instant::now();
+    let user = load_user_data(&log, flag_value(args, "--model")?, config)?;
+    let s = &user.split;
+    println!(
+        "== {}: {} readings graded, maximum range {} m; split {}: fit {} scans / {} readings, validation {} / {}, held out {} / {}",
+        user.readings.source.file(),
+        user.readings.pairs.len(),
+        user.readings.max_range,
+        match s.source {
+            inloop_lab::grade::SplitSource::File => "by the file's split column".to_string(),
+            inloop_lab::grade::SplitSource::Seeded(seed) => format!("by scan with seed {seed}"),
+        },
+        s.scans[0],
+        s.fit.len(),
+        s.scans[1],
+        s.validation.len(),
+        s.scans[2],
+        s.held_out.len()
+    );
+    for w in &user.readings.warnings {
+        println!("  {w}");
+    }
+    let learned = learn_user(&user, steps, if quiet { 0 } else { 25 })?;
+    for t in &learned.fit.trials {
+        println!(
+            "  lambda_short {:<5} train NLL {:>9.5}  validation NLL {:>9.5}",
+            t.lambda_short, t.train_nll, t.validation_nll
+        );
+    }
+    println!(
+        "  kept lambda_short {}; temperature s = {:.6} on validation",
+        learned.fit.model.lambda_short(),
+        learned.fit.temperature.scale
+    );
+    println!(
+        "\n== every model on the same {} held-out readings (PIT seed {}):",
+        s.held_out.len(),
+        user.config.pit_seed()
+    );
+    for (label, r) in user_table(&learned) {
+        println!(
+            "  {label:<44} NLL {:>9.5}  ECE {:.5}  PIT chi2 {:>7.2}",
+            r.mean_nll, r.ece, r.pit_chi2
+        );
+    }
+    let path = std::path::PathBuf::from(&out);
+    write_weights(&path, &learned.weights)?;
+    println!(
+        "\nwrote {} (inloop-beamnet-v1: load it in the Clinic with \"load weights\"), checksum {}; {:.1} s",
+        path.display(),
+        format_checksum_hex(learned.weights.checksum),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     // One thread: the machine's two cores are shared, and a fixed thread count keeps
     // the arithmetic the same from run to run.
@@ -226,6 +346,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         None => bake(&args),
+        _ if args.iter().any(|a| a == "--data") => learn_on_data(&args),
         Some("bake") => bake(&args[1..]),
         Some("export") => export(&args[1..]),
         Some("import") => import(&args[1..]),
