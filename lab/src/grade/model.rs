@@ -17,7 +17,7 @@ use super::data::RangeWindow;
 use super::error::GradeResult;
 use super::input::{check_file_size, FileKind};
 use crate::clinic::BOOK_HAND_TUNED;
-use crate::robot::amcl::{parse_amcl_params, AmclFile, AmclParams, LaserModel};
+use crate::robot::amcl::{parse_amcl_params, AmclFile, AmclKey, AmclParams, LaserModel};
 use crate::robot::yaml::{parse_yaml, YamlValue};
 use crate::robot::{ErrorKind, Field, RobotFileError, Warning};
 use crate::world::LikelihoodField;
@@ -317,6 +317,29 @@ impl ModelChoice {
             ),
             ModelChoice::Amcl { file, parsed, .. } => {
                 let a: &AmclParams = &parsed.params;
+                if !parsed.defaulted.is_empty() {
+                    let taken: Vec<String> = parsed
+                        .defaulted
+                        .iter()
+                        .map(|&k| match (k, AmclParams::NAV2_DEFAULTS.float(k)) {
+                            (_, Some(v)) => format!("{} = {v}", k.name()),
+                            (AmclKey::MaxBeams, None) => {
+                                format!("max_beams = {}", AmclParams::NAV2_DEFAULTS.max_beams)
+                            }
+                            (_, None) => format!(
+                                "{} = {}",
+                                k.name(),
+                                AmclParams::NAV2_DEFAULTS.laser_model_type.as_str()
+                            ),
+                        })
+                        .collect();
+                    warnings.push(Warning::new(
+                        file,
+                        None,
+                        None,
+                        format!("not in the file, so nav2's defaults: {}", taken.join(", ")),
+                    ));
+                }
                 match a.laser_model_type {
                     LaserModel::Beam => {
                         let p = BeamParams {

@@ -227,6 +227,15 @@ fn a_likelihood_field_config_is_graded_as_it_stands() {
             g.row(GradeRow::Given).model,
             GradeModel::LikelihoodField(lf)
         );
+        // The keys the file leaves out are named with the defaults they took.
+        let note = g.given.warnings[0].to_string();
+        assert!(
+            note.starts_with(
+                "lf.yaml: warning: not in the file, so nav2's defaults: z_short = 0.05, z_max = 0.05, \
+                 lambda_short = 0.1, laser_min_range = -1, max_beams = 60"
+            ),
+            "{note}"
+        );
         assert_eq!(g.em_trapped, ["z_short", "z_max"]);
         assert_eq!((g.em.model.z_short(), g.em.model.z_max()), (0.0, 0.0));
         let files = GradeFiles::new(&readings, &choice, &g).unwrap();
