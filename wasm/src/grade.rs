@@ -137,6 +137,27 @@ impl GradeVm {
         })
     }
 
+    /// Refuses a file larger than its kind's limit (`yaml`, `pgm` or `log`) from its size,
+    /// before it is read.
+    pub fn check_size(name: &str, kind: &str, size: f64) -> WidgetResult<()> {
+        let kind = match kind {
+            "yaml" => FileKind::Yaml,
+            "pgm" => FileKind::Pgm,
+            "log" => FileKind::Log,
+            other => {
+                return Err(WidgetError::new(format!(
+                    "file kind {:?} is not yaml, pgm or log",
+                    crate::error::clip(other)
+                )))
+            }
+        };
+        Ok(check_file_size(
+            file_label(name),
+            kind,
+            checked_size(size)?,
+        )?)
+    }
+
     /// Reads the map: its YAML's text and the image's bytes (named as the YAML names it).
     pub fn set_map(
         &mut self,
@@ -420,6 +441,12 @@ impl Grader {
         })
     }
 
+    /// Refuses a file larger than its kind's limit (`"yaml"`, `"pgm"`, `"log"`), before reading it.
+    #[wasm_bindgen(js_name = checkSize)]
+    pub fn check_size(name: &str, kind: &str, size: f64) -> Result<(), JsError> {
+        Ok(GradeVm::check_size(name, kind, size)?)
+    }
+
     /// Reads the map (YAML text, image bytes).
     #[wasm_bindgen(js_name = setMap)]
     pub fn set_map(
@@ -584,6 +611,13 @@ mod tests {
         assert!(e.0.contains("before the log"), "{e}");
         let e = vm.begin_pairs("p.csv", -1.0, None).unwrap_err();
         assert!(e.0.contains("file size"), "{e}");
+        let e = GradeVm::check_size("big.yaml", "yaml", 5e6).unwrap_err();
+        assert!(
+            e.0.starts_with("big.yaml: the file has 5000000 bytes, more than the 4194304"),
+            "{e}"
+        );
+        assert!(GradeVm::check_size("m.pgm", "pgm", 32_015.0).is_ok());
+        assert!(GradeVm::check_size("m.pgm", "png", 1.0).is_err());
         let options = GradeOptions {
             pit_seed: Some("12x".into()),
             ..GradeOptions::default()

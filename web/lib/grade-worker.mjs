@@ -27,6 +27,11 @@ function message(e) {
 async function run({ map, pgm, model, log, options }) {
   ready ??= init();
   await ready;
+  // Every file's size against its limit before a byte of it is read.
+  if (map) Grader.checkSize(map.name, "yaml", map.size);
+  if (pgm) Grader.checkSize(pgm.name, "pgm", pgm.size);
+  if (model.file) Grader.checkSize(model.file.name, "yaml", model.file.size);
+  Grader.checkSize(log.file.name, "log", log.file.size);
   const grader = new Grader();
   try {
     if (map) grader.setMap(await map.text(), map.name, new Uint8Array(await pgm.arrayBuffer()), pgm.name);
