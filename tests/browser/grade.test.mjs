@@ -147,6 +147,21 @@ pageTest("grade: a pair file chosen with the file input gives the native report 
   await expectDownloads(page, panel, dir);
 });
 
+pageTest("grade: the slider's family and a typed beam model are the AMCL file's model, graded the same", async ({ page, base }) => {
+  assert.ok(NATIVE, "set GRADE_NATIVE to the grade example's --out directory");
+  // The hand-tuned AMCL file is the hand-tuned family at 5 cm, which is also these six numbers.
+  const native = JSON.parse(await readFile(join(`${NATIVE}-pairs`, "report.json"), "utf8"));
+  const given = native.rows.find((r) => r.id === "given");
+  const panel = await openPanel(page, base);
+  await drop(page, panel, [await dataFile("pairs_lidar.csv")]);
+  for (const kind of ["hand_tuned", "typed"]) {
+    await panel.locator('[data-grade="model-kind"]').selectOption(kind);
+    assert.equal(await runGrade(panel), "done", await panel.locator('[data-grade="error"]').textContent());
+    await panel.locator('button[data-grade-row="given"]').click();
+    await expectTiles(panel, given, `the model chosen as ${kind}`);
+  }
+});
+
 /** Each malformed file: its name, the edit that breaks it, and what the message must say. */
 const FAULTS = [
   {

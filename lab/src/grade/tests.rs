@@ -206,6 +206,45 @@ fn the_written_amcl_file_reads_back_and_grades_identically() {
     assert_eq!(again, files);
 }
 
+/// The slider's family at 5 cm, the same six numbers typed in, and the AMCL file that
+/// holds them are one model, bit for bit.
+#[test]
+fn every_way_of_naming_the_hand_tuned_model_is_one_model() {
+    let m = BOOK_HAND_TUNED;
+    let typed = ModelChoice::Beam(BeamParams {
+        z_hit: m.z_hit(),
+        z_short: m.z_short(),
+        z_max: m.z_max(),
+        z_rand: m.z_rand(),
+        sigma_hit: m.sigma_hit(),
+        lambda_short: m.lambda_short(),
+    });
+    for choice in [ModelChoice::HandTuned { sigma_hit: 0.05 }, typed, amcl()] {
+        let resolved = choice.resolve(8.0).unwrap();
+        assert_eq!(resolved.model, GradeModel::Beam(m), "{}", choice.describe());
+        assert!(resolved.warnings.is_empty());
+    }
+    // Unnormalized weights are divided by their sum, with a note.
+    let loud = ModelChoice::Beam(BeamParams {
+        z_hit: 1.84,
+        z_short: 0.0,
+        z_max: 0.06,
+        z_rand: 0.1,
+        sigma_hit: 0.05,
+        lambda_short: 1.0,
+    });
+    let r = loud.resolve(8.0).unwrap();
+    assert!(
+        r.warnings[0].message.contains("sum to 2"),
+        "{:?}",
+        r.warnings
+    );
+    let GradeModel::Beam(b) = r.model else {
+        panic!("a beam model")
+    };
+    assert!((b.z_hit() - 0.92).abs() < 1e-15);
+}
+
 /// A likelihood field from an AMCL file is graded as its per-beam face; EM starts from its
 /// hit and floor, so z_short and z_max are trapped at zero; the calibrated file keeps the
 /// likelihood field when a temperature wins and switches to beam when EM does.
