@@ -6,7 +6,8 @@
 //! MCL's parts (`mcl`) and the Tempering Lab built from them (`tempering_lab`); the
 //! calibration clinic, its claims register and its reports (`clinic`, `register`); the README's generated blocks
 //! (`readme`); the two BeamNets the
-//! trainer baked (`baked`); and the deterministic JSON writer the reports use (`json`).
+//! trainer baked (`baked`); the deterministic JSON writer the reports use (`json`); and the
+//! clinic on a robot's own files: their formats (`robot`) and the grade (`grade`).
 //!
 //! Dependencies point one way: this crate uses `inloop-core`, never the reverse, so the
 //! instruments stay usable on any robot's data.

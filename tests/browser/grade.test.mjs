@@ -281,3 +281,18 @@ pageTest("grade: a million-reading log streams with a progress bar and the page 
   assert.ok(frames.worst < 500, `the page froze for ${frames.worst.toFixed(0)} ms (${frames.count} frames), at "${frames.worstAt}"`);
   console.log(`# a million readings: ${frames.count} frames, the longest gap ${frames.worst.toFixed(0)} ms, at "${frames.worstAt}"`);
 }, { timeout: 900000 });
+
+pageTest("grade: a grade under way can be cancelled", async ({ page, base }) => {
+  assert.ok(LARGE, "set GRADE_LARGE to grade_data --large's scans_large.csv");
+  const panel = await openPanel(page, base);
+  const before = await panel.getAttribute("data-files");
+  await panel.locator('[data-grade="files"]').setInputFiles([join(data, "apartment.yaml"), join(data, "apartment.pgm"), LARGE]);
+  await filesTaken(panel, before);
+  await panel.locator('[data-grade="run"]').click();
+  await page.waitForFunction(() => /Reading scans_large\.csv: \d+%/.test(document.querySelector('[data-grade="status"]').textContent));
+  await panel.locator('[data-grade="cancel"]').click();
+  assert.equal(await panel.getAttribute("data-state"), "idle");
+  assert.equal(await panel.locator('[data-grade="status"]').textContent(), "Grade cancelled.");
+  assert.equal(await panel.locator('[data-grade="run"]').isDisabled(), false);
+  assert.equal(await panel.locator('[data-grade="cancel"]').isHidden(), true);
+});

@@ -120,6 +120,8 @@ export class ClinicGrade {
     e.run.addEventListener("click", () => this.#guard(() => this.#start()));
     e.clear = el("button", { type: "button", "data-grade": "clear", text: "Clear files" });
     e.clear.addEventListener("click", () => this.#guard(() => this.#clear()));
+    e.cancel = el("button", { type: "button", "data-grade": "cancel", text: "Cancel", hidden: true });
+    e.cancel.addEventListener("click", () => this.#guard(() => this.#cancel()));
     e.progress = el("progress", { max: 1, value: 0, "data-grade": "progress", "aria-label": "grade progress" });
     e.status = el("p", { class: "caption", "data-grade": "status", "aria-live": "polite", text: "No files yet." });
     e.error = el("div", { class: "grade-error", role: "alert", "data-grade": "error", hidden: true });
@@ -130,7 +132,7 @@ export class ClinicGrade {
       e.drop,
       e.list,
       el("div", { class: "controls" }, [field("model", e.kind), e.sigmaField, e.beamFields]),
-      el("div", { class: "controls" }, [field("max range (m, pair files)", e.maxRange), field("seed", e.seed), field("PIT seed", e.pitSeed), e.run, e.clear]),
+      el("div", { class: "controls" }, [field("max range (m, pair files)", e.maxRange), field("seed", e.seed), field("PIT seed", e.pitSeed), e.run, e.cancel, e.clear]),
       e.progress,
       e.status,
       e.error,
@@ -224,6 +226,18 @@ export class ClinicGrade {
 
   #updateRun() {
     this.#els.run.disabled = !this.#wasm || !!this.#worker || !!this.#missing();
+    this.#els.cancel.hidden = !this.#worker;
+  }
+
+  /** Stops a grade under way (its Worker is ended; nothing it computed is kept). */
+  #cancel() {
+    if (!this.#worker) return;
+    this.#worker.terminate();
+    this.#worker = null;
+    this.node.dataset.state = "idle";
+    this.#els.progress.value = 0;
+    this.#els.status.textContent = "Grade cancelled.";
+    this.#updateRun();
   }
 
   #model() {
