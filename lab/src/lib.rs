@@ -6,7 +6,8 @@
 //! MCL's parts (`mcl`) and the Tempering Lab built from them (`tempering_lab`); the
 //! calibration clinic, its claims register and its reports (`clinic`, `register`); the README's generated blocks
 //! (`readme`); the two BeamNets the
-//! trainer baked (`baked`); and the deterministic JSON writer the reports use (`json`).
+//! trainer baked (`baked`); the deterministic JSON writer the reports use (`json`); and the
+//! clinic on a robot's own files: their formats (`robot`) and the grade (`grade`).
 //!
 //! Dependencies point one way: this crate uses `inloop-core`, never the reverse, so the
 //! instruments stay usable on any robot's data.
@@ -25,10 +26,12 @@ extern crate std;
 
 pub mod baked;
 pub mod clinic;
+pub mod grade;
 pub mod json;
 pub mod mcl;
 pub mod readme;
 pub mod register;
+pub mod robot;
 pub mod sensor;
 pub mod tempering_lab;
 pub mod world;
@@ -46,7 +49,10 @@ pub use mcl::{
 };
 pub use readme::{readme_blocks, splice, ReadmeBlock, README_COMMAND};
 pub use register::{register, register_json, Register};
-pub use sensor::{sample_readings, sample_splits, RangeDependentSensor, RangeSensor};
+pub use sensor::{
+    sample_readings, sample_scan_splits, sample_scans, sample_splits, PosedScan,
+    RangeDependentSensor, RangeSensor,
+};
 pub use tempering_lab::{LabPhase, LabSummary, StepReport, TemperingLab, TemperingLabConfig};
 pub use world::{
     apartment, beam_angles, cast_ray, expected_ranges, LikelihoodField, OccGrid, Scene, Se2,
