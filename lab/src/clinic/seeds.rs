@@ -134,24 +134,32 @@ pub fn over_seeds(config: &ClinicConfig, n: usize) -> Result<OverSeeds> {
             run_clinic(&config.with_seed(seed)).context(|| alloc::format!("robustness seed {seed}"))
         })
         .collect::<Result<Vec<_>>>()?;
-    let per_seed: Vec<Vec<Claim>> = runs.iter().map(claims).collect();
-    let rows = ClinicRow::ALL
-        .iter()
-        .map(|&row| {
-            let per_run: Vec<[f64; 6]> = runs.iter().map(|r| cells_of(r, row)).collect();
-            let mut cells = [Spread::of(&[]); 6];
-            for (k, cell) in cells.iter_mut().enumerate() {
-                let values: Vec<f64> = per_run.iter().map(|c| c[k]).collect();
-                *cell = Spread::of(&values);
-            }
-            RowStats { row, cells }
-        })
-        .collect();
-    Ok(OverSeeds {
-        seeds: n,
-        claims: claim_stats(&per_seed),
-        rows,
-    })
+    Ok(OverSeeds::of_runs(&runs))
+}
+
+impl OverSeeds {
+    /// Every claim and cell aggregated over `runs`, one run per seed (what [`over_seeds`]
+    /// computes; the widget runs the seeds one at a time to show its progress).
+    pub fn of_runs(runs: &[ClinicResult]) -> OverSeeds {
+        let per_seed: Vec<Vec<Claim>> = runs.iter().map(claims).collect();
+        let rows = ClinicRow::ALL
+            .iter()
+            .map(|&row| {
+                let per_run: Vec<[f64; 6]> = runs.iter().map(|r| cells_of(r, row)).collect();
+                let mut cells = [Spread::of(&[]); 6];
+                for (k, cell) in cells.iter_mut().enumerate() {
+                    let values: Vec<f64> = per_run.iter().map(|c| c[k]).collect();
+                    *cell = Spread::of(&values);
+                }
+                RowStats { row, cells }
+            })
+            .collect();
+        OverSeeds {
+            seeds: runs.len(),
+            claims: claim_stats(&per_seed),
+            rows,
+        }
+    }
 }
 
 /// Runs the clinic on the robustness seeds 1 to `n` and aggregates every claim.
