@@ -3,18 +3,28 @@
 //! The scene (reading sets, twelve clouds, every ray cast) is built once; a slider
 //! move re-scores the hand-tuned family at the new sigma_hit on that cached scene,
 //! and a row button shows one of the table's fitted models. The table is the same
-//! `run_clinic_on` computation the `clinic` example prints.
+//! `run_clinic_on` computation the `clinic` example prints; the claims panel, the
+//! bootstrap intervals and Exercise 5's two optimal widths are read from that run, and
+//! [`SeedSpreadVm`] gathers the same run over the robustness seeds. On the page this
+//! state lives in a Web Worker; what it shows travels to the page as a
+//! [`crate::picture`].
 
 use inloop_core::weights::{load_weights, WeightsFile};
-use inloop_lab::clinic::weighted_mean_position;
+use inloop_core::{Interval, ScaleFamily, BOOTSTRAP_RESAMPLES};
+use inloop_lab::clinic::{
+    robustness_seeds, row_intervals, weighted_mean_position, OverSeeds, Spread, BOOTSTRAP_LEVEL,
+    CELL_COLUMNS,
+};
 use inloop_lab::world::Se2;
 use inloop_lab::{
-    run_clinic_on, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, RowEval, RowModel,
+    claims, run_clinic, run_clinic_on, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, RowEval,
+    RowModel,
 };
 use serde::Serialize;
 
-use crate::error::{check_seed, WidgetError, WidgetResult};
+use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
 use crate::map::MapRects;
+use crate::picture::{ClinicGeometry, ClinicPicture};
 
 /// Range of the opening slider: 1 cm to 30 cm.
 pub const SIGMA_HIT_RANGE: (f64, f64) = (0.01, 0.30);
@@ -115,6 +125,8 @@ pub struct TableRow {
     pub nll: f64,
     /// ECE.
     pub ece: f64,
+    /// PIT chi2.
+    pub pit_chi2: f64,
     /// ESS after one update (%).
     pub ess_percent: f64,
     /// Posterior error (m).
@@ -132,6 +144,98 @@ pub struct CloudView<'a> {
     pub mean: (f64, f64),
     /// The true pose.
     pub truth: Se2,
+}
+
+/// One claim of the chapter checked on this seed, as the claims panel shows it: the
+/// register's own identifier, line, words and verdict (nothing is retyped in JavaScript).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClaimView {
+    /// The claim's identifier.
+    pub id: &'static str,
+    /// Its line in the chapter.
+    pub line: u32,
+    /// The claim, in the register's words.
+    pub text: &'static str,
+    /// Which reading of the sentence it tests (empty when there is one).
+    pub reading: &'static str,
+    /// The chapter's figure and the relation ours must bear to it (`"about 0.107"`).
+    pub book: String,
+    /// Our figure on this seed.
+    pub ours: f64,
+    /// Whether the claim holds on this seed.
+    pub pass: bool,
+}
+
+/// A 95% bootstrap interval as `[lo, hi]`.
+pub type Bounds = (f64, f64);
+
+fn bounds(i: Interval) -> Bounds {
+    (i.lo, i.hi)
+}
+
+/// One row's bootstrap intervals on this seed's held-out readings.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowIntervals {
+    /// Row id.
+    pub id: &'static str,
+    /// ECE.
+    pub ece: Bounds,
+    /// PIT chi2.
+    pub pit_chi2: Bounds,
+    /// Held-out NLL.
+    pub nll: Bounds,
+}
+
+/// Every row's bootstrap intervals (the lab's `row_intervals`), with their level.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IntervalsView {
+    /// Nominal coverage (0.95).
+    pub level: f64,
+    /// Resamples per interval.
+    pub resamples: usize,
+    /// The rows, in the table's order.
+    pub rows: Vec<RowIntervals>,
+}
+
+/// The tiles of one width of the hand-tuned family.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WidthTiles {
+    /// The width (m).
+    pub sigma_hit: f64,
+    /// Held-out NLL.
+    pub nll: f64,
+    /// ECE.
+    pub ece: f64,
+    /// PIT chi2.
+    pub pit_chi2: f64,
+    /// ESS after one update (%).
+    pub ess_percent: f64,
+    /// Posterior error (m).
+    pub posterior_error: f64,
+}
+
+impl WidthTiles {
+    fn of(eval: &RowEval) -> WidthTiles {
+        WidthTiles {
+            sigma_hit: eval.claimed_sigma_hit,
+            nll: eval.report.mean_nll,
+            ece: eval.report.ece,
+            pit_chi2: eval.report.pit_chi2,
+            ess_percent: eval.ess_percent,
+            posterior_error: eval.posterior_error,
+        }
+    }
+}
+
+/// Exercise 5: the width of the hand-tuned family that minimizes the held-out NLL (the
+/// table's width-only row) and the one that minimizes the held-out ECE (the register's
+/// probe), each with its downstream tiles.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Optima {
+    /// The NLL-optimal width and its tiles.
+    pub nll: WidthTiles,
+    /// The ECE-optimal width and its tiles.
+    pub ece: WidthTiles,
 }
 
 /// The clinic widget's state.
@@ -246,6 +350,7 @@ impl ClinicVm {
                         claimed_sigma_hit: row.eval.claimed_sigma_hit,
                         nll: row.eval.report.mean_nll,
                         ece: row.eval.report.ece,
+                        pit_chi2: row.eval.report.pit_chi2,
                         ess_percent: row.eval.ess_percent,
                         posterior_error: row.eval.posterior_error,
                     })
@@ -288,6 +393,90 @@ impl ClinicVm {
         }
     }
 
+    fn result(&self) -> WidgetResult<&ClinicResult> {
+        self.result
+            .as_ref()
+            .ok_or_else(|| WidgetError::new("the clinic table has not been computed yet"))
+    }
+
+    /// Every claim of the register on this seed (after [`ClinicVm::compute_table`]).
+    pub fn claims(&self) -> WidgetResult<Vec<ClaimView>> {
+        Ok(claims(self.result()?)
+            .into_iter()
+            .map(|c| ClaimView {
+                id: c.id,
+                line: c.line,
+                text: c.text,
+                reading: c.reading,
+                book: c.book.text(),
+                ours: c.ours,
+                pass: c.pass,
+            })
+            .collect())
+    }
+
+    /// Bootstrap intervals of every row's ECE, PIT chi2 and NLL on this seed.
+    pub fn intervals(&self) -> WidgetResult<IntervalsView> {
+        let rows = row_intervals(&self.scene, self.result()?)?
+            .into_iter()
+            .map(|(row, i)| RowIntervals {
+                id: row.id(),
+                ece: bounds(i.ece),
+                pit_chi2: bounds(i.pit_chi2),
+                nll: bounds(i.mean_nll),
+            })
+            .collect();
+        Ok(IntervalsView {
+            level: BOOTSTRAP_LEVEL,
+            resamples: BOOTSTRAP_RESAMPLES,
+            rows,
+        })
+    }
+
+    /// Exercise 5's two optimal widths with their tiles on this scene.
+    pub fn optima(&self) -> WidgetResult<Optima> {
+        let result = self.result()?;
+        let nll = WidthTiles::of(&result.row(ClinicRow::BestNllWidth).eval);
+        let hand = self.scene.config.hand_tuned;
+        let ece_model = hand.scaled(result.probes.best_ece_width.scale);
+        let ece = self.scene.evaluate(&ece_model, ece_model.sigma_hit())?;
+        Ok(Optima {
+            nll,
+            ece: WidthTiles::of(&ece),
+        })
+    }
+
+    /// What the page draws for the shown model, packed for the trip out of the worker.
+    pub fn picture(&self) -> WidgetResult<ClinicPicture> {
+        let report = &self.eval.report;
+        let clouds = self.clouds()?;
+        Ok(ClinicPicture {
+            ece: report.ece,
+            pit_chi2: report.pit_chi2,
+            n: report.n,
+            reliability: report
+                .bins
+                .iter()
+                .map(|b| (b.nominal, b.empirical))
+                .collect(),
+            pit_histogram: report.pit_histogram.to_vec(),
+            weights: clouds.iter().map(|c| c.weights.clone()).collect(),
+            means: clouds.iter().map(|c| c.mean).collect(),
+        })
+    }
+
+    /// The clouds' particles and truths, which the page keeps for every later picture.
+    pub fn geometry(&self) -> ClinicGeometry {
+        ClinicGeometry {
+            clouds: self
+                .scene
+                .clouds
+                .iter()
+                .map(|c| (c.scene.truth(), c.scene.particles().to_vec()))
+                .collect(),
+        }
+    }
+
     /// Every cloud with its weights under the shown model (for the map).
     pub fn clouds(&self) -> WidgetResult<Vec<CloudView<'_>>> {
         (0..self.scene.clouds.len())
@@ -302,6 +491,132 @@ impl ClinicVm {
                 })
             })
             .collect()
+    }
+}
+
+/// The clinic over the robustness seeds (1 to n), one seed per call so the page can show
+/// its progress: the lab's `OverSeeds` once every seed has run.
+#[derive(Debug, Clone)]
+pub struct SeedSpreadVm {
+    seeds: Vec<u64>,
+    runs: Vec<ClinicResult>,
+}
+
+/// One table cell over the seeds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpreadView {
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation.
+    pub sd: f64,
+    /// Median.
+    pub median: f64,
+}
+
+impl SpreadView {
+    fn of(s: &Spread) -> SpreadView {
+        SpreadView {
+            mean: s.mean,
+            sd: s.sd,
+            median: s.median,
+        }
+    }
+}
+
+/// One row's cells over the seeds, keyed like the README's columns.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowSpreadView {
+    /// Row id.
+    pub id: &'static str,
+    /// Column names ([`CELL_COLUMNS`]), in the order of `cells`.
+    pub columns: [&'static str; 6],
+    /// Each column's spread.
+    pub cells: Vec<SpreadView>,
+}
+
+/// One claim over the seeds: its figure's spread and how often it holds.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClaimSpreadView {
+    /// The claim's identifier.
+    pub id: &'static str,
+    /// Our figure's spread.
+    pub spread: SpreadView,
+    /// Seeds on which it holds.
+    pub holds: usize,
+}
+
+/// Everything [`SeedSpreadVm`] gathered.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeedSpreadView {
+    /// Seeds run.
+    pub seeds: usize,
+    /// Each row's cells.
+    pub rows: Vec<RowSpreadView>,
+    /// Each claim's record.
+    pub claims: Vec<ClaimSpreadView>,
+}
+
+impl SeedSpreadVm {
+    /// The robustness seeds 1 to `n` (the README's are 20), none run yet.
+    pub fn new(n: f64) -> WidgetResult<SeedSpreadVm> {
+        let n = check_count("robustness seeds", n, 1, 100)?;
+        Ok(SeedSpreadVm {
+            seeds: robustness_seeds(n),
+            runs: Vec::with_capacity(n),
+        })
+    }
+
+    /// Seeds in the set.
+    pub fn total(&self) -> usize {
+        self.seeds.len()
+    }
+
+    /// Seeds run so far.
+    pub fn done(&self) -> usize {
+        self.runs.len()
+    }
+
+    /// Runs the next seed's whole clinic (nothing once all have run); the seeds done.
+    pub fn run_next(&mut self) -> WidgetResult<usize> {
+        if let Some(&seed) = self.seeds.get(self.runs.len()) {
+            let run = run_clinic(&ClinicConfig::book().with_seed(seed))
+                .map_err(|e| WidgetError::new(format!("robustness seed {seed}: {e}")))?;
+            self.runs.push(run);
+        }
+        Ok(self.runs.len())
+    }
+
+    /// The spread of every cell and claim over the seeds run (all of them, once done).
+    pub fn view(&self) -> WidgetResult<SeedSpreadView> {
+        if self.runs.len() < self.seeds.len() {
+            return Err(WidgetError::new(format!(
+                "only {} of {} robustness seeds have run",
+                self.runs.len(),
+                self.seeds.len()
+            )));
+        }
+        let o = OverSeeds::of_runs(&self.runs);
+        Ok(SeedSpreadView {
+            seeds: o.seeds,
+            rows: o
+                .rows
+                .iter()
+                .map(|r| RowSpreadView {
+                    id: r.row.id(),
+                    columns: CELL_COLUMNS,
+                    cells: r.cells.iter().map(SpreadView::of).collect(),
+                })
+                .collect(),
+            claims: o
+                .claims
+                .iter()
+                .map(|c| ClaimSpreadView {
+                    id: c.id,
+                    spread: SpreadView::of(&c.spread),
+                    holds: c.holds,
+                })
+                .collect(),
+        })
     }
 }
 
@@ -400,5 +715,105 @@ mod tests {
         vm.set_sigma_hit(row.claimed_sigma_hit).unwrap();
         let slider = vm.snapshot();
         assert_eq!((slider.ece, slider.nll), (row.ece, row.nll));
+    }
+
+    /// The claims panel, the bootstrap intervals and Exercise 5's widths are the lab's own
+    /// figures for this run, nothing recomputed here; and each optimum is the better of the
+    /// two by the measure it optimizes (both fits minimize on the same held-out readings).
+    #[test]
+    fn register_views_are_the_labs_figures() {
+        let mut vm = vm();
+        assert!(vm.claims().is_err() && vm.intervals().is_err() && vm.optima().is_err());
+        vm.compute_table().unwrap();
+        let result = run_clinic_on(&vm.scene).unwrap();
+        let want = claims(&result);
+        let got = vm.claims().unwrap();
+        assert_eq!(got.len(), want.len());
+        for (g, w) in got.iter().zip(&want) {
+            assert_eq!((g.id, g.line, g.pass), (w.id, w.line, w.pass));
+            assert_eq!(g.ours.to_bits(), w.ours.to_bits(), "{}", g.id);
+            assert_eq!(g.book, w.book.text());
+        }
+        let intervals = vm.intervals().unwrap();
+        let lab = row_intervals(&vm.scene, &result).unwrap();
+        assert_eq!(intervals.rows.len(), lab.len());
+        for (g, (row, w)) in intervals.rows.iter().zip(&lab) {
+            assert_eq!(g.id, row.id());
+            assert_eq!(g.ece, (w.ece.lo, w.ece.hi));
+            assert_eq!(g.pit_chi2, (w.pit_chi2.lo, w.pit_chi2.hi));
+            assert_eq!(g.nll, (w.mean_nll.lo, w.mean_nll.hi));
+        }
+        let o = vm.optima().unwrap();
+        let hand = vm.scene.config.hand_tuned.sigma_hit();
+        assert_eq!(
+            o.nll.sigma_hit,
+            result.row(ClinicRow::BestNllWidth).eval.claimed_sigma_hit
+        );
+        assert_eq!(o.ece.sigma_hit, hand * result.probes.best_ece_width.scale);
+        let ex5 = got.iter().find(|c| c.id == "ex5_optima_differ").unwrap();
+        assert_eq!(ex5.ours, (o.ece.sigma_hit - o.nll.sigma_hit).abs());
+        assert!(o.nll.nll <= o.ece.nll, "{o:?}");
+        assert!(o.ece.ece <= o.nll.ece, "{o:?}");
+    }
+
+    /// A picture holds what is on show: the snapshot's calibration figures, and each
+    /// cloud's normalized weights with their weighted mean, for the seed's geometry.
+    #[test]
+    fn pictures_hold_what_is_shown() {
+        let mut vm = vm();
+        vm.set_sigma_hit(0.08).unwrap();
+        let (snap, picture, geometry) = (vm.snapshot(), vm.picture().unwrap(), vm.geometry());
+        assert_eq!(
+            (picture.ece, picture.pit_chi2, picture.n),
+            (snap.ece, snap.pit_chi2, snap.n)
+        );
+        assert_eq!(picture.pit_histogram, snap.pit_histogram);
+        assert_eq!(picture.reliability, snap.reliability);
+        assert_eq!(geometry.clouds.len(), vm.scene.config.clouds);
+        for (((truth, particles), w), mean) in geometry
+            .clouds
+            .iter()
+            .zip(&picture.weights)
+            .zip(&picture.means)
+        {
+            assert_eq!(w.len(), particles.len());
+            assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+            assert_eq!(*mean, weighted_mean_position(particles, w));
+            assert!(truth.x.is_finite() && truth.y.is_finite());
+        }
+        let mut view = crate::picture::ClinicViewVm::new();
+        view.set_geometry(&geometry.to_flat()).unwrap();
+        view.show(&picture.to_flat()).unwrap();
+        assert_eq!(view.ready().unwrap().1, &picture);
+    }
+
+    /// The robustness seeds run one at a time give the lab's one-shot `over_seeds`.
+    #[test]
+    fn seed_spread_is_the_labs_over_seeds() {
+        let mut spread = SeedSpreadVm::new(2.0).unwrap();
+        assert!(spread.view().is_err(), "a view before the seeds have run");
+        assert_eq!(spread.run_next().unwrap(), 1);
+        assert_eq!(spread.run_next().unwrap(), 2);
+        assert_eq!(
+            spread.run_next().unwrap(),
+            2,
+            "past the last seed nothing runs"
+        );
+        let view = spread.view().unwrap();
+        let lab = inloop_lab::clinic::over_seeds(&ClinicConfig::book(), 2).unwrap();
+        assert_eq!(view.seeds, lab.seeds);
+        for (g, w) in view.rows.iter().zip(&lab.rows) {
+            assert_eq!(g.id, w.row.id());
+            for (gc, wc) in g.cells.iter().zip(&w.cells) {
+                assert_eq!(
+                    (gc.mean.to_bits(), gc.sd.to_bits()),
+                    (wc.mean.to_bits(), wc.sd.to_bits())
+                );
+            }
+        }
+        for (g, w) in view.claims.iter().zip(&lab.claims) {
+            assert_eq!((g.id, g.holds), (w.id, w.holds));
+        }
+        assert!(SeedSpreadVm::new(0.0).is_err() && SeedSpreadVm::new(1.5).is_err());
     }
 }

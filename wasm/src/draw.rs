@@ -9,13 +9,13 @@ use plotters::chart::MeshStyle;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use web_sys::HtmlCanvasElement;
 
-use crate::clinic::{ClinicSnapshot, CloudView};
+use crate::backend::TextCanvas as CanvasBackend;
 use crate::error::{WidgetError, WidgetResult};
 use crate::map::MapRects;
 use crate::paint;
+use crate::picture::{ClinicGeometry, ClinicPicture};
 use crate::tempering_lab::TemperingLabVm;
 use crate::trainer::TrainerVm;
 
@@ -92,8 +92,8 @@ pub(crate) fn area(
     if canvas.width() == 0 || canvas.height() == 0 {
         return Err(WidgetError::new("canvas has zero size"));
     }
-    let backend = CanvasBackend::with_canvas_object(canvas.clone())
-        .ok_or_else(|| WidgetError::new("canvas has no 2-D context"))?;
+    let backend =
+        CanvasBackend::new(canvas).ok_or_else(|| WidgetError::new("canvas has no 2-D context"))?;
     let root = backend.into_drawing_area();
     root.fill(&pal.bg).map_err(plot_err)?;
     Ok(root)
@@ -105,6 +105,8 @@ pub(crate) struct Frame {
     root: DrawingArea<CanvasBackend, Shift>,
     pal: Palette,
     dpr: f64,
+    /// The canvas's size in CSS pixels.
+    css: (f64, f64),
 }
 
 impl Frame {
@@ -112,7 +114,30 @@ impl Frame {
     pub(crate) fn new(canvas: &HtmlCanvasElement, dpr: f64, dark: bool) -> WidgetResult<Frame> {
         let pal = palette(dark);
         let root = area(canvas, &pal)?;
-        Ok(Frame { root, pal, dpr })
+        let css = (canvas.width() as f64 / dpr, canvas.height() as f64 / dpr);
+        Ok(Frame {
+            root,
+            pal,
+            dpr,
+            css,
+        })
+    }
+
+    /// At most `wanted` tick labels along x, and no more than fit the canvas's width
+    /// (one per 80 CSS px, at least 2), so a phone's narrow chart does not crowd them.
+    fn x_ticks(&self, wanted: usize) -> usize {
+        wanted.min(((self.css.0 / 80.0) as usize).max(2))
+    }
+
+    /// At most `wanted` tick labels along y, one per 30 CSS px of height, at least 3.
+    fn y_ticks(&self, wanted: usize) -> usize {
+        wanted.min(((self.css.1 / 30.0) as usize).max(3))
+    }
+
+    /// Whether the canvas is narrower than a phone held sideways (legends then need room
+    /// of their own above the data).
+    fn narrow(&self) -> bool {
+        self.css.0 < 560.0
     }
 
     /// A chart over the whole canvas in the shared style (8 px margin, 13 px caption);
@@ -185,7 +210,9 @@ where
 {
     let (pal, dpr) = (&frame.pal, frame.dpr);
     let mut mesh = chart.configure_mesh();
-    mesh.light_line_style(TRANSPARENT)
+    mesh.x_labels(frame.x_ticks(10))
+        .y_labels(frame.y_ticks(10))
+        .light_line_style(TRANSPARENT)
         .bold_line_style(pal.grid)
         .axis_style(pal.fg)
         .label_style(font(dpr, 11.0).color(&pal.fg));
@@ -201,7 +228,7 @@ where
 {
     mesh(chart, frame)
         .x_desc("epoch")
-        .x_labels(5)
+        .x_labels(frame.x_ticks(5))
         .x_label_formatter(&|v| format!("{v:.0}"))
         .y_label_formatter(&|v| format!("{v:.3}"))
         .draw()
@@ -276,10 +303,14 @@ pub fn trainer_series(
             hi = hi.max(v);
         }
     }
-    let (lo, hi) = padded(lo, hi);
+    let (lo, mut hi) = padded(lo, hi);
+    // On a narrow canvas the legend covers the upper part of the plot: keep it empty.
+    if frame.narrow() {
+        hi += 0.75 * (hi - lo);
+    }
     let mut chart = frame.chart(
         "state x_t over time",
-        (28.0, 40.0),
+        (38.0, 40.0),
         0f64..n.max(2) as f64,
         lo..hi,
     )?;
@@ -350,7 +381,8 @@ pub fn trainer_loss(
     let frame = Frame::new(canvas, dpr, dark)?;
     let pal = frame.pal;
     let hist = vm.history();
-    let last = hist.last().map_or(1.0, |p| p.epoch.max(1.0));
+    // At least ten epochs wide, so whole-epoch tick labels stay distinct.
+    let last = hist.last().map_or(10.0, |p| p.epoch.max(10.0));
     let (lo, hi) = hist
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
@@ -362,7 +394,7 @@ pub fn trainer_loss(
     } else {
         "evidence loss per step (nats)"
     };
-    let mut chart = frame.chart(title, (28.0, 48.0), 0f64..last, lo..hi)?;
+    let mut chart = frame.chart(title, (38.0, 48.0), 0f64..last, lo..hi)?;
     epoch_axes(&mut chart, &frame)?;
     chart
         .draw_series(LineSeries::new(
@@ -384,7 +416,7 @@ pub fn trainer_params(
     let pal = frame.pal;
     let hist = vm.history();
     let cfg = vm.config();
-    let last = hist.last().map_or(1.0, |p| p.epoch.max(1.0));
+    let last = hist.last().map_or(10.0, |p| p.epoch.max(10.0));
     let mut lo = cfg.r0.min(cfg.q0).min(cfg.r_true).min(cfg.q_true);
     let mut hi = cfg.r0.max(cfg.q0).max(cfg.r_true).max(cfg.q_true);
     for p in hist {
@@ -393,7 +425,7 @@ pub fn trainer_params(
     }
     let mut chart = frame.chart(
         "r and q against truth (log scale)",
-        (28.0, 48.0),
+        (38.0, 48.0),
         0f64..last,
         (lo * 0.7..hi * 1.4).log_scale(),
     )?;
@@ -430,7 +462,7 @@ pub fn trainer_params(
 
 /// The reliability diagram: empirical against nominal coverage, with the diagonal.
 pub fn clinic_reliability(
-    snap: &ClinicSnapshot,
+    snap: &ClinicPicture,
     canvas: &HtmlCanvasElement,
     dpr: f64,
     dark: bool,
@@ -439,15 +471,15 @@ pub fn clinic_reliability(
     let pal = frame.pal;
     let mut chart = frame.chart(
         format!("reliability (ECE {:.4})", snap.ece),
-        (30.0, 40.0),
+        (38.0, 40.0),
         0f64..1f64,
         0f64..1f64,
     )?;
     mesh(&mut chart, &frame)
         .x_desc("claimed coverage b/B")
         .y_desc("observed")
-        .x_labels(6)
-        .y_labels(6)
+        .x_labels(frame.x_ticks(6))
+        .y_labels(frame.y_ticks(6))
         .x_label_formatter(&|v| format!("{v:.1}"))
         .y_label_formatter(&|v| format!("{v:.1}"))
         .draw()
@@ -487,7 +519,7 @@ pub fn clinic_reliability(
 
 /// The PIT histogram with the uniform expectation and its chi2.
 pub fn clinic_pit(
-    snap: &ClinicSnapshot,
+    snap: &ClinicPicture,
     canvas: &HtmlCanvasElement,
     dpr: f64,
     dark: bool,
@@ -503,15 +535,19 @@ pub fn clinic_pit(
         .fold(expected, f64::max)
         * 1.12;
     let mut chart = frame.chart(
-        format!("PIT histogram (chi2 {:.1}, 14 d.o.f.)", snap.pit_chi2),
-        (30.0, 44.0),
+        format!(
+            "PIT histogram (chi2 {:.1}, {} d.o.f.)",
+            snap.pit_chi2,
+            bins.saturating_sub(1)
+        ),
+        (38.0, 44.0),
         0f64..1f64,
         0f64..top.max(1.0),
     )?;
     mesh(&mut chart, &frame)
         .x_desc("PIT value v")
         .y_desc("readings")
-        .x_labels(6)
+        .x_labels(frame.x_ticks(6))
         .x_label_formatter(&|v| format!("{v:.1}"))
         .y_label_formatter(&|v| format!("{v:.0}"))
         .draw()
@@ -562,73 +598,140 @@ impl PaintFrame {
     }
 }
 
-/// The twelve clouds before (left) and after (right) one weighting step; the dot
-/// area of a particle on the right is proportional to its weight, and the cross is
-/// the weighted mean. Painted directly ([`crate::paint`]) for speed.
-pub fn clinic_map(
+/// The clouds before the update on the whole canvas (the Clinic's left map: it changes
+/// only with the seed, so a slider move leaves it alone).
+pub fn clinic_map_before(
     map: &MapRects,
-    clouds: &[CloudView<'_>],
+    geometry: &ClinicGeometry,
     canvas: &HtmlCanvasElement,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let PaintFrame {
-        ctx,
-        pal,
-        dpr,
-        width: w,
-        height: h,
-    } = PaintFrame::new(canvas, dpr, dark)?;
-    let (title, margin) = (22.0 * dpr, 6.0 * dpr);
-    let left = paint::MapPanel::fit(map, 0.0, 0.0, w / 2.0, h, title, margin);
-    let right = paint::MapPanel::fit(map, w / 2.0, 0.0, w / 2.0, h, title, margin);
-    let dot = 1.3 * dpr;
-    let truth_color = paint::css(pal.robot, 1.0);
-    for (panel, text) in [
-        (&left, "clouds before the update"),
-        (&right, "after weighting by one scan"),
-    ] {
-        paint::walls(&ctx, panel, map, pal.wall);
-        paint::title(&ctx, panel, text, 13.0 * dpr, pal.fg)?;
-    }
+    let f = PaintFrame::new(canvas, dpr, dark)?;
+    let panel = map_panel(map, 0.0, 0.0, f.width, f.height, f.dpr);
+    clouds_before(&f, &panel, map, geometry)
+}
+
+/// The clouds after one weighting step on the whole canvas (the Clinic's right map).
+pub fn clinic_map_after(
+    map: &MapRects,
+    geometry: &ClinicGeometry,
+    picture: &ClinicPicture,
+    canvas: &HtmlCanvasElement,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let f = PaintFrame::new(canvas, dpr, dark)?;
+    let panel = map_panel(map, 0.0, 0.0, f.width, f.height, f.dpr);
+    clouds_after(&f, &panel, map, geometry, picture)
+}
+
+/// Both maps on one canvas, side by side on a wide canvas and one above the other on a
+/// narrow one (whichever draws the map larger).
+pub fn clinic_map(
+    map: &MapRects,
+    geometry: &ClinicGeometry,
+    picture: &ClinicPicture,
+    canvas: &HtmlCanvasElement,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let f = PaintFrame::new(canvas, dpr, dark)?;
+    let (w, h) = (f.width, f.height);
+    let fit = |x, y, pw, ph| map_panel(map, x, y, pw, ph, f.dpr);
+    let (side_l, side_r) = (fit(0.0, 0.0, w / 2.0, h), fit(w / 2.0, 0.0, w / 2.0, h));
+    let (top, bottom) = (fit(0.0, 0.0, w, h / 2.0), fit(0.0, h / 2.0, w, h / 2.0));
+    let (before, after) = if top.scale() > side_l.scale() {
+        (top, bottom)
+    } else {
+        (side_l, side_r)
+    };
+    clouds_before(&f, &before, map, geometry)?;
+    clouds_after(&f, &after, map, geometry, picture)
+}
+
+/// A map panel under a title band, in the Clinic's margins.
+fn map_panel(map: &MapRects, x: f64, y: f64, w: f64, h: f64, dpr: f64) -> paint::MapPanel {
+    paint::MapPanel::fit(map, x, y, w, h, 22.0 * dpr, 6.0 * dpr)
+}
+
+/// The walls and the title of one map panel.
+fn cloud_panel(
+    f: &PaintFrame,
+    panel: &paint::MapPanel,
+    map: &MapRects,
+    text: &str,
+) -> WidgetResult<()> {
+    paint::walls(&f.ctx, panel, map, f.pal.wall);
+    paint::title(&f.ctx, panel, text, 13.0 * f.dpr, f.pal.fg)
+}
+
+/// The true poses of the clouds (triangles).
+fn truths(f: &PaintFrame, panel: &paint::MapPanel, geometry: &ClinicGeometry) {
+    paint::triangles(
+        &f.ctx,
+        panel,
+        geometry.clouds.iter().map(|(truth, _)| (truth.x, truth.y)),
+        5.0 * f.dpr,
+        &paint::css(f.pal.robot, 1.0),
+    );
+}
+
+/// Every particle as an equal dot.
+fn clouds_before(
+    f: &PaintFrame,
+    panel: &paint::MapPanel,
+    map: &MapRects,
+    geometry: &ClinicGeometry,
+) -> WidgetResult<()> {
+    cloud_panel(f, panel, map, "clouds before the update")?;
+    let dot = 1.3 * f.dpr;
     paint::dots(
-        &ctx,
-        &left,
-        clouds
+        &f.ctx,
+        panel,
+        geometry
+            .clouds
             .iter()
-            .flat_map(|c| c.particles.iter().map(move |p| (p.x, p.y, dot))),
-        &paint::css(pal.particle, 0.45),
+            .flat_map(|(_, particles)| particles.iter().map(move |p| (p.x, p.y, dot))),
+        &paint::css(f.pal.particle, 0.45),
     )?;
+    truths(f, panel, geometry);
+    Ok(())
+}
+
+/// Every particle with dot area proportional to its weight, and each cloud's weighted mean
+/// as a cross.
+fn clouds_after(
+    f: &PaintFrame,
+    panel: &paint::MapPanel,
+    map: &MapRects,
+    geometry: &ClinicGeometry,
+    picture: &ClinicPicture,
+) -> WidgetResult<()> {
+    cloud_panel(f, panel, map, "after weighting by one scan")?;
+    let dpr = f.dpr;
     // Radius grows with the square root of w M, so dot area is proportional to weight.
     paint::dots(
-        &ctx,
-        &right,
-        clouds.iter().flat_map(|c| {
-            let m = c.weights.len().max(1) as f64;
-            c.particles
-                .iter()
-                .zip(&c.weights)
-                .filter_map(move |(p, &w)| {
+        &f.ctx,
+        panel,
+        geometry
+            .clouds
+            .iter()
+            .zip(&picture.weights)
+            .flat_map(|((_, particles), weights)| {
+                let m = weights.len().max(1) as f64;
+                particles.iter().zip(weights).filter_map(move |(p, &w)| {
                     let r = 1.3 * libm::sqrt(w * m);
                     (r >= 0.35).then_some((p.x, p.y, r.min(9.0) * dpr))
                 })
-        }),
-        &paint::css(pal.band, 0.55),
+            }),
+        &paint::css(f.pal.band, 0.55),
     )?;
-    let mean_color = paint::css(pal.mean, 1.0);
-    for c in clouds {
-        let (mx, my) = c.mean;
-        paint::cross(&ctx, &right, mx, my, 4.0 * dpr, 2.0 * dpr, &mean_color);
+    let mean_color = paint::css(f.pal.mean, 1.0);
+    for &(mx, my) in &picture.means {
+        paint::cross(&f.ctx, panel, mx, my, 4.0 * dpr, 2.0 * dpr, &mean_color);
     }
-    for panel in [&left, &right] {
-        paint::triangles(
-            &ctx,
-            panel,
-            clouds.iter().map(|c| (c.truth.x, c.truth.y)),
-            5.0 * dpr,
-            &truth_color,
-        );
-    }
+    truths(f, panel, geometry);
     Ok(())
 }
 
@@ -712,16 +815,17 @@ pub fn tempering_ess(
     let hist = vm.history();
     const FLOOR: f64 = 1e-4;
     let first = hist.front().map_or(0.0, |p| p.step);
-    let last = hist.back().map_or(1.0, |p| p.step).max(first + 1.0);
+    // At least ten steps wide, so whole-step tick labels stay distinct.
+    let last = hist.back().map_or(1.0, |p| p.step).max(first + 10.0);
     let mut chart = frame.chart(
         "ESS / M: observed vs exp(-k^2 s^2)",
-        (28.0, 48.0),
+        (38.0, 48.0),
         first..last,
         (FLOOR..1.5).log_scale(),
     )?;
     mesh(&mut chart, &frame)
         .x_desc("step")
-        .x_labels(5)
+        .x_labels(frame.x_ticks(5))
         .x_label_formatter(&|v| format!("{v:.0}"))
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()

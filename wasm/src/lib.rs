@@ -17,12 +17,16 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod backend;
 pub mod clinic;
+pub mod constants;
 pub mod draw;
 pub mod error;
 pub mod handles;
 pub mod map;
 pub mod paint;
+pub mod picture;
+pub mod seed;
 pub mod tempering_lab;
 pub mod trainer;
 pub mod weights;

@@ -16,6 +16,9 @@ use crate::map::MapRects;
 /// Range of the kappa slider (log scale on the page).
 pub const KAPPA_RANGE: (f64, f64) = (0.1, 5.0);
 
+/// The particle counts the lab accepts.
+pub const PARTICLES_RANGE: (usize, usize) = (10, 20_000);
+
 /// Steps of history the ESS plot shows.
 pub const HISTORY_STEPS: usize = 300;
 
@@ -113,7 +116,12 @@ impl TemperingLabVm {
     /// Builds the lab for `config` (map, likelihood table, free space, first cloud).
     pub fn new(config: TemperingLabPreset) -> WidgetResult<TemperingLabVm> {
         let seed = check_seed(config.seed)?;
-        let n_particles = check_count("particles", config.n_particles, 10, 20_000)?;
+        let n_particles = check_count(
+            "particles",
+            config.n_particles,
+            PARTICLES_RANGE.0,
+            PARTICLES_RANGE.1,
+        )?;
         let kappa = check_kappa(config.kappa)?;
         let lab_config = TemperingLabConfig {
             n_particles,
