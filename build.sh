@@ -84,41 +84,51 @@ ensure_chromium() {
 
 # ---------------------------------------------------------------- builds
 
+# The two modules: web/pkg (the trainer and the Tempering Lab) and web/pkg-clinic (the
+# Clinic, in its worker and on the page); each must stay within the budget.
 wasm_size() {
-  local wasm="web/pkg/inloop_wasm_bg.wasm"
-  [ -f "$wasm" ] || return 0
-  local raw gz
-  raw=$(wc -c <"$wasm")
-  gz=$(gzip -9 -c "$wasm" | wc -c)
-  awk -v raw="$raw" -v gz="$gz" 'BEGIN {
-    printf "wasm size: %d bytes raw (%.1f KB), %d bytes gzip (%.1f KB; target <= 150 KB)\n",
-      raw, raw / 1024, gz, gz / 1024 }'
+  local wasm raw gz
+  for wasm in web/pkg/inloop_wasm_bg.wasm web/pkg-clinic/inloop_wasm_bg.wasm; do
+    [ -f "$wasm" ] || continue
+    raw=$(wc -c <"$wasm")
+    gz=$(gzip -9 -c "$wasm" | wc -c)
+    awk -v w="$wasm" -v raw="$raw" -v gz="$gz" 'BEGIN {
+      printf "wasm size: %s: %d bytes raw (%.1f KB), %d bytes gzip (%.1f KB; target <= 150 KB)\n",
+        w, raw, raw / 1024, gz, gz / 1024 }'
+  done
 }
 
 # Release settings for the wasm builds only (the native release profile is untouched):
 # fat LTO, one codegen unit, stripped symbols (the name section alone is ~65 KB), and
 # opt-level "z" for the glue, plotters and serde with "s" for inloop-core and inloop-lab,
 # the numbers' hot loops: the page fits its 150 KB gzip budget and keeps its speed (README, "Speed and
-# size"). INLOOP_WASM_OPT_LEVEL / INLOOP_WASM_CORE_OPT_LEVEL override them for experiments.
-# wasm-opt stays off (see wasm/Cargo.toml). Cargo features go in $WASM_FEATURES.
+# size"). INLOOP_WASM_OPT_LEVEL / INLOOP_WASM_CORE_OPT_LEVEL override them for experiments;
+# INLOOP_WASM_LAB_OPT_LEVEL sets inloop-lab's apart (the Clinic's module takes "z": its lab
+# code runs in a worker, its hot loops are core's).
+# wasm-opt stays off (see wasm/Cargo.toml). Cargo features go in $WASM_FEATURES (which
+# replace the crate's default features).
 wasm_pack_release() {
   local core_opt="${INLOOP_WASM_CORE_OPT_LEVEL:-s}"
+  local lab_opt="${INLOOP_WASM_LAB_OPT_LEVEL:-$core_opt}"
   [[ "$core_opt" =~ ^[0-3]$ ]] || core_opt="\"$core_opt\""
+  [[ "$lab_opt" =~ ^[0-3]$ ]] || lab_opt="\"$lab_opt\""
   CARGO_PROFILE_RELEASE_OPT_LEVEL="${INLOOP_WASM_OPT_LEVEL:-z}" \
     CARGO_PROFILE_RELEASE_LTO=true \
     CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 \
     CARGO_PROFILE_RELEASE_STRIP=symbols \
     wasm-pack build wasm --release --no-typescript "$@" -- \
     --config "profile.release.package.inloop-core.opt-level=$core_opt" \
-    --config "profile.release.package.inloop-lab.opt-level=$core_opt" \
-    ${WASM_FEATURES:+--features "$WASM_FEATURES"} </dev/null
+    --config "profile.release.package.inloop-lab.opt-level=$lab_opt" \
+    ${WASM_FEATURES:+--no-default-features --features "$WASM_FEATURES"} </dev/null
 }
 
 build_web() {
   ensure_rust_tools
-  say "building the wasm for the page (web/pkg)"
-  wasm_pack_release --target web --out-dir ../web/pkg
-  rm -f web/pkg/.gitignore web/pkg/package.json web/pkg/README.md
+  say "building the wasm for the page (web/pkg) and for the Clinic (web/pkg-clinic)"
+  WASM_FEATURES=page wasm_pack_release --target web --out-dir ../web/pkg
+  INLOOP_WASM_LAB_OPT_LEVEL="${INLOOP_WASM_LAB_OPT_LEVEL:-z}" WASM_FEATURES=clinic \
+    wasm_pack_release --target web --out-dir ../web/pkg-clinic
+  rm -f web/pkg*/.gitignore web/pkg*/package.json web/pkg*/README.md
   wasm_size
 }
 
