@@ -1,9 +1,9 @@
 // inloop: the custom elements of Chapter 25's page. This entry point registers them.
 //
-// <inloop-trainer>, <inloop-tempering> and <inloop-clinic> share one wasm
-// initialisation, start when they scroll into view, keep their state in the URL
-// hash under their own prefix ("trainer.lr=0.05&clinic.sigma=0.05"), and catch
-// their own errors: a failure shows as a message inside that widget only.
+// <inloop-trainer> and <inloop-tempering> share the page's wasm module; <inloop-clinic>
+// loads its own and runs it in a Web Worker. They start when they scroll into view, keep
+// their state in the URL hash under their own prefix ("trainer.lr=0.05&clinic.sigma=0.05"),
+// and catch their own errors: a failure shows as a message inside that widget only.
 //
 // Every number shown comes from the wasm module (inloop-core); the JavaScript only
 // wires controls, canvases and text. One module per element under elements/, the
@@ -28,6 +28,6 @@ for (const [name, cls] of [
 }
 
 export { InloopWidget, InloopTrainer, InloopTempering, InloopClinic };
-export { loadWasm } from "./lib/wasm.mjs";
+export { loadClinicWasm, loadPageWasm, loadWasm } from "./lib/wasm.mjs";
 export { el, fmt, pct } from "./lib/dom.mjs";
 export { readHash } from "./lib/hash.mjs";

@@ -1,6 +1,9 @@
 // <inloop-clinic>: it renders, its slider reacts by keyboard and by value, every row
 // button shows that row of the native clinic example's JSON (CLINIC_JSON), weights files
-// load and damaged ones are refused, and Copy link / Reset / a hash preset work.
+// load and damaged ones are refused, and Copy link / Reset / a hash preset work. Its
+// state lives in a Web Worker, so every check waits for the worker's answer
+// (clinicSettled) before reading tiles. New seeds, the claims panel, Exercise 5 and the
+// table's uncertainty are in clinic-seed.test.mjs.
 
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
@@ -8,6 +11,7 @@ import { join } from "node:path";
 import {
   assertPainted,
   canvasHashes,
+  clinicSettled,
   copyLink,
   loadClinicJson,
   openWidget,
@@ -35,7 +39,14 @@ async function openClinic(page, base, hash = "") {
   await page.goto(base + "index.html" + hash);
   const w = await openWidget(page, "inloop-clinic");
   await page.waitForSelector('inloop-clinic[data-table="true"]', { timeout: 60000 });
-  return { w, sigma: w.locator('input[type="range"]'), sigmaOut: w.locator("output") };
+  await clinicSettled(page);
+  return { w, sigma: w.locator('input[type="range"]'), sigmaOut: w.locator(".slider output") };
+}
+
+/** Sets the slider (by value, as a script would) and waits for the worker's answer. */
+async function setSigma(page, input, cm) {
+  await setRange(input, cm);
+  await clinicSettled(page);
 }
 
 /** The clinic's tiles must show `row` of the example's JSON at the printed precision. */
@@ -58,11 +69,11 @@ async function bookRows() {
   return json ? json.book_run.rows : [];
 }
 
-pageTest("clinic renders reliability, PIT and cloud map, and fills the table", async ({ page, base }) => {
+pageTest("clinic renders reliability, PIT and the cloud maps before and after, and fills the table", async ({ page, base }) => {
   const { w } = await openClinic(page, base);
   const canvases = w.locator("canvas");
-  assert.equal(await canvases.count(), 3, "expected 3 canvases");
-  for (let i = 0; i < 3; i++) await assertPainted(canvases.nth(i), `clinic canvas ${i}`);
+  assert.equal(await canvases.count(), 4, "expected 4 canvases");
+  for (let i = 0; i < 4; i++) await assertPainted(canvases.nth(i), `clinic canvas ${i}`);
   assert.equal(await w.locator("tbody tr").count(), CLINIC_IDS.length, `the table does not have ${CLINIC_IDS.length} rows`);
   assert.match(await canvases.nth(1).getAttribute("aria-label"), /chi-squared \d/, "PIT aria-label without chi2");
   await w.screenshot({ path: join(shotDir, "clinic.png") });
@@ -73,6 +84,7 @@ pageTest("clinic sigma slider by keyboard changes output, hash, tiles and pixels
   const t0 = await tileTexts(w);
   const p0 = await canvasHashes(w);
   await pressKeys(page, sigma, "ArrowRight", 4);
+  await clinicSettled(page);
   assert.equal(await sigmaOut.textContent(), "7.0 cm", `output ${await sigmaOut.textContent()}`);
   assert.ok((await pageHash(page)).includes("clinic.sigma=0.070"), "sigma not in the hash");
   assert.notDeepEqual(await tileTexts(w), t0, "tiles unchanged by the keyboard");
@@ -81,10 +93,10 @@ pageTest("clinic sigma slider by keyboard changes output, hash, tiles and pixels
 
 pageTest("clinic sigma slider by value changes tiles and pixels", async ({ page, base }) => {
   const { w, sigma, sigmaOut } = await openClinic(page, base);
-  await setRange(sigma, 7);
+  await setSigma(page, sigma, 7);
   const t0 = await tileTexts(w);
   const p0 = await canvasHashes(w);
-  await setRange(sigma, 11);
+  await setSigma(page, sigma, 11);
   assert.equal(await sigmaOut.textContent(), "11.0 cm", `output ${await sigmaOut.textContent()}`);
   const t1 = await tileTexts(w);
   assert.equal(t1.sigma, "0.110 m", `sigma tile ${t1.sigma}`);
@@ -101,10 +113,11 @@ for (const id of CLINIC_IDS) {
     const { w } = await openClinic(page, base);
     const button = w.locator(`button[data-row="${id}"]`);
     await button.click();
+    await clinicSettled(page);
     assert.equal(await button.getAttribute("aria-pressed"), "true", "row button not pressed");
     const want = await expectTiles(w, row, id);
-    const cells = await w.locator(`tbody tr[data-row="${id}"] td`).allTextContents();
-    const wantCells = [want.sigma, want.nll, want.ece, want.ess, want.error];
+    const cells = await w.locator(`tbody tr[data-row="${id}"] td .v`).allTextContents();
+    const wantCells = [want.sigma, want.nll, want.ece, row.pit_chi2.toFixed(0), want.ess, want.error];
     assert.deepEqual(cells, wantCells, `table row ${id}: ${cells} vs ${wantCells}`);
     assert.ok((await pageHash(page)).includes(`clinic.row=${id}`), "row not in the hash");
   });
@@ -137,21 +150,24 @@ pageTest("clinic downloads the baked weights and loads them back; a damaged file
   await input.setInputFiles({ name: "junk.json", mimeType: "application/json", buffer: Buffer.from("{not json") });
   await page.waitForFunction(() => /not JSON/.test(document.querySelector("inloop-clinic .widget-error")?.textContent || ""));
   await w.locator('button[data-row="hand_tuned"]').click();
+  await clinicSettled(page);
   assert.ok(await box.isHidden(), "the error box did not clear after a good action");
 });
 
 pageTest("clinic Copy link and Reset; a hash preset is applied on load", async ({ page, base }) => {
   const { w, sigma, sigmaOut } = await openClinic(page, base);
-  await setRange(sigma, 20);
+  await setSigma(page, sigma, 20);
   const link = await copyLink(w);
   assert.match(link, /clinic\.sigma=0\.200/, `link lacks sigma: ${link}`);
   await w.locator('[data-action="reset-settings"]').click();
+  await clinicSettled(page);
   assert.equal(await sigmaOut.textContent(), "5.0 cm", `after Reset: ${await sigmaOut.textContent()}`);
   assert.equal((await tileTexts(w)).sigma, "0.050 m", "tiles not back at 5 cm");
   // Only the hash changes: goto is a same-document navigation, the reload loads the page anew.
   await page.goto(base + "index.html#clinic.sigma=0.11");
   await page.reload();
   const w2 = await openWidget(page, "inloop-clinic");
-  assert.equal(await w2.locator("output").textContent(), "11.0 cm", "sigma preset from hash not applied");
+  await clinicSettled(page);
+  assert.equal(await w2.locator(".slider output").textContent(), "11.0 cm", "sigma preset from hash not applied");
   assert.equal((await tileTexts(w2)).sigma, "0.110 m", "tiles not computed at the hash preset");
 });

@@ -18,8 +18,11 @@
 
 import { after, test } from "node:test";
 import assert from "node:assert/strict";
+import { execFile } from "node:child_process";
+import { existsSync } from "node:fs";
 import { mkdir, readFile } from "node:fs/promises";
 import { dirname, join, resolve } from "node:path";
+import { promisify } from "node:util";
 import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
 import { startServer } from "../../tools/serve.mjs";
@@ -75,6 +78,26 @@ after(async () => {
   await browser.close();
   server.close();
 });
+
+/**
+ * The native clinic example's JSON report for `seed` (`--seed N --seeds 0 --json`: the run,
+ * its bootstrap and its claims, no robustness seeds), from the example built in
+ * $CARGO_TARGET_DIR (build.sh builds it before this stage), else through `cargo run`.
+ */
+export async function nativeClinicJson(seed) {
+  const root = resolve(here, "../..");
+  const target = process.env.CARGO_TARGET_DIR ? resolve(process.env.CARGO_TARGET_DIR) : join(root, "target");
+  const bin = join(target, "release", "examples", "clinic");
+  const args = ["--seed", String(seed), "--seeds", "0", "--json"];
+  const run = promisify(execFile);
+  const { stdout } = existsSync(bin)
+    ? await run(bin, args, { maxBuffer: 64 << 20 })
+    : await run("cargo", ["run", "--release", "-q", "-p", "inloop-lab", "--example", "clinic", "--", ...args], {
+        cwd: root,
+        maxBuffer: 64 << 20,
+      });
+  return JSON.parse(stdout);
+}
 
 let clinicJson;
 /** The native clinic example's JSON (CLINIC_JSON), or null when the variable is unset. */
@@ -210,6 +233,43 @@ export async function copyLink(widget) {
   await live.filter({ hasText: /Link copied|Copy this link/ }).waitFor({ timeout: 5000 });
   const text = await live.textContent();
   return decodeURIComponent(text.replace(/^.*?(https?:\/\/\S+).*$/s, "$1"));
+}
+
+/**
+ * Waits until the Clinic has answered every request sent so far (its worker works in the
+ * background: tiles change when its answer arrives).
+ */
+export async function clinicSettled(page) {
+  await page.waitForFunction(() => {
+    const w = document.querySelector("inloop-clinic");
+    return w && w.dataset.ready === "true" && (w.dataset.busy ?? "0") === "0";
+  }, null, { timeout: 60000 });
+}
+
+/** A phone: `width` x `height` CSS px, touch, device pixel ratio 2, reduced motion, light. */
+export function phoneContext(width, height) {
+  return {
+    viewport: { width, height },
+    deviceScaleFactor: 2,
+    isMobile: true,
+    hasTouch: true,
+    reducedMotion: "reduce",
+    colorScheme: "light",
+  };
+}
+
+/**
+ * A finger dragging from `from` to `to` (CSS px, page coordinates of the viewport) in
+ * `steps` moves, through the DevTools protocol's touch events (trusted, like a real touch).
+ */
+export async function touchDrag(cdp, from, to, steps = 8) {
+  const point = (p) => [{ x: p.x, y: p.y, radiusX: 4, radiusY: 4, force: 1, id: 1 }];
+  await cdp.send("Input.dispatchTouchEvent", { type: "touchStart", touchPoints: point(from) });
+  for (let i = 1; i <= steps; i++) {
+    const p = { x: from.x + ((to.x - from.x) * i) / steps, y: from.y + ((to.y - from.y) * i) / steps };
+    await cdp.send("Input.dispatchTouchEvent", { type: "touchMove", touchPoints: point(p) });
+  }
+  await cdp.send("Input.dispatchTouchEvent", { type: "touchEnd", touchPoints: [] });
 }
 
 /** Scrolls the widget into view and waits until it has started. */

@@ -28,7 +28,7 @@ async function openLab(page, base) {
     stepBtn,
     restart,
     kappa: w.locator('input[type="range"]'),
-    kappaOut: w.locator("output"),
+    kappaOut: w.locator(".slider output"),
     stepTile: async () => parseInt(await w.locator('[data-tile="step"]').textContent(), 10),
     /** Restart, then `n` Steps: the tiles and canvas checksums after them. */
     runFor: async (n) => {

@@ -26,7 +26,7 @@ async function openTrainer(page, base, hash = "") {
     step,
     restart,
     lr: w.locator('input[type="range"]'),
-    lrOut: w.locator("output"),
+    lrOut: w.locator(".slider output"),
     epoch: async () => Number(await w.locator('[data-tile="epoch"]').textContent()),
     /** Restart, then one Step: the tiles and canvas checksums after it. */
     trainAndRead: async () => {
@@ -137,6 +137,6 @@ pageTest("trainer Copy link puts the settings in the URL; Reset restores presets
 
 pageTest("trainer reads its preset from the URL hash", async ({ page, base }) => {
   const { w } = await openTrainer(page, base, "#trainer.lr=0.01&trainer.cheat=true");
-  assert.equal(await w.locator("output").textContent(), "0.010", "lr preset from hash not applied");
+  assert.equal(await w.locator(".slider output").textContent(), "0.010", "lr preset from hash not applied");
   assert.ok(await w.locator('input[type="checkbox"]').isChecked(), "cheat preset from hash not applied");
 });

@@ -13,6 +13,12 @@
 //! `handles` holds the exported classes; every exported function returns
 //! `Result<_, JsError>` with a readable message, so one widget's bad input or
 //! failure is shown in that widget and the others keep running.
+//!
+//! Two modules are built from the crate, so each stays within the page's size budget: the
+//! page's (feature `page`: the trainer and the Tempering Lab) and the Clinic's (feature
+//! `clinic`: its computation and claims register, run in a Web Worker, and its drawing from
+//! the pictures the worker sends, `picture`). Both export the fresh seeds of `seed` and the
+//! controls' `constants`.
 
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]

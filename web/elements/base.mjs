@@ -1,9 +1,18 @@
 // The base class of the three widgets. Importing this module defines nothing: the page's
 // entry point (inloop.mjs) registers the elements.
 
-import { loadWasm } from "../lib/wasm.mjs";
+import { loadPageWasm } from "../lib/wasm.mjs";
 import { clearNamespace, readKey, saveNamespace } from "../lib/hash.mjs";
-import { el, nextId } from "../lib/dom.mjs";
+import { el, nextId, setAttr, setText } from "../lib/dom.mjs";
+
+/** A playing widget's text for screen readers changes at most this often (ms). */
+const SPEAK_EVERY_MS = 1000;
+/** The page should render at least this many frames a second while a widget plays. */
+const MIN_PAGE_FPS = 30;
+/** The display's frame interval the pacing assumes (60 Hz). */
+const FRAME_MS = 1000 / 60;
+/** The most frames one update of a playing widget may be spread over. */
+const MAX_FRAMES_PER_UPDATE = 12;
 
 let media = null;
 /** The page's media queries, created on first use (not on import). */
@@ -13,6 +22,25 @@ function mediaQueries() {
     darkScheme: matchMedia("(prefers-color-scheme: dark)"),
   };
   return media;
+}
+
+/**
+ * Calls `onChange` whenever window.devicePixelRatio changes (browser zoom, a window moved
+ * to another screen): a `resolution` media query matches only the current ratio, so it is
+ * renewed after every change. Returns a function that stops listening.
+ */
+function watchPixelRatio(onChange) {
+  let query = null;
+  const changed = () => {
+    listen();
+    onChange();
+  };
+  const listen = () => {
+    query = matchMedia(`(resolution: ${window.devicePixelRatio || 1}dppx)`);
+    query.addEventListener("change", changed, { once: true });
+  };
+  listen();
+  return () => query?.removeEventListener("change", changed);
 }
 
 /**
@@ -29,21 +57,29 @@ function mediaQueries() {
  *   below (`slider`, `button`, `tile`, `canvas`, `transportButtons`, `linkButtons`),
  *   read its presets with `preset()`, and append them to `this`. The base appends the
  *   error box and the live summary after them. Must not use `this.wasm` or `this.handle`.
+ * - `loadModule()`: returns (a promise of) the wasm module the widget uses; the default is
+ *   the page's module (`loadPageWasm()`); the Clinic loads its own.
  * - `setup()`: called once by the base, when the widget first scrolls into view, after
  *   `this.wasm` is set. Must set `this.handle` to the widget's wasm object (built from the
- *   presets); a subclass may call it again to rebuild the handle (the trainer's and the
- *   lab's `resetToPresets` do). The base then sizes the canvases, calls `refresh()`, sets
- *   `data-ready="true"` and, unless reduced motion is requested, starts playing if
- *   `autoplay()` says so.
+ *   presets); it may return a promise, which the base awaits. A subclass may call it again
+ *   to rebuild the handle (the trainer's and the lab's `resetToPresets` do). The base then
+ *   sizes the canvases, calls `refresh()`, sets `data-ready="true"` and, unless reduced
+ *   motion is requested, starts playing if `autoplay()` says so.
+ * - `reseed(seed)`: the New seed button, after `seed` was drawn from the browser's entropy
+ *   (the wasm module's `drawSeed`) and shown. Must store it in the hash (`persist()`) and
+ *   rerun the widget on it, so the link reproduces the view.
  * - `draw(dpr, dark)`: called whenever the pixels may be stale: by `refresh()`, after a
  *   canvas backing store was resized, and when the colour scheme changes; only once
  *   `this.handle` is set. Must paint every canvas from the handle at device-pixel ratio
  *   `dpr`, in the dark palette if `dark`; must not change text.
  * - `update()`: called by `refresh()` right after `draw`. Must write the tiles, the
  *   canvases' aria-labels and the live summary (`say()`) from the handle's snapshot.
- * - `tick()`: one animation frame while playing, and the Step button (after a pause).
- *   Must advance the handle; the base calls `refresh()` afterwards. `this.playing`
- *   tells a frame from a Step.
+ * - `tick()`: one update while playing, and the Step button (after a pause). Must advance
+ *   the handle; the base calls `refresh()` afterwards. `this.playing` tells an update
+ *   from a Step. While playing, the base updates once per animation frame unless an
+ *   update and its drawing take so long that the page would render fewer than 30 frames
+ *   a second: it then updates every k-th frame (the widget's step rate falls, the page
+ *   keeps rendering) and says so in the widget (`.pace-note`).
  * - `restart()`: the Restart button, after the error box is cleared. Must return the
  *   handle to its start with the current settings; the base calls `refresh()` afterwards.
  * - `resetToPresets()`: the Reset button, after a pause and after this widget's keys are
@@ -70,6 +106,19 @@ export class InloopWidget extends HTMLElement {
   #live = null;
   #playButton = null;
   #resize = null;
+  #seedOutput = null;
+  #unwatchRatio = null;
+  #paceNote = null;
+  /** Animation frames per update while playing, and the smoothed duration of an update frame. */
+  #framesPerUpdate = 1;
+  #updateFrameMs = 0;
+  #idleFrameMs = 0;
+  #lastUpdateAt = null;
+  #updateIntervalMs = 0;
+  #notedAt = -Infinity;
+  #lastSpoken = 0;
+  #speakNow = true;
+  #unspoken = new Map();
   #onScheme = () => this.#redraw();
 
   /** The widget's wasm object; `setup()` sets it, and nothing is drawn before. */
@@ -96,8 +145,9 @@ export class InloopWidget extends HTMLElement {
     this.classList.add("inloop-widget");
     this.#errorBox = el("div", { class: "widget-error", role: "alert", hidden: true });
     this.#live = el("p", { class: "live-summary", "aria-live": "polite" });
+    this.#paceNote = el("p", { class: "pace-note", hidden: true, "aria-live": "polite" });
     this.build();
-    this.append(this.#errorBox, this.#live);
+    this.append(this.#errorBox, this.#paceNote, this.#live);
     this.#live.textContent = "Loading when this widget scrolls into view…";
     const io = new IntersectionObserver((entries) => {
       if (entries.some((e) => e.isIntersecting)) {
@@ -108,12 +158,14 @@ export class InloopWidget extends HTMLElement {
     io.observe(this);
     mediaQueries().darkScheme.addEventListener("change", this.#onScheme);
     this.#resize = new ResizeObserver(() => this.#sizeCanvases());
+    this.#unwatchRatio = watchPixelRatio(() => this.#sizeCanvases());
   }
 
   disconnectedCallback() {
     this.pause();
     mediaQueries().darkScheme.removeEventListener("change", this.#onScheme);
     this.#resize?.disconnect();
+    this.#unwatchRatio?.();
   }
 
   // ---------------------------------------------------------------- presets and the hash
@@ -139,23 +191,30 @@ export class InloopWidget extends HTMLElement {
 
   // ---------------------------------------------------------------- building blocks for build()
 
-  /** A labelled range slider with its live output. */
+  /**
+   * A labelled range slider with its live output. Its range may be set later with
+   * `configure({ min, max, step, value })` (from the wasm module's constants, in `setup()`);
+   * until then it is disabled unless `min` and `max` are given.
+   */
   slider({ key, label, min, max, step, value, format }) {
     const id = nextId(`${this.ns}-${key}`);
-    const input = el("input", { type: "range", id, min, max, step, value, name: key });
+    const input = el("input", { type: "range", id, min, max, step, value, name: key, disabled: min === undefined });
     const output = el("output", { for: id });
-    const wrap = el("div", { class: "control slider" }, [
-      el("label", { for: id, text: label }),
-      input,
-      output,
-    ]);
+    const track = el("div", { class: "track" }, [input]);
+    const wrap = el("div", { class: "control slider" }, [el("label", { for: id, text: label }), track, output]);
     const show = () => {
       output.textContent = format(Number(input.value));
       input.setAttribute("aria-valuetext", output.textContent);
     };
-    show();
     input.addEventListener("input", show);
-    return { wrap, input, output, show };
+    const configure = (attrs) => {
+      for (const [k, v] of Object.entries(attrs)) input.setAttribute(k, String(v));
+      if ("value" in attrs) input.value = String(attrs.value);
+      input.disabled = false;
+      show();
+    };
+    if (min !== undefined) show();
+    return { wrap, track, input, output, show, configure };
   }
 
   /** A button whose click runs `onClick` under `guard`. */
@@ -175,8 +234,33 @@ export class InloopWidget extends HTMLElement {
   /** A canvas the base keeps at the device-pixel size of its CSS box. */
   canvas(label, cls = "") {
     const c = el("canvas", { role: "img", "aria-label": label, class: cls });
+    // Opaque (every drawing starts by filling its background): the compositor need not
+    // blend it, which a phone without a GPU canvas feels on every frame.
+    c.getContext("2d", { alpha: false });
     this.#canvases.push(c);
     return c;
+  }
+
+  /**
+   * The New seed button and the output that names the seed in use: a click draws a seed
+   * from the browser's entropy (the wasm module's `drawSeed`, rand over getrandom) and
+   * hands it to `reseed()`.
+   */
+  seedControls() {
+    this.#seedOutput = el("output", { class: "seed", "data-seed": "" });
+    const button = this.button("New seed", () => {
+      const seed = this.wasm.drawSeed();
+      this.showSeed(seed);
+      return this.reseed(seed);
+    }, { "data-action": "new-seed", title: "Rerun on a seed drawn from this device's randomness" });
+    return [button, this.#seedOutput];
+  }
+
+  /** Names the seed in use beside the New seed button. */
+  showSeed(seed) {
+    if (!this.#seedOutput) return;
+    this.#seedOutput.textContent = `seed ${seed}`;
+    this.#seedOutput.dataset.seed = String(seed);
   }
 
   /** Common buttons: Copy link and Reset (to the page's presets). */
@@ -197,6 +281,11 @@ export class InloopWidget extends HTMLElement {
       this.resetToPresets();
     }, { "data-action": "reset-settings", title: "Back to this widget's preset settings" });
     return [copy, reset];
+  }
+
+  /** The wasm module this widget uses (see the class comment). */
+  loadModule() {
+    return loadPageWasm();
   }
 
   /** Play/Pause, Step and Restart buttons wired to tick() and restart(). */
@@ -220,9 +309,33 @@ export class InloopWidget extends HTMLElement {
 
   // ---------------------------------------------------------------- messages and errors
 
-  /** Writes the live summary (read out by screen readers). */
+  /** Writes the live summary (read out by screen readers; at most once a second while playing). */
   say(text) {
-    this.#live.textContent = text;
+    this.label(this.#live, null, text);
+  }
+
+  /**
+   * Sets an attribute of `node` (its text when `name` is null) for assistive technology:
+   * at once when paused, at most once a second while playing (a screen reader cannot
+   * follow a number that changes every frame, and each change costs the page a layout).
+   */
+  label(node, name, text) {
+    if (!this.#speakNow) {
+      this.#unspoken.set(node, [name, text]);
+      return;
+    }
+    this.#unspoken.delete(node);
+    if (name === null) setText(node, text);
+    else setAttr(node, name, text);
+  }
+
+  #speakAll() {
+    const pending = [...this.#unspoken];
+    this.#unspoken.clear();
+    for (const [node, [name, text]] of pending) {
+      if (name === null) setText(node, text);
+      else setAttr(node, name, text);
+    }
   }
 
   /** Shows `e` in this widget's error box and stops its animation. */
@@ -256,8 +369,8 @@ export class InloopWidget extends HTMLElement {
     if (this.#started) return;
     this.#started = true;
     try {
-      this.#wasm = await loadWasm();
-      this.setup();
+      this.#wasm = await this.loadModule();
+      await this.setup();
       for (const c of this.#canvases) this.#resize.observe(c);
       this.#sizeCanvases();
       this.refresh();
@@ -296,7 +409,11 @@ export class InloopWidget extends HTMLElement {
   /** Redraws and updates tiles, labels and the live summary. */
   refresh() {
     this.#redraw();
+    const now = performance.now();
+    this.#speakNow = !this.#playing || now - this.#lastSpoken >= SPEAK_EVERY_MS;
+    if (this.#speakNow) this.#lastSpoken = now;
     this.guard(() => this.update());
+    this.#speakNow = true;
   }
 
   // ---------------------------------------------------------------- animation
@@ -306,17 +423,68 @@ export class InloopWidget extends HTMLElement {
     this.#playing = true;
     this.#playButton?.setAttribute("aria-pressed", "true");
     if (this.#playButton) this.#playButton.textContent = "Pause";
-    const frame = () => {
+    let frames = 0;
+    let last = null;
+    let updated = false;
+    this.#lastUpdateAt = null;
+    const frame = (now) => {
       if (!this.#playing) return;
+      this.#raf = requestAnimationFrame(frame);
+      // A frame's duration runs to the next frame's start, so it includes its rendering.
+      if (last !== null) this.#pace(now - last, updated);
+      last = now;
+      updated = false;
+      frames += 1;
+      if (frames < this.#framesPerUpdate) return;
+      frames = 0;
       const ok = this.guard(() => {
         this.tick();
         return true;
       });
       if (!ok) return;
       this.refresh();
-      this.#raf = requestAnimationFrame(frame);
+      if (this.#lastUpdateAt !== null) {
+        const interval = now - this.#lastUpdateAt;
+        this.#updateIntervalMs = this.#updateIntervalMs ? 0.8 * this.#updateIntervalMs + 0.2 * interval : interval;
+      }
+      this.#lastUpdateAt = now;
+      updated = true;
     };
     this.#raf = requestAnimationFrame(frame);
+  }
+
+  /**
+   * Spreads each update over as many frames k as keep the page at MIN_PAGE_FPS or more:
+   * k frames last about D + (k - 1) I, where D is an update frame's duration and I an
+   * idle frame's (both smoothed).
+   */
+  #pace(ms, updated) {
+    const smooth = (old, v) => (old ? 0.8 * old + 0.2 * v : v);
+    if (updated) this.#updateFrameMs = smooth(this.#updateFrameMs, ms);
+    else this.#idleFrameMs = smooth(this.#idleFrameMs, ms);
+    const d = this.#updateFrameMs;
+    const idle = Math.max(FRAME_MS, this.#idleFrameMs || FRAME_MS);
+    const target = 1000 / MIN_PAGE_FPS;
+    const k = d <= target ? 1 : idle >= target ? MAX_FRAMES_PER_UPDATE : Math.ceil((d - idle) / (target - idle));
+    const frames = Math.min(MAX_FRAMES_PER_UPDATE, Math.max(1, k));
+    const now = performance.now();
+    if (frames === this.#framesPerUpdate && (frames === 1 || now - this.#notedAt < SPEAK_EVERY_MS)) return;
+    this.#framesPerUpdate = frames;
+    this.dataset.framesPerUpdate = String(frames);
+    this.#notedAt = now;
+    const note = this.#paceNote;
+    if (frames === 1) {
+      note.hidden = true;
+      note.textContent = "";
+    } else {
+      const rate = this.#updateIntervalMs ? 1000 / this.#updateIntervalMs : 1000 / (d + (frames - 1) * idle);
+      note.hidden = false;
+      setText(
+        note,
+        `This device needs about ${Math.round(d)} ms to update and draw this widget, so it updates ` +
+          `${rate.toFixed(0)} times a second (once every ${frames} frames) to keep the page at ${MIN_PAGE_FPS} frames a second or more.`,
+      );
+    }
   }
 
   pause() {
@@ -325,6 +493,7 @@ export class InloopWidget extends HTMLElement {
     this.#raf = 0;
     this.#playButton?.setAttribute("aria-pressed", "false");
     if (this.#playButton) this.#playButton.textContent = "Play";
+    this.#speakAll();
   }
 
   togglePlay() {

@@ -1,42 +1,97 @@
 // <inloop-clinic>: the Calibration Clinic. Importing this module defines nothing;
 // inloop.mjs registers the element.
+//
+// The Clinic's state lives in a Web Worker (lib/clinic-worker.mjs): building a seed's
+// scene, the table (EM and three fits), the claims register and the bootstrap never run
+// on the page's thread. The page keeps a ClinicView, which draws the pictures the worker
+// sends, and writes the tiles, the table and the claims from the worker's numbers.
 
 import { InloopWidget } from "./base.mjs";
-import { el, fmt } from "../lib/dom.mjs";
+import { el, fmt, setAttr, setText } from "../lib/dom.mjs";
+import { loadClinicWasm } from "../lib/wasm.mjs";
+import { ClinicWorker } from "../lib/clinic-client.mjs";
 
-/** The Calibration Clinic: the opening slider, the PIT instrument and the table. */
+/** The stages of a run on one seed, in order (the progress bar counts them). */
+const STAGES = [
+  "building the scene (readings and ray casts)",
+  "computing the table (EM and three fits)",
+  "checking the chapter's claims and Exercise 5",
+  "bootstrapping the intervals",
+];
+
+/** A claim's figure as the README prints it (4 decimals), small ones in exponent form. */
+function figure(v) {
+  if (typeof v !== "number" || !Number.isFinite(v)) return "–";
+  return v !== 0 && Math.abs(v) < 1e-3 ? v.toExponential(2) : v.toFixed(4);
+}
+
+/** The Calibration Clinic: the opening slider, the PIT instrument, the table and the register. */
 export class InloopClinic extends InloopWidget {
   static ns = "clinic";
 
+  /** The Clinic's constants from the wasm module (slider, defaults, counts). */
+  #c = null;
+  #compiled = null;
+  #worker = null;
+  #spreadWorker = null;
+  /** Which run the stages belong to; a new seed makes older results stale. */
+  #run = 0;
+  #seed = null;
+  #busy = 0;
+  #sigmaInFlight = false;
+  #sigmaAgain = false;
   #sigmaSlider = null;
   /** A preset or a loaded row keeps its exact width until the slider is moved. */
   #sigmaExact = null;
+  #markers = null;
   #rowButtons = [];
   #rowGroup = null;
   #weightsInput = null;
   #tiles = null;
   #relCanvas = null;
   #pitCanvas = null;
-  #mapCanvas = null;
+  #beforeCanvas = null;
+  #afterCanvas = null;
+  /** Counts the seeds shown; the map before the update is redrawn only for a new one. */
+  #geometry = 0;
+  #beforeDrawn = "";
+  #progress = null;
+  #status = null;
+  #optima = null;
+  #optimaBox = null;
+  #table = [];
+  #intervals = null;
+  #spread = null;
+  #spreadButton = null;
+  #spreadStatus = null;
   #tableBody = null;
+  #claims = null;
+  #claimsSummary = null;
+  #claimsList = null;
   #snap = null;
 
+  async loadModule() {
+    const { wasm, compiled } = await loadClinicWasm();
+    this.#compiled = compiled;
+    return wasm;
+  }
+
   build() {
-    const sigma = Number(this.preset("sigma", this.getAttribute("sigma-hit") || "0.05"));
+    // The slider's range, step and start come from the wasm module (setup()).
     this.#sigmaSlider = this.slider({
       key: "sigma",
       label: "claimed σ_hit",
-      min: 1,
-      max: 30,
-      step: 0.5,
-      value: Number.isFinite(sigma) ? Math.min(30, Math.max(1, sigma * 100)) : 5,
       format: (v) => `${v.toFixed(1)} cm`,
     });
-    this.#sigmaExact = Number.isFinite(sigma) ? sigma : null;
-    this.#sigmaSlider.input.addEventListener("input", () => {
+    const { input, track } = this.#sigmaSlider;
+    input.addEventListener("input", () => {
       this.#sigmaExact = null;
-      this.guard(() => this.#applySigma());
+      this.#requestSigma();
     });
+    input.addEventListener("change", () => this.persist());
+    // Exercise 5's two optimal widths, marked under the slider's track once computed.
+    this.#markers = el("div", { class: "markers", "aria-hidden": "true" });
+    track.append(this.#markers);
     // The row buttons are filled in from the wasm module's row list once it has loaded.
     this.#rowGroup = el("div", { class: "controls", role: "group", "aria-label": "load a row of the clinic table" }, [
       el("span", { class: "caption", text: "rows:" }),
@@ -45,38 +100,60 @@ export class InloopClinic extends InloopWidget {
     this.#weightsInput = el("input", { type: "file", accept: ".json,application/json", "data-weights": "file" });
     this.#weightsInput.addEventListener("change", () => this.guard(() => this.#loadWeightsFile()));
     const weightsControls = el("div", { class: "controls", role: "group", "aria-label": "learned model weights" }, [
-      el("label", {}, ["load weights (JSON) ", this.#weightsInput]),
+      el("label", { class: "file" }, ["load weights (JSON) ", this.#weightsInput]),
       this.button("download the baked weights", () => this.#downloadBaked(), { "data-weights": "download" }),
     ]);
+    this.#progress = el("progress", { max: STAGES.length, value: 0 });
+    this.#status = el("span", { class: "run-text", text: "" });
+    const status = el("div", { class: "run-status", role: "status" }, [this.#progress, this.#status]);
     this.#tiles = {
       sigma: this.tile("claimed σ_hit", "sigma"),
       nll: this.tile("held-out NLL", "nll"),
       ece: this.tile("ECE", "ece"),
-      chi2: this.tile("PIT χ² (14 d.o.f.)", "chi2"),
+      chi2: this.tile("PIT χ²", "chi2"),
       ess: this.tile("ESS after one update", "ess"),
       error: this.tile("posterior error", "error"),
     };
     this.#relCanvas = this.canvas("Reliability curve");
     this.#pitCanvas = this.canvas("PIT histogram");
-    this.#mapCanvas = this.canvas("Particle clouds before and after weighting", "map");
+    this.#beforeCanvas = this.canvas("Particle clouds before the update", "map clinic-map");
+    this.#afterCanvas = this.canvas("Particle clouds after weighting by one scan", "map clinic-map");
+    this.#optimaBox = el("section", { class: "optima", "aria-label": "Exercise 5: the best width by NLL and by ECE" }, [
+      el("p", { class: "caption", text: "Exercise 5: the width that minimizes the held-out NLL and the one that minimizes the ECE, with what one update makes of each (computed once the table is)." }),
+    ]);
     this.#tableBody = el("tbody");
+    this.#spreadButton = this.button("spread over the robustness seeds", () => this.#computeSpread(), {
+      "data-action": "spread",
+    });
+    this.#spreadStatus = el("span", { class: "caption", "data-spread": "" });
     const table = el("table", { class: "clinic" }, [
-      el("caption", { class: "caption", text: "The clinic table, computed in this page (same code as the clinic example)." }),
+      el("caption", { class: "caption" }, [
+        "The clinic table, computed in this page (the clinic example's code). Under each figure: its 95% bootstrap " +
+          "interval on this seed's held-out readings (ECE, PIT χ², NLL) and, once computed, ± its standard deviation over the robustness seeds.",
+      ]),
       el("thead", {}, [
-        el("tr", {}, ["model", "claimed σ_hit", "held-out NLL", "ECE", "ESS after update", "posterior error"].map(
+        el("tr", {}, ["model", "claimed σ_hit", "held-out NLL", "ECE", "PIT χ²", "ESS after update", "posterior error"].map(
           (h) => el("th", { scope: "col", text: h }),
         )),
       ]),
       this.#tableBody,
     ]);
+    this.#claimsSummary = el("summary", { text: "The chapter's claims on this seed (after the table)" });
+    this.#claimsList = el("ol", { class: "claims-list" });
+    this.#claims = el("details", { class: "claims" }, [this.#claimsSummary, this.#claimsList]);
     this.append(
-      el("div", { class: "controls" }, [this.#sigmaSlider.wrap, ...this.linkButtons()]),
+      el("div", { class: "controls" }, [this.#sigmaSlider.wrap]),
+      el("div", { class: "controls" }, [...this.seedControls(), ...this.linkButtons()]),
+      status,
       this.#rowGroup,
       weightsControls,
       el("div", { class: "tiles" }, Object.values(this.#tiles).map((t) => t.node)),
       el("div", { class: "pair" }, [this.#relCanvas, this.#pitCanvas]),
-      this.#mapCanvas,
-      table,
+      el("div", { class: "pair" }, [this.#beforeCanvas, this.#afterCanvas]),
+      this.#optimaBox,
+      el("div", { class: "table-box" }, [table]),
+      el("div", { class: "controls" }, [this.#spreadButton, this.#spreadStatus]),
+      this.#claims,
     );
   }
 
@@ -88,49 +165,180 @@ export class InloopClinic extends InloopWidget {
     return this.#sigmaExact ?? Number(this.#sigmaSlider.input.value) / 100;
   }
 
-  #seed() {
+  /** Puts the slider at `sigma` metres (its cm scale snapped to its step, clamped). */
+  #placeSlider(sigma) {
+    const input = this.#sigmaSlider.input;
+    const [lo, hi] = this.#c.sigma_hit_range.map((v) => 100 * v);
+    const step = 100 * this.#c.sigma_hit_step;
+    input.value = String(Math.min(hi, Math.max(lo, Math.round(100 * sigma / step) * step)));
+    this.#sigmaSlider.show();
+    this.#sigmaSlider.output.textContent = `${(100 * sigma).toFixed(1)} cm`;
+    input.setAttribute("aria-valuetext", this.#sigmaSlider.output.textContent);
+  }
+
+  /** The slider's preset width: the hash, the sigma-hit attribute, the module's default. */
+  #presetSigma() {
+    const sigma = Number(this.preset("sigma", this.getAttribute("sigma-hit") ?? this.#c.sigma_hit_default));
+    return Number.isFinite(sigma) ? sigma : this.#c.sigma_hit_default;
+  }
+
+  #presetSeed() {
     const s = this.preset("seed", null);
-    return s === null ? this.wasm.bookSeed() : Number(s);
+    return s === null ? this.#c.book_seed : Number(s);
   }
 
-  setup() {
-    if (!this.#rowButtons.length) {
-      this.#rowButtons = this.wasm.Clinic.rows().map(({ id, short_label }) =>
-        this.button(short_label, () => this.#loadRow(id), { "data-row": id, "aria-pressed": "false" }),
-      );
-      this.#rowGroup.append(...this.#rowButtons);
+  async setup() {
+    this.#c = this.wasm.widgetConstants().clinic;
+    const c = this.#c;
+    const [lo, hi] = c.sigma_hit_range;
+    this.#sigmaSlider.configure({ min: 100 * lo, max: 100 * hi, step: 100 * c.sigma_hit_step });
+    this.#sigmaExact = this.#presetSigma();
+    this.#placeSlider(this.#sigmaExact);
+    this.#tiles.chi2.node.firstChild.textContent = `PIT χ² (${c.pit_dof} d.o.f.)`;
+    this.#spreadButton.textContent = `spread over ${c.robustness_seeds} seeds`;
+    this.#rowButtons = this.wasm.Clinic.rows().map(({ id, short_label }) =>
+      this.button(short_label, () => this.#loadRow(id), { "data-row": id, "aria-pressed": "false" }),
+    );
+    this.#rowGroup.append(...this.#rowButtons);
+    this.handle = new this.wasm.ClinicView();
+    this.#worker = new ClinicWorker(this.#compiled);
+    const seed = this.#presetSeed();
+    const run = await this.#open(seed);
+    this.#continue(run, this.preset("row", null));
+  }
+
+  /** Sends one interactive operation; `data-busy` counts those in flight. */
+  async #ask(op, args) {
+    this.#busy += 1;
+    this.dataset.busy = String(this.#busy);
+    try {
+      return await this.#worker.call(op, args);
+    } finally {
+      this.#busy -= 1;
+      this.dataset.busy = String(this.#busy);
     }
-    this.say("Building the clinic scene (readings and ray casts)…");
-    this.handle = new this.wasm.Clinic(this.#seed(), this.#sigma());
-    const row = this.preset("row", null);
-    // The table needs EM and three fits: computed just after the first paint.
-    setTimeout(() => this.guard(() => {
-      this.handle.computeTable();
-      this.#fillTable();
-      if (row) this.#loadRow(row);
-      this.dataset.table = "true";
-    }), 0);
   }
 
-  #applySigma() {
+  #stage(k, run) {
+    if (run !== this.#run) return;
+    this.#progress.value = k;
+    this.#status.textContent =
+      k < STAGES.length ? `Seed ${this.#seed}: ${STAGES[k]}… (${k + 1} of ${STAGES.length})` : `Seed ${this.#seed}: done.`;
+    this.dataset.stage = String(k);
+  }
+
+  /** Stage 1: a new scene for `seed` in the worker, shown at the slider's width. */
+  async #open(seed) {
+    const run = ++this.#run;
+    this.#seed = seed;
+    this.showSeed(seed);
+    for (const key of ["table", "claims", "optima", "intervals"]) delete this.dataset[key];
+    this.#table = [];
+    this.#intervals = null;
+    this.#optima = null;
+    this.#stage(0, run);
+    const r = await this.#ask("open", { seed, sigma: this.#sigma() });
+    if (run !== this.#run) return run;
+    this.handle.setGeometry(r.geometry);
+    this.#geometry += 1;
+    this.#show(r);
+    this.#fillTable();
+    this.#fillOptima();
+    this.#fillClaims(null);
+    return run;
+  }
+
+  /** Stages 2-4 after the scene: table, claims and Exercise 5, intervals. */
+  #continue(run, row) {
+    const step = async () => {
+      this.#stage(1, run);
+      const { table } = await this.#worker.call("table");
+      if (run !== this.#run) return;
+      this.#table = table;
+      this.#fillTable();
+      this.dataset.table = "true";
+      if (row) await this.#loadRow(row);
+      this.#stage(2, run);
+      const { optima } = await this.#worker.call("optima");
+      const { claims } = await this.#worker.call("claims");
+      if (run !== this.#run) return;
+      this.#optima = optima;
+      this.#fillOptima();
+      this.dataset.optima = "true";
+      this.#fillClaims(claims);
+      this.dataset.claims = "true";
+      this.#stage(3, run);
+      const { intervals } = await this.#worker.call("intervals");
+      if (run !== this.#run) return;
+      this.#intervals = intervals;
+      this.#fillTable();
+      this.dataset.intervals = "true";
+      this.#stage(STAGES.length, run);
+    };
+    step().catch((e) => {
+      if (run === this.#run) this.showError(e);
+    });
+  }
+
+  /** New seed: store it in the link and rerun every stage on it, the slider kept. */
+  async reseed(seed) {
+    this.clearError();
+    this.#seed = seed;
+    this.persist();
+    const run = await this.#open(seed);
+    this.refresh();
+    this.#continue(run, null);
+  }
+
+  /** The worker's answer to an operation that changes what is shown. */
+  #show(r) {
+    this.handle.show(r.picture);
+    this.#snap = r.snapshot;
+    this.dataset.shown = r.snapshot.shown;
+  }
+
+  /** A slider move: one re-score in flight at a time, the latest width next. */
+  #requestSigma() {
     if (!this.handle) return;
-    this.handle.setSigmaHit(this.#sigma());
+    if (this.#sigmaInFlight) {
+      this.#sigmaAgain = true;
+      return;
+    }
+    this.#sigmaInFlight = true;
+    this.#ask("sigma", { sigma: this.#sigma() })
+      .then((r) => {
+        this.#show(r);
+        this.refresh();
+      })
+      .catch((e) => this.showError(e))
+      .finally(() => {
+        this.#sigmaInFlight = false;
+        if (this.#sigmaAgain) {
+          this.#sigmaAgain = false;
+          this.#requestSigma();
+        }
+      });
+  }
+
+  /** Shows one row of the table (the worker computes the table first if it must). */
+  async #loadRow(id) {
+    if (!this.handle) return;
+    this.clearError();
+    const r = await this.#ask("row", { id });
+    this.#show(r);
+    this.#sigmaExact = r.snapshot.claimed_sigma_hit;
+    this.#placeSlider(this.#sigmaExact);
     this.persist();
     this.refresh();
   }
 
-  #loadRow(id) {
-    if (!this.handle) return;
+  /** Shows a width of the hand-tuned family exactly (Exercise 5's buttons). */
+  async #showWidth(sigma) {
     this.clearError();
-    this.handle.loadRow(id);
-    const snap = this.handle.snapshot();
-    const slider = this.#sigmaSlider;
-    this.#sigmaExact = snap.claimed_sigma_hit;
-    slider.input.value = String(Math.min(30, Math.max(1, Math.round(snap.claimed_sigma_hit * 200) / 2)));
-    slider.show();
-    slider.output.textContent = `${(100 * snap.claimed_sigma_hit).toFixed(1)} cm`;
-    slider.input.setAttribute("aria-valuetext", slider.output.textContent);
-    this.#fillTable();
+    this.#sigmaExact = sigma;
+    this.#placeSlider(sigma);
+    const r = await this.#ask("sigma", { sigma });
+    this.#show(r);
     this.persist();
     this.refresh();
   }
@@ -147,9 +355,9 @@ export class InloopClinic extends InloopWidget {
     } catch (e) {
       throw new Error(`${file.name} is not JSON: ${e.message}`);
     }
-    this.handle.loadWeights(parsed);
+    const r = await this.#ask("weights", { file: parsed });
+    this.#show(r);
     this.dataset.weights = file.name;
-    this.#fillTable();
     this.persist();
     this.refresh();
   }
@@ -164,74 +372,204 @@ export class InloopClinic extends InloopWidget {
   }
 
   persist() {
+    if (!this.#c) return;
     const entries = { sigma: this.#sigma().toFixed(3) };
     const shown = this.#snap?.shown;
-    if (this.handle) {
-      const now = this.handle.snapshot().shown;
-      // A loaded weights file cannot live in a URL; the link keeps the slider's width.
-      if (now !== "slider" && now !== "weights") entries.row = now;
-    } else if (shown && shown !== "slider" && shown !== "weights") entries.row = shown;
-    const s = this.preset("seed", null);
-    if (s !== null) entries.seed = s;
+    // A loaded weights file cannot live in a URL; the link keeps the slider's width.
+    if (shown && shown !== "slider" && shown !== "weights") entries.row = shown;
+    if (this.#seed !== null && this.#seed !== this.#c.book_seed) entries.seed = this.#seed;
     this.saveState(entries);
   }
 
-  resetToPresets() {
+  async resetToPresets() {
     this.clearError();
-    const sigma = Number(this.getAttribute("sigma-hit") || 0.05);
-    this.#sigmaExact = sigma;
-    this.#sigmaSlider.input.value = String(sigma * 100);
-    this.#sigmaSlider.show();
-    this.handle.setSigmaHit(this.#sigma());
-    this.#fillTable();
-    this.refresh();
+    this.#sigmaExact = this.#presetSigma();
+    this.#placeSlider(this.#sigmaExact);
+    const seed = this.#presetSeed();
+    if (seed !== this.#seed) {
+      const run = await this.#open(seed);
+      this.refresh();
+      this.#continue(run, null);
+    } else {
+      const r = await this.#ask("sigma", { sigma: this.#sigmaExact });
+      this.#show(r);
+      this.refresh();
+    }
+  }
+
+  /** The robustness seeds' spread, once per page, in a second worker with its progress. */
+  async #computeSpread() {
+    if (this.#spread || this.#spreadWorker) return;
+    const n = this.#c.robustness_seeds;
+    this.#spreadButton.disabled = true;
+    this.#spreadWorker = new ClinicWorker(this.#compiled);
+    this.#spreadStatus.textContent = `running seed 1 of ${n}…`;
+    try {
+      const { spread } = await this.#spreadWorker.call("spread", { n }, ({ done, total }) => {
+        this.#spreadStatus.textContent = done < total ? `running seed ${done + 1} of ${total}…` : "aggregating…";
+      });
+      this.#spread = spread;
+      this.#spreadStatus.textContent = `± standard deviation over seeds 1 to ${spread.seeds}.`;
+      this.dataset.spread = "true";
+      this.#fillTable();
+    } catch (e) {
+      this.#spreadButton.disabled = false;
+      throw e;
+    } finally {
+      this.#spreadWorker.terminate();
+      this.#spreadWorker = null;
+    }
   }
 
   #fillTable() {
-    const rows = this.handle.table();
-    const shown = this.handle.snapshot().shown;
+    const shown = this.#snap?.shown;
+    const intervals = new Map((this.#intervals?.rows ?? []).map((r) => [r.id, r]));
+    const spread = new Map((this.#spread?.rows ?? []).map((r) => [r.id, r]));
+    const headers = ["claimed σ_hit", "held-out NLL", "ECE", "PIT χ²", "ESS after update", "posterior error"];
     this.#tableBody.replaceChildren(
-      ...rows.map((r) =>
-        el("tr", { "data-row": r.id, class: r.id === shown ? "active" : "" }, [
+      ...this.#table.map((r) => {
+        const boot = intervals.get(r.id);
+        const cells = spread.get(r.id);
+        const sd = (column, digits, unit = "") => {
+          const k = cells ? cells.columns.indexOf(column) : -1;
+          return k < 0 ? "" : `±${fmt(cells.cells[k].sd, digits)}${unit}`;
+        };
+        const range = (b, digits) => (b ? `[${fmt(b[0], digits)}, ${fmt(b[1], digits)}]` : "");
+        const cell = (value, uncertainty) =>
+          el("td", {}, [
+            el("span", { class: "vals" }, [
+              el("span", { class: "v", text: value }),
+              ...uncertainty.filter(Boolean).map((u) => el("span", { class: "u", text: u })),
+            ]),
+          ]);
+        const tds = [
+          cell(`${fmt(r.claimed_sigma_hit, 3)} m`, [sd("sigma_hit", 3, " m")]),
+          cell(fmt(r.nll, 3), [range(boot?.nll, 3), sd("nll", 3)]),
+          cell(fmt(r.ece, 4), [range(boot?.ece, 4), sd("ece", 4)]),
+          cell(fmt(r.pit_chi2, 0), [range(boot?.pit_chi2, 0), sd("pit_chi2", 0)]),
+          cell(`${fmt(r.ess_percent, 2)}%`, [sd("ess_percent", 2, "%")]),
+          cell(`${fmt(r.posterior_error, 3)} m`, [sd("posterior_error", 3, " m")]),
+        ];
+        tds.forEach((td, i) => td.setAttribute("data-label", headers[i]));
+        return el("tr", { "data-row": r.id, class: r.id === shown ? "active" : "" }, [
           el("th", { scope: "row", text: r.label }),
-          el("td", { text: `${fmt(r.claimed_sigma_hit, 3)} m` }),
-          el("td", { text: fmt(r.nll, 3) }),
-          el("td", { text: fmt(r.ece, 4) }),
-          el("td", { text: `${fmt(r.ess_percent, 2)}%` }),
-          el("td", { text: `${fmt(r.posterior_error, 3)} m` }),
+          ...tds,
+        ]);
+      }),
+    );
+  }
+
+  /** Exercise 5's panel and the two marks on the slider's track. */
+  #fillOptima() {
+    const o = this.#optima;
+    const caption = this.#optimaBox.firstChild;
+    if (!o) {
+      this.#optimaBox.replaceChildren(caption);
+      this.#markers.replaceChildren();
+      return;
+    }
+    const [lo, hi] = this.#c.sigma_hit_range;
+    const where = (sigma) => Math.min(1, Math.max(0, (sigma - lo) / (hi - lo)));
+    const entries = [
+      ["nll", "NLL-optimal", o.nll],
+      ["ece", "ECE-optimal", o.ece],
+    ];
+    // The narrower width's label sits left of its tick, the wider's right, so they never overlap.
+    const wider = o.ece.sigma_hit >= o.nll.sigma_hit ? "ece" : "nll";
+    this.#markers.replaceChildren(
+      ...entries.map(([key, name, t]) =>
+        el("span", {
+          class: `marker ${key} ${key === wider ? "right" : "left"}`,
+          "data-marker": key,
+          "data-sigma": String(t.sigma_hit),
+          style: `--at: ${where(t.sigma_hit)}`,
+          text: key === "nll" ? "NLL" : "ECE",
+          title: `${name} width ${fmt(t.sigma_hit, 3)} m`,
+        }),
+      ),
+    );
+    const panel = ([key, name, t]) =>
+      el("div", { class: "optimum", "data-optimum": key }, [
+        el("p", { class: "optimum-title" }, [`${name} σ_hit `, el("strong", { "data-tile": `${key}-sigma`, text: `${fmt(t.sigma_hit, 3)} m` })]),
+        el("div", { class: "tiles" }, [
+          ["ESS after one update", `${fmt(t.ess_percent, 2)}%`, "ess"],
+          ["posterior error", `${fmt(t.posterior_error, 3)} m`, "error"],
+          ["held-out NLL", fmt(t.nll, 3), "nll"],
+          ["ECE", fmt(t.ece, 4), "ece"],
+        ].map(([label, value, k]) =>
+          el("div", { class: "tile" }, [
+            el("span", { class: "tile-label", text: label }),
+            el("span", { class: "tile-value", "data-tile": `${key}-${k}`, text: value }),
+          ]),
+        )),
+        this.button(`show ${fmt(100 * t.sigma_hit, 1)} cm`, () => this.#showWidth(t.sigma_hit), { "data-show-optimum": key }),
+      ]);
+    this.#optimaBox.replaceChildren(caption, el("div", { class: "pair optima-pair" }, entries.map(panel)));
+  }
+
+  /** The claims panel: every claim of the register on this seed, PASS or FAIL with ours. */
+  #fillClaims(claims) {
+    if (!claims) {
+      this.#claimsSummary.textContent = "The chapter's claims on this seed (after the table)";
+      this.#claimsList.replaceChildren();
+      return;
+    }
+    const held = claims.filter((c) => c.pass).length;
+    this.#claimsSummary.textContent = `The chapter's claims on seed ${this.#seed}: ${held} of ${claims.length} hold`;
+    this.#claimsList.replaceChildren(
+      ...claims.map((c) =>
+        el("li", { "data-claim": c.id, "data-pass": String(c.pass), "data-ours": String(c.ours) }, [
+          el("span", { class: `verdict ${c.pass ? "pass" : "fail"}`, text: c.pass ? "PASS" : "FAIL" }),
+          " ",
+          el("span", { class: "claim-text", text: c.reading ? `${c.text} (reading: ${c.reading})` : c.text }),
+          el("span", { class: "claim-figures" }, [
+            `line ${c.line} · `,
+            el("code", { text: c.id }),
+            ` · book ${c.book} · ours `,
+            el("strong", { text: figure(c.ours) }),
+          ]),
         ]),
       ),
     );
   }
 
   draw(dpr, dark) {
-    this.handle.draw(this.#relCanvas, this.#pitCanvas, this.#mapCanvas, dpr, dark);
+    if (!this.handle.ready()) return;
+    const b = this.#beforeCanvas;
+    const key = `${this.#geometry} ${dpr} ${dark} ${b.width}x${b.height}`;
+    if (key === this.#beforeDrawn) {
+      this.handle.drawShown(this.#relCanvas, this.#pitCanvas, this.#afterCanvas, dpr, dark);
+    } else {
+      this.handle.draw(this.#relCanvas, this.#pitCanvas, b, this.#afterCanvas, dpr, dark);
+      this.#beforeDrawn = key;
+    }
   }
 
   update() {
-    const s = this.handle.snapshot();
-    this.#snap = s;
+    const s = this.#snap;
+    if (!s) return;
     const t = this.#tiles;
-    t.sigma.value.textContent = `${fmt(s.claimed_sigma_hit, 3)} m`;
-    t.nll.value.textContent = fmt(s.nll, 3);
-    t.ece.value.textContent = fmt(s.ece, 4);
-    t.chi2.value.textContent = fmt(s.pit_chi2, 1);
-    t.ess.value.textContent = `${fmt(s.ess_percent, 2)}%`;
-    t.error.value.textContent = `${fmt(s.posterior_error, 3)} m`;
-    for (const b of this.#rowButtons) b.setAttribute("aria-pressed", String(b.dataset.row === s.shown));
+    const dof = this.#c.pit_dof;
+    setText(t.sigma.value, `${fmt(s.claimed_sigma_hit, 3)} m`);
+    setText(t.nll.value, fmt(s.nll, 3));
+    setText(t.ece.value, fmt(s.ece, 4));
+    setText(t.chi2.value, fmt(s.pit_chi2, 1));
+    setText(t.ess.value, `${fmt(s.ess_percent, 2)}%`);
+    setText(t.error.value, `${fmt(s.posterior_error, 3)} m`);
+    for (const b of this.#rowButtons) setAttr(b, "aria-pressed", String(b.dataset.row === s.shown));
     for (const tr of this.#tableBody.querySelectorAll("tr")) tr.classList.toggle("active", tr.dataset.row === s.shown);
     const shape = s.pit_flat ? "close to flat" : "far from flat";
-    this.#relCanvas.setAttribute(
-      "aria-label",
+    this.label(this.#relCanvas, "aria-label",
       `Reliability curve for ${s.label}: expected calibration error ${fmt(s.ece, 4)}; the diagonal is perfect calibration.`,
     );
-    this.#pitCanvas.setAttribute(
-      "aria-label",
-      `PIT histogram of ${s.n} held-out readings for ${s.label}: chi-squared ${fmt(s.pit_chi2, 1)} on 14 degrees of freedom, ${shape}.`,
+    this.label(this.#pitCanvas, "aria-label",
+      `PIT histogram of ${s.n} held-out readings for ${s.label}: chi-squared ${fmt(s.pit_chi2, 1)} on ${dof} degrees of freedom, ${shape}.`,
     );
-    this.#mapCanvas.setAttribute(
-      "aria-label",
-      `Twelve particle clouds in the Apartment before and after one weighting step: ESS ${fmt(s.ess_percent, 2)}% of the particles, ` +
+    this.label(this.#beforeCanvas, "aria-label",
+      `${this.#c.clouds} particle clouds in the Apartment before the update: the mean of each is ${fmt(s.prior_error, 3)} m from its true pose on average.`,
+    );
+    this.label(this.#afterCanvas, "aria-label",
+      `The same clouds after one weighting step: ESS ${fmt(s.ess_percent, 2)}% of the particles, ` +
         `posterior error ${fmt(s.posterior_error, 3)} m against a prior error of ${fmt(s.prior_error, 3)} m.`,
     );
     this.say(

@@ -2,10 +2,7 @@
 // inloop.mjs registers the element.
 
 import { InloopWidget } from "./base.mjs";
-import { el, fmt, pct } from "../lib/dom.mjs";
-
-const KAPPA_MIN = 0.1;
-const KAPPA_MAX = 5;
+import { el, fmt, pct, setText } from "../lib/dom.mjs";
 
 /** The Tempering Lab: MCL with p(z|x)^kappa, kidnapped at intervals. */
 export class InloopTempering extends InloopWidget {
@@ -19,23 +16,23 @@ export class InloopTempering extends InloopWidget {
   #mapCanvas = null;
   #essCanvas = null;
 
+  /** The lab's constants from the wasm module (ranges and defaults), set in setup(). */
+  #c = null;
+
   build() {
-    const kappa = Number(this.preset("kappa", "1"));
     this.#stepsPerFrame = Number(this.getAttribute("steps-per-frame") || 1);
+    // The range and the default come from the wasm module: configured in setup().
     this.#kappaSlider = this.slider({
       key: "kappa",
       label: "tempering exponent κ",
-      min: Math.log10(KAPPA_MIN),
-      max: Math.log10(KAPPA_MAX),
       step: 0.01,
-      value: Math.log10(Number.isFinite(kappa) && kappa > 0 ? kappa : 1),
       format: (v) => (10 ** v).toFixed(2),
     });
-    this.#kappaExact = Number.isFinite(kappa) ? kappa : null;
     this.#kappaSlider.input.addEventListener("input", () => {
       this.#kappaExact = null;
       this.guard(() => this.#applyKappa());
     });
+    this.#kappaSlider.input.addEventListener("change", () => this.persist());
     this.#tiles = {
       step: this.tile("step (kidnaps)", "step"),
       recovery: this.tile("kidnap recovery", "recovery"),
@@ -44,14 +41,11 @@ export class InloopTempering extends InloopWidget {
       predicted: this.tile("predicted exp(−κ²s²)", "predicted"),
       spread: this.tile("spread s (nats)", "spread"),
     };
-    this.#mapCanvas = this.canvas("Apartment map with particles", "map");
-    this.#essCanvas = this.canvas("Effective sample size over time", "map");
+    this.#mapCanvas = this.canvas("Apartment map with particles", "map tempering-map");
+    this.#essCanvas = this.canvas("Effective sample size over time");
     this.append(
-      el("div", { class: "controls" }, [
-        ...this.transportButtons("Step"),
-        this.#kappaSlider.wrap,
-        ...this.linkButtons(),
-      ]),
+      el("div", { class: "controls transport" }, this.transportButtons("Step")),
+      el("div", { class: "controls" }, [this.#kappaSlider.wrap, ...this.seedControls(), ...this.linkButtons()]),
       el("div", { class: "tiles" }, Object.values(this.#tiles).map((t) => t.node)),
       el("div", { class: "pair" }, [this.#mapCanvas, this.#essCanvas]),
     );
@@ -62,27 +56,60 @@ export class InloopTempering extends InloopWidget {
   }
 
   #config() {
+    const c = this.#c;
     return {
-      seed: Number(this.preset("seed", "25")),
-      nParticles: Number(this.getAttribute("particles") || 1000),
+      seed: Number(this.preset("seed", c.seed_default)),
+      nParticles: Number(this.getAttribute("particles") || c.particles_default),
       kappa: this.#kappa(),
     };
   }
 
+  /** The kappa slider from the module's range, at the preset (hash, attribute, default). */
+  #configureSlider() {
+    const c = this.#c;
+    const kappa = Number(this.preset("kappa", c.kappa_default));
+    const [lo, hi] = c.kappa_range;
+    this.#kappaExact = Number.isFinite(kappa) ? kappa : null;
+    this.#kappaSlider.configure({
+      min: Math.log10(lo),
+      max: Math.log10(hi),
+      value: Math.log10(Number.isFinite(kappa) && kappa > 0 ? kappa : c.kappa_default),
+    });
+  }
+
   setup() {
-    this.handle = new this.wasm.TemperingLab(this.#config());
+    if (!this.#c) {
+      this.#c = this.wasm.widgetConstants().tempering;
+      this.#configureSlider();
+    }
+    const config = this.#config();
+    this.handle?.free();
+    this.handle = new this.wasm.TemperingLab(config);
+    this.showSeed(config.seed);
+  }
+
+  /** New seed: the same lab (kappa, particles) on another robot, scans and kidnaps. */
+  reseed(seed) {
+    this.pause();
+    this.clearError();
+    this.saveState({ ...this.#state(), seed });
+    this.setup();
+    this.refresh();
   }
 
   #applyKappa() {
     if (!this.handle) return;
     this.handle.setKappa(this.#kappa());
-    this.persist();
     this.refresh();
   }
 
-  persist() {
+  #state() {
     const c = this.#config();
-    this.saveState({ kappa: c.kappa.toFixed(2), seed: c.seed });
+    return { kappa: c.kappa.toFixed(2), seed: c.seed };
+  }
+
+  persist() {
+    this.saveState(this.#state());
   }
 
   tick() {
@@ -96,34 +123,48 @@ export class InloopTempering extends InloopWidget {
 
   resetToPresets() {
     this.clearError();
-    const kappa = Number(this.getAttribute("kappa") || 1);
-    this.#kappaExact = kappa;
-    this.#kappaSlider.input.value = String(Math.log10(kappa));
-    this.#kappaSlider.show();
+    this.#configureSlider();
     this.setup();
     this.refresh();
   }
 
+  /** While playing, the ESS history (a plot of 300 steps) is redrawn ten times a second. */
+  #essDrawn = { at: -Infinity, key: "" };
+
   draw(dpr, dark) {
-    this.handle.draw(this.#mapCanvas, this.#essCanvas, dpr, dark);
+    this.handle.drawMap(this.#mapCanvas, dpr, dark);
+    const now = performance.now();
+    const c = this.#essCanvas;
+    const key = `${dpr} ${dark} ${c.width}x${c.height}`;
+    if (!this.playing || key !== this.#essDrawn.key || now - this.#essDrawn.at >= 100) {
+      this.handle.drawEss(c, dpr, dark);
+      this.#essDrawn = { at: now, key };
+    }
+  }
+
+  pause() {
+    const wasPlaying = this.playing;
+    super.pause();
+    // The last frames' ESS points were not all drawn while playing.
+    if (wasPlaying && this.handle && this.dataset.ready) this.refresh();
   }
 
   update() {
     const s = this.handle.snapshot();
     const t = this.#tiles;
-    t.step.value.textContent = `${s.step} (${s.kidnaps})`;
-    t.recovery.value.textContent =
-      s.cycles_decided > 0 ? `${pct(s.recovery_fraction, 0)} (${s.recoveries}/${s.cycles_decided})` : s.kidnaps > 0 ? "pending" : "no kidnap yet";
-    t.tracking.value.textContent = Number.isFinite(s.tracking_error) ? `${fmt(s.tracking_error, 3)} m` : "–";
-    t.ess.value.textContent = pct(s.ess_fraction);
-    t.predicted.value.textContent = pct(s.predicted_ess_fraction);
-    t.spread.value.textContent = fmt(s.spread, 2);
-    this.#mapCanvas.setAttribute(
-      "aria-label",
+    setText(t.step.value, `${s.step} (${s.kidnaps})`);
+    setText(
+      t.recovery.value,
+      s.cycles_decided > 0 ? `${pct(s.recovery_fraction, 0)} (${s.recoveries}/${s.cycles_decided})` : s.kidnaps > 0 ? "pending" : "no kidnap yet",
+    );
+    setText(t.tracking.value, Number.isFinite(s.tracking_error) ? `${fmt(s.tracking_error, 3)} m` : "–");
+    setText(t.ess.value, pct(s.ess_fraction));
+    setText(t.predicted.value, pct(s.predicted_ess_fraction));
+    setText(t.spread.value, fmt(s.spread, 2));
+    this.label(this.#mapCanvas, "aria-label",
       `Apartment map at step ${s.step}: ${s.n_particles} particles, estimate ${fmt(s.estimate_error, 2)} m from the true robot; κ = ${fmt(s.kappa, 2)}.`,
     );
-    this.#essCanvas.setAttribute(
-      "aria-label",
+    this.label(this.#essCanvas, "aria-label",
       `Effective sample size: observed ${pct(s.ess_fraction)} of the particles, predicted ${pct(s.predicted_ess_fraction)} from spread ${fmt(s.spread, 2)} nats.`,
     );
     this.say(

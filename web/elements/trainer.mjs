@@ -2,10 +2,7 @@
 // nothing; inloop.mjs registers the element.
 
 import { InloopWidget } from "./base.mjs";
-import { el, fmt, nextId, pct } from "../lib/dom.mjs";
-
-const LR_MIN = 0.001;
-const LR_MAX = 0.5;
+import { el, fmt, nextId, pct, setText } from "../lib/dom.mjs";
 
 /** The Differentiable Filter Trainer: evidence descent on (log r, log q). */
 export class InloopTrainer extends InloopWidget {
@@ -22,24 +19,24 @@ export class InloopTrainer extends InloopWidget {
   #lossCanvas = null;
   #paramsCanvas = null;
 
+  /** The trainer's constants from the wasm module (ranges, defaults, truth), set in setup(). */
+  #c = null;
+
   build() {
-    const lr = Number(this.preset("lr", "0.05"));
     this.#epochsPerFrame = Number(this.getAttribute("epochs-per-frame") || 40);
     this.#budget = Number(this.getAttribute("epochs") || 12000);
+    // The range and the default come from the wasm module: configured in setup().
     this.#lrSlider = this.slider({
       key: "lr",
       label: "learning rate",
-      min: Math.log10(LR_MIN),
-      max: Math.log10(LR_MAX),
       step: 0.01,
-      value: Math.log10(Number.isFinite(lr) && lr > 0 ? lr : 0.05),
       format: (v) => (10 ** v).toPrecision(2),
     });
-    this.#lrExact = Number.isFinite(lr) ? lr : null;
     this.#lrSlider.input.addEventListener("input", () => {
       this.#lrExact = null;
       this.guard(() => this.#applyLr());
     });
+    this.#lrSlider.input.addEventListener("change", () => this.persist());
     const cheatId = nextId("trainer-cheat");
     this.#cheatBox = el("input", { type: "checkbox", id: cheatId, name: "cheat" });
     this.#cheatBox.checked = this.preset("cheat", "false") === "true";
@@ -51,8 +48,8 @@ export class InloopTrainer extends InloopWidget {
     this.#tiles = {
       epoch: this.tile("epoch", "epoch"),
       loss: this.tile("loss per step", "loss"),
-      r: this.tile("r (true 0.08)", "r"),
-      q: this.tile("q (true 0.25)", "q"),
+      r: this.tile("r", "r"),
+      q: this.tile("q", "q"),
       nees: this.tile("mean NEES", "nees"),
       coverage: this.tile("95% band coverage", "coverage"),
     };
@@ -60,12 +57,8 @@ export class InloopTrainer extends InloopWidget {
     this.#lossCanvas = this.canvas("Loss curve");
     this.#paramsCanvas = this.canvas("r and q against truth");
     this.append(
-      el("div", { class: "controls" }, [
-        ...this.transportButtons(`Step ${this.#epochsPerFrame * 5}`),
-        this.#lrSlider.wrap,
-        cheat,
-        ...this.linkButtons(),
-      ]),
+      el("div", { class: "controls transport" }, this.transportButtons(`Step ${this.#epochsPerFrame * 5}`)),
+      el("div", { class: "controls" }, [this.#lrSlider.wrap, cheat, ...this.seedControls(), ...this.linkButtons()]),
       el("div", { class: "tiles" }, Object.values(this.#tiles).map((t) => t.node)),
       this.#seriesCanvas,
       el("div", { class: "pair" }, [this.#lossCanvas, this.#paramsCanvas]),
@@ -73,8 +66,9 @@ export class InloopTrainer extends InloopWidget {
   }
 
   #config() {
-    const seed = Number(this.preset("seed", "1234"));
-    const steps = Number(this.getAttribute("steps") || 1500);
+    const c = this.#c;
+    const seed = Number(this.preset("seed", c.seed_default));
+    const steps = Number(this.getAttribute("steps") || c.steps_default);
     return {
       seed,
       steps,
@@ -88,8 +82,39 @@ export class InloopTrainer extends InloopWidget {
     return this.#cheatBox.checked ? "state_nll" : "evidence";
   }
 
+  /** The learning-rate slider from the module's range, at the preset (hash, attribute, default). */
+  #configureSlider() {
+    const c = this.#c;
+    const lr = Number(this.preset("lr", c.lr_default));
+    const [lo, hi] = c.lr_range;
+    this.#lrExact = Number.isFinite(lr) ? lr : null;
+    this.#lrSlider.configure({
+      min: Math.log10(lo),
+      max: Math.log10(hi),
+      value: Math.log10(Number.isFinite(lr) && lr > 0 ? lr : c.lr_default),
+    });
+  }
+
   setup() {
-    this.handle = new this.wasm.FilterTrainer(this.#config());
+    if (!this.#c) {
+      this.#c = this.wasm.widgetConstants().trainer;
+      this.#configureSlider();
+      this.#tiles.r.node.firstChild.textContent = `r (true ${this.#c.r_true})`;
+      this.#tiles.q.node.firstChild.textContent = `q (true ${this.#c.q_true})`;
+    }
+    const config = this.#config();
+    this.handle?.free();
+    this.handle = new this.wasm.FilterTrainer(config);
+    this.showSeed(config.seed);
+  }
+
+  /** New seed: the same trainer on another simulated log. */
+  reseed(seed) {
+    this.pause();
+    this.clearError();
+    this.saveState({ ...this.#state(), seed });
+    this.setup();
+    this.refresh();
   }
 
   #lr() {
@@ -99,7 +124,6 @@ export class InloopTrainer extends InloopWidget {
   #applyLr() {
     if (!this.handle) return;
     this.handle.setLr(this.#lr());
-    this.persist();
     this.update();
   }
 
@@ -111,9 +135,13 @@ export class InloopTrainer extends InloopWidget {
     this.refresh();
   }
 
-  persist() {
+  #state() {
     const c = this.#config();
-    this.saveState({ lr: c.lr.toPrecision(3), cheat: c.loss === "state_nll", seed: c.seed });
+    return { lr: c.lr.toPrecision(3), cheat: c.loss === "state_nll", seed: c.seed };
+  }
+
+  persist() {
+    this.saveState(this.#state());
   }
 
   tick(n) {
@@ -133,10 +161,7 @@ export class InloopTrainer extends InloopWidget {
 
   resetToPresets() {
     this.clearError();
-    const lr = Number(this.getAttribute("lr") || 0.05);
-    this.#lrExact = lr;
-    this.#lrSlider.input.value = String(Math.log10(lr));
-    this.#lrSlider.show();
+    this.#configureSlider();
     this.#cheatBox.checked = this.getAttribute("cheat") === "true";
     this.setup();
     this.refresh();
@@ -149,20 +174,18 @@ export class InloopTrainer extends InloopWidget {
   update() {
     const s = this.handle.snapshot();
     const t = this.#tiles;
-    t.epoch.value.textContent = String(s.epoch);
-    t.loss.value.textContent = fmt(s.loss, 4);
-    t.r.value.textContent = fmt(s.r, 4);
-    t.q.value.textContent = fmt(s.q, 4);
-    t.nees.value.textContent = fmt(s.mean_nees, 2);
-    t.coverage.value.textContent = pct(s.coverage);
+    setText(t.epoch.value, String(s.epoch));
+    setText(t.loss.value, fmt(s.loss, 4));
+    setText(t.r.value, fmt(s.r, 4));
+    setText(t.q.value, fmt(s.q, 4));
+    setText(t.nees.value, fmt(s.mean_nees, 2));
+    setText(t.coverage.value, pct(s.coverage));
     const lossName = s.loss_kind === "evidence" ? "evidence loss" : "state NLL";
-    this.#seriesCanvas.setAttribute(
-      "aria-label",
+    this.label(this.#seriesCanvas, "aria-label",
       `Filter plot: truth, measurements, filter mean and 95% band; the band covers ${pct(s.coverage)} of the true states, mean NEES ${fmt(s.mean_nees, 2)}.`,
     );
-    this.#lossCanvas.setAttribute("aria-label", `Loss curve: ${lossName} ${fmt(s.loss, 4)} nats per step after ${s.epoch} epochs.`);
-    this.#paramsCanvas.setAttribute(
-      "aria-label",
+    this.label(this.#lossCanvas, "aria-label", `Loss curve: ${lossName} ${fmt(s.loss, 4)} nats per step after ${s.epoch} epochs.`);
+    this.label(this.#paramsCanvas, "aria-label",
       `r = ${fmt(s.r, 4)} (true ${s.r_true}) and q = ${fmt(s.q, 4)} (true ${s.q_true}) after ${s.epoch} epochs.`,
     );
     this.say(

@@ -25,6 +25,17 @@ export function el(tag, attrs = {}, children = []) {
   return node;
 }
 
+/** Sets `node`'s text, touching the DOM only when it changes (a redraw on every frame or
+ * slider move then relays out only what changed). */
+export function setText(node, text) {
+  if (node.textContent !== text) node.textContent = text;
+}
+
+/** Sets an attribute, touching the DOM only when its value changes. */
+export function setAttr(node, name, value) {
+  if (node.getAttribute(name) !== value) node.setAttribute(name, value);
+}
+
 /** `value` with `digits` decimals, or "–" for anything but a finite number. */
 export function fmt(value, digits) {
   if (typeof value !== "number" || !Number.isFinite(value)) return "–";
