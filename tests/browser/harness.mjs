@@ -160,8 +160,20 @@ export function assertNoOffOrigin(watch) {
 
 // ------------------------------------------------------------------ reading the page
 
-/** Pixel statistics of a canvas: a checksum, distinct colours, share not background. */
+/** Two animation frames: what the page was asked to paint has been painted. */
+export async function frames(page) {
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+}
+
+/**
+ * Pixel statistics of a canvas: a checksum, distinct colours, share not background. The
+ * canvas is scrolled into view first: the widgets paint a canvas only when it is on screen.
+ */
 export async function pixels(locator) {
+  await locator.scrollIntoViewIfNeeded();
+  await frames(locator.page());
+  await locator.page().waitForTimeout(50);
+  await frames(locator.page());
   return locator.evaluate((canvas) => {
     const ctx = canvas.getContext("2d");
     const { width, height } = canvas;
@@ -277,5 +289,6 @@ export async function openWidget(page, tag) {
   const widget = page.locator(tag);
   await widget.scrollIntoViewIfNeeded();
   await page.waitForSelector(`${tag}[data-ready="true"]`, { timeout: 60000 });
+  await frames(page);
   return widget;
 }

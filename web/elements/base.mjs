@@ -69,8 +69,9 @@ function watchPixelRatio(onChange) {
  *   (the wasm module's `drawSeed`) and shown. Must store it in the hash (`persist()`) and
  *   rerun the widget on it, so the link reproduces the view.
  * - `draw(dpr, dark)`: called whenever the pixels may be stale: by `refresh()`, after a
- *   canvas backing store was resized, and when the colour scheme changes; only once
- *   `this.handle` is set. Must paint every canvas from the handle at device-pixel ratio
+ *   canvas backing store was resized, when the colour scheme changes, and when a canvas
+ *   skipped off screen scrolls into view; only once `this.handle` is set. Must paint every
+ *   canvas for which `paintable(canvas)` is true from the handle at device-pixel ratio
  *   `dpr`, in the dark palette if `dark`; must not change text.
  * - `update()`: called by `refresh()` right after `draw`. Must write the tiles, the
  *   canvases' aria-labels and the live summary (`say()`) from the handle's snapshot.
@@ -102,6 +103,10 @@ export class InloopWidget extends HTMLElement {
   #raf = 0;
   #wasm = null;
   #canvases = [];
+  /** Canvases on screen (or near it), and those skipped off screen since their last paint. */
+  #onScreen = new Set();
+  #stale = new Set();
+  #visibility = null;
   #errorBox = null;
   #live = null;
   #playButton = null;
@@ -113,8 +118,8 @@ export class InloopWidget extends HTMLElement {
   #framesPerUpdate = 1;
   #updateFrameMs = 0;
   #idleFrameMs = 0;
-  #lastUpdateAt = null;
-  #updateIntervalMs = 0;
+  /** The times of the last updates while playing (for the rate the pace note states). */
+  #updates = [];
   #notedAt = -Infinity;
   #lastSpoken = 0;
   #speakNow = true;
@@ -158,6 +163,23 @@ export class InloopWidget extends HTMLElement {
     io.observe(this);
     mediaQueries().darkScheme.addEventListener("change", this.#onScheme);
     this.#resize = new ResizeObserver(() => this.#sizeCanvases());
+    // A canvas off screen is not painted (a phone's slider move would otherwise redraw
+    // charts nobody sees); it is painted as it comes within a screen's height of view.
+    this.#visibility = new IntersectionObserver(
+      (entries) => {
+        let due = false;
+        for (const e of entries) {
+          if (e.isIntersecting) {
+            this.#onScreen.add(e.target);
+            due ||= this.#stale.has(e.target);
+          } else {
+            this.#onScreen.delete(e.target);
+          }
+        }
+        if (due && this.dataset.ready) this.#redraw();
+      },
+      { rootMargin: "50% 0px" },
+    );
     this.#unwatchRatio = watchPixelRatio(() => this.#sizeCanvases());
   }
 
@@ -165,6 +187,7 @@ export class InloopWidget extends HTMLElement {
     this.pause();
     mediaQueries().darkScheme.removeEventListener("change", this.#onScheme);
     this.#resize?.disconnect();
+    this.#visibility?.disconnect();
     this.#unwatchRatio?.();
   }
 
@@ -229,6 +252,19 @@ export class InloopWidget extends HTMLElement {
     const value = el("span", { class: "tile-value", "data-tile": key, text: "–" });
     const node = el("div", { class: "tile" }, [el("span", { class: "tile-label", text: label }), value]);
     return { node, value };
+  }
+
+  /**
+   * Whether `canvas` should be painted now: it is on screen or near it. If not, it is
+   * remembered as stale and `draw()` runs again when it scrolls into view.
+   */
+  paintable(canvas) {
+    if (this.#onScreen.has(canvas)) {
+      this.#stale.delete(canvas);
+      return true;
+    }
+    this.#stale.add(canvas);
+    return false;
   }
 
   /** A canvas the base keeps at the device-pixel size of its CSS box. */
@@ -371,7 +407,10 @@ export class InloopWidget extends HTMLElement {
     try {
       this.#wasm = await this.loadModule();
       await this.setup();
-      for (const c of this.#canvases) this.#resize.observe(c);
+      for (const c of this.#canvases) {
+        this.#resize.observe(c);
+        this.#visibility.observe(c);
+      }
       this.#sizeCanvases();
       this.refresh();
       this.dataset.ready = "true";
@@ -426,7 +465,7 @@ export class InloopWidget extends HTMLElement {
     let frames = 0;
     let last = null;
     let updated = false;
-    this.#lastUpdateAt = null;
+    this.#updates = [];
     const frame = (now) => {
       if (!this.#playing) return;
       this.#raf = requestAnimationFrame(frame);
@@ -443,11 +482,8 @@ export class InloopWidget extends HTMLElement {
       });
       if (!ok) return;
       this.refresh();
-      if (this.#lastUpdateAt !== null) {
-        const interval = now - this.#lastUpdateAt;
-        this.#updateIntervalMs = this.#updateIntervalMs ? 0.8 * this.#updateIntervalMs + 0.2 * interval : interval;
-      }
-      this.#lastUpdateAt = now;
+      this.#updates.push(now);
+      if (this.#updates.length > 10) this.#updates.shift();
       updated = true;
     };
     this.#raf = requestAnimationFrame(frame);
@@ -456,7 +492,7 @@ export class InloopWidget extends HTMLElement {
   /**
    * Spreads each update over as many frames k as keep the page at MIN_PAGE_FPS or more:
    * k frames last about D + (k - 1) I, where D is an update frame's duration and I an
-   * idle frame's (both smoothed).
+   * idle frame's (both smoothed). The note states D and the rate of the last updates.
    */
   #pace(ms, updated) {
     const smooth = (old, v) => (old ? 0.8 * old + 0.2 * v : v);
@@ -465,7 +501,10 @@ export class InloopWidget extends HTMLElement {
     const d = this.#updateFrameMs;
     const idle = Math.max(FRAME_MS, this.#idleFrameMs || FRAME_MS);
     const target = 1000 / MIN_PAGE_FPS;
-    const k = d <= target ? 1 : idle >= target ? MAX_FRAMES_PER_UPDATE : Math.ceil((d - idle) / (target - idle));
+    // Idle frames alone slower than the target: the device is slow whatever the widget does;
+    // updating once per as many idle frames as an update lasts keeps the widget to half the
+    // page's time.
+    const k = d <= target ? 1 : idle < target - 2 ? Math.ceil((d - idle) / (target - idle)) : Math.ceil(d / idle);
     const frames = Math.min(MAX_FRAMES_PER_UPDATE, Math.max(1, k));
     const now = performance.now();
     if (frames === this.#framesPerUpdate && (frames === 1 || now - this.#notedAt < SPEAK_EVERY_MS)) return;
@@ -477,7 +516,8 @@ export class InloopWidget extends HTMLElement {
       note.hidden = true;
       note.textContent = "";
     } else {
-      const rate = this.#updateIntervalMs ? 1000 / this.#updateIntervalMs : 1000 / (d + (frames - 1) * idle);
+      const u = this.#updates;
+      const rate = u.length > 2 ? (1000 * (u.length - 1)) / (u[u.length - 1] - u[0]) : 1000 / (d + (frames - 1) * idle);
       note.hidden = false;
       setText(
         note,

@@ -284,6 +284,8 @@ export class InloopClinic extends InloopWidget {
   async reseed(seed) {
     this.clearError();
     this.#seed = seed;
+    // The new seed opens on the slider's width: a row shown before is not in the link.
+    this.#snap = null;
     this.persist();
     const run = await this.#open(seed);
     this.refresh();
@@ -535,12 +537,15 @@ export class InloopClinic extends InloopWidget {
 
   draw(dpr, dark) {
     if (!this.handle.ready()) return;
+    const h = this.handle;
+    if (this.paintable(this.#relCanvas)) h.drawReliability(this.#relCanvas, dpr, dark);
+    if (this.paintable(this.#pitCanvas)) h.drawPit(this.#pitCanvas, dpr, dark);
+    if (this.paintable(this.#afterCanvas)) h.drawAfter(this.#afterCanvas, dpr, dark);
+    // The map before the update changes only with the seed, the size or the palette.
     const b = this.#beforeCanvas;
     const key = `${this.#geometry} ${dpr} ${dark} ${b.width}x${b.height}`;
-    if (key === this.#beforeDrawn) {
-      this.handle.drawShown(this.#relCanvas, this.#pitCanvas, this.#afterCanvas, dpr, dark);
-    } else {
-      this.handle.draw(this.#relCanvas, this.#pitCanvas, b, this.#afterCanvas, dpr, dark);
+    if (key !== this.#beforeDrawn && this.paintable(b)) {
+      h.drawBefore(b, dpr, dark);
       this.#beforeDrawn = key;
     }
   }

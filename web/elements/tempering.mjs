@@ -132,11 +132,12 @@ export class InloopTempering extends InloopWidget {
   #essDrawn = { at: -Infinity, key: "" };
 
   draw(dpr, dark) {
-    this.handle.drawMap(this.#mapCanvas, dpr, dark);
+    if (this.paintable(this.#mapCanvas)) this.handle.drawMap(this.#mapCanvas, dpr, dark);
     const now = performance.now();
     const c = this.#essCanvas;
     const key = `${dpr} ${dark} ${c.width}x${c.height}`;
-    if (!this.playing || key !== this.#essDrawn.key || now - this.#essDrawn.at >= 100) {
+    const due = !this.playing || key !== this.#essDrawn.key || now - this.#essDrawn.at >= 100;
+    if (due && this.paintable(c)) {
       this.handle.drawEss(c, dpr, dark);
       this.#essDrawn = { at: now, key };
     }

@@ -168,7 +168,10 @@ export class InloopTrainer extends InloopWidget {
   }
 
   draw(dpr, dark) {
-    this.handle.draw(this.#seriesCanvas, this.#lossCanvas, this.#paramsCanvas, dpr, dark);
+    const h = this.handle;
+    if (this.paintable(this.#seriesCanvas)) h.drawSeries(this.#seriesCanvas, dpr, dark);
+    if (this.paintable(this.#lossCanvas)) h.drawLoss(this.#lossCanvas, dpr, dark);
+    if (this.paintable(this.#paramsCanvas)) h.drawParams(this.#paramsCanvas, dpr, dark);
   }
 
   update() {

@@ -173,44 +173,68 @@ impl ClinicView {
         self.vm.ready().is_some()
     }
 
-    /// Draws the reliability diagram, the PIT histogram and the maps of the clouds before
-    /// and after the update.
-    pub fn draw(
+    /// Draws the reliability diagram of the model shown.
+    #[wasm_bindgen(js_name = drawReliability)]
+    pub fn draw_reliability(
         &self,
-        reliability: &HtmlCanvasElement,
-        pit: &HtmlCanvasElement,
-        before: &HtmlCanvasElement,
-        after: &HtmlCanvasElement,
+        canvas: &HtmlCanvasElement,
         dpr: f64,
         dark: bool,
     ) -> Result<(), JsError> {
-        let dpr = check_dpr(dpr)?;
-        let (geometry, _) = self.contents()?;
-        draw::clinic_map_before(self.vm.map(), geometry, before, dpr, dark)?;
-        self.draw_shown(reliability, pit, after, dpr, dark)
+        let (_, picture) = self.contents()?;
+        Ok(draw::clinic_reliability(
+            picture,
+            canvas,
+            check_dpr(dpr)?,
+            dark,
+        )?)
     }
 
-    /// Draws what another model changes: both plots and the map after the update (the map
-    /// before it depends on the seed only).
-    #[wasm_bindgen(js_name = drawShown)]
-    pub fn draw_shown(
+    /// Draws the PIT histogram of the model shown.
+    #[wasm_bindgen(js_name = drawPit)]
+    pub fn draw_pit(
         &self,
-        reliability: &HtmlCanvasElement,
-        pit: &HtmlCanvasElement,
-        after: &HtmlCanvasElement,
+        canvas: &HtmlCanvasElement,
         dpr: f64,
         dark: bool,
     ) -> Result<(), JsError> {
-        let dpr = check_dpr(dpr)?;
+        let (_, picture) = self.contents()?;
+        Ok(draw::clinic_pit(picture, canvas, check_dpr(dpr)?, dark)?)
+    }
+
+    /// Draws the clouds before the update (they change only with the seed).
+    #[wasm_bindgen(js_name = drawBefore)]
+    pub fn draw_before(
+        &self,
+        canvas: &HtmlCanvasElement,
+        dpr: f64,
+        dark: bool,
+    ) -> Result<(), JsError> {
+        let (geometry, _) = self.contents()?;
+        Ok(draw::clinic_map_before(
+            self.vm.map(),
+            geometry,
+            canvas,
+            check_dpr(dpr)?,
+            dark,
+        )?)
+    }
+
+    /// Draws the clouds after one update with the model shown.
+    #[wasm_bindgen(js_name = drawAfter)]
+    pub fn draw_after(
+        &self,
+        canvas: &HtmlCanvasElement,
+        dpr: f64,
+        dark: bool,
+    ) -> Result<(), JsError> {
         let (geometry, picture) = self.contents()?;
-        draw::clinic_reliability(picture, reliability, dpr, dark)?;
-        draw::clinic_pit(picture, pit, dpr, dark)?;
         Ok(draw::clinic_map_after(
             self.vm.map(),
             geometry,
             picture,
-            after,
-            dpr,
+            canvas,
+            check_dpr(dpr)?,
             dark,
         )?)
     }

@@ -60,6 +60,49 @@ impl FilterTrainer {
         to_js(self.vm.config())
     }
 
+    /// Draws the time series alone (the page skips canvases off screen).
+    #[wasm_bindgen(js_name = drawSeries)]
+    pub fn draw_series(
+        &self,
+        canvas: &HtmlCanvasElement,
+        dpr: f64,
+        dark: bool,
+    ) -> Result<(), JsError> {
+        Ok(draw::trainer_series(
+            &self.vm,
+            canvas,
+            check_dpr(dpr)?,
+            dark,
+        )?)
+    }
+
+    /// Draws the loss curve alone.
+    #[wasm_bindgen(js_name = drawLoss)]
+    pub fn draw_loss(
+        &self,
+        canvas: &HtmlCanvasElement,
+        dpr: f64,
+        dark: bool,
+    ) -> Result<(), JsError> {
+        Ok(draw::trainer_loss(&self.vm, canvas, check_dpr(dpr)?, dark)?)
+    }
+
+    /// Draws r and q against the truth alone.
+    #[wasm_bindgen(js_name = drawParams)]
+    pub fn draw_params(
+        &self,
+        canvas: &HtmlCanvasElement,
+        dpr: f64,
+        dark: bool,
+    ) -> Result<(), JsError> {
+        Ok(draw::trainer_params(
+            &self.vm,
+            canvas,
+            check_dpr(dpr)?,
+            dark,
+        )?)
+    }
+
     /// Draws the series, loss and parameter plots into three canvases.
     pub fn draw(
         &self,
