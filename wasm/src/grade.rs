@@ -22,10 +22,10 @@ use wasm_bindgen::prelude::*;
 #[cfg(feature = "grade")]
 use web_sys::HtmlCanvasElement;
 
-use crate::clinic::ClinicSnapshot;
 #[cfg(feature = "grade")]
 use crate::draw;
 use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
+use crate::picture::ClinicPicture;
 
 impl From<inloop_lab::grade::GradeError> for WidgetError {
     fn from(e: inloop_lab::grade::GradeError) -> WidgetError {
@@ -335,9 +335,9 @@ pub struct GradeRowView<'a> {
 }
 
 impl GradeRowView<'_> {
-    /// The clinic's snapshot of these numbers (what the clinic's two charts draw), after
+    /// The clinic's picture of these numbers (what the clinic's two charts draw), after
     /// checking their shape: 15 bins, finite values, whole counts.
-    pub fn snapshot(&self) -> WidgetResult<ClinicSnapshot> {
+    pub fn snapshot(&self) -> WidgetResult<ClinicPicture> {
         let bins = inloop_core::N_BINS;
         let sizes = [
             self.nominal.len(),
@@ -360,19 +360,10 @@ impl GradeRowView<'_> {
                 "a graded row holds a number that is not finite or not a count",
             ));
         }
-        Ok(ClinicSnapshot {
-            shown: "grade",
-            label: self.label.to_string(),
-            claimed_sigma_hit: f64::NAN,
-            nll: f64::NAN,
+        Ok(ClinicPicture {
             ece: self.ece,
             pit_chi2: self.pit_chi2,
-            pit_p_value: f64::NAN,
-            pit_flat: false,
-            ess_percent: f64::NAN,
-            ess_particles: f64::NAN,
-            posterior_error: f64::NAN,
-            prior_error: f64::NAN,
+            n: self.n as usize,
             reliability: self
                 .nominal
                 .iter()
@@ -380,7 +371,8 @@ impl GradeRowView<'_> {
                 .zip(self.empirical.iter().copied())
                 .collect(),
             pit_histogram: self.histogram.iter().map(|&c| c as usize).collect(),
-            n: self.n as usize,
+            weights: Vec::new(),
+            means: Vec::new(),
         })
     }
 }

@@ -13,21 +13,35 @@
 //! `handles` holds the exported classes; every exported function returns
 //! `Result<_, JsError>` with a readable message, so one widget's bad input or
 //! failure is shown in that widget and the others keep running.
+//!
+//! Two modules are built from the crate, so each stays within the page's size budget: the
+//! page's (feature `page`: the trainer and the Tempering Lab) and the Clinic's (feature
+//! `clinic`: its computation and claims register, run in a Web Worker, and its drawing from
+//! the pictures the worker sends, `picture`). Both export the fresh seeds of `seed` and the
+//! controls' `constants`.
 
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod backend;
 pub mod clinic;
+pub mod constants;
 pub mod draw;
 pub mod error;
 pub mod grade;
 pub mod handles;
 pub mod map;
 pub mod paint;
+pub mod picture;
+pub mod seed;
 pub mod tempering_lab;
 pub mod trainer;
 pub mod weights;
 
-pub use handles::{book_seed, start, Clinic, FilterTrainer, TemperingHandle};
+pub use handles::{book_seed, draw_seed, start, widget_constants};
 #[cfg(feature = "report-json")]
 pub use handles::{clinic_json, clinic_json_seeds};
+#[cfg(feature = "clinic")]
+pub use handles::{Clinic, ClinicView, SeedSpread};
+#[cfg(feature = "page")]
+pub use handles::{FilterTrainer, TemperingHandle};
