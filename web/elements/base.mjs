@@ -106,6 +106,8 @@ export class InloopWidget extends HTMLElement {
   /** Canvases on screen (or near it), and those skipped off screen since their last paint. */
   #onScreen = new Set();
   #stale = new Set();
+  /** Canvases holding a drawing at their current backing size (a resize clears one). */
+  #painted = new WeakSet();
   #visibility = null;
   #errorBox = null;
   #live = null;
@@ -255,12 +257,15 @@ export class InloopWidget extends HTMLElement {
   }
 
   /**
-   * Whether `canvas` should be painted now: it is on screen or near it. If not, it is
-   * remembered as stale and `draw()` runs again when it scrolls into view.
+   * Whether `canvas` should be painted now: it is on screen or near it, or it holds no
+   * drawing yet at its size (an opaque canvas would otherwise show black where it is
+   * printed, captured or scrolled to quickly). If not, it is remembered as stale and
+   * `draw()` runs again when it scrolls into view.
    */
   paintable(canvas) {
-    if (this.#onScreen.has(canvas)) {
+    if (this.#onScreen.has(canvas) || !this.#painted.has(canvas)) {
       this.#stale.delete(canvas);
+      this.#painted.add(canvas);
       return true;
     }
     this.#stale.add(canvas);
@@ -434,6 +439,7 @@ export class InloopWidget extends HTMLElement {
       if (c.width !== w || c.height !== h) {
         c.width = w;
         c.height = h;
+        this.#painted.delete(c);
         changed = true;
       }
     }
