@@ -6,6 +6,7 @@
 #   tests/peers/run.sh --update   the same, but write the regenerated fixtures into
 #                                 tests/peers/fixtures instead of diffing (then review `git diff`)
 #   tests/peers/run.sh --no-rust  skip the final `cargo test --test peers`
+#   tests/peers/run.sh --venv-only  only create (or check) the pinned venv; prints its path
 #
 # Fails if a peer package does not install, if a fixture is stale (its inputs are no longer
 # what the engine generates, or a peer's value moved), or if the engine disagrees with a peer
@@ -26,10 +27,12 @@ FRESH="$CARGO_TARGET_DIR/peers-fixtures"
 
 update=0
 rust=1
+venv_only=0
 for arg in "$@"; do
   case "$arg" in
     --update) update=1 ;;
     --no-rust) rust=0 ;;
+    --venv-only) venv_only=1 ;;
     *) echo "run.sh: unknown argument '$arg'" >&2; exit 2 ;;
   esac
 done
@@ -51,6 +54,10 @@ if [ ! -x "$VENV/bin/python" ] || [ "$(cat "$VENV/.stamp" 2>/dev/null)" != "$wan
   lap
 else
   say "using $VENV"
+fi
+if [ "$venv_only" = 1 ]; then
+  echo "$VENV"
+  exit 0
 fi
 
 # ---- the engine's datasets
