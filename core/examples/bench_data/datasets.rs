@@ -453,6 +453,15 @@ pub fn bench_json() -> String {
     let last = trained
         .train(&log, DkfLoss::Evidence, lr, epochs)
         .expect("valid log");
+    // Where the descent is after a few epoch counts, for peers timed on fewer epochs.
+    let checkpoints: Vec<(usize, DiffKf1d)> = [1, 200, 600]
+        .into_iter()
+        .map(|n| {
+            let mut kf = start;
+            kf.train(&log, DkfLoss::Evidence, lr, n).expect("valid log");
+            (n, kf)
+        })
+        .collect();
     w.key("kf").begin_object();
     log_1d(&mut w, &log);
     w.field_numbers("theta0", &[start.log_r, start.log_q])
@@ -462,6 +471,14 @@ pub fn bench_json() -> String {
         .field_integer("epochs", epochs as u64)
         .field_numbers("theta_trained", &[trained.log_r, trained.log_q])
         .field_number("loss_before_last_step", last);
+    w.key("checkpoints").begin_array();
+    for (n, kf) in &checkpoints {
+        w.begin_object()
+            .field_integer("epochs", *n as u64)
+            .field_numbers("theta", &[kf.log_r, kf.log_q])
+            .end_object();
+    }
+    w.end_array();
     w.end_object();
 
     w.field_integer("n_bins", N_BINS as u64);
