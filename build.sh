@@ -74,6 +74,19 @@ ensure_node() {
   fi
 }
 
+# python3 with venv and pip, for the independent-peer checks and the peer benchmarks
+# (their packages are PyPI wheels installed into a venv under $CARGO_TARGET_DIR).
+ensure_python_venv() {
+  if ! command -v python3 >/dev/null; then
+    say "installing python3"
+    apt_install python3 python3-venv
+  fi
+  if ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then
+    say "installing python3-venv"
+    apt_install python3-venv
+  fi
+}
+
 ensure_chromium() {
   if [ ! -x "$CHROMIUM" ]; then
     say "installing chromium"
@@ -165,6 +178,7 @@ STAGE_LIST=(
   "clippy:stage_clippy"
   "doc:stage_doc"
   "cargo test:stage_cargo_test"
+  "peers:stage_peers"
   "wasm test core:stage_wasm_test_core"
   "wasm test lab:stage_wasm_test_lab"
   "wasm test wasm:stage_wasm_test_wasm"
@@ -193,6 +207,14 @@ stage_clippy() { cargo clippy --workspace --all-targets --all-features -- -D war
 # Every public item documented, every intra-doc link resolving, every doc example run by cargo test.
 stage_doc() { RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps; }
 stage_cargo_test() { cargo test --workspace --release; }
+
+# The peer fixtures regenerated from the pinned peers (tests/peers/requirements.txt, a
+# venv) on the engine's datasets, diffed against the committed ones, and the engine held
+# to them at 1e-9 relative (tests/tests/peers.rs).
+stage_peers() {
+  ensure_python_venv
+  tests/peers/run.sh
+}
 
 # wasm-pack test, then insist that at least one test actually ran on wasm32.
 wasm_pack_test() {

@@ -36,6 +36,7 @@ extern crate std;
 // Foundations.
 pub mod error;
 pub mod rng;
+pub mod vmath;
 
 // What a model states, and the instrument that grades it.
 pub mod calib;
@@ -86,5 +87,9 @@ pub use rng::Rng;
 pub use temperature::{
     fit_temperature, TemperatureFit, TemperatureObjective, TEMPERATURE_LOG_TOLERANCE,
     TEMPERATURE_SCALE_MAX, TEMPERATURE_SCALE_MIN,
+};
+pub use vmath::{
+    erf, erf_in_place, erf_to, exp, exp_in_place, exp_shifted_sums, exp_to, expm1,
+    expm1_in_place, expm1_to, log, log1p, log1p_in_place, log1p_to, log_in_place, log_to,
 };
 pub use weights::{load_weights, WeightsFile};
