@@ -395,7 +395,7 @@ pub fn chi2_survival_even(x: f64, dof: usize) -> f64 {
         term *= half / k as f64;
         sum += term;
     }
-    (libm::exp(-half) * sum).min(1.0)
+    (crate::vmath::exp(-half) * sum).min(1.0)
 }
 
 impl CalibrationReport {
@@ -698,7 +698,7 @@ mod tests {
     fn chi2_tail_matches_the_integrated_density_and_the_table() {
         // The chi-square(14) density x^6 e^{-x/2} / (2^7 6!) integrated by Simpson's rule
         // from x to 400 (far past any mass), against the closed form.
-        let density = |x: f64| libm::pow(x, 6.0) * libm::exp(-x / 2.0) / (128.0 * 720.0);
+        let density = |x: f64| libm::pow(x, 6.0) * crate::vmath::exp(-x / 2.0) / (128.0 * 720.0);
         for &x in &[0.5, 5.0, 13.3, 23.684_791, 36.12, 60.0, 150.0] {
             let (n, hi) = (200_000, 400.0);
             let h = (hi - x) / n as f64;
@@ -717,7 +717,7 @@ mod tests {
         assert!((chi2_survival_even(23.684_791, 14) - 0.05).abs() < 1e-6);
         assert!((chi2_survival_even(36.123_3, 14) - 0.001).abs() < 1e-6);
         // dof = 2 is the exponential: P(X >= x) = e^{-x/2}.
-        assert_eq!(chi2_survival_even(3.0, 2), libm::exp(-1.5));
+        assert_eq!(chi2_survival_even(3.0, 2), crate::vmath::exp(-1.5));
         assert_eq!(chi2_survival_even(-1.0, 14), 1.0);
         assert!(chi2_survival_even(1.0, 3).is_nan() && chi2_survival_even(f64::NAN, 4).is_nan());
     }

@@ -187,25 +187,25 @@ impl DiffKf1d {
         crate::error::check_range("r", r, f64::MIN_POSITIVE, f64::MAX)?;
         crate::error::check_range("q", q, f64::MIN_POSITIVE, f64::MAX)?;
         Ok(DiffKf1d {
-            log_r: libm::log(r),
-            log_q: libm::log(q),
+            log_r: crate::vmath::log(r),
+            log_q: crate::vmath::log(q),
         })
     }
 
     /// The process-noise variance r = exp(log r).
     pub fn r(&self) -> f64 {
-        libm::exp(self.log_r)
+        crate::vmath::exp(self.log_r)
     }
 
     /// The measurement-noise variance q = exp(log q).
     pub fn q(&self) -> f64 {
-        libm::exp(self.log_q)
+        crate::vmath::exp(self.log_q)
     }
 
     /// Runs the filter over the log, handing each step's values and sensitivities to
     /// `visit` (F5: the recursion shared by the loss, its gradient and the plot).
     fn run(&self, log: &TrajLog1d, mut visit: impl FnMut(usize, &Step)) {
-        let (r, q) = (libm::exp(self.log_r), libm::exp(self.log_q));
+        let (r, q) = (crate::vmath::exp(self.log_r), crate::vmath::exp(self.log_q));
         let (a, b) = (log.a, log.b);
         // The initial belief is given, not learned: its sensitivities are zero.
         let mut mu = Tangent {
@@ -497,7 +497,7 @@ mod tests {
             log_q: 0.0,
         };
         let (loss, d_log_r, d_log_q) = kf.loss_and_grad(&log, DkfLoss::Evidence).unwrap();
-        let expected = 0.5 * (libm::log(4.0 * core::f64::consts::PI) + 2.0);
+        let expected = 0.5 * (crate::vmath::log(4.0 * core::f64::consts::PI) + 2.0);
         assert!((loss - expected).abs() < 1e-12, "{loss} vs {expected}");
         assert!((loss - 2.265512).abs() < 1e-6);
         assert!((d_log_r + 0.25).abs() < 1e-12, "{d_log_r}");
@@ -537,16 +537,16 @@ mod tests {
         let mut log = simulate_traj_1d(1500, 1.0, 0.05, 0.08, 0.25, &mut Rng::seed_from_u64(1234));
         log.x.clear(); // prove that the evidence loss needs no ground truth
         let mut kf = DiffKf1d {
-            log_r: libm::log(0.4),
-            log_q: libm::log(0.02),
+            log_r: crate::vmath::log(0.4),
+            log_q: crate::vmath::log(0.02),
         };
         let lr = 0.05 / log.z.len() as f64;
         for _ in 0..12_000 {
             kf.sgd_step_unchecked(&log, DkfLoss::Evidence, lr);
         }
-        let (r, q) = (libm::exp(kf.log_r), libm::exp(kf.log_q));
-        assert!(libm::log(r / 0.08).abs() < 0.2, "r = {r}, q = {q}");
-        assert!(libm::log(q / 0.25).abs() < 0.1, "r = {r}, q = {q}");
+        let (r, q) = (crate::vmath::exp(kf.log_r), crate::vmath::exp(kf.log_q));
+        assert!(crate::vmath::log(r / 0.08).abs() < 0.2, "r = {r}, q = {q}");
+        assert!(crate::vmath::log(q / 0.25).abs() < 0.1, "r = {r}, q = {q}");
     }
 
     #[test]
@@ -555,8 +555,8 @@ mod tests {
         // long run is close to 1 and about 95% of true states sit inside the band.
         let log = simulate_traj_1d(4000, 0.96, 0.1, 0.05, 0.4, &mut Rng::seed_from_u64(8));
         let kf = DiffKf1d {
-            log_r: libm::log(0.05),
-            log_q: libm::log(0.4),
+            log_r: crate::vmath::log(0.05),
+            log_q: crate::vmath::log(0.4),
         };
         let steps = kf.filter(&log);
         let mean_nees = steps.iter().map(|s| s.nees).sum::<f64>() / steps.len() as f64;

@@ -25,7 +25,7 @@
 
 use alloc::vec::Vec;
 
-use crate::beam::{BeamModel, BEAM_PARAM_MAX, BEAM_PARAM_MIN};
+use crate::beam::{BeamModel, BlockValues, BEAM_PARAM_MAX, BEAM_PARAM_MIN, BLOCK};
 use crate::error::{check_finite, check_range, Error, Result};
 use crate::minimize::golden_section_minimize;
 #[cfg(doc)]
@@ -38,7 +38,7 @@ pub const EM_MAX_ITERATIONS: usize = 100_000;
 /// search stops (relative precision about 1e-7).
 pub const EM_M_STEP_LOG_TOLERANCE: f64 = 1e-7;
 
-/// `libm::erf(x)` is exactly 1.0 for `x >= 6`, so the normalizer term vanishes exactly there.
+/// `crate::vmath::erf(x)` is exactly 1.0 for `x >= 6`, so the normalizer term vanishes exactly there.
 const ERF_SATURATES: f64 = 6.0;
 /// `1 - e^{-x}` is exactly 1.0 in `f64` for `x >= 40`.
 const EXP_SATURATES: f64 = 40.0;
@@ -77,45 +77,103 @@ struct EStep {
     used: usize,
 }
 
+/// The E-step over `data`, a block of readings at a time: each block's component
+/// densities come from vmath's slice kernels ([`BlockValues`]), and the log of each
+/// reading's total from one more; responsibilities, totals and the log-likelihood are
+/// then taken reading by reading, in order.
 fn e_step(model: &BeamModel, data: &[(f64, f64)], shares: &mut Vec<Share>) -> EStep {
     shares.clear();
     let mut out = EStep::default();
     let mut log_likelihood = 0.0;
-    for &(z_star, z) in data {
-        if z >= model.max_range {
-            log_likelihood += libm::log(model.z_max.max(DENSITY_FLOOR));
-            if model.z_max > 0.0 {
-                out.totals[2] += 1.0;
-                out.used += 1;
+    let c = model.constants();
+    let log_atom = crate::vmath::log(model.z_max.max(DENSITY_FLOOR));
+    let mut terms = [(0.0, 0.0, 0.0); BLOCK];
+    let mut logs = [0.0; BLOCK];
+    for block in data.chunks(BLOCK) {
+        let values = BlockValues::new(model, &c, block, false);
+        for (i, &(_, z)) in block.iter().enumerate() {
+            let components = values.components(model, &c, i);
+            let hit = model.z_hit * components.hit;
+            let short = model.z_short * components.short;
+            let rand = model.z_rand * components.rand;
+            // Same terms in the same order as BeamModel::density, so the same bits.
+            let total = hit + short + rand;
+            terms[i] = (hit, short, rand);
+            logs[i] = if z >= model.max_range {
+                1.0
+            } else {
+                total.max(DENSITY_FLOOR)
+            };
+        }
+        let logs = &mut logs[..block.len()];
+        crate::vmath::log_in_place(logs);
+        for (i, &(z_star, z)) in block.iter().enumerate() {
+            if z >= model.max_range {
+                log_likelihood += log_atom;
+                if model.z_max > 0.0 {
+                    out.totals[2] += 1.0;
+                    out.used += 1;
+                }
+                continue;
             }
-            continue;
-        }
-        let c = model.components(z, z_star);
-        let hit = model.z_hit * c.hit;
-        let short = model.z_short * c.short;
-        let rand = model.z_rand * c.rand;
-        // Same terms in the same order as BeamModel::density, so the same bits.
-        let total = hit + short + rand;
-        log_likelihood += libm::log(total.max(DENSITY_FLOOR));
-        if total.is_nan() || total <= 0.0 {
-            continue;
-        }
-        let share = Share {
-            z_star: model.effective_z_star(z_star),
-            z,
-            hit: hit / total,
-            short: short / total,
-        };
-        out.totals[0] += share.hit;
-        out.totals[1] += share.short;
-        out.totals[3] += rand / total;
-        out.used += 1;
-        if share.hit > 0.0 || share.short > 0.0 {
-            shares.push(share);
+            log_likelihood += logs[i];
+            let (hit, short, rand) = terms[i];
+            let total = hit + short + rand;
+            if total.is_nan() || total <= 0.0 {
+                continue;
+            }
+            let share = Share {
+                z_star: model.effective_z_star(z_star),
+                z,
+                hit: hit / total,
+                short: short / total,
+            };
+            out.totals[0] += share.hit;
+            out.totals[1] += share.short;
+            out.totals[3] += rand / total;
+            out.used += 1;
+            if share.hit > 0.0 || share.short > 0.0 {
+                shares.push(share);
+            }
         }
     }
     out.mean_log_likelihood = log_likelihood / data.len() as f64;
     out
+}
+
+/// `sum_i weight_i log(norm(arg_i))` over the items `(weight, arg)` that `items` yields,
+/// in order, a block at a time: `norm` as a slice kernel over the arguments in place,
+/// each result floored at `f64::MIN_POSITIVE`, then `log` as another. Items with weight 0
+/// contribute nothing and are not computed.
+fn weighted_log_sum<I>(items: I, norm: impl Fn(&mut [f64], &mut [f64])) -> f64
+where
+    I: Iterator<Item = (f64, f64, f64)>,
+{
+    let mut sum = 0.0;
+    let (mut weight, mut first, mut second) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+    let mut n = 0;
+    let flush = |weight: &[f64], first: &mut [f64], second: &mut [f64], sum: &mut f64| {
+        norm(first, second);
+        for v in first.iter_mut() {
+            *v = v.max(f64::MIN_POSITIVE);
+        }
+        crate::vmath::log_in_place(first);
+        for (&w, &l) in weight.iter().zip(first.iter()) {
+            *sum += w * l;
+        }
+    };
+    for (w, a, b) in items {
+        weight[n] = w;
+        first[n] = a;
+        second[n] = b;
+        n += 1;
+        if n == BLOCK {
+            flush(&weight, &mut first, &mut second, &mut sum);
+            n = 0;
+        }
+    }
+    flush(&weight[..n], &mut first[..n], &mut second[..n], &mut sum);
+    sum
 }
 
 /// Picks the best of the previous value, the closed form and a golden-section search over
@@ -132,11 +190,16 @@ fn maximize_1d(
         previous.min(closed_form) / spread_down,
         previous.max(closed_form) * spread_up,
     );
-    let lo = libm::log(lo.clamp(BEAM_PARAM_MIN, BEAM_PARAM_MAX));
-    let hi = libm::log(hi.clamp(BEAM_PARAM_MIN, BEAM_PARAM_MAX));
-    let search = golden_section_minimize(|t| -q(libm::exp(t)), lo, hi, EM_M_STEP_LOG_TOLERANCE);
+    let lo = crate::vmath::log(lo.clamp(BEAM_PARAM_MIN, BEAM_PARAM_MAX));
+    let hi = crate::vmath::log(hi.clamp(BEAM_PARAM_MIN, BEAM_PARAM_MAX));
+    let search = golden_section_minimize(
+        |t| -q(crate::vmath::exp(t)),
+        lo,
+        hi,
+        EM_M_STEP_LOG_TOLERANCE,
+    );
     let mut best = (previous, q(previous));
-    for candidate in [closed_form, libm::exp(search.x)] {
+    for candidate in [closed_form, crate::vmath::exp(search.x)] {
         let value = q(candidate);
         if value > best.1 {
             best = (candidate, value);
@@ -158,15 +221,19 @@ fn m_step_sigma(model: &BeamModel, shares: &[Share], r_hit: f64) -> f64 {
     // on [0, m]; N = (erf(z*/(sigma sqrt 2)) + erf((m - z*)/(sigma sqrt 2))) / 2.
     let q = |sigma: f64| {
         let inv = core::f64::consts::FRAC_1_SQRT_2 / sigma;
-        let mut log_norm = 0.0;
-        for s in shares {
+        let unsaturated = shares.iter().filter_map(|s| {
             let (below, above) = (s.z_star * inv, (m - s.z_star) * inv);
-            if s.hit > 0.0 && (below < ERF_SATURATES || above < ERF_SATURATES) {
-                let norm = 0.5 * (libm::erf(below) + libm::erf(above));
-                log_norm += s.hit * libm::log(norm.max(f64::MIN_POSITIVE));
+            (s.hit > 0.0 && (below < ERF_SATURATES || above < ERF_SATURATES))
+                .then_some((s.hit, below, above))
+        });
+        let log_norm = weighted_log_sum(unsaturated, |below, above| {
+            crate::vmath::erf_in_place(below);
+            crate::vmath::erf_in_place(above);
+            for (b, &a) in below.iter_mut().zip(above.iter()) {
+                *b = 0.5 * (*b + a);
             }
-        }
-        -sum_sq / (2.0 * sigma * sigma) - r_hit * libm::log(sigma) - log_norm
+        });
+        -sum_sq / (2.0 * sigma * sigma) - r_hit * crate::vmath::log(sigma) - log_norm
     };
     maximize_1d(q, model.sigma_hit, closed_form, 2.0, 2.0)
 }
@@ -183,14 +250,17 @@ fn m_step_lambda(model: &BeamModel, shares: &[Share], r_short: f64) -> f64 {
     let closed_form = closed_form.clamp(BEAM_PARAM_MIN, BEAM_PARAM_MAX);
     // R ln lambda - lambda sum r z - sum r ln(1 - e^{-lambda z*}).
     let q = |lambda: f64| {
-        let mut log_norm = 0.0;
-        for s in shares {
+        let unsaturated = shares.iter().filter_map(|s| {
             let x = lambda * s.z_star;
-            if s.short > 0.0 && x < EXP_SATURATES {
-                log_norm += s.short * libm::log((-libm::expm1(-x)).max(f64::MIN_POSITIVE));
+            (s.short > 0.0 && x < EXP_SATURATES).then_some((s.short, -x, 0.0))
+        });
+        let log_norm = weighted_log_sum(unsaturated, |minus_x, _| {
+            crate::vmath::expm1_in_place(minus_x);
+            for v in minus_x.iter_mut() {
+                *v = -*v;
             }
-        }
-        r_short * libm::log(lambda) - lambda * sum_z - log_norm
+        });
+        r_short * crate::vmath::log(lambda) - lambda * sum_z - log_norm
     };
     // The truncation pulls the estimate below the closed form, so the bracket reaches
     // further down than up.
@@ -448,7 +518,7 @@ mod tests {
             .map(|_| (2.0, truth.sample(2.0, &mut rng)))
             .collect();
         let mean = data.iter().map(|p| p.1).sum::<f64>() / 4000.0;
-        assert!((mean - (1.0 - 2.0 / (libm::exp(2.0) - 1.0))).abs() < 0.02);
+        assert!((mean - (1.0 - 2.0 / (crate::vmath::exp(2.0) - 1.0))).abs() < 0.02);
         let init = BeamModel {
             lambda_short: 2.0,
             ..truth

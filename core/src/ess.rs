@@ -19,20 +19,31 @@ use alloc::vec::Vec;
 
 use crate::error::{Error, Result};
 
-/// Checks a log-weight slice (F3) and returns its largest finite element.
+/// Checks a log-weight slice (F3) and returns its largest finite element. One pass
+/// without branches finds the maximum and whether any element is NaN or `+inf` (four
+/// lanes, so that it vectorizes); only then is the error chosen.
 fn max_log_weight(log_w: &[f64]) -> Result<f64> {
     if log_w.is_empty() {
         return Err(Error::Empty { what: "log_w" });
     }
-    let mut max = f64::NEG_INFINITY;
-    for &l in log_w {
-        if l.is_nan() || l == f64::INFINITY {
-            return Err(Error::NonFinite { what: "log_w" });
-        }
-        if l > max {
-            max = l;
+    let (mut max, mut bad) = ([f64::NEG_INFINITY; 4], [false; 4]);
+    let mut quads = log_w.chunks_exact(4);
+    for q in &mut quads {
+        for lane in 0..4 {
+            let l = q[lane];
+            // NaN fails both comparisons of `!(l < inf)`; +inf fails it too.
+            bad[lane] |= !(l < f64::INFINITY);
+            max[lane] = if l > max[lane] { l } else { max[lane] };
         }
     }
+    for (lane, &l) in quads.remainder().iter().enumerate() {
+        bad[lane] |= !(l < f64::INFINITY);
+        max[lane] = if l > max[lane] { l } else { max[lane] };
+    }
+    if bad.iter().any(|&b| b) {
+        return Err(Error::NonFinite { what: "log_w" });
+    }
+    let max = max.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if max == f64::NEG_INFINITY {
         return Err(Error::Invalid {
             what: "log_w",
@@ -60,12 +71,8 @@ fn max_log_weight(log_w: &[f64]) -> Result<f64> {
 /// ```
 pub fn ess_from_log_weights(log_w: &[f64]) -> Result<f64> {
     let max = max_log_weight(log_w)?;
-    let (mut sum_w, mut sum_w2) = (0.0, 0.0);
-    for &l in log_w {
-        let w = libm::exp(l - max);
-        sum_w += w;
-        sum_w2 += w * w;
-    }
+    // Every w_i = exp(l_i - max) by vmath's slice kernel, summed in four fixed lanes.
+    let (sum_w, sum_w2) = crate::vmath::exp_shifted_sums(log_w, max);
     Ok(sum_w * sum_w / sum_w2)
 }
 
@@ -169,7 +176,8 @@ pub fn ess_fraction_from_log_weights(log_w: &[f64]) -> Result<f64> {
 /// to 1 up to rounding (F3; the first line of `soft_resample`).
 pub fn normalized_weights_from_log(log_w: &[f64]) -> Result<Vec<f64>> {
     let max = max_log_weight(log_w)?;
-    let mut weights: Vec<f64> = log_w.iter().map(|&l| libm::exp(l - max)).collect();
+    let mut weights: Vec<f64> = log_w.iter().map(|&l| l - max).collect();
+    crate::vmath::exp_in_place(&mut weights);
     let total: f64 = weights.iter().sum();
     for w in weights.iter_mut() {
         *w /= total;
@@ -189,7 +197,7 @@ pub fn normalized_weights_from_log(log_w: &[f64]) -> Result<Vec<f64>> {
 /// assert!((predicted_ess_fraction(1.0, 2.0) - 0.0183).abs() < 1e-4);
 /// ```
 pub fn predicted_ess_fraction(kappa: f64, s: f64) -> f64 {
-    libm::exp(-(kappa * kappa) * (s * s))
+    crate::vmath::exp(-(kappa * kappa) * (s * s))
 }
 
 /// s: sample standard deviation (n-1) of per-particle log-likelihoods within a cloud
@@ -225,7 +233,47 @@ pub fn log_likelihood_spread(log_lik: &[f64]) -> Result<f64> {
 /// rounding of an `M`-term sum of non-negative numbers, `M eps` relative (the tests check
 /// it); the lanes change the order of the additions, not the arithmetic.
 pub mod textbook {
+    use alloc::vec::Vec;
+
     use crate::error::{Error, Result};
+
+    /// `(sum w)^2 / sum w^2` with `w_i = exp(l_i - max l)` (F3, Step 3), one weight after
+    /// another with the scalar `vmath::exp`: the fast [`super::ess_from_log_weights`]
+    /// takes the same weights from the slice kernel (the same bits) and sums them in four
+    /// lanes (a different order).
+    pub fn ess_from_log_weights(log_w: &[f64]) -> Result<f64> {
+        if log_w.is_empty() {
+            return Err(Error::Empty { what: "log_w" });
+        }
+        if log_w.iter().any(|l| l.is_nan() || *l == f64::INFINITY) {
+            return Err(Error::NonFinite { what: "log_w" });
+        }
+        let max = log_w.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if max == f64::NEG_INFINITY {
+            return Err(Error::Invalid {
+                what: "log_w",
+                why: "every log-weight is -inf".into(),
+            });
+        }
+        let (mut sum_w, mut sum_w2) = (0.0, 0.0);
+        for &l in log_w {
+            let w = crate::vmath::exp(l - max);
+            sum_w += w;
+            sum_w2 += w * w;
+        }
+        Ok(sum_w * sum_w / sum_w2)
+    }
+
+    /// The normalized weights `exp(l_i - max l) / sum_j exp(l_j - max l)`, one at a time
+    /// with the scalar `vmath::exp`; the fast [`super::normalized_weights_from_log`] gives
+    /// the same bits from the slice kernel.
+    pub fn normalized_weights_from_log(log_w: &[f64]) -> Result<Vec<f64>> {
+        ess_from_log_weights(log_w)?;
+        let max = log_w.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let weights: Vec<f64> = log_w.iter().map(|&l| crate::vmath::exp(l - max)).collect();
+        let total: f64 = weights.iter().sum();
+        Ok(weights.iter().map(|&w| w / total).collect())
+    }
 
     /// `(sum w)^2 / sum w^2` over finite, non-negative weights, not all zero.
     pub fn ess_from_weights(weights: &[f64]) -> Result<f64> {
@@ -267,7 +315,7 @@ mod tests {
         let ess = ess_from_log_weights(&[0.3; 4]).unwrap();
         assert!((ess - 4.0).abs() < 1e-12);
         // Weights (1, 1, 2): (4)^2 / (1 + 1 + 4) = 16/6.
-        let log_w = [0.0, 0.0, libm::log(2.0)];
+        let log_w = [0.0, 0.0, crate::vmath::log(2.0)];
         assert!((ess_from_log_weights(&log_w).unwrap() - 16.0 / 6.0).abs() < 1e-12);
         assert!((ess_fraction_from_log_weights(&log_w).unwrap() - 16.0 / 18.0).abs() < 1e-12);
         let w = normalized_weights_from_log(&log_w).unwrap();
@@ -284,7 +332,7 @@ mod tests {
         let mut rng = Rng::seed_from_u64(11);
         let shifted: Vec<f64> = (0..1000).map(|_| rng.gaussian(0.0, 3.0)).collect();
         let deep: Vec<f64> = shifted.iter().map(|l| l - 5000.0).collect();
-        assert_eq!(libm::exp(deep[0]), 0.0);
+        assert_eq!(crate::vmath::exp(deep[0]), 0.0);
         let a = ess_from_log_weights(&shifted).unwrap();
         let b = ess_from_log_weights(&deep).unwrap();
         assert!(a.is_finite() && (1.0..=1000.0).contains(&a));
@@ -302,7 +350,7 @@ mod tests {
     fn ess_from_weights_agrees_with_the_log_route() {
         let mut rng = Rng::seed_from_u64(12);
         let log_w: Vec<f64> = (0..500).map(|_| rng.gaussian(0.0, 1.5)).collect();
-        let w: Vec<f64> = log_w.iter().map(|&l| libm::exp(l)).collect();
+        let w: Vec<f64> = log_w.iter().map(|&l| crate::vmath::exp(l)).collect();
         let a = ess_from_log_weights(&log_w).unwrap();
         let b = ess_from_weights(&w).unwrap();
         assert!((a - b).abs() < 1e-10 * a, "{a} vs {b}");
@@ -324,7 +372,9 @@ mod tests {
     fn lanes_agree_with_the_textbook_sums() {
         let mut rng = Rng::seed_from_u64(13);
         for n in [1usize, 2, 3, 5, 8, 1000, 100_000] {
-            let w: Vec<f64> = (0..n).map(|_| libm::exp(rng.gaussian(-3.0, 2.0))).collect();
+            let w: Vec<f64> = (0..n)
+                .map(|_| crate::vmath::exp(rng.gaussian(-3.0, 2.0)))
+                .collect();
             let fast = ess_from_weights(&w).unwrap();
             let plain = textbook::ess_from_weights(&w).unwrap();
             let bound = 4.0 * n as f64 * f64::EPSILON * plain;
@@ -332,6 +382,40 @@ mod tests {
         }
         assert!(textbook::ess_from_weights(&[0.0, 0.0]).is_err());
         assert!(textbook::ess_from_weights(&[1.0, f64::NAN]).is_err());
+    }
+
+    #[test]
+    fn log_weight_paths_equal_the_textbook() {
+        // The weights are bit for bit the scalar exp's; the ESS differs only by the order
+        // of two M-term sums of non-negative numbers (four lanes against one chain).
+        let mut rng = Rng::seed_from_u64(14);
+        for n in [1usize, 2, 3, 5, 63, 64, 65, 1000, 100_003] {
+            let mut log_w: Vec<f64> = (0..n).map(|_| rng.gaussian(-3000.0, 2.0)).collect();
+            if n > 10 {
+                log_w[3] = f64::NEG_INFINITY;
+            }
+            let fast = normalized_weights_from_log(&log_w).unwrap();
+            let plain = textbook::normalized_weights_from_log(&log_w).unwrap();
+            assert!(fast
+                .iter()
+                .zip(&plain)
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
+            let fast = ess_from_log_weights(&log_w).unwrap();
+            let plain = textbook::ess_from_log_weights(&log_w).unwrap();
+            let bound = 4.0 * n as f64 * f64::EPSILON * plain;
+            assert!((fast - plain).abs() <= bound, "n = {n}: {fast} vs {plain}");
+        }
+        for bad in [f64::NAN, f64::INFINITY] {
+            for at in 0..6 {
+                let mut log_w = [0.0; 6];
+                log_w[at] = bad;
+                assert_eq!(
+                    ess_from_log_weights(&log_w),
+                    Err(Error::NonFinite { what: "log_w" })
+                );
+                assert!(textbook::ess_from_log_weights(&log_w).is_err());
+            }
+        }
     }
 
     #[test]

@@ -35,7 +35,7 @@ impl ObservationModel for GaussianModel {
     fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
         let sigma = self.sigma;
         let x = (z - z_star) / sigma;
-        let log_density = -0.5 * x * x - libm::log(sigma) - HALF_LN_2PI;
+        let log_density = -0.5 * x * x - crate::vmath::log(sigma) - HALF_LN_2PI;
         if log_density > LOG_DENSITY_FLOOR {
             log_density
         } else {
@@ -78,15 +78,16 @@ mod tests {
 
     #[test]
     fn half_ln_2pi_is_its_definition() {
-        assert!((HALF_LN_2PI - 0.5 * libm::log(2.0 * core::f64::consts::PI)).abs() < 2e-16);
-        assert_eq!(LOG_DENSITY_FLOOR, libm::log(DENSITY_FLOOR));
+        assert!((HALF_LN_2PI - 0.5 * crate::vmath::log(2.0 * core::f64::consts::PI)).abs() < 2e-16);
+        assert_eq!(LOG_DENSITY_FLOOR, crate::vmath::log(DENSITY_FLOOR));
     }
 
     #[test]
     fn gaussian_model_by_hand() {
         let g = GaussianModel::new(2.0).unwrap();
         // z - z* = 1, sigma = 2: -log p = ln(2 pi)/2 + ln 2 + 1/8.
-        let by_hand = 0.5 * libm::log(2.0 * core::f64::consts::PI) + libm::log(2.0) + 0.125;
+        let by_hand =
+            0.5 * crate::vmath::log(2.0 * core::f64::consts::PI) + crate::vmath::log(2.0) + 0.125;
         assert!((g.beam_log_density(4.0, 3.0) + by_hand).abs() < 1e-14);
         assert_eq!(g.beam_cdf(3.0, 3.0), 0.5);
         // Phi(1) = 0.841344746068543.

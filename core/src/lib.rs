@@ -89,7 +89,7 @@ pub use temperature::{
     TEMPERATURE_SCALE_MAX, TEMPERATURE_SCALE_MIN,
 };
 pub use vmath::{
-    erf, erf_in_place, erf_to, exp, exp_in_place, exp_shifted_sums, exp_to, expm1,
-    expm1_in_place, expm1_to, log, log1p, log1p_in_place, log1p_to, log_in_place, log_to,
+    erf, erf_in_place, erf_to, exp, exp_in_place, exp_shifted_sums, exp_to, expm1, expm1_in_place,
+    expm1_to, log, log1p, log1p_in_place, log1p_to, log_in_place, log_to,
 };
 pub use weights::{load_weights, WeightsFile};

@@ -59,7 +59,7 @@ impl LogDensitySum {
                 self.normalize();
             }
         } else {
-            self.direct += libm::log(density);
+            self.direct += crate::vmath::log(density);
         }
     }
 
@@ -88,7 +88,7 @@ impl LogDensitySum {
         // k * LN_2_HI is exact while |k| < 2^21 (each density moves the exponent by at
         // most about 500, each floored one by about 40); beyond that it is rounded once,
         // as any product is.
-        (k * LN_2_HI + (k * LN_2_LO + libm::log(mantissa))) + self.direct
+        (k * LN_2_HI + (k * LN_2_LO + crate::vmath::log(mantissa))) + self.direct
     }
 }
 
@@ -111,13 +111,13 @@ mod tests {
                 exponent += ((bits >> 52) & 0x7ff) as i64 - 1022;
                 mantissa = f64::from_bits((bits & !(0x7ff << 52)) | (1022 << 52));
             } else {
-                direct += libm::log(x);
+                direct += crate::vmath::log(x);
             }
         }
         // Back to [1, 2) for the same final split as LogDensitySum.
         let (mantissa, exponent) = (mantissa * 2.0, exponent - 1);
         let k = exponent as f64;
-        (k * LN_2_HI + (k * LN_2_LO + libm::log(mantissa))) + direct
+        (k * LN_2_HI + (k * LN_2_LO + crate::vmath::log(mantissa))) + direct
     }
 
     #[test]
@@ -127,14 +127,14 @@ mod tests {
         let mut rng = Rng::seed_from_u64(7);
         for n in [1usize, 2, 16, 1200, 20_000] {
             let densities: Vec<f64> = (0..n)
-                .map(|_| libm::exp(rng.uniform(-460.0, 460.0)))
+                .map(|_| crate::vmath::exp(rng.uniform(-460.0, 460.0)))
                 .collect();
             let mut sum = LogDensitySum::new();
             for &d in &densities {
                 sum.add_density(d);
             }
-            let logs: f64 = densities.iter().map(|&d| libm::log(d)).sum();
-            let scale: f64 = densities.iter().map(|&d| libm::log(d).abs()).sum();
+            let logs: f64 = densities.iter().map(|&d| crate::vmath::log(d)).sum();
+            let scale: f64 = densities.iter().map(|&d| crate::vmath::log(d).abs()).sum();
             assert!(
                 (sum.value() - logs).abs() <= 1e-15 * scale + 1e-15,
                 "n = {n}: {} vs {logs}",

@@ -207,14 +207,19 @@ impl BeamNet {
         let out = self.forward(z_star);
         let logits = [out[0], out[1], out[2], out[3]];
         let max = logits.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let log_norm = libm::log(logits.iter().map(|&l| libm::exp(l - max)).sum::<f64>());
-        let weight = |l: f64| libm::exp(l - max - log_norm);
+        let log_norm = crate::vmath::log(
+            logits
+                .iter()
+                .map(|&l| crate::vmath::exp(l - max))
+                .sum::<f64>(),
+        );
+        let weight = |l: f64| crate::vmath::exp(l - max - log_norm);
         BeamMixtureParams {
             z_hit: weight(logits[0]),
             z_short: weight(logits[1]),
             z_max: weight(logits[2]),
             z_rand: weight(logits[3]),
-            sigma_hit: libm::exp(out[4].min(MAX_LOG_SIGMA)) + SIGMA_HIT_MIN,
+            sigma_hit: crate::vmath::exp(out[4].min(MAX_LOG_SIGMA)) + SIGMA_HIT_MIN,
         }
     }
 }
@@ -372,7 +377,13 @@ mod tests {
             params.extend_from_slice(&logit_row);
         }
         params.extend_from_slice(&[0.0, 0.0, 0.0]);
-        params.extend_from_slice(&[libm::log(4.0), libm::log(2.0), 0.0, 0.0, libm::log(0.1)]);
+        params.extend_from_slice(&[
+            crate::vmath::log(4.0),
+            crate::vmath::log(2.0),
+            0.0,
+            0.0,
+            crate::vmath::log(0.1),
+        ]);
         let net = BeamNet::from_flat(3, &params, 8.0).unwrap();
         (params, net)
     }
@@ -401,11 +412,11 @@ mod tests {
         let shared = 0.5 * h[0] - 1.0 * h[1] + 2.0 * h[2];
         let out = net.forward(2.0);
         let expected = [
-            libm::log(4.0) + shared,
-            libm::log(2.0) + shared,
+            crate::vmath::log(4.0) + shared,
+            crate::vmath::log(2.0) + shared,
             shared,
             shared,
-            libm::log(0.1),
+            crate::vmath::log(0.1),
         ];
         for (o, e) in out.iter().zip(&expected) {
             assert!((o - e).abs() < 1e-14, "{out:?} vs {expected:?}");
@@ -428,7 +439,7 @@ mod tests {
         // b2 logits near the parameter bound: a naive softmax would overflow exp.
         let mut params = vec![0.0; BeamNet::flat_len(1)];
         let b2 = params.len() - 5;
-        params[b2..].copy_from_slice(&[9e5, 9e5 - libm::log(3.0), -9e5, 0.0, 9e5]);
+        params[b2..].copy_from_slice(&[9e5, 9e5 - crate::vmath::log(3.0), -9e5, 0.0, 9e5]);
         let net = BeamNet::from_flat(1, &params, 4.0).unwrap();
         let mix = net.mixture(1.0);
         // 9e5 - ln 3 is stored to about 6e-11, hence the tolerance.
@@ -497,7 +508,7 @@ mod tests {
     fn learned_model_is_a_proper_density() {
         let model = LearnedBeamModel::new(varying_fixture(), 0.7).unwrap();
         let max_range = model.net.max_range();
-        let density = |z: f64, z_star: f64| libm::exp(model.beam_log_density(z, z_star));
+        let density = |z: f64, z_star: f64| crate::vmath::exp(model.beam_log_density(z, z_star));
         let mut sigmas = Vec::new();
         for z_star in [0.5, 3.0, 7.9] {
             let beam = model.beam_at(z_star);

@@ -24,6 +24,15 @@ pub trait ObservationModel {
     fn beam_atom(&self, _z: f64, _z_star: f64) -> f64 {
         0.0
     }
+    /// [`ObservationModel::beam_log_density`] of each `(z_star, z)` pair of `eval`, written
+    /// in order into `out` (pairs beyond the shorter of the two are skipped): the held-out
+    /// NLL's loop. Models override it to share work across the pairs; the values must stay
+    /// equal to `beam_log_density`'s.
+    fn beam_log_densities(&self, eval: &[(f64, f64)], out: &mut [f64]) {
+        for (&(z_star, z), log_density) in eval.iter().zip(out.iter_mut()) {
+            *log_density = self.beam_log_density(z, z_star);
+        }
+    }
     /// Whole-scan log-likelihood from cached expected ranges:
     /// `sum_k beam_log_density(z[k], z_star[k])`.
     /// Summed in index order; pairs beyond the shorter slice are ignored (callers check lengths).

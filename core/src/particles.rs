@@ -372,7 +372,7 @@ mod tests {
                     weight: match rng.below(5) {
                         0 => 0.0,
                         1 => 1e-3 * rng.next_f64(),
-                        _ => libm::exp(rng.gaussian(0.0, 2.0)),
+                        _ => crate::vmath::exp(rng.gaussian(0.0, 2.0)),
                     },
                 })
                 .collect();

@@ -83,7 +83,7 @@ impl Rng {
         // 1 - U lies in (0, 1], so the logarithm is finite.
         let u1 = 1.0 - self.next_f64();
         let u2 = self.next_f64();
-        libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(core::f64::consts::TAU * u2)
+        libm::sqrt(-2.0 * crate::vmath::log(u1)) * libm::cos(core::f64::consts::TAU * u2)
     }
 
     /// Normal draw with mean `mean` and standard deviation `sd`.
@@ -93,7 +93,7 @@ impl Rng {
 
     /// Exponential draw with rate `rate` (mean 1/rate).
     pub fn exponential(&mut self, rate: f64) -> f64 {
-        -libm::log(1.0 - self.next_f64()) / rate
+        -crate::vmath::log(1.0 - self.next_f64()) / rate
     }
 }
 

@@ -40,12 +40,19 @@ pub const TEMPERATURE_SCALE_MAX: f64 = 16.0;
 /// about 1e-8).
 pub const TEMPERATURE_LOG_TOLERANCE: f64 = 1e-8;
 
-/// Mean negative log score of `model` on `(z_star, z)` pairs, summed in order.
+/// Mean negative log score of `model` on `(z_star, z)` pairs, summed in order; the log
+/// densities are taken a chunk at a time (`beam_log_densities`, the model's slice path).
 fn mean_nll<M: ObservationModel>(model: &M, validation: &[(f64, f64)]) -> f64 {
-    let total: f64 = validation
-        .iter()
-        .map(|&(z_star, z)| model.beam_log_density(z, z_star))
-        .sum();
+    const CHUNK: usize = 64;
+    let mut buffer = [0.0; CHUNK];
+    let mut total = 0.0;
+    for chunk in validation.chunks(CHUNK) {
+        let logs = &mut buffer[..chunk.len()];
+        model.beam_log_densities(chunk, logs);
+        for &log_density in logs.iter() {
+            total += log_density;
+        }
+    }
     -total / validation.len() as f64
 }
 
@@ -85,7 +92,7 @@ pub fn fit_temperature<M: ObservationModel + ScaleFamily>(
     let mut failure = None;
     let search = golden_section_minimize(
         |log_s| {
-            let candidate = model.scaled(libm::exp(log_s));
+            let candidate = model.scaled(crate::vmath::exp(log_s));
             match objective {
                 TemperatureObjective::HeldOutNll => mean_nll(&candidate, validation),
                 TemperatureObjective::Ece => {
@@ -99,15 +106,15 @@ pub fn fit_temperature<M: ObservationModel + ScaleFamily>(
                 }
             }
         },
-        libm::log(TEMPERATURE_SCALE_MIN),
-        libm::log(TEMPERATURE_SCALE_MAX),
+        crate::vmath::log(TEMPERATURE_SCALE_MIN),
+        crate::vmath::log(TEMPERATURE_SCALE_MAX),
         TEMPERATURE_LOG_TOLERANCE,
     );
     if let Some(e) = failure {
         return Err(e);
     }
     Ok(TemperatureFit {
-        scale: libm::exp(search.x),
+        scale: crate::vmath::exp(search.x),
         objective: search.value,
         evaluations: search.evaluations,
     })
@@ -177,13 +184,16 @@ mod tests {
             "{} vs {s_star}",
             fit.scale
         );
-        let best = libm::log(s_star) + 0.5 + 0.5 * libm::log(2.0 * core::f64::consts::PI);
+        let best =
+            crate::vmath::log(s_star) + 0.5 + 0.5 * crate::vmath::log(2.0 * core::f64::consts::PI);
         assert!((fit.objective - best).abs() < 1e-10);
         // Every evaluation counted; the bracket ln 256 shrinks by 0.618 per step to 1e-8:
         // ceil(ln(ln 256 / 1e-8) / ln(1.618)) = 42 steps after the first two evaluations.
         assert_eq!(fit.evaluations, calls.get());
-        let steps =
-            libm::ceil(libm::log(libm::log(256.0) / 1e-8) / libm::log(1.618_033_988_749_895));
+        let steps = libm::ceil(
+            crate::vmath::log(crate::vmath::log(256.0) / 1e-8)
+                / crate::vmath::log(1.618_033_988_749_895),
+        );
         assert_eq!(fit.evaluations, 2 + steps as usize);
     }
 

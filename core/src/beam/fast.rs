@@ -7,14 +7,18 @@
 
 use alloc::vec::Vec;
 
-use super::{erf_sat, exp_neg_pair, BeamModel, ERF_SATURATES, FRAC_1_SQRT_2PI};
+use super::{
+    erf_sat, exp_neg_pair, hit_cdf_numerator, BeamComponents, BeamModel, ERF_SATURATES,
+    FRAC_1_SQRT_2PI,
+};
 use crate::log_sum::LogDensitySum;
 use crate::model::{BeamScore, ObservationModel, DENSITY_FLOOR, LOG_DENSITY_FLOOR};
+use crate::vmath;
 
 /// What the model alone fixes for every beam, computed once per model so that a loop over
 /// beams (a scan, an evaluation set) repeats none of these divisions.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct BeamConstants {
+pub(crate) struct BeamConstants {
     /// 1 / (sigma sqrt 2).
     pub(super) inv_sigma_sqrt2: f64,
     /// 1 / max_range.
@@ -35,6 +39,8 @@ pub(super) struct BeamGeometry {
     pub(super) z_star: f64,
     /// 1 / (sigma sqrt 2).
     pub(super) inv_sigma_sqrt2: f64,
+    /// z_star / (sigma sqrt 2), the argument of `erf_below`.
+    pub(super) below: f64,
     /// erf(z_star / (sigma sqrt 2)): the Gaussian mass on `[0, z_star]`, times 2.
     pub(super) erf_below: f64,
     /// 1 / (erf(z_star / ..) + erf((max_range - z_star) / ..)): half the inverse hit normalizer.
@@ -45,9 +51,240 @@ pub(super) struct BeamGeometry {
     pub(super) inv_max_range: f64,
 }
 
+/// Where one reading's transcendental values come from, each asked for only if the
+/// reading needs it: `gauss(half_x2) = exp(-half_x2)` for the hit density, `erf_d(d) =
+/// erf(d)` for the hit CDF, `short_exp() = (e^{-lambda z}, 1 - e^{-lambda z})` and
+/// `short_norm() = 1 - e^{-lambda z*}` for the short component. The one-reading paths
+/// compute them on the spot; the slice paths read them from buffers filled by vmath's
+/// slice kernels, which give the same bits.
+pub(super) struct ReadingValues<G, E, S, N> {
+    pub(super) gauss: G,
+    pub(super) erf_d: E,
+    pub(super) short_exp: S,
+    pub(super) short_norm: N,
+}
+
+/// Readings per block of the slice paths (calibrate's chunk): each transcendental function
+/// a block needs runs as one vmath slice kernel over a buffer on the stack.
+pub(crate) const BLOCK: usize = 64;
+
+/// The arguments one slice kernel takes, gathered from the readings of a block that need
+/// it, and the slot of each.
+struct Gather {
+    slot: [u8; BLOCK],
+    arg: [f64; BLOCK],
+    len: usize,
+}
+
+impl Gather {
+    fn new() -> Gather {
+        Gather {
+            slot: [0; BLOCK],
+            arg: [0.0; BLOCK],
+            len: 0,
+        }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, slot: usize, x: f64) {
+        self.slot[self.len] = slot as u8;
+        self.arg[self.len] = x;
+        self.len += 1;
+    }
+
+    /// Runs `kernel` over the gathered arguments and writes each value into its slot.
+    fn scatter(&mut self, kernel: fn(&mut [f64]), out: &mut [f64; BLOCK]) {
+        let n = self.len;
+        kernel(&mut self.arg[..n]);
+        for (&slot, &v) in self.slot[..n].iter().zip(&self.arg[..n]) {
+            out[usize::from(slot)] = v;
+        }
+    }
+}
+
+/// The transcendental values of a block of at most [`BLOCK`] readings, computed by vmath's
+/// slice kernels for exactly the readings (and arguments) the one-reading path would call
+/// a function on, so each value has that path's bits.
+pub(crate) struct BlockValues {
+    /// Whether the reading lies in `[0, max_range)`; only those have values.
+    pub(super) continuous: [bool; BLOCK],
+    /// The reading and its clamped expected range.
+    pub(super) z: [f64; BLOCK],
+    pub(super) z_star: [f64; BLOCK],
+    erf_below: [f64; BLOCK],
+    erf_above: [f64; BLOCK],
+    gauss: [f64; BLOCK],
+    erf_d: [f64; BLOCK],
+    short_e: [f64; BLOCK],
+    short_om: [f64; BLOCK],
+    short_norm: [f64; BLOCK],
+}
+
+impl BlockValues {
+    /// The values of `eval`'s pairs `(z_star, z)` (at most [`BLOCK`]) under `model`; the
+    /// hit CDF's `erf(d)` only if `want_cdf`.
+    pub(crate) fn new(
+        model: &BeamModel,
+        c: &BeamConstants,
+        eval: &[(f64, f64)],
+        want_cdf: bool,
+    ) -> BlockValues {
+        let n = eval.len().min(BLOCK);
+        let mut v = BlockValues {
+            continuous: [false; BLOCK],
+            z: [0.0; BLOCK],
+            z_star: [0.0; BLOCK],
+            erf_below: [1.0; BLOCK],
+            erf_above: [1.0; BLOCK],
+            gauss: [0.0; BLOCK],
+            erf_d: [0.0; BLOCK],
+            short_e: [0.0; BLOCK],
+            short_om: [0.0; BLOCK],
+            short_norm: [0.0; BLOCK],
+        };
+        let (k, m, lambda) = (c.inv_sigma_sqrt2, model.max_range, model.lambda_short);
+        let mut below = Gather::new();
+        let mut above = Gather::new();
+        let (mut exp_z, mut expm1_z, mut exp_zs, mut expm1_zs) =
+            (Gather::new(), Gather::new(), Gather::new(), Gather::new());
+        for (i, &(z_star, z)) in eval[..n].iter().enumerate() {
+            let continuous = z >= 0.0 && z < m;
+            // A reading outside [0, max_range) has no values; 0 keeps the kernels' inputs tame.
+            let z = if continuous { z } else { 0.0 };
+            let zs = model.effective_z_star(z_star);
+            v.continuous[i] = continuous;
+            v.z[i] = z;
+            v.z_star[i] = zs;
+            // erf_sat: both arguments are >= 0, and erf is exactly 1 from 6 on.
+            let (b, a) = (zs * k, (m - zs) * k);
+            if b < ERF_SATURATES {
+                below.push(i, b);
+            }
+            if a < ERF_SATURATES {
+                above.push(i, a);
+            }
+            let d = (z - zs) * k;
+            v.gauss[i] = -(d * d);
+            v.erf_d[i] = d;
+            if model.z_short > 0.0 && continuous && z <= zs {
+                // exp_neg_pair of lambda z (both parts) and of lambda z* (the second).
+                let (x, xs) = (lambda * z, lambda * zs);
+                exp_z.push(i, -x);
+                if x < 0.35 {
+                    expm1_z.push(i, -x);
+                }
+                if xs < 0.35 {
+                    expm1_zs.push(i, -xs);
+                } else {
+                    exp_zs.push(i, -xs);
+                }
+            }
+        }
+        below.scatter(vmath::erf_in_place, &mut v.erf_below);
+        above.scatter(vmath::erf_in_place, &mut v.erf_above);
+        vmath::exp_in_place(&mut v.gauss[..n]);
+        if want_cdf {
+            vmath::erf_in_place(&mut v.erf_d[..n]);
+        }
+        exp_z.scatter(vmath::exp_in_place, &mut v.short_e);
+        for i in 0..n {
+            v.short_om[i] = 1.0 - v.short_e[i];
+        }
+        expm1_z.scatter(vmath::expm1_in_place, &mut v.short_om);
+        exp_zs.scatter(vmath::exp_in_place, &mut v.short_norm);
+        for i in 0..n {
+            v.short_norm[i] = 1.0 - v.short_norm[i];
+        }
+        expm1_zs.scatter(vmath::expm1_in_place, &mut v.short_norm);
+        // -expm1(-x) where expm1 was taken: the buffers hold expm1(-x) there.
+        v.negate_expm1(&expm1_z, &expm1_zs);
+        v
+    }
+
+    /// Turns the `expm1(-x)` written by the two expm1 gathers into `1 - e^{-x} = -expm1(-x)`.
+    fn negate_expm1(&mut self, z: &Gather, zs: &Gather) {
+        for &slot in &z.slot[..z.len] {
+            self.short_om[usize::from(slot)] = -self.short_om[usize::from(slot)];
+        }
+        for &slot in &zs.slot[..zs.len] {
+            self.short_norm[usize::from(slot)] = -self.short_norm[usize::from(slot)];
+        }
+    }
+
+    /// The geometry of reading `i` (a continuous one).
+    #[inline(always)]
+    pub(super) fn geometry(&self, model: &BeamModel, c: &BeamConstants, i: usize) -> BeamGeometry {
+        model.geometry_from(c, self.z_star[i], self.erf_below[i], self.erf_above[i])
+    }
+
+    /// Reading `i`'s three continuous component densities, as
+    /// [`BeamModel::components`] gives them (a reading outside `[0, max_range)` has none);
+    /// for a model without a short component its density is reported as 0, which it
+    /// weighs in every mixture anyway.
+    #[inline(always)]
+    pub(crate) fn components(
+        &self,
+        model: &BeamModel,
+        c: &BeamConstants,
+        i: usize,
+    ) -> BeamComponents {
+        if !self.continuous[i] {
+            return BeamComponents {
+                hit: 0.0,
+                short: 0.0,
+                rand: 0.0,
+            };
+        }
+        let g = self.geometry(model, c, i);
+        let z = self.z[i];
+        let short = if model.z_short > 0.0 {
+            model
+                .short_terms_with(
+                    g.z_star,
+                    z,
+                    || (self.short_e[i], self.short_om[i]),
+                    || self.short_norm[i],
+                )
+                .0
+        } else {
+            0.0
+        };
+        BeamComponents {
+            hit: model.hit_density_from(&g, z, |_| self.gauss[i]),
+            short,
+            rand: g.inv_max_range,
+        }
+    }
+
+    /// Reading `i`'s density and CDF (continuous part), as [`BeamModel::continuous`]
+    /// computes them, from the block's values.
+    #[inline(always)]
+    pub(super) fn continuous(
+        &self,
+        model: &BeamModel,
+        c: &BeamConstants,
+        i: usize,
+        want_cdf: bool,
+    ) -> (f64, f64) {
+        let g = self.geometry(model, c, i);
+        model.continuous_with(
+            &g,
+            self.z[i],
+            ReadingValues {
+                gauss: |_| self.gauss[i],
+                erf_d: |_| self.erf_d[i],
+                short_exp: || (self.short_e[i], self.short_om[i]),
+                short_norm: || self.short_norm[i],
+            },
+            true,
+            want_cdf,
+        )
+    }
+}
+
 impl BeamModel {
     /// The model's per-beam constants (see [`BeamConstants`]).
-    pub(super) fn constants(&self) -> BeamConstants {
+    pub(crate) fn constants(&self) -> BeamConstants {
         BeamConstants {
             inv_sigma_sqrt2: core::f64::consts::FRAC_1_SQRT_2 / self.sigma_hit,
             inv_max_range: 1.0 / self.max_range,
@@ -56,13 +293,27 @@ impl BeamModel {
     }
 
     /// The hit normalizers of one expected range. Far from both ends of `[0, max_range]`
-    /// both erfs are exactly 1, and the normalizers are the model's constants (the same
-    /// arithmetic on the same values, so the shortcut changes no bit).
+    /// both erfs are exactly 1 and are not computed (`erf_sat`).
     #[inline]
     pub(super) fn geometry(&self, c: &BeamConstants, z_star: f64) -> BeamGeometry {
         let z_star = self.effective_z_star(z_star);
         let erf_below = erf_sat(z_star * c.inv_sigma_sqrt2);
         let erf_above = erf_sat((self.max_range - z_star) * c.inv_sigma_sqrt2);
+        self.geometry_from(c, z_star, erf_below, erf_above)
+    }
+
+    /// [`BeamModel::geometry`] of a clamped expected range whose two normalizer erfs are
+    /// given (the slice paths compute them a block at a time). Where both are exactly 1 the
+    /// normalizers are the model's constants (the same arithmetic on the same values, so
+    /// the shortcut changes no bit).
+    #[inline(always)]
+    pub(super) fn geometry_from(
+        &self,
+        c: &BeamConstants,
+        z_star: f64,
+        erf_below: f64,
+        erf_above: f64,
+    ) -> BeamGeometry {
         let (inv_hit_norm2, hit_peak) = if erf_below == 1.0 && erf_above == 1.0 {
             // hit_norm2 = 1 + 1 = 2 and 1 / 2 = 0.5, both exact.
             (0.5, c.saturated_hit_peak)
@@ -77,6 +328,7 @@ impl BeamModel {
         BeamGeometry {
             z_star,
             inv_sigma_sqrt2: c.inv_sigma_sqrt2,
+            below: z_star * c.inv_sigma_sqrt2,
             erf_below,
             inv_hit_norm2,
             hit_peak,
@@ -98,20 +350,38 @@ impl BeamModel {
     }
 
     pub(super) fn hit_density(&self, g: &BeamGeometry, z: f64) -> f64 {
+        self.hit_density_from(g, z, |half_x2| vmath::exp(-half_x2))
+    }
+
+    /// p_hit at `z`, with `gauss(half_x2)` supplying `exp(-half_x2)` (called only if needed).
+    #[inline(always)]
+    pub(super) fn hit_density_from(
+        &self,
+        g: &BeamGeometry,
+        z: f64,
+        gauss: impl FnOnce(f64) -> f64,
+    ) -> f64 {
         if !(z >= 0.0 && z <= self.max_range) {
             return 0.0;
         }
         // (z - z*)^2 / (2 sigma^2).
         let d = (z - g.z_star) * g.inv_sigma_sqrt2;
         let half_x2 = d * d;
-        // libm::exp underflows to exactly 0 below -745.13; skipping the call is exact.
+        // vmath::exp underflows to exactly 0 below -745.13; skipping the call is exact.
         if half_x2 > 746.0 {
             return 0.0;
         }
-        g.hit_peak * libm::exp(-half_x2)
+        g.hit_peak * gauss(half_x2)
     }
 
-    pub(super) fn hit_cdf(&self, g: &BeamGeometry, z: f64) -> f64 {
+    /// The hit CDF at `z`, with `erf(d)` supplied by `erf_d(d)` (called only if needed).
+    #[inline(always)]
+    pub(super) fn hit_cdf_from(
+        &self,
+        g: &BeamGeometry,
+        z: f64,
+        erf_d: impl FnOnce(f64) -> f64,
+    ) -> f64 {
         if z.is_nan() || z <= 0.0 {
             return 0.0;
         }
@@ -119,7 +389,8 @@ impl BeamModel {
             return 1.0;
         }
         let d = (z - g.z_star) * g.inv_sigma_sqrt2;
-        ((erf_sat(d) + g.erf_below) * g.inv_hit_norm2).clamp(0.0, 1.0)
+        let numerator = hit_cdf_numerator(d, g.below, z * g.inv_sigma_sqrt2, erf_d, g.erf_below);
+        (numerator * g.inv_hit_norm2).clamp(0.0, 1.0)
     }
 
     /// Density and CDF of the short component at `z`. Past `z_star` they are 0 and 1
@@ -144,13 +415,28 @@ impl BeamModel {
         z: f64,
         short_exp: impl FnOnce() -> (f64, f64),
     ) -> (f64, f64) {
+        self.short_terms_with(z_star, z, short_exp, || {
+            exp_neg_pair(self.lambda_short * z_star).1
+        })
+    }
+
+    /// [`BeamModel::short_terms_from`] with the normalizer's `1 - e^{-lambda z_star}` also
+    /// supplied (by `short_norm`, called only if needed).
+    #[inline(always)]
+    pub(super) fn short_terms_with(
+        &self,
+        z_star: f64,
+        z: f64,
+        short_exp: impl FnOnce() -> (f64, f64),
+        short_norm: impl FnOnce() -> f64,
+    ) -> (f64, f64) {
         if z.is_nan() || z < 0.0 {
             return (0.0, 0.0);
         }
         if z > z_star {
             return (0.0, 1.0);
         }
-        let inv_short_norm = 1.0 / self.short_norm(z_star);
+        let inv_short_norm = 1.0 / short_norm().max(f64::MIN_POSITIVE);
         let (e, one_minus_e) = short_exp();
         let density = self.lambda_short * e * inv_short_norm;
         let cdf = if z >= z_star {
@@ -184,20 +470,52 @@ impl BeamModel {
         want_density: bool,
         want_cdf: bool,
     ) -> (f64, f64) {
+        self.continuous_with(
+            g,
+            z,
+            ReadingValues {
+                gauss: |half_x2: f64| vmath::exp(-half_x2),
+                erf_d: erf_sat,
+                short_exp,
+                short_norm: || exp_neg_pair(self.lambda_short * g.z_star).1,
+            },
+            want_density,
+            want_cdf,
+        )
+    }
+
+    /// The one body of the continuous part: the mixture's density and CDF at `z` from the
+    /// reading's transcendental values, computed on the spot or read from a block's
+    /// slice-kernel buffers (see [`ReadingValues`]).
+    #[inline(always)]
+    pub(super) fn continuous_with<G, E, S, N>(
+        &self,
+        g: &BeamGeometry,
+        z: f64,
+        values: ReadingValues<G, E, S, N>,
+        want_density: bool,
+        want_cdf: bool,
+    ) -> (f64, f64)
+    where
+        G: FnOnce(f64) -> f64,
+        E: FnOnce(f64) -> f64,
+        S: FnOnce() -> (f64, f64),
+        N: FnOnce() -> f64,
+    {
         let (short_density, short_cdf) = if self.z_short > 0.0 {
-            self.short_terms_from(g.z_star, z, short_exp)
+            self.short_terms_with(g.z_star, z, values.short_exp, values.short_norm)
         } else {
             (0.0, 0.0)
         };
         let density = if want_density {
-            self.z_hit * self.hit_density(g, z)
+            self.z_hit * self.hit_density_from(g, z, values.gauss)
                 + self.z_short * short_density
                 + self.z_rand * g.inv_max_range
         } else {
             0.0
         };
         let cdf = if want_cdf {
-            (self.z_hit * self.hit_cdf(g, z)
+            (self.z_hit * self.hit_cdf_from(g, z, values.erf_d)
                 + self.z_short * short_cdf
                 + self.z_rand * (z * g.inv_max_range))
                 .clamp(0.0, 1.0)
@@ -239,7 +557,7 @@ impl BeamModel {
         BeamScore {
             cdf,
             atom: 0.0,
-            log_density: libm::log(density.max(DENSITY_FLOOR)),
+            log_density: crate::vmath::log(density.max(DENSITY_FLOOR)),
         }
     }
 
@@ -269,7 +587,7 @@ impl BeamModel {
             // With nothing else in the sum, the hit term always counts.
             return f64::INFINITY;
         }
-        libm::log(peak_bound / smallest_other) + 54.0 * core::f64::consts::LN_2 + 1.0
+        crate::vmath::log(peak_bound / smallest_other) + 54.0 * core::f64::consts::LN_2 + 1.0
     }
 
     /// [`BeamModel::floored_density`] for a reading `z` in `[0, max_range)`, as the scan
@@ -313,13 +631,13 @@ impl ObservationModel for BeamModel {
     /// `[0, max_range)`, both floored at `DENSITY_FLOOR` (see the module's measure convention).
     fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
         if z >= self.max_range {
-            return libm::log(self.z_max.max(DENSITY_FLOOR));
+            return crate::vmath::log(self.z_max.max(DENSITY_FLOOR));
         }
         if z.is_nan() || z < 0.0 {
             return LOG_DENSITY_FLOOR;
         }
         let density = self.continuous(&self.geometry_of(z_star), z, true, false).0;
-        libm::log(density.max(DENSITY_FLOOR))
+        crate::vmath::log(density.max(DENSITY_FLOOR))
     }
 
     /// The sum of [`ObservationModel::beam_log_density`] over the beams, taken as one log
@@ -401,7 +719,7 @@ impl ObservationModel for BeamModel {
             return BeamScore {
                 cdf: 1.0,
                 atom: self.z_max,
-                log_density: libm::log(self.z_max.max(DENSITY_FLOOR)),
+                log_density: crate::vmath::log(self.z_max.max(DENSITY_FLOOR)),
             };
         }
         if z.is_nan() || z < 0.0 {
@@ -414,46 +732,76 @@ impl ObservationModel for BeamModel {
         self.continuous_score(&self.constants(), z, z_star)
     }
 
-    /// [`BeamModel::beam_score`] of every pair, the model's constants and the atom's log
-    /// computed once for the whole slice (calibrate's loop); the same bits. Two passes:
-    /// first every floored density (kept in `log_density` for now) and CDF, then every
-    /// log, so that neither pass waits on the other's long chain of dependent operations.
+    /// [`BeamModel::beam_score`] of every pair (calibrate's loop), the same bits, a block
+    /// of [`BLOCK`] pairs at a time: the block's erfs and exponentials run as vmath slice
+    /// kernels ([`BlockValues`]), then each reading's density and CDF are assembled by the
+    /// one-reading path's body, then the floored densities' logs run as one more kernel.
     fn beam_scores(&self, eval: &[(f64, f64)], out: &mut [BeamScore]) {
         let c = self.constants();
-        let log_atom = libm::log(self.z_max.max(DENSITY_FLOOR));
-        for (&(z_star, z), score) in eval.iter().zip(out.iter_mut()) {
-            *score = if z >= self.max_range {
-                // Marked by its atom; its log is the model's constant.
-                BeamScore {
-                    cdf: 1.0,
-                    atom: self.z_max,
-                    log_density: f64::NAN,
-                }
-            } else if z.is_nan() || z < 0.0 {
-                BeamScore {
-                    cdf: 0.0,
-                    atom: 0.0,
-                    log_density: DENSITY_FLOOR,
-                }
-            } else {
-                let (density, cdf) = self.continuous(&self.geometry(&c, z_star), z, true, true);
-                BeamScore {
-                    // z = 0 exactly: the CDF is 0 there (no atom at zero).
-                    cdf: if z > 0.0 { cdf } else { 0.0 },
-                    atom: 0.0,
-                    log_density: density.max(DENSITY_FLOOR),
-                }
-            };
-        }
+        let log_atom = vmath::log(self.z_max.max(DENSITY_FLOOR));
         let n = eval.len().min(out.len());
-        for score in out[..n].iter_mut() {
-            score.log_density = if score.log_density.is_nan() {
-                log_atom
-            } else if score.log_density == DENSITY_FLOOR {
-                LOG_DENSITY_FLOOR
-            } else {
-                libm::log(score.log_density)
-            };
+        let mut logs = [0.0; BLOCK];
+        for (pairs, scores) in eval[..n].chunks(BLOCK).zip(out[..n].chunks_mut(BLOCK)) {
+            let values = BlockValues::new(self, &c, pairs, true);
+            for (i, (&(_, z), score)) in pairs.iter().zip(scores.iter_mut()).enumerate() {
+                *score = if z >= self.max_range {
+                    BeamScore {
+                        cdf: 1.0,
+                        atom: self.z_max,
+                        log_density: log_atom,
+                    }
+                } else if !values.continuous[i] {
+                    BeamScore {
+                        cdf: 0.0,
+                        atom: 0.0,
+                        log_density: LOG_DENSITY_FLOOR,
+                    }
+                } else {
+                    let (density, cdf) = values.continuous(self, &c, i, true);
+                    BeamScore {
+                        // z = 0 exactly: the CDF is 0 there (no atom at zero).
+                        cdf: if z > 0.0 { cdf } else { 0.0 },
+                        atom: 0.0,
+                        // The floored density for now; its log comes below.
+                        log_density: density.max(DENSITY_FLOOR),
+                    }
+                };
+                logs[i] = score.log_density;
+            }
+            // log_density holds the floored density of each continuous reading so far.
+            let logs = &mut logs[..pairs.len()];
+            vmath::log_in_place(logs);
+            for (i, score) in scores.iter_mut().enumerate() {
+                if values.continuous[i] {
+                    score.log_density = logs[i];
+                }
+            }
+        }
+    }
+
+    /// [`ObservationModel::beam_log_density`] of every pair, the same bits, a block at a
+    /// time as in [`BeamModel::beam_scores`] (without the CDF).
+    fn beam_log_densities(&self, eval: &[(f64, f64)], out: &mut [f64]) {
+        let c = self.constants();
+        let log_atom = vmath::log(self.z_max.max(DENSITY_FLOOR));
+        let n = eval.len().min(out.len());
+        for (pairs, logs) in eval[..n].chunks(BLOCK).zip(out[..n].chunks_mut(BLOCK)) {
+            let values = BlockValues::new(self, &c, pairs, false);
+            for (i, log) in logs.iter_mut().enumerate() {
+                *log = if values.continuous[i] {
+                    values.continuous(self, &c, i, false).0.max(DENSITY_FLOOR)
+                } else {
+                    1.0
+                };
+            }
+            vmath::log_in_place(logs);
+            for (i, (&(_, z), log)) in pairs.iter().zip(logs.iter_mut()).enumerate() {
+                if z >= self.max_range {
+                    *log = log_atom;
+                } else if !values.continuous[i] {
+                    *log = LOG_DENSITY_FLOOR;
+                }
+            }
         }
     }
 }

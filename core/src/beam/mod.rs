@@ -56,29 +56,91 @@ pub const Z_STAR_MIN_FRACTION: f64 = 1e-9;
 
 /// 1 / sqrt(2 pi), the standard normal density at zero.
 const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
-/// `libm::erf` returns exactly 1.0 from here on (|x| >= 6), so skipping the call is exact.
+/// 2 / sqrt(pi), the derivative of erf at zero.
+const FRAC_2_SQRT_PI: f64 = core::f64::consts::FRAC_2_SQRT_PI;
+/// `vmath::erf` returns exactly 1.0 from here on (|x| >= 6), so skipping the call is exact.
 const ERF_SATURATES: f64 = 6.0;
+/// `libm::erfc` returns exactly 0.0 from here on (x >= 28), so skipping the call is exact.
+const ERFC_UNDERFLOWS: f64 = 28.0;
+/// Below this `d = (z - z*) / (sigma sqrt 2)` the hit CDF's numerator `erf(d) + erf(b)`
+/// is taken in complementary form, `erfc(-d) - erfc(b)`: there `erf(d)` is within
+/// `erfc(1) = 0.16` of -1 and the plain sum would cancel (see [`hit_cdf_numerator`]).
+const HIT_CDF_TAIL: f64 = -1.0;
+/// Terms of the series [`hit_cdf_numerator`] uses near `z = 0` (enough for 2^-60 where
+/// it is used: there every term is at most `1.5^n / n!` times the first).
+const HIT_SERIES_TERMS: usize = 26;
 
-/// erf, with the exact saturation shortcut (bit-identical to `libm::erf`).
+/// erf, with the exact saturation shortcut (bit-identical to `vmath::erf`).
 fn erf_sat(x: f64) -> f64 {
     if x >= ERF_SATURATES {
         1.0
     } else if x <= -ERF_SATURATES {
         -1.0
     } else {
-        libm::erf(x)
+        crate::vmath::erf(x)
     }
 }
 
-/// `(e^{-x}, 1 - e^{-x})` for `x >= 0` from one libm call, both to a few ulps: `expm1` where
-/// `1 - e^{-x}` would cancel (x < 0.35), `exp` elsewhere (where `1 - e^{-x} >= 0.29`).
-fn exp_neg_pair(x: f64) -> (f64, f64) {
-    if x < 0.35 {
-        let em = libm::expm1(-x);
-        (1.0 + em, -em)
+/// erfc for `x >= 0`, with the exact underflow shortcut (bit-identical to `libm::erfc`;
+/// vmath has no erfc, so this one function is libm's).
+fn erfc_sat(x: f64) -> f64 {
+    if x >= ERFC_UNDERFLOWS {
+        0.0
     } else {
-        let e = libm::exp(-x);
-        (e, 1.0 - e)
+        libm::erfc(x)
+    }
+}
+
+/// `(e^{-x}, 1 - e^{-x})` for `x >= 0`, both to a few ulps: `e^{-x}` from `exp`, and
+/// `1 - e^{-x}` from `expm1` where the subtraction would cancel (x < 0.35), from the
+/// subtraction elsewhere (where `1 - e^{-x} >= 0.29`).
+fn exp_neg_pair(x: f64) -> (f64, f64) {
+    let e = crate::vmath::exp(-x);
+    (e, one_minus_exp_neg(x, e))
+}
+
+/// `1 - e^{-x}` given `e = exp(-x)`: `-expm1(-x)` below 0.35, `1 - e` from there on.
+#[inline(always)]
+fn one_minus_exp_neg(x: f64, e: f64) -> f64 {
+    if x < 0.35 {
+        -crate::vmath::expm1(-x)
+    } else {
+        1.0 - e
+    }
+}
+
+/// `erf(d) + erf(b)`: twice the Gaussian mass between the reading and zero, the hit CDF's
+/// numerator, for `d = (z - z*) k`, `b = z* k`, `w = z k` (`k = 1 / (sigma sqrt 2)`,
+/// `0 < z`, so `d > -b`), given `erf_b = erf(b)` and `erf(d)` from `erf_d(d)` (called
+/// only by the plain form).
+///
+/// Three forms, each where it keeps the numerator's relative accuracy (Chapter 10's hit
+/// CDF, evaluated):
+/// - near `z = 0` below `z*` (`d < 0` and `2 w b <= 1`): the integral
+///   `(2/sqrt pi) e^{-a^2} int_0^w e^{-2 a s - s^2} ds` with `a = -d`, its integrand's
+///   Taylor series in Hermite polynomials summed term by term (the difference of two
+///   erfs would cancel there however it is written);
+/// - far below `z*` (`d < HIT_CDF_TAIL`): `erfc(a) - erfc(b)`, both small and accurate;
+/// - elsewhere the plain sum, which has no cancellation left worth the name.
+#[inline]
+fn hit_cdf_numerator(d: f64, b: f64, w: f64, erf_d: impl FnOnce(f64) -> f64, erf_b: f64) -> f64 {
+    if d < 0.0 && 2.0 * w * b <= 1.0 {
+        let a = -d;
+        // p_n = (-1)^n H_n(a) w^n / n!, p_{n+1} = -(2 a w p_n + 2 w^2 p_{n-1}) / (n + 1);
+        // the integral is w sum_n p_n / (n + 1).
+        let (mut p_prev, mut p) = (0.0, 1.0);
+        let mut sum = 1.0;
+        for n in 0..HIT_SERIES_TERMS {
+            let next = -(2.0 * a * w * p + 2.0 * w * w * p_prev) / (n + 1) as f64;
+            p_prev = p;
+            p = next;
+            sum += p / (n + 2) as f64;
+        }
+        FRAC_2_SQRT_PI * crate::vmath::exp(-(a * a)) * (w * sum)
+    } else if d < HIT_CDF_TAIL {
+        erfc_sat(-d) - erfc_sat(b)
+    } else {
+        erf_d(d) + erf_b
     }
 }
 
@@ -353,8 +415,8 @@ impl BeamModel {
                 let short_norm = self.short_norm(g.z_star);
                 loop {
                     let v = rng.next_f64();
-                    let z =
-                        (-libm::log1p(-v * short_norm) / self.lambda_short).clamp(0.0, g.z_star);
+                    let z = (-crate::vmath::log1p(-v * short_norm) / self.lambda_short)
+                        .clamp(0.0, g.z_star);
                     if z < m {
                         break z;
                     }
@@ -387,7 +449,7 @@ impl BeamModel {
             loop {
                 let z = rng.uniform(0.0, m);
                 let x = (z - g.z_star) / sigma;
-                if z < m && rng.next_f64() < libm::exp(-0.5 * x * x) {
+                if z < m && rng.next_f64() < crate::vmath::exp(-0.5 * x * x) {
                     return z;
                 }
             }
@@ -417,6 +479,8 @@ impl ScaleFamily for BeamModel {
 
 mod fast;
 pub mod textbook;
+
+pub(crate) use fast::{BlockValues, BLOCK};
 
 #[cfg(test)]
 mod tests;

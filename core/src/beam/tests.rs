@@ -152,26 +152,29 @@ fn cdf_is_monotone_from_zero_to_one() {
 fn max_reading_scores_the_atom_only() {
     // Measure convention: the log density of a reading at max_range is log(z_max).
     let model = true_sensor();
-    let expected = libm::log(model.z_max);
+    let expected = crate::vmath::log(model.z_max);
     assert_eq!(model.beam_log_density(8.0, 3.0), expected);
     assert_eq!(model.beam_log_density(8.0, 8.0), expected);
     assert_eq!(model.beam_log_density(11.0, 3.0), expected);
     assert_eq!(model.density(8.0, 8.0), 0.0);
     // No atom: a max reading gets the floor, never -inf.
     let no_atom = BeamModel::new(0.9, 0.0, 0.0, 0.1, 0.1, 1.0, 8.0).unwrap();
-    assert_eq!(no_atom.beam_log_density(8.0, 8.0), libm::log(DENSITY_FLOOR));
+    assert_eq!(
+        no_atom.beam_log_density(8.0, 8.0),
+        crate::vmath::log(DENSITY_FLOOR)
+    );
     assert_eq!(
         no_atom.beam_log_density(-0.1, 3.0),
-        libm::log(DENSITY_FLOOR)
+        crate::vmath::log(DENSITY_FLOOR)
     );
     // Hand value at the peak for z_star far from both ends: z_hit/(sigma sqrt(2 pi)) +
     // z_short lambda e^{-lambda z} / (1 - e^{-lambda z*}) + z_rand / m.
     let z = 3.0;
     let by_hand = 0.82 / (0.11 * (2.0 * core::f64::consts::PI).sqrt())
-        + 0.08 * libm::exp(-3.0) / (1.0 - libm::exp(-3.0))
+        + 0.08 * crate::vmath::exp(-3.0) / (1.0 - crate::vmath::exp(-3.0))
         + 0.06 / 8.0;
     assert!((model.density(z, 3.0) - by_hand).abs() < 1e-12 * by_hand);
-    assert!((model.beam_log_density(z, 3.0) - libm::log(by_hand)).abs() < 1e-12);
+    assert!((model.beam_log_density(z, 3.0) - crate::vmath::log(by_hand)).abs() < 1e-12);
 }
 
 #[test]
@@ -309,21 +312,21 @@ fn extreme_inputs_stay_finite() {
 fn libm_saturates_where_the_shortcuts_say() {
     let mut x = ERF_SATURATES;
     while x < 1e300 {
-        assert_eq!(libm::erf(x), 1.0, "erf({x})");
-        assert_eq!(libm::erf(-x), -1.0, "erf(-{x})");
-        assert_eq!(erf_sat(x), libm::erf(x));
-        assert_eq!(erf_sat(-x), libm::erf(-x));
+        assert_eq!(crate::vmath::erf(x), 1.0, "erf({x})");
+        assert_eq!(crate::vmath::erf(-x), -1.0, "erf(-{x})");
+        assert_eq!(erf_sat(x), crate::vmath::erf(x));
+        assert_eq!(erf_sat(-x), crate::vmath::erf(-x));
         x *= 1.0 + 1.0 / 64.0;
     }
-    assert_eq!(libm::erf(f64::INFINITY), 1.0);
+    assert_eq!(crate::vmath::erf(f64::INFINITY), 1.0);
     let mut x = 746.0;
     while x < 1e300 {
-        assert_eq!(libm::exp(-x), 0.0, "exp(-{x})");
+        assert_eq!(crate::vmath::exp(-x), 0.0, "exp(-{x})");
         x *= 1.0 + 1.0 / 64.0;
     }
     // Just inside the thresholds the functions are not yet saturated, so the shortcuts
     // are not vacuous: erf(5.8) < 1 and exp(-745) > 0.
-    assert!(libm::erf(5.8) < 1.0 && libm::exp(-745.0) > 0.0);
+    assert!(crate::vmath::erf(5.8) < 1.0 && crate::vmath::exp(-745.0) > 0.0);
 }
 
 /// Models that reach every branch of the scan path: the chapter's two (true and hand-tuned); one without a
@@ -624,5 +627,194 @@ fn fast_paths_equal_the_textbook_bit_for_bit() {
             (fast - plain).abs() <= bound,
             "{fast} vs {plain} (bound {bound})"
         );
+    }
+}
+
+/// `(sigma_hit, z*, z, H)`: the hit CDF `H` of a truncated Gaussian on `[0, 8]` at these
+/// exact doubles, computed with mpmath at 60 digits (`(erfc((z* - z) k) - erfc(z* k)) /
+/// (erf(z* k) + erf((8 - z*) k))`, `k = 1 / (sigma sqrt 2)`) and rounded to f64: readings
+/// near 0, far below `z*` (down to 1e-290) and around it.
+#[rustfmt::skip]
+const HIT_CDF_MPMATH: [(f64, f64, f64, f64); 113] = [
+    (0.11, 0.3, 1e-09, 8.825951662248676e-11),
+    (0.11, 0.3, 1e-06, 8.826060966241278e-08),
+    (0.11, 0.3, 0.0001, 8.836900645106198e-06),
+    (0.11, 0.3, 0.001, 8.936150193413645e-05),
+    (0.11, 0.3, 0.01, 0.001000175651652427),
+    (0.11, 0.3, 0.05, 0.00835497593796054),
+    (0.11, 0.3, 0.07999999999999999, 0.01961976644949957),
+    (0.11, 0.3, 0.13499999999999998, 0.06381796112028906),
+    (0.11, 0.3, 0.19, 0.15596022510445018),
+    (0.11, 0.3, 0.245, 0.30632261877238354),
+    (0.11, 0.3, 0.3, 0.4983983801886205),
+    (0.11, 0.3, 0.41, 0.8408365352727908),
+    (0.11, 1.0, 1e-09, 4.106430031648005e-27),
+    (0.11, 1.0, 1e-06, 4.106599553763303e-24),
+    (0.11, 1.0, 0.0001, 4.123444853780116e-22),
+    (0.11, 1.0, 0.001, 4.2808296390801165e-21),
+    (0.11, 1.0, 0.01, 6.375165660198038e-20),
+    (0.11, 1.0, 0.05, 2.8524225512831003e-18),
+    (0.11, 1.0, 0.33999999999999997, 9.865876449885894e-10),
+    (0.11, 1.0, 0.56, 3.167124183311994e-05),
+    (0.11, 1.0, 0.78, 0.022750131948179222),
+    (0.11, 1.0, 0.835, 0.06680720126885803),
+    (0.11, 1.0, 0.89, 0.15865525393145707),
+    (0.11, 1.0, 0.945, 0.3085375387259867),
+    (0.11, 1.0, 1.0, 0.5),
+    (0.11, 1.0, 1.11, 0.8413447460685431),
+    (0.11, 2.5, 1e-09, 2.4927937979519935e-121),
+    (0.11, 2.5, 1e-06, 2.49305107812794e-118),
+    (0.11, 2.5, 0.0001, 2.5187234663497897e-116),
+    (0.11, 2.5, 0.001, 2.7689642386179215e-115),
+    (0.11, 2.5, 0.01, 8.300477432991259e-114),
+    (0.11, 2.5, 0.05, 3.396778416916349e-110),
+    (0.11, 2.5, 1.8399999999999999, 9.865876450376904e-10),
+    (0.11, 2.5, 2.06, 3.167124183311999e-05),
+    (0.11, 2.5, 2.28, 0.02275013194817911),
+    (0.11, 2.5, 2.335, 0.06680720126885803),
+    (0.11, 2.5, 2.39, 0.15865525393145732),
+    (0.11, 2.5, 2.445, 0.3085375387259864),
+    (0.11, 2.5, 2.5, 0.5),
+    (0.11, 2.5, 2.61, 0.8413447460685427),
+    (0.11, 4.0, 1e-09, 2.646487902508529e-296),
+    (0.11, 4.0, 1e-06, 2.6469249491870065e-293),
+    (0.11, 4.0, 0.0001, 2.69071671907346e-291),
+    (0.11, 4.0, 0.001, 3.13634118479705e-290),
+    (0.11, 4.0, 0.01, 2.097927001155642e-288),
+    (0.11, 4.0, 0.05, 1.1017371361386848e-282),
+    (0.11, 4.0, 3.34, 9.865876450376904e-10),
+    (0.11, 4.0, 3.56, 3.167124183311999e-05),
+    (0.11, 4.0, 3.78, 0.02275013194817911),
+    (0.11, 4.0, 3.835, 0.06680720126885803),
+    (0.11, 4.0, 3.89, 0.15865525393145732),
+    (0.11, 4.0, 3.945, 0.3085375387259864),
+    (0.11, 4.0, 4.0, 0.5),
+    (0.11, 4.0, 4.11, 0.8413447460685437),
+    (0.11, 7.5, 6.84, 9.865903491252916e-10),
+    (0.11, 7.5, 7.06, 3.1671328639205844e-05),
+    (0.11, 7.5, 7.28, 0.022750194302852057),
+    (0.11, 7.5, 7.335, 0.06680738437729804),
+    (0.11, 7.5, 7.39, 0.15865568878152483),
+    (0.11, 7.5, 7.445, 0.3085383843807425),
+    (0.11, 7.5, 7.5, 0.5000013704244193),
+    (0.11, 7.5, 7.61, 0.8413470520673137),
+    (0.05, 0.3, 1e-09, 1.2151766440741366e-16),
+    (0.05, 0.3, 1e-06, 1.2152494845933012e-13),
+    (0.05, 0.3, 0.0001, 1.2224960650879482e-11),
+    (0.05, 0.3, 0.001, 1.2910045650684128e-10),
+    (0.05, 0.3, 0.01, 2.3291583355863896e-09),
+    (0.05, 0.3, 0.05, 2.8566498451599056e-07),
+    (0.05, 0.3, 0.09999999999999998, 3.167025527672037e-05),
+    (0.05, 0.3, 0.19999999999999998, 0.02275013098403656),
+    (0.05, 0.3, 0.22499999999999998, 0.06680720034818156),
+    (0.05, 0.3, 0.25, 0.15865525310139678),
+    (0.05, 0.3, 0.27499999999999997, 0.3085375380437984),
+    (0.05, 0.3, 0.3, 0.49999999950670615),
+    (0.05, 0.3, 0.35, 0.8413447459120156),
+    (0.05, 1.0, 1e-09, 1.104189893269941e-95),
+    (0.05, 1.0, 1e-06, 1.1044105397408313e-92),
+    (0.05, 1.0, 0.0001, 1.126570126112628e-90),
+    (0.05, 1.0, 0.001, 1.3575697270293265e-89),
+    (0.05, 1.0, 0.01, 1.4609325347032553e-87),
+    (0.05, 1.0, 0.05, 8.527223925094915e-81),
+    (0.05, 1.0, 0.7, 9.865876450376948e-10),
+    (0.05, 1.0, 0.8, 3.167124183312007e-05),
+    (0.05, 1.0, 0.9, 0.022750131948179236),
+    (0.05, 1.0, 0.925, 0.0668072012688582),
+    (0.05, 1.0, 0.95, 0.15865525393145685),
+    (0.05, 1.0, 0.975, 0.30853753872598677),
+    (0.05, 1.0, 1.0, 0.5),
+    (0.05, 1.0, 1.05, 0.8413447460685431),
+    (0.05, 2.5, 2.2, 9.865876450377217e-10),
+    (0.05, 2.5, 2.3, 3.167124183311948e-05),
+    (0.05, 2.5, 2.4, 0.02275013194817912),
+    (0.05, 2.5, 2.425, 0.06680720126885761),
+    (0.05, 2.5, 2.45, 0.15865525393145793),
+    (0.05, 2.5, 2.475, 0.30853753872598755),
+    (0.05, 2.5, 2.5, 0.5),
+    (0.05, 2.5, 2.55, 0.841344746068542),
+    (0.05, 4.0, 3.7, 9.865876450377217e-10),
+    (0.05, 4.0, 3.8, 3.167124183311948e-05),
+    (0.05, 4.0, 3.9, 0.02275013194817912),
+    (0.05, 4.0, 3.925, 0.06680720126885761),
+    (0.05, 4.0, 3.95, 0.15865525393145793),
+    (0.05, 4.0, 3.975, 0.30853753872598755),
+    (0.05, 4.0, 4.0, 0.5),
+    (0.05, 4.0, 4.05, 0.841344746068542),
+    (0.05, 7.5, 7.2, 9.865876450377217e-10),
+    (0.05, 7.5, 7.3, 3.167124183311948e-05),
+    (0.05, 7.5, 7.4, 0.022750131948179597),
+    (0.05, 7.5, 7.425, 0.06680720126885761),
+    (0.05, 7.5, 7.45, 0.15865525393145793),
+    (0.05, 7.5, 7.475, 0.3085375387259844),
+    (0.05, 7.5, 7.5, 0.5),
+    (0.05, 7.5, 7.55, 0.841344746068542),
+];
+
+/// The hit CDF keeps its relative accuracy far below `z*` and near `z = 0`, where the
+/// plain `erf(d) + erf(z* k)` cancels: against mpmath, within the rounding of its own
+/// argument (`d` carries two roundings, so `e^{-d^2}` moves by about `4 d^2` eps) plus a
+/// few ulps; the fast path and the textbook agree bit for bit, and the plain sum really
+/// does lose the tail (so the test can fail).
+#[test]
+fn hit_cdf_keeps_relative_accuracy_in_the_lower_tail() {
+    let (mut worst_plain, mut worst_ulps) = (0.0f64, 0.0f64);
+    for &(sigma, z_star, z, reference) in &HIT_CDF_MPMATH {
+        let pure_hit = BeamModel::new(1.0, 0.0, 0.0, 0.0, sigma, 1.0, 8.0).unwrap();
+        let ours = textbook::hit_cdf(&pure_hit, z, z_star);
+        assert_eq!(
+            ours.to_bits(),
+            pure_hit.beam_cdf(z, z_star).to_bits(),
+            "{z} {z_star}"
+        );
+        let k = core::f64::consts::FRAC_1_SQRT_2 / sigma;
+        let d = (z - z_star) * k;
+        let relative = ((ours - reference) / reference).abs();
+        let bound = (8.0 + 4.0 * d * d) * f64::EPSILON;
+        assert!(
+            relative <= bound,
+            "sigma {sigma}, z* {z_star}, z {z}: {ours:e} vs {reference:e} ({relative:e} > {bound:e})"
+        );
+        worst_ulps = worst_ulps.max(relative / f64::EPSILON / (1.0 + d * d));
+        let plain_numerator = crate::vmath::erf(d) + crate::vmath::erf(z_star * k);
+        let norm = crate::vmath::erf(z_star * k) + crate::vmath::erf((8.0 - z_star) * k);
+        let plain = plain_numerator / norm;
+        worst_plain = worst_plain.max(((plain - reference) / reference).abs());
+    }
+    std::println!(
+        "hit CDF vs mpmath: worst {worst_ulps:.2} eps per (1 + d^2); the plain erf sum: worst relative error {worst_plain:.1e}"
+    );
+    assert!(
+        worst_plain > 1e-3,
+        "the plain sum should lose the tail: {worst_plain}"
+    );
+}
+
+/// The slice paths EM and the held-out NLL use (blocks of component densities, a block of
+/// log densities) give the one-reading methods' bits, on readings of every kind.
+#[test]
+fn block_components_and_log_densities_equal_the_one_reading_methods() {
+    let mut rng = Rng::seed_from_u64(2509);
+    let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+    for model in scan_test_models() {
+        let pairs = every_kind_of_pair(&model, &mut rng, 1000);
+        let c = model.constants();
+        let mut logs = alloc::vec![0.0; pairs.len()];
+        model.beam_log_densities(&pairs, &mut logs);
+        for (block, logs) in pairs.chunks(BLOCK).zip(logs.chunks(BLOCK)) {
+            let values = BlockValues::new(&model, &c, block, false);
+            for (i, (&(z_star, z), &log)) in block.iter().zip(logs).enumerate() {
+                assert!(same(log, model.beam_log_density(z, z_star)), "{z} {z_star}");
+                let fast = values.components(&model, &c, i);
+                let plain = model.components(z, z_star);
+                assert!(
+                    same(fast.hit, plain.hit) && same(fast.rand, plain.rand),
+                    "{z} {z_star}"
+                );
+                if model.z_short > 0.0 {
+                    assert!(same(fast.short, plain.short), "{z} {z_star}");
+                }
+            }
+        }
     }
 }

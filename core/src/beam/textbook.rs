@@ -12,8 +12,9 @@
 //! The measure convention is the module's: Lebesgue measure on `[0, max_range)` plus a
 //! unit point mass at `max_range`.
 
-use super::{exp_neg_pair, BeamModel, FRAC_1_SQRT_2PI};
+use super::{exp_neg_pair, hit_cdf_numerator, BeamModel, FRAC_1_SQRT_2PI};
 use crate::model::{DENSITY_FLOOR, LOG_DENSITY_FLOOR};
+use crate::vmath;
 
 /// `1 / (sigma_hit sqrt 2)`, the scale of every erf argument of the hit component.
 fn inv_sigma_sqrt2(m: &BeamModel) -> f64 {
@@ -24,7 +25,7 @@ fn inv_sigma_sqrt2(m: &BeamModel) -> f64 {
 /// `erf(z* / (sigma sqrt 2)) + erf((max_range - z*) / (sigma sqrt 2))` (never 0).
 fn hit_mass2(m: &BeamModel, z_star: f64) -> f64 {
     let inv = inv_sigma_sqrt2(m);
-    (libm::erf(z_star * inv) + libm::erf((m.max_range - z_star) * inv)).max(f64::MIN_POSITIVE)
+    (vmath::erf(z_star * inv) + vmath::erf((m.max_range - z_star) * inv)).max(f64::MIN_POSITIVE)
 }
 
 /// `p_hit(z | z*)`: the Gaussian `N(z; z*, sigma_hit^2)` renormalized on `[0, max_range]`,
@@ -35,10 +36,13 @@ pub fn p_hit(m: &BeamModel, z: f64, z_star: f64) -> f64 {
     }
     let z_star = m.effective_z_star(z_star);
     let d = (z - z_star) * inv_sigma_sqrt2(m);
-    2.0 * FRAC_1_SQRT_2PI / (m.sigma_hit * hit_mass2(m, z_star)) * libm::exp(-(d * d))
+    2.0 * FRAC_1_SQRT_2PI / (m.sigma_hit * hit_mass2(m, z_star)) * vmath::exp(-(d * d))
 }
 
-/// `P_hit(Z <= z | z*)`, the hit component's CDF on `[0, max_range]`.
+/// `P_hit(Z <= z | z*)`, the hit component's CDF on `[0, max_range]`:
+/// `(erf((z - z*) k) + erf(z* k)) / (erf(z* k) + erf((max_range - z*) k))` with
+/// `k = 1 / (sigma_hit sqrt 2)`, its numerator evaluated in the form that keeps its
+/// relative accuracy (complementary far below `z*`, a series near `z = 0`).
 pub fn hit_cdf(m: &BeamModel, z: f64, z_star: f64) -> f64 {
     if z.is_nan() || z <= 0.0 {
         return 0.0;
@@ -48,8 +52,15 @@ pub fn hit_cdf(m: &BeamModel, z: f64, z_star: f64) -> f64 {
     }
     let z_star = m.effective_z_star(z_star);
     let inv = inv_sigma_sqrt2(m);
-    ((libm::erf((z - z_star) * inv) + libm::erf(z_star * inv)) * (1.0 / hit_mass2(m, z_star)))
-        .clamp(0.0, 1.0)
+    let below = z_star * inv;
+    let numerator = hit_cdf_numerator(
+        (z - z_star) * inv,
+        below,
+        z * inv,
+        vmath::erf,
+        vmath::erf(below),
+    );
+    (numerator * (1.0 / hit_mass2(m, z_star))).clamp(0.0, 1.0)
 }
 
 /// `p_short(z | z*)`: the exponential `lambda e^{-lambda z}` renormalized on `[0, z*]` (an
@@ -126,12 +137,12 @@ pub fn beam_density(m: &BeamModel, z: f64, z_star: f64) -> f64 {
 /// a reading below zero (or NaN) has no mass and scores the floor.
 pub fn beam_log_density(m: &BeamModel, z: f64, z_star: f64) -> f64 {
     if z >= m.max_range {
-        return libm::log(m.z_max.max(DENSITY_FLOOR));
+        return vmath::log(m.z_max.max(DENSITY_FLOOR));
     }
     if z.is_nan() || z < 0.0 {
         return LOG_DENSITY_FLOOR;
     }
-    libm::log(beam_density(m, z, z_star).max(DENSITY_FLOOR))
+    vmath::log(beam_density(m, z, z_star).max(DENSITY_FLOOR))
 }
 
 /// `F(z | z*)`, atom included: `z_hit P_hit + z_short P_short + z_rand z / max_range` below

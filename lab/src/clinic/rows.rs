@@ -160,6 +160,9 @@ macro_rules! forward_observation_model {
             fn beam_scores(&self, eval: &[(f64, f64)], out: &mut [inloop_core::BeamScore]) {
                 match self { $($variant(m) => m.beam_scores(eval, out)),+ }
             }
+            fn beam_log_densities(&self, eval: &[(f64, f64)], out: &mut [f64]) {
+                match self { $($variant(m) => m.beam_log_densities(eval, out)),+ }
+            }
         }
     };
 }

@@ -289,8 +289,8 @@ fn identifiability(t: usize) -> f64 {
             match DiffKf1d::from_variances(0.4, 0.02) {
                 Ok(start) => {
                     let (kf, _) = train(start, &log, DkfLoss::Evidence);
-                    let r_err = (kf.log_r() - libm::log(0.08)).abs() / 0.2;
-                    let q_err = (kf.log_q() - libm::log(0.25)).abs() / 0.1;
+                    let r_err = (kf.log_r() - inloop_core::vmath::log(0.08)).abs() / 0.2;
+                    let q_err = (kf.log_q() - inloop_core::vmath::log(0.25)).abs() / 0.1;
                     if r_err.is_finite() && q_err.is_finite() {
                         r_err.max(q_err)
                     } else {
@@ -338,7 +338,7 @@ fn chained_transmission(lambda: f64, steps: usize) -> f64 {
         let mut cloud: Vec<Particle<usize>> = (0..500)
             .map(|i| Particle {
                 state: i,
-                weight: libm::exp(rng.gaussian(0.0, 1.0)),
+                weight: inloop_core::vmath::exp(rng.gaussian(0.0, 1.0)),
             })
             .collect();
         for _ in 0..steps {
@@ -348,7 +348,7 @@ fn chained_transmission(lambda: f64, steps: usize) -> f64 {
             }
             // A fresh likelihood before the next resample.
             for p in cloud.iter_mut() {
-                p.weight *= libm::exp(rng.gaussian(0.0, 1.0));
+                p.weight *= inloop_core::vmath::exp(rng.gaussian(0.0, 1.0));
             }
         }
         total += product;
@@ -412,7 +412,10 @@ pub fn engine_claims() -> Vec<Claim> {
             "exp(-kappa^2 s^2) at s = 2 nats, kappa = 1",
             Book::Printed(Figure::new("0.018").note("(1.8%)")),
         )
-        .on_both(predicted_ess_fraction(1.0, s), Some(libm::exp(-4.0))),
+        .on_both(
+            predicted_ess_fraction(1.0, s),
+            Some(inloop_core::vmath::exp(-4.0)),
+        ),
     );
     out.push(
         spec(
@@ -421,7 +424,10 @@ pub fn engine_claims() -> Vec<Claim> {
             "exp(-kappa^2 s^2) at s = 2 nats, kappa = 2",
             Book::Printed(Figure::new("3e-5")),
         )
-        .on_both(predicted_ess_fraction(2.0, s), Some(libm::exp(-16.0))),
+        .on_both(
+            predicted_ess_fraction(2.0, s),
+            Some(inloop_core::vmath::exp(-16.0)),
+        ),
     );
     out.push(
         spec(
@@ -588,7 +594,7 @@ fn kalman_claims() -> Vec<Claim> {
                 "|ln(r / 0.08)| after training",
                 Book::Below(Figure::new("0.2")),
             )
-            .on(libm::log(r / 0.08).abs()),
+            .on(inloop_core::vmath::log(r / 0.08).abs()),
         );
         out.push(
             spec(
@@ -597,7 +603,7 @@ fn kalman_claims() -> Vec<Claim> {
                 "|ln(q / 0.25)| after training",
                 Book::Below(Figure::new("0.1")),
             )
-            .on(libm::log(q / 0.25).abs()),
+            .on(inloop_core::vmath::log(q / 0.25).abs()),
         );
         out.push(
             spec(

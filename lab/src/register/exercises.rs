@@ -24,7 +24,7 @@ const ZERO: Figure = Figure::new("0");
 pub fn mode_score(model: &BeamModel, pairs: &[(f64, f64)]) -> f64 {
     -pairs
         .iter()
-        .map(|&(z_star, _)| libm::exp(model.beam_log_density(z_star, z_star)))
+        .map(|&(z_star, _)| inloop_core::vmath::exp(model.beam_log_density(z_star, z_star)))
         .sum::<f64>()
         / pairs.len() as f64
 }
@@ -48,20 +48,20 @@ pub fn exercise_1(scene: &ClinicScene) -> Result<Exercise1> {
     let fit = |score: &dyn Fn(&BeamModel) -> f64| -> Result<f64> {
         let mut failure = None;
         let best = golden_section_minimize(
-            |log_sigma| match hand.with_sigma_hit(libm::exp(log_sigma)) {
+            |log_sigma| match hand.with_sigma_hit(inloop_core::vmath::exp(log_sigma)) {
                 Ok(m) => score(&m),
                 Err(e) => {
                     failure = Some(e);
                     f64::NAN
                 }
             },
-            libm::log(1e-3),
+            inloop_core::vmath::log(1e-3),
             0.0,
             1e-8,
         );
         match failure {
             Some(e) => Err(e),
-            None => Ok(libm::exp(best.x)),
+            None => Ok(inloop_core::vmath::exp(best.x)),
         }
     };
     let nll = |m: &BeamModel| {
@@ -176,7 +176,7 @@ pub fn exercise_3() -> Result<Exercise3> {
     let steps = lab.run(300);
     let n = steps.len() as f64;
     Ok(Exercise3 {
-        tolerable_spread: libm::sqrt(-libm::log(0.05)),
+        tolerable_spread: libm::sqrt(-inloop_core::vmath::log(0.05)),
         lab_spread: steps.iter().map(|s| s.spread).sum::<f64>() / n,
         lab_ess_fraction: steps.iter().map(|s| s.ess_fraction).sum::<f64>() / n,
     })

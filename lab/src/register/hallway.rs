@@ -86,7 +86,7 @@ impl Episode {
     /// The loss and the derivative carried by the likelihoods of the first `differentiated`
     /// steps.
     fn loss_and_partial(&self, theta: f64, lambda: f64, differentiated: usize) -> (f64, f64) {
-        let inv_var = libm::exp(-2.0 * theta);
+        let inv_var = inloop_core::vmath::exp(-2.0 * theta);
         // Each particle: position, log-weight and its derivative in theta.
         let mut cloud: Vec<(f64, f64, f64)> = self.start.iter().map(|&x| (x, 0.0, 0.0)).collect();
         for t in 0..STEPS {
@@ -112,8 +112,14 @@ impl Episode {
 /// The cloud with normalized weights `w` and `d ln w / d theta` (position, w, d ln w).
 fn normalize(cloud: &[(f64, f64, f64)]) -> Vec<(f64, f64, f64)> {
     let max = cloud.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
-    let total: f64 = cloud.iter().map(|p| libm::exp(p.1 - max)).sum();
-    let w: Vec<f64> = cloud.iter().map(|p| libm::exp(p.1 - max) / total).collect();
+    let total: f64 = cloud
+        .iter()
+        .map(|p| inloop_core::vmath::exp(p.1 - max))
+        .sum();
+    let w: Vec<f64> = cloud
+        .iter()
+        .map(|p| inloop_core::vmath::exp(p.1 - max) / total)
+        .collect();
     // d ln(w_i / sum w) = d ln w_i - sum_j w_j d ln w_j.
     let mean_d: f64 = cloud.iter().zip(&w).map(|(p, wi)| wi * p.2).sum();
     cloud
@@ -140,7 +146,11 @@ fn resample(cloud: &[(f64, f64, f64)], lambda: f64, seed: u64) -> Vec<(f64, f64,
         .iter()
         .map(|p| {
             let (x, dlw) = p.state;
-            (x, libm::log(p.weight), dlw * (1.0 - lambda * p.weight))
+            (
+                x,
+                inloop_core::vmath::log(p.weight),
+                dlw * (1.0 - lambda * p.weight),
+            )
         })
         .collect()
 }
@@ -161,7 +171,7 @@ fn state_nll(cloud: &[(f64, f64, f64)], truth: f64) -> (f64, f64) {
         .map(|p| p.1 * p.2 * ((p.0 - mu) * (p.0 - mu) - var))
         .sum();
     let e = truth - mu;
-    let loss = 0.5 * (libm::log(core::f64::consts::TAU * var) + e * e / var);
+    let loss = 0.5 * (inloop_core::vmath::log(core::f64::consts::TAU * var) + e * e / var);
     let d_loss = 0.5 * d_var / var - e * d_mu / var - 0.5 * e * e * d_var / (var * var);
     (loss, d_loss)
 }
@@ -190,14 +200,14 @@ pub fn train_width(lambda: f64, iterations: usize, batch: usize, lr: f64, rng: &
             theta = (theta - step).clamp(-6.0, 3.0);
         }
     }
-    libm::exp(theta)
+    inloop_core::vmath::exp(theta)
 }
 
 /// The median magnitudes, over `episodes` episodes at `theta = ln SENSOR_SD`, of the whole
 /// gradient and of the part that crossed a resampler: how much learning signal `lambda`
 /// lets through.
 pub fn gradient_magnitudes(lambda: f64, episodes: usize, rng: &mut Rng) -> (f64, f64) {
-    let theta = libm::log(SENSOR_SD);
+    let theta = inloop_core::vmath::log(SENSOR_SD);
     let (mut whole, mut crossed) = (Vec::new(), Vec::new());
     for _ in 0..episodes {
         let e = Episode::draw(rng);
@@ -228,7 +238,7 @@ mod tests {
         for k in 0..trials {
             let episode = Episode::draw(&mut rng);
             let lambda = [0.0, 0.5, 1.0][k % 3];
-            let theta = libm::log(0.2 + 0.01 * k as f64);
+            let theta = inloop_core::vmath::log(0.2 + 0.01 * k as f64);
             let (_, g) = episode.loss_and_grad(theta, lambda);
             let h = 1e-6;
             let fd = (episode.loss_and_grad(theta + h, lambda).0

@@ -125,12 +125,12 @@ impl LikelihoodField {
         let (w_hit, w_rand) = self.weights();
         let x = d / self.sigma_hit;
         let gauss = if x.is_finite() {
-            INV_SQRT_2PI / self.sigma_hit * libm::exp(-0.5 * x * x)
+            INV_SQRT_2PI / self.sigma_hit * inloop_core::vmath::exp(-0.5 * x * x)
         } else {
             0.0
         };
         let p = w_hit * gauss + w_rand / self.max_range;
-        libm::log(p.max(DENSITY_FLOOR))
+        inloop_core::vmath::log(p.max(DENSITY_FLOOR))
     }
 
     /// The filter's face: whole-scan log-likelihood of the readings `ranges` taken along
@@ -170,7 +170,8 @@ impl LikelihoodField {
             z_star.clamp(0.0, self.max_range)
         };
         let k = INV_SQRT_2 / self.sigma_hit;
-        let norm2 = libm::erf((self.max_range - mu) * k) + libm::erf(mu * k);
+        let norm2 =
+            inloop_core::vmath::erf((self.max_range - mu) * k) + inloop_core::vmath::erf(mu * k);
         (mu, norm2)
     }
 
@@ -183,7 +184,7 @@ impl LikelihoodField {
         let (mu, norm2) = self.hit_geometry(z_star);
         let hit = if norm2 > 0.0 {
             let x = (z - mu) / self.sigma_hit;
-            2.0 * INV_SQRT_2PI / self.sigma_hit * libm::exp(-0.5 * x * x) / norm2
+            2.0 * INV_SQRT_2PI / self.sigma_hit * inloop_core::vmath::exp(-0.5 * x * x) / norm2
         } else {
             // sigma so wide that no Gaussian mass is resolvable: the flat limit.
             1.0 / self.max_range
@@ -214,7 +215,7 @@ fn check_scan(pose: &Se2, angles: &[f64], ranges: &[f64]) -> Result<()> {
 impl ObservationModel for LikelihoodField {
     /// Log of [`LikelihoodField::beam_density`], floored at `DENSITY_FLOOR`.
     fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
-        libm::log(self.beam_density(z, z_star).max(DENSITY_FLOOR))
+        inloop_core::vmath::log(self.beam_density(z, z_star).max(DENSITY_FLOOR))
     }
 
     /// Closed form: `z_hit [Phi((z - z*)/sigma) - Phi(-z*/sigma)] / norm + z_rand z / max_range`
@@ -234,7 +235,7 @@ impl ObservationModel for LikelihoodField {
         let (mu, norm2) = self.hit_geometry(z_star);
         let k = INV_SQRT_2 / self.sigma_hit;
         let hit = if norm2 > 0.0 {
-            (libm::erf((z - mu) * k) + libm::erf(mu * k)) / norm2
+            (inloop_core::vmath::erf((z - mu) * k) + inloop_core::vmath::erf(mu * k)) / norm2
         } else {
             z / self.max_range
         };
@@ -400,7 +401,10 @@ mod tests {
     #[test]
     fn max_range_readings_have_no_density_and_pit_one() {
         let m = model();
-        assert_eq!(m.beam_log_density(8.0, 3.0), libm::log(DENSITY_FLOOR));
+        assert_eq!(
+            m.beam_log_density(8.0, 3.0),
+            inloop_core::vmath::log(DENSITY_FLOOR)
+        );
         assert_eq!(m.beam_cdf(8.0, 3.0), 1.0);
         // Far from the hit the density is the uniform floor.
         assert!((m.beam_density(7.0, 1.0) - 0.1 / 8.0).abs() < 1e-15);
@@ -455,10 +459,10 @@ mod tests {
                 let ex = pose.x + z[k] * (ct * ca - st * sa);
                 let ey = pose.y + z[k] * (st * ca + ct * sa);
                 let d = field.distance_at(ex, ey);
-                let p = 0.9 * libm::exp(-0.5 * (d / 0.11) * (d / 0.11))
+                let p = 0.9 * inloop_core::vmath::exp(-0.5 * (d / 0.11) * (d / 0.11))
                     / (0.11 * libm::sqrt(2.0 * core::f64::consts::PI))
                     + 0.1 / 8.0;
-                by_hand += libm::log(p);
+                by_hand += inloop_core::vmath::log(p);
             }
             assert!((direct - by_hand).abs() < 1e-9 * (1.0 + by_hand.abs()));
             // The table face agrees to the bit.
