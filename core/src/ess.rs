@@ -31,13 +31,12 @@ fn max_log_weight(log_w: &[f64]) -> Result<f64> {
     for q in &mut quads {
         for lane in 0..4 {
             let l = q[lane];
-            // NaN fails both comparisons of `!(l < inf)`; +inf fails it too.
-            bad[lane] |= !(l < f64::INFINITY);
+            bad[lane] |= l.is_nan() | (l == f64::INFINITY);
             max[lane] = if l > max[lane] { l } else { max[lane] };
         }
     }
     for (lane, &l) in quads.remainder().iter().enumerate() {
-        bad[lane] |= !(l < f64::INFINITY);
+        bad[lane] |= l.is_nan() | (l == f64::INFINITY);
         max[lane] = if l > max[lane] { l } else { max[lane] };
     }
     if bad.iter().any(|&b| b) {

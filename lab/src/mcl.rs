@@ -8,7 +8,7 @@
 use alloc::vec::Vec;
 
 use inloop_core::error::{check_range, Error, Result};
-use inloop_core::Rng;
+use inloop_core::{vmath, Rng};
 
 use crate::world::{wrap_angle, Se2};
 
@@ -128,10 +128,8 @@ pub fn tempered_weights(log_lik: &[f64], kappa: f64) -> Result<Vec<f64>> {
     check_kappa(kappa)?;
     inloop_core::error::check_all_finite("log-likelihoods", log_lik)?;
     let max = log_lik.iter().fold(f64::NEG_INFINITY, |m, &l| m.max(l));
-    let mut w: Vec<f64> = log_lik
-        .iter()
-        .map(|&l| inloop_core::vmath::exp(kappa * (l - max)))
-        .collect();
+    let mut w: Vec<f64> = log_lik.iter().map(|&l| kappa * (l - max)).collect();
+    vmath::exp_in_place(&mut w);
     // The maximum contributes exp(0) = 1, so the sum is at least 1.
     let total: f64 = w.iter().sum();
     for wi in w.iter_mut() {
@@ -151,11 +149,8 @@ pub fn log_mean_exp(values: &[f64]) -> f64 {
     if !max.is_finite() {
         return max;
     }
-    let sum: f64 = values
-        .iter()
-        .map(|&v| inloop_core::vmath::exp(v - max))
-        .sum();
-    max + inloop_core::vmath::log(sum / values.len() as f64)
+    let (sum, _) = vmath::exp_shifted_sums(values, max);
+    max + vmath::log(sum / values.len() as f64)
 }
 
 /// `log(e^a + e^b)`, stable.
@@ -164,7 +159,7 @@ fn log_add_exp(a: f64, b: f64) -> f64 {
     if lo == f64::NEG_INFINITY {
         return hi;
     }
-    hi + inloop_core::vmath::log1p(inloop_core::vmath::exp(lo - hi))
+    hi + vmath::log1p(vmath::exp(lo - hi))
 }
 
 /// Augmented MCL's kidnap detector (Thrun, Table 8.3): a slow and a fast exponential
@@ -210,10 +205,7 @@ impl RecoveryMonitor {
         if log_w_avg.is_finite() {
             if self.started {
                 let ema = |old: f64, alpha: f64| {
-                    log_add_exp(
-                        inloop_core::vmath::log1p(-alpha) + old,
-                        inloop_core::vmath::log(alpha) + log_w_avg,
-                    )
+                    log_add_exp(vmath::log1p(-alpha) + old, vmath::log(alpha) + log_w_avg)
                 };
                 self.log_w_slow = ema(self.log_w_slow, self.alpha_slow);
                 self.log_w_fast = ema(self.log_w_fast, self.alpha_fast);
@@ -228,7 +220,7 @@ impl RecoveryMonitor {
 
     /// `max(0, 1 - w_fast / w_slow)`.
     pub fn injection_probability(&self) -> f64 {
-        (1.0 - inloop_core::vmath::exp(self.log_w_fast - self.log_w_slow)).max(0.0)
+        (1.0 - vmath::exp(self.log_w_fast - self.log_w_slow)).max(0.0)
     }
 
     /// `(log w_slow, log w_fast)`.
@@ -305,11 +297,11 @@ mod tests {
         let (mt, vt) = moments(&samples.iter().map(|p| p.theta).collect::<Vec<_>>());
         let se = |var: f64| 4.0 * libm::sqrt(var / n as f64);
         assert!(
-            (mx - inloop_core::vmath::exp(-0.01)).abs() < se(0.03 + 0.02),
+            (mx - vmath::exp(-0.01)).abs() < se(0.03 + 0.02),
             "E[x'] = {mx}"
         );
         assert!(my.abs() < se(vy), "E[y'] = {my}");
-        let vy_true = 1.03 * (1.0 - inloop_core::vmath::exp(-0.04)) / 2.0;
+        let vy_true = 1.03 * (1.0 - vmath::exp(-0.04)) / 2.0;
         assert!(
             (vy - vy_true).abs() < 0.02 * vy_true,
             "Var[y'] = {vy} vs {vy_true}"
@@ -343,10 +335,7 @@ mod tests {
         let log_lik = [-3.0, -1.0, -2.5, -1.2];
         for kappa in [0.5, 1.0, 3.0] {
             let w = tempered_weights(&log_lik, kappa).unwrap();
-            let raw: Vec<f64> = log_lik
-                .iter()
-                .map(|&l| inloop_core::vmath::exp(kappa * l))
-                .collect();
+            let raw: Vec<f64> = log_lik.iter().map(|&l| vmath::exp(kappa * l)).collect();
             let total: f64 = raw.iter().sum();
             for (wi, ri) in w.iter().zip(&raw) {
                 assert!((wi - ri / total).abs() < 1e-15);
@@ -354,7 +343,7 @@ mod tests {
         }
         // A 1000-beam scan: exp(-5000) underflows, the shifted weights do not.
         let w = tempered_weights(&[-5000.0, -5001.0], 1.0).unwrap();
-        assert!((w[0] - 1.0 / (1.0 + inloop_core::vmath::exp(-1.0))).abs() < 1e-15);
+        assert!((w[0] - 1.0 / (1.0 + vmath::exp(-1.0))).abs() < 1e-15);
         assert!(tempered_weights(&[], 1.0).is_err());
         assert!(tempered_weights(&[1.0], 0.0).is_err());
         assert!(tempered_weights(&[f64::NAN], 1.0).is_err());
@@ -372,7 +361,7 @@ mod tests {
                 w_slow += slow * (w_avg - w_slow);
                 w_fast += fast * (w_avg - w_fast);
             }
-            let p = monitor.update(inloop_core::vmath::log(w_avg));
+            let p = monitor.update(vmath::log(w_avg));
             let expected = (1.0 - w_fast / w_slow).max(0.0);
             assert!((p - expected).abs() < 1e-12, "step {k}: {p} vs {expected}");
         }

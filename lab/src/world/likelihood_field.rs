@@ -28,7 +28,7 @@ use super::edt::DistanceField;
 use super::grid::OccGrid;
 use super::se2::Se2;
 use inloop_core::error::{check_finite, check_range, Error, Result};
-use inloop_core::ScaleFamily;
+use inloop_core::{vmath, ScaleFamily};
 use inloop_core::{ObservationModel, DENSITY_FLOOR};
 use inloop_core::{BEAM_PARAM_MAX, BEAM_PARAM_MIN};
 
@@ -122,15 +122,47 @@ impl LikelihoodField {
     /// The filter's per-endpoint log density `log(z_hit N(d; 0, sigma^2) + z_rand / max_range)`
     /// for an endpoint `d` metres from the nearest obstacle, floored at `DENSITY_FLOOR`.
     pub fn endpoint_log_likelihood(&self, d: f64) -> f64 {
-        let (w_hit, w_rand) = self.weights();
         let x = d / self.sigma_hit;
         let gauss = if x.is_finite() {
-            INV_SQRT_2PI / self.sigma_hit * inloop_core::vmath::exp(-0.5 * x * x)
+            vmath::exp(-0.5 * x * x)
+        } else {
+            0.0
+        };
+        vmath::log(self.endpoint_density(x, gauss))
+    }
+
+    /// `endpoint_log_likelihood` of every distance in `distances`, into `out` (the same
+    /// bits): the exponentials and the logs as vmath slice kernels over `out` itself.
+    pub fn endpoint_log_likelihoods(&self, distances: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(distances.iter().map(|&d| {
+            let x = d / self.sigma_hit;
+            if x.is_finite() {
+                -0.5 * x * x
+            } else {
+                f64::NEG_INFINITY
+            }
+        }));
+        // exp(-inf) = 0, the value the one-point path uses for a non-finite x.
+        vmath::exp_in_place(out);
+        for (p, &d) in out.iter_mut().zip(distances) {
+            *p = self.endpoint_density(d / self.sigma_hit, *p);
+        }
+        vmath::log_in_place(out);
+    }
+
+    /// The floored endpoint density from `x = d / sigma` and `gauss = exp(-x^2 / 2)` (0 for
+    /// a non-finite `x`): one body for the one-point and the whole-table paths.
+    #[inline(always)]
+    fn endpoint_density(&self, x: f64, gauss: f64) -> f64 {
+        let (w_hit, w_rand) = self.weights();
+        let gauss = if x.is_finite() {
+            INV_SQRT_2PI / self.sigma_hit * gauss
         } else {
             0.0
         };
         let p = w_hit * gauss + w_rand / self.max_range;
-        inloop_core::vmath::log(p.max(DENSITY_FLOOR))
+        p.max(DENSITY_FLOOR)
     }
 
     /// The filter's face: whole-scan log-likelihood of the readings `ranges` taken along
@@ -170,8 +202,7 @@ impl LikelihoodField {
             z_star.clamp(0.0, self.max_range)
         };
         let k = INV_SQRT_2 / self.sigma_hit;
-        let norm2 =
-            inloop_core::vmath::erf((self.max_range - mu) * k) + inloop_core::vmath::erf(mu * k);
+        let norm2 = vmath::erf((self.max_range - mu) * k) + vmath::erf(mu * k);
         (mu, norm2)
     }
 
@@ -184,7 +215,7 @@ impl LikelihoodField {
         let (mu, norm2) = self.hit_geometry(z_star);
         let hit = if norm2 > 0.0 {
             let x = (z - mu) / self.sigma_hit;
-            2.0 * INV_SQRT_2PI / self.sigma_hit * inloop_core::vmath::exp(-0.5 * x * x) / norm2
+            2.0 * INV_SQRT_2PI / self.sigma_hit * vmath::exp(-0.5 * x * x) / norm2
         } else {
             // sigma so wide that no Gaussian mass is resolvable: the flat limit.
             1.0 / self.max_range
@@ -215,7 +246,7 @@ fn check_scan(pose: &Se2, angles: &[f64], ranges: &[f64]) -> Result<()> {
 impl ObservationModel for LikelihoodField {
     /// Log of [`LikelihoodField::beam_density`], floored at `DENSITY_FLOOR`.
     fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
-        inloop_core::vmath::log(self.beam_density(z, z_star).max(DENSITY_FLOOR))
+        vmath::log(self.beam_density(z, z_star).max(DENSITY_FLOOR))
     }
 
     /// Closed form: `z_hit [Phi((z - z*)/sigma) - Phi(-z*/sigma)] / norm + z_rand z / max_range`
@@ -235,7 +266,7 @@ impl ObservationModel for LikelihoodField {
         let (mu, norm2) = self.hit_geometry(z_star);
         let k = INV_SQRT_2 / self.sigma_hit;
         let hit = if norm2 > 0.0 {
-            (inloop_core::vmath::erf((z - mu) * k) + inloop_core::vmath::erf(mu * k)) / norm2
+            (vmath::erf((z - mu) * k) + vmath::erf(mu * k)) / norm2
         } else {
             z / self.max_range
         };
@@ -281,11 +312,8 @@ impl LikelihoodFieldTable {
         field: DistanceField,
     ) -> Result<LikelihoodFieldTable> {
         LikelihoodField::new(model.z_hit, model.z_rand, model.sigma_hit, model.max_range)?;
-        let log_p = field
-            .values()
-            .iter()
-            .map(|&d| model.endpoint_log_likelihood(d))
-            .collect();
+        let mut log_p = Vec::with_capacity(field.values().len());
+        model.endpoint_log_likelihoods(field.values(), &mut log_p);
         Ok(LikelihoodFieldTable {
             model,
             field,
@@ -401,10 +429,7 @@ mod tests {
     #[test]
     fn max_range_readings_have_no_density_and_pit_one() {
         let m = model();
-        assert_eq!(
-            m.beam_log_density(8.0, 3.0),
-            inloop_core::vmath::log(DENSITY_FLOOR)
-        );
+        assert_eq!(m.beam_log_density(8.0, 3.0), vmath::log(DENSITY_FLOOR));
         assert_eq!(m.beam_cdf(8.0, 3.0), 1.0);
         // Far from the hit the density is the uniform floor.
         assert!((m.beam_density(7.0, 1.0) - 0.1 / 8.0).abs() < 1e-15);
@@ -459,10 +484,10 @@ mod tests {
                 let ex = pose.x + z[k] * (ct * ca - st * sa);
                 let ey = pose.y + z[k] * (st * ca + ct * sa);
                 let d = field.distance_at(ex, ey);
-                let p = 0.9 * inloop_core::vmath::exp(-0.5 * (d / 0.11) * (d / 0.11))
+                let p = 0.9 * vmath::exp(-0.5 * (d / 0.11) * (d / 0.11))
                     / (0.11 * libm::sqrt(2.0 * core::f64::consts::PI))
                     + 0.1 / 8.0;
-                by_hand += inloop_core::vmath::log(p);
+                by_hand += vmath::log(p);
             }
             assert!((direct - by_hand).abs() < 1e-9 * (1.0 + by_hand.abs()));
             // The table face agrees to the bit.
