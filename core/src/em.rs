@@ -25,7 +25,9 @@
 
 use alloc::vec::Vec;
 
-use crate::beam::{BeamModel, BlockValues, BEAM_PARAM_MAX, BEAM_PARAM_MIN, BLOCK};
+use crate::beam::{
+    erf_sat_in_place, BeamModel, BlockValues, BEAM_PARAM_MAX, BEAM_PARAM_MIN, BLOCK,
+};
 use crate::error::{check_finite, check_range, Error, Result};
 use crate::minimize::golden_section_minimize;
 #[cfg(doc)]
@@ -227,8 +229,9 @@ fn m_step_sigma(model: &BeamModel, shares: &[Share], r_hit: f64) -> f64 {
                 .then_some((s.hit, below, above))
         });
         let log_norm = weighted_log_sum(unsaturated, |below, above| {
-            crate::vmath::erf_in_place(below);
-            crate::vmath::erf_in_place(above);
+            // erf is exactly 1 from 6 on; only the other arguments are computed.
+            erf_sat_in_place(below);
+            erf_sat_in_place(above);
             for (b, &a) in below.iter_mut().zip(above.iter()) {
                 *b = 0.5 * (*b + a);
             }

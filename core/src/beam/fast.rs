@@ -102,6 +102,22 @@ impl Gather {
     }
 }
 
+/// `erf_sat` of every element of `xs` (at most [`BLOCK`], all `>= 0`), in place and with
+/// the same bits: the slice kernel runs only over the elements below `ERF_SATURATES`; the
+/// rest are exactly 1.
+pub(crate) fn erf_sat_in_place(xs: &mut [f64]) {
+    let mut unsaturated = Gather::new();
+    let mut out = [1.0; BLOCK];
+    for (i, &x) in xs.iter().enumerate().take(BLOCK) {
+        if x < ERF_SATURATES {
+            unsaturated.push(i, x);
+        }
+    }
+    unsaturated.scatter(vmath::erf_in_place, &mut out);
+    let n = xs.len().min(BLOCK);
+    xs[..n].copy_from_slice(&out[..n]);
+}
+
 /// The transcendental values of a block of at most [`BLOCK`] readings, computed by vmath's
 /// slice kernels for exactly the readings (and arguments) the one-reading path would call
 /// a function on, so each value has that path's bits.

@@ -480,7 +480,7 @@ impl ScaleFamily for BeamModel {
 mod fast;
 pub mod textbook;
 
-pub(crate) use fast::{BlockValues, BLOCK};
+pub(crate) use fast::{erf_sat_in_place, BlockValues, BLOCK};
 
 #[cfg(test)]
 mod tests;
