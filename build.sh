@@ -4,6 +4,9 @@
 #   ./build.sh serve [--port N]   install what is missing, build the wasm, serve web/ on 127.0.0.1
 #   ./build.sh build              install what is missing and build the wasm into web/pkg
 #   ./build.sh weights [ARGS...]  run the native trainer (inloop-train) with ARGS
+#   ./build.sh bench [--quick]    time the engine natively, as wasm32 under Node and in Chromium,
+#                                 and the peers (PyPI, in a venv) on the same work; one table,
+#                                 bench/results.json and the README's "Speed and size" block
 #   ./build.sh test               every check, in order, failing fast; ends with "N passed, N failed"
 #   ./build.sh test --only a,b    only the named stages (listed below): a developer's shortcut
 #
@@ -121,10 +124,18 @@ wasm_pack_release() {
     CARGO_PROFILE_RELEASE_LTO=true \
     CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 \
     CARGO_PROFILE_RELEASE_STRIP=symbols \
-    wasm-pack build wasm --release --no-typescript "$@" -- \
+    CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="$(wasm_rustflags)" \
+    wasm-pack build "${WASM_CRATE:-wasm}" --release --no-typescript "$@" -- \
     --config "profile.release.package.inloop-core.opt-level=$core_opt" \
     --config "profile.release.package.inloop-lab.opt-level=$core_opt" \
     ${WASM_FEATURES:+--features "$WASM_FEATURES"} </dev/null
+}
+
+# The wasm32 code generation flags of the release builds: wasm simd128 unless
+# INLOOP_WASM_SIMD=0. vmath gives the same bits with and without it (its tests run both
+# ways); the determinism stage checks the build that ships.
+wasm_rustflags() {
+  if [ "${INLOOP_WASM_SIMD:-1}" = 1 ]; then printf '%s' "-C target-feature=+simd128"; fi
 }
 
 build_web() {
@@ -161,6 +172,74 @@ cmd_serve() {
   say "serving web/ at http://127.0.0.1:$port/ (Ctrl-C stops)"
   # tools/serve.mjs prints the URL once it listens (the browser tests use the same server).
   exec node tools/serve.mjs --port "$port" web </dev/null
+}
+
+# ---- bench: the engine beside its peers ---------------------------------------
+# Native timings (bench/work.rs through lab_bench, built for this CPU), perf profiles of
+# the goal items, the same items as wasm32 under Node, the peers on the same data
+# (bench/run.sh), the browser's timings (tests/browser/bench-run.mjs); then bench-report
+# writes bench/results.json, prints the table and rewrites the README's "speed" block.
+cmd_bench() {
+  local quick=()
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --quick) quick=(--quick); shift ;;
+      *) die "bench: unknown argument '$1'" ;;
+    esac
+  done
+  ensure_rust_tools
+  ensure_node
+  ensure_python_venv
+  ensure_chromium
+  command -v perf >/dev/null || { say "installing perf (linux-perf) for the profiles"; apt_install linux-perf || true; }
+  local out="$WORK/bench" native_target="$CARGO_TARGET_DIR/bench-native"
+  local native_flags="-C target-cpu=native"
+  mkdir -p "$out"
+  rm -f "$out"/*.json "$out"/perf-*
+  local loadavg_before
+  loadavg_before="$(cut -d' ' -f1-3 /proc/loadavg)"
+
+  say "bench: the engine natively (release, $native_flags)"
+  INLOOP_BENCH_JSON="$out/native.json" RUSTFLAGS="$native_flags" CARGO_TARGET_DIR="$native_target" \
+    cargo bench -p inloop-lab --bench lab_bench </dev/null
+  local bin profiles=()
+  bin="$(find "$native_target/release/deps" -maxdepth 1 -type f -executable -name 'lab_bench-*' -printf '%T@ %p\n' | sort -n | tail -1 | cut -d' ' -f2)"
+  if command -v perf >/dev/null && [ -n "$bin" ]; then
+    local id
+    for id in ess_log ess_soft calibrate_beam kalman; do
+      say "bench: perf profile of $id"
+      if INLOOP_BENCH_ONLY="$id" perf record -q -e cpu-clock -o "$out/perf-$id.data" "$bin" --bench </dev/null >/dev/null 2>&1 &&
+        perf report -i "$out/perf-$id.data" --no-children --stdio --sort symbol 2>/dev/null >"$out/perf-$id.txt"; then
+        profiles+=(--profile "$id=$out/perf-$id.txt")
+      fi
+    done
+  fi
+
+  say "bench: the page's wasm (its size) and the same work as wasm32 under Node"
+  build_web
+  local wasm="web/pkg/inloop_wasm_bg.wasm" raw gz
+  raw=$(wc -c <"$wasm")
+  gz=$(gzip -9 -c "$wasm" | wc -c)
+  WASM_CRATE=bench/wasm wasm_pack_release --target nodejs --out-dir "$out/pkg-bench"
+  node bench/node.mjs "$out/pkg-bench" "$out/wasm.json" </dev/null
+
+  say "bench: the peers (bench/run.sh)"
+  bench/run.sh "${quick[@]}" --out "$out/peers.json"
+
+  say "bench: the browser (headless Chromium)"
+  (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error </dev/null &&
+    CHROMIUM="$CHROMIUM" node bench-run.mjs "$out/browser.json" </dev/null)
+
+  say "bench: the report"
+  local page_build="opt-level z (core and lab s), fat LTO, stripped"
+  [ -n "$(wasm_rustflags)" ] && page_build+=", $(wasm_rustflags)"
+  cargo run --quiet --release -p inloop-tests --bin bench-report -- \
+    --native "$out/native.json" --wasm "$out/wasm.json" --peers "$out/peers.json" \
+    --browser "$out/browser.json" "${profiles[@]}" --size "$raw,$gz" \
+    --native-build "release, $native_flags" \
+    --wasm-build "the page's release settings ($page_build), Node $(node --version)" \
+    --page-build "$page_build" --loadavg-before "$loadavg_before" \
+    --out bench/results.json --readme README.md </dev/null
 }
 
 # ---- weights: filled in by the trainer's engineer ---------------------------
@@ -367,6 +446,7 @@ case "$cmd" in
   serve) cmd_serve "$@" ;;
   build) cmd_build "$@" ;;
   weights) cmd_weights "$@" ;;
+  bench) cmd_bench "$@" ;;
   test) cmd_test "$@" ;;
   -h | --help | help) usage ;;
   *) usage >&2; exit 2 ;;

@@ -14,6 +14,12 @@ function summary(times) {
   return { n: times.length, mean_ms: mean, p50_ms: quantile(sorted, 0.5), p95_ms: quantile(sorted, 0.95), max_ms: sorted[sorted.length - 1] };
 }
 
+/** The page's wasm module's size in bytes, as served. */
+async function wasmBytes() {
+  const r = await fetch(new URL("pkg/inloop_wasm_bg.wasm", document.baseURI));
+  return (await r.arrayBuffer()).byteLength;
+}
+
 function sizeCanvas(c) {
   const dpr = window.devicePixelRatio || 1;
   c.width = Math.round(c.clientWidth * dpr);
@@ -27,6 +33,12 @@ async function run() {
   const dpr = window.devicePixelRatio || 1;
   const [rel, pit, map] = ["rel", "pit", "map"].map((id) => document.getElementById(id));
   for (const c of [rel, pit, map]) sizeCanvas(c);
+
+  // A 1x1 canvas: drawing a chart on it costs next to nothing, so drawing one real canvas
+  // with the other two tiny times that chart alone (the draw's profile, per canvas).
+  const tiny = document.createElement("canvas");
+  tiny.width = 1;
+  tiny.height = 1;
 
   // Clinic slider moves: re-score on the cached scene, then redraw everything.
   let t0 = performance.now();
@@ -46,20 +58,43 @@ async function run() {
     computeOnly.push(t1 - t0);
     drawOnly.push(t2 - t1);
   }
+  // The draw by canvas: each chart drawn alone (the others on the 1x1 canvas), and the
+  // floor of three 1x1 draws.
+  const drawParts = { reliability: [], pit: [], map: [], none: [] };
+  for (let i = 0; i < 40; i++) {
+    for (const [part, canvases] of [
+      ["reliability", [rel, tiny, tiny]],
+      ["pit", [tiny, pit, tiny]],
+      ["map", [tiny, tiny, map]],
+      ["none", [tiny, tiny, tiny]],
+    ]) {
+      t0 = performance.now();
+      clinic.draw(...canvases, dpr, false);
+      drawParts[part].push(performance.now() - t0);
+    }
+  }
+  // For the driver's CPU profile of the draw: n full redraws, nothing else.
+  window.benchDrawLoop = (n) => {
+    for (let i = 0; i < n; i++) clinic.draw(rel, pit, map, dpr, false);
+  };
   t0 = performance.now();
   clinic.computeTable();
   const clinicTable = performance.now() - t0;
-  clinic.free();
 
-  // Tempering Lab steps with 1000 particles (compute only).
-  const lab = new wasm.TemperingLab({ nParticles: 1000, kappa: 1 });
-  const steps = [];
-  for (let i = 0; i < 300; i++) {
-    t0 = performance.now();
-    lab.step(1);
-    steps.push(performance.now() - t0);
-  }
-  lab.free();
+  // Tempering Lab steps with 1000 and 10,000 particles (compute only).
+  const labSteps = (nParticles, n) => {
+    const lab = new wasm.TemperingLab({ nParticles, kappa: 1 });
+    const steps = [];
+    for (let i = 0; i < n; i++) {
+      t0 = performance.now();
+      lab.step(1);
+      steps.push(performance.now() - t0);
+    }
+    lab.free();
+    return steps;
+  };
+  const steps = labSteps(1000, 300);
+  const steps10k = labSteps(10000, 60);
 
   // The trainer's 12,000 epochs on the 1500-step log.
   const trainer = new wasm.FilterTrainer({});
@@ -75,10 +110,13 @@ async function run() {
     clinic_slider_compute_only: summary(computeOnly),
     clinic_slider_draw_only: summary(drawOnly),
     clinic_table_ms: clinicTable,
+    clinic_draw_parts: Object.fromEntries(Object.entries(drawParts).map(([k, v]) => [k, summary(v)])),
     tempering_step_1000_particles: summary(steps),
+    tempering_step_10000_particles: summary(steps10k),
+    wasm_bytes: await wasmBytes(),
     trainer_12000_epochs_ms: trainMs,
     trainer_after: { r: snap.r, q: snap.q, coverage: snap.coverage, mean_nees: snap.mean_nees },
-    targets: { clinic_slider_p95_ms: 8, tempering_step_ms: 1, trainer_12000_epochs_ms: 1000 },
+    targets: { clinic_slider_p95_ms: 5, tempering_step_ms: 0.5, trainer_12000_epochs_ms: 1000 },
     user_agent: navigator.userAgent,
   };
   window.benchResults = results;

@@ -54,7 +54,8 @@ mod tests;
 /// `exp(-inf) = 0`, `exp(+inf) = +inf`, overflow (`x > 709.78...`) gives `+inf`, results
 /// below 2^-1022 are correctly rounded subnormals down to 0 (for `x < -745.13...`), and NaN
 /// gives NaN.
-#[inline]
+#[cfg_attr(target_arch = "wasm32", inline(never))]
+#[cfg_attr(not(target_arch = "wasm32"), inline)]
 pub fn exp(x: f64) -> f64 {
     exp_finish(x, &exp_entry(x))
 }
@@ -63,7 +64,8 @@ pub fn exp(x: f64) -> f64 {
 ///
 /// `expm1(+-0) = +-0`, `expm1(-inf) = -1`, `expm1(+inf) = +inf`, overflow gives `+inf`,
 /// NaN gives NaN; tiny and subnormal `x` give `x`.
-#[inline]
+#[cfg_attr(target_arch = "wasm32", inline(never))]
+#[cfg_attr(not(target_arch = "wasm32"), inline)]
 pub fn expm1(x: f64) -> f64 {
     expm1_kernel(x)
 }
@@ -72,7 +74,8 @@ pub fn expm1(x: f64) -> f64 {
 ///
 /// `log(+-0) = -inf`, `log(x < 0) = NaN`, `log(+inf) = +inf`, `log(1) = +0`, NaN gives NaN;
 /// subnormal `x` are handled exactly like normal ones.
-#[inline]
+#[cfg_attr(target_arch = "wasm32", inline(never))]
+#[cfg_attr(not(target_arch = "wasm32"), inline)]
 pub fn log(x: f64) -> f64 {
     log_finish(x, &log_entry(x))
 }
@@ -81,7 +84,8 @@ pub fn log(x: f64) -> f64 {
 ///
 /// `log1p(+-0) = +-0`, `log1p(-1) = -inf`, `log1p(x < -1) = NaN`, `log1p(+inf) = +inf`,
 /// NaN gives NaN; tiny and subnormal `x` give `x`.
-#[inline]
+#[cfg_attr(target_arch = "wasm32", inline(never))]
+#[cfg_attr(not(target_arch = "wasm32"), inline)]
 pub fn log1p(x: f64) -> f64 {
     log1p_finish(x, &log1p_entry(x))
 }
@@ -90,7 +94,8 @@ pub fn log1p(x: f64) -> f64 {
 ///
 /// Odd bit for bit (`erf(-x) = -erf(x)`, `erf(-0) = -0`), `erf(+-inf) = +-1`, exactly
 /// `+-1` for `|x| >= 6`, NaN gives NaN; subnormal results are correctly rounded.
-#[inline]
+#[cfg_attr(target_arch = "wasm32", inline(never))]
+#[cfg_attr(not(target_arch = "wasm32"), inline)]
 pub fn erf(x: f64) -> f64 {
     erf_finish(x, &erf_entry(x))
 }
