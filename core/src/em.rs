@@ -91,8 +91,9 @@ fn e_step(model: &BeamModel, data: &[(f64, f64)], shares: &mut Vec<Share>) -> ES
     let log_atom = crate::vmath::log(model.z_max.max(DENSITY_FLOOR));
     let mut terms = [(0.0, 0.0, 0.0); BLOCK];
     let mut logs = [0.0; BLOCK];
+    let mut values = BlockValues::empty();
     for block in data.chunks(BLOCK) {
-        let values = BlockValues::new(model, &c, block, false);
+        values.fill(model, &c, block, false);
         for (i, &(_, z)) in block.iter().enumerate() {
             let components = values.components(model, &c, i);
             let hit = model.z_hit * components.hit;

@@ -9,7 +9,7 @@ use alloc::vec::Vec;
 
 use super::{
     erf_sat, exp_neg_pair, hit_cdf_numerator, BeamComponents, BeamModel, ERF_SATURATES,
-    FRAC_1_SQRT_2PI,
+    FRAC_1_SQRT_2PI, HIT_CDF_TAIL,
 };
 use crate::log_sum::LogDensitySum;
 use crate::model::{BeamScore, ObservationModel, DENSITY_FLOOR, LOG_DENSITY_FLOOR};
@@ -92,6 +92,11 @@ impl Gather {
         self.len += 1;
     }
 
+    /// The slots gathered so far.
+    fn slots(&self) -> impl Iterator<Item = usize> + '_ {
+        self.slot[..self.len].iter().map(|&s| usize::from(s))
+    }
+
     /// Runs `kernel` over the gathered arguments and writes each value into its slot.
     fn scatter(&mut self, kernel: fn(&mut [f64]), out: &mut [f64; BLOCK]) {
         let n = self.len;
@@ -137,16 +142,9 @@ pub(crate) struct BlockValues {
 }
 
 impl BlockValues {
-    /// The values of `eval`'s pairs `(z_star, z)` (at most [`BLOCK`]) under `model`; the
-    /// hit CDF's `erf(d)` only if `want_cdf`.
-    pub(crate) fn new(
-        model: &BeamModel,
-        c: &BeamConstants,
-        eval: &[(f64, f64)],
-        want_cdf: bool,
-    ) -> BlockValues {
-        let n = eval.len().min(BLOCK);
-        let mut v = BlockValues {
+    /// A block with no readings yet ([`BlockValues::fill`] gives it some).
+    pub(crate) fn empty() -> BlockValues {
+        BlockValues {
             continuous: [false; BLOCK],
             z: [0.0; BLOCK],
             z_star: [0.0; BLOCK],
@@ -157,10 +155,26 @@ impl BlockValues {
             short_e: [0.0; BLOCK],
             short_om: [0.0; BLOCK],
             short_norm: [0.0; BLOCK],
-        };
+        }
+    }
+
+    /// The values of `eval`'s pairs `(z_star, z)` (at most [`BLOCK`]) under `model`; the
+    /// hit CDF's `erf(d)` only if `want_cdf`, and only for the readings whose CDF takes
+    /// the plain form (`hit_cdf_numerator`). A slot is written exactly when the
+    /// one-reading path would ask for its value, and only those slots are read.
+    pub(crate) fn fill(
+        &mut self,
+        model: &BeamModel,
+        c: &BeamConstants,
+        eval: &[(f64, f64)],
+        want_cdf: bool,
+    ) {
+        let n = eval.len().min(BLOCK);
+        let v = self;
         let (k, m, lambda) = (c.inv_sigma_sqrt2, model.max_range, model.lambda_short);
         let mut below = Gather::new();
         let mut above = Gather::new();
+        let mut plain = Gather::new();
         let (mut exp_z, mut expm1_z, mut exp_zs, mut expm1_zs) =
             (Gather::new(), Gather::new(), Gather::new(), Gather::new());
         for (i, &(z_star, z)) in eval[..n].iter().enumerate() {
@@ -173,6 +187,8 @@ impl BlockValues {
             v.z_star[i] = zs;
             // erf_sat: both arguments are >= 0, and erf is exactly 1 from 6 on.
             let (b, a) = (zs * k, (m - zs) * k);
+            v.erf_below[i] = 1.0;
+            v.erf_above[i] = 1.0;
             if b < ERF_SATURATES {
                 below.push(i, b);
             }
@@ -181,7 +197,9 @@ impl BlockValues {
             }
             let d = (z - zs) * k;
             v.gauss[i] = -(d * d);
-            v.erf_d[i] = d;
+            if want_cdf && !(d < 0.0 && (d < HIT_CDF_TAIL || 2.0 * (z * k) * b <= 1.0)) {
+                plain.push(i, d);
+            }
             if model.z_short > 0.0 && continuous && z <= zs {
                 // exp_neg_pair of lambda z (both parts) and of lambda z* (the second).
                 let (x, xs) = (lambda * z, lambda * zs);
@@ -199,22 +217,20 @@ impl BlockValues {
         below.scatter(vmath::erf_in_place, &mut v.erf_below);
         above.scatter(vmath::erf_in_place, &mut v.erf_above);
         vmath::exp_in_place(&mut v.gauss[..n]);
-        if want_cdf {
-            vmath::erf_in_place(&mut v.erf_d[..n]);
-        }
+        plain.scatter(vmath::erf_in_place, &mut v.erf_d);
+        // 1 - e^{-x}: from exp at 0.35 and beyond, -expm1(-x) below.
         exp_z.scatter(vmath::exp_in_place, &mut v.short_e);
-        for i in 0..n {
-            v.short_om[i] = 1.0 - v.short_e[i];
+        for slot in exp_z.slots() {
+            v.short_om[slot] = 1.0 - v.short_e[slot];
         }
         expm1_z.scatter(vmath::expm1_in_place, &mut v.short_om);
         exp_zs.scatter(vmath::exp_in_place, &mut v.short_norm);
-        for i in 0..n {
-            v.short_norm[i] = 1.0 - v.short_norm[i];
+        for slot in exp_zs.slots() {
+            v.short_norm[slot] = 1.0 - v.short_norm[slot];
         }
         expm1_zs.scatter(vmath::expm1_in_place, &mut v.short_norm);
         // -expm1(-x) where expm1 was taken: the buffers hold expm1(-x) there.
         v.negate_expm1(&expm1_z, &expm1_zs);
-        v
     }
 
     /// Turns the `expm1(-x)` written by the two expm1 gathers into `1 - e^{-x} = -expm1(-x)`.
@@ -757,8 +773,9 @@ impl ObservationModel for BeamModel {
         let log_atom = vmath::log(self.z_max.max(DENSITY_FLOOR));
         let n = eval.len().min(out.len());
         let mut logs = [0.0; BLOCK];
+        let mut values = BlockValues::empty();
         for (pairs, scores) in eval[..n].chunks(BLOCK).zip(out[..n].chunks_mut(BLOCK)) {
-            let values = BlockValues::new(self, &c, pairs, true);
+            values.fill(self, &c, pairs, true);
             for (i, (&(_, z), score)) in pairs.iter().zip(scores.iter_mut()).enumerate() {
                 *score = if z >= self.max_range {
                     BeamScore {
@@ -801,8 +818,9 @@ impl ObservationModel for BeamModel {
         let c = self.constants();
         let log_atom = vmath::log(self.z_max.max(DENSITY_FLOOR));
         let n = eval.len().min(out.len());
+        let mut values = BlockValues::empty();
         for (pairs, logs) in eval[..n].chunks(BLOCK).zip(out[..n].chunks_mut(BLOCK)) {
-            let values = BlockValues::new(self, &c, pairs, false);
+            values.fill(self, &c, pairs, false);
             for (i, log) in logs.iter_mut().enumerate() {
                 *log = if values.continuous[i] {
                     values.continuous(self, &c, i, false).0.max(DENSITY_FLOOR)

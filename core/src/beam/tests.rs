@@ -802,7 +802,8 @@ fn block_components_and_log_densities_equal_the_one_reading_methods() {
         let mut logs = alloc::vec![0.0; pairs.len()];
         model.beam_log_densities(&pairs, &mut logs);
         for (block, logs) in pairs.chunks(BLOCK).zip(logs.chunks(BLOCK)) {
-            let values = BlockValues::new(&model, &c, block, false);
+            let mut values = BlockValues::empty();
+            values.fill(&model, &c, block, false);
             for (i, (&(z_star, z), &log)) in block.iter().zip(logs).enumerate() {
                 assert!(same(log, model.beam_log_density(z, z_star)), "{z} {z_star}");
                 let fast = values.components(&model, &c, i);
