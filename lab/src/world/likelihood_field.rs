@@ -131,6 +131,26 @@ impl LikelihoodField {
         vmath::log(self.endpoint_density(x, gauss))
     }
 
+    /// The `h = x^2 / 2` (`x = d / sigma`) beyond which the hit term `z_hit e^{-h} / (sigma
+    /// sqrt(2 pi))` is at most 2^-54 of the floor `z_rand / max_range`, so that their
+    /// rounded sum is the floor exactly (below half an ulp of it), whatever the rounding of
+    /// the term: `ln(P / R) + 54 ln 2`, `P = z_hit / (sigma sqrt(2 pi))`, `R` the floor, plus
+    /// one nat for the roundings of the exponential, the products and this bound. `+inf`
+    /// without a floor.
+    fn negligible_beyond(&self) -> f64 {
+        let (w_hit, w_rand) = self.weights();
+        let floor = w_rand / self.max_range;
+        let peak = w_hit * (INV_SQRT_2PI / self.sigma_hit);
+        if peak <= 0.0 {
+            // No hit term at all: every endpoint scores the floor.
+            return 0.0;
+        }
+        if floor <= 0.0 {
+            return f64::INFINITY;
+        }
+        vmath::log(peak / floor) + 54.0 * core::f64::consts::LN_2 + 1.0
+    }
+
     /// `endpoint_log_likelihood` of every distance in `distances`, into `out` (the same
     /// bits): the exponentials and the logs as vmath slice kernels over `out` itself.
     pub fn endpoint_log_likelihoods(&self, distances: &[f64], out: &mut Vec<f64>) {
@@ -297,6 +317,12 @@ pub struct LikelihoodFieldTable {
     model: LikelihoodField,
     field: DistanceField,
     log_p: Vec<f64>,
+    /// `x^2 / 2` (with `x = d / sigma`) beyond which the hit term cannot change the
+    /// rounded density, and the log density is `floor_log` (see `negligible_beyond`).
+    negligible: f64,
+    /// The log density of an endpoint the hit term does not reach: `log(z_rand / max_range)`
+    /// floored, computed as the one-point path computes it.
+    floor_log: f64,
 }
 
 impl LikelihoodFieldTable {
@@ -318,6 +344,8 @@ impl LikelihoodFieldTable {
             model,
             field,
             log_p,
+            negligible: model.negligible_beyond(),
+            floor_log: model.endpoint_log_likelihood(f64::INFINITY),
         })
     }
 
@@ -345,8 +373,14 @@ impl LikelihoodFieldTable {
         {
             self.log_p[gy as usize * self.field.width() + gx as usize]
         } else {
-            self.model
-                .endpoint_log_likelihood(self.field.distance_at(x, y))
+            let d = self.field.distance_at(x, y);
+            let x = d / self.model.sigma_hit;
+            // Far from every obstacle the hit term moves no bit: skip its exp and log.
+            if !x.is_finite() || 0.5 * x * x > self.negligible {
+                self.floor_log
+            } else {
+                self.model.endpoint_log_likelihood(d)
+            }
         }
     }
 
@@ -356,7 +390,8 @@ impl LikelihoodFieldTable {
     /// beyond the shorter slice are ignored and a NaN reading is skipped; use
     /// [`Self::scan_log_likelihood`] for checked input.
     pub fn score_scan(&self, pose: &Se2, dirs: &[(f64, f64)], ranges: &[f64]) -> (f64, usize) {
-        let (cos_t, sin_t) = (libm::cos(pose.theta), libm::sin(pose.theta));
+        // One argument reduction for both (libm's sincos, the bits of its sin and cos).
+        let (sin_t, cos_t) = libm::sincos(pose.theta);
         let mut total = 0.0;
         let mut used = 0;
         for (&dir, &z) in dirs.iter().zip(ranges) {
@@ -530,6 +565,61 @@ mod tests {
             );
             let slack = 2.0 * g.resolution();
             assert!(field.distance_at(ex, ey) <= (z - z_star).abs() + slack);
+        }
+    }
+
+    #[test]
+    fn the_table_outside_the_map_and_sincos_give_the_one_point_bits() {
+        // Endpoints outside the grid, from just beyond its edge to far past the distance
+        // where the hit term stops counting (and around that distance), for fields of
+        // several widths: the table's shortcut gives endpoint_log_likelihood's bits.
+        let g = apartment();
+        let field = DistanceField::new(&g);
+        let (w, h) = (
+            g.width() as f64 * g.resolution(),
+            g.height() as f64 * g.resolution(),
+        );
+        let mut rng = Rng::seed_from_u64(5);
+        let mut skipped = 0;
+        for sigma in [0.02, 0.11, 0.15, 1.5] {
+            let model = LikelihoodField::new(0.9, 0.1, sigma, 8.0).unwrap();
+            let table = LikelihoodFieldTable::from_field(model, field.clone()).unwrap();
+            let edge = sigma * libm::sqrt(2.0 * table.negligible);
+            for k in 0..4000 {
+                let out = match k % 3 {
+                    0 => rng.uniform(0.0, 3.0 * edge),
+                    1 => edge * (1.0 + rng.uniform(-1e-6, 1e-6)),
+                    _ => rng.uniform(0.0, 0.5),
+                };
+                let (x, y) = match k % 4 {
+                    0 => (-out, rng.uniform(0.0, h)),
+                    1 => (w + out, rng.uniform(0.0, h)),
+                    2 => (rng.uniform(0.0, w), -out),
+                    _ => (w + out, h + out),
+                };
+                let plain = model.endpoint_log_likelihood(field.distance_at(x, y));
+                let fast = table.endpoint_log_likelihood_at(x, y);
+                assert_eq!(fast.to_bits(), plain.to_bits(), "sigma {sigma}: ({x}, {y})");
+                if fast == table.floor_log {
+                    skipped += 1;
+                }
+            }
+        }
+        assert!(skipped > 1000, "{skipped}");
+        // sincos is libm's sin and cos, bit for bit, tiny and huge angles included.
+        for k in 0..100_000 {
+            let a = match k % 4 {
+                0 => rng.uniform(-4.0, 4.0),
+                1 => rng.uniform(-1e-7, 1e-7),
+                2 => rng.uniform(-1e6, 1e6),
+                _ => rng.gaussian(0.0, 1e-8),
+            };
+            let (s, c) = libm::sincos(a);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (libm::sin(a).to_bits(), libm::cos(a).to_bits()),
+                "{a}"
+            );
         }
     }
 }
