@@ -15,9 +15,12 @@
 //! native x86_64 and on wasm32:
 //! - all randomness comes from [`Rng`] (xoshiro256++ seeded by splitmix64), a fixed
 //!   integer algorithm, threaded explicitly through every call that draws;
-//! - every transcendental function (`exp`, `log`, `erf`, `tanh`, ...) is `libm`'s, never
-//!   a platform intrinsic; the crate is `no_std`, so `f64::exp` and friends are not
-//!   even reachable;
+//! - `exp`, `expm1`, `log`, `log1p` and `erf` are [`vmath`]'s: one deterministic
+//!   implementation (branch-free kernels of IEEE `+ - * /`, comparisons and bit
+//!   operations, within 0.52 ulp), the same bits scalar or over slices, with or without
+//!   SIMD, natively and on wasm32; every other transcendental function (`sqrt`, `sin`,
+//!   `cos`, `atan2`, `hypot`, `tanh`, `erfc`, `pow`) is `libm`'s, never a platform
+//!   intrinsic; the crate is `no_std`, so `f64::exp` and friends are not even reachable;
 //! - reductions run in a fixed order (no hashing, no threads).
 //!
 //! ## The no-panic contract

@@ -12,7 +12,8 @@
 //! instruments stay usable on any robot's data.
 //!
 //! The same determinism and no-panic contracts as core's hold here: all randomness from
-//! core's `Rng`, all transcendental math from `libm`, fixed reduction order; every function
+//! core's `Rng`, `exp`/`expm1`/`log`/`log1p`/`erf` from core's `vmath` and the other
+//! transcendental functions from `libm`, fixed reduction order; every function
 //! that takes user data returns a `Result` naming the input at fault.
 
 #![no_std]
