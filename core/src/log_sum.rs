@@ -9,7 +9,7 @@ const LN_2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
 
 /// A sum of log densities kept mostly as a product: densities are multiplied into a
 /// mantissa whose binary exponent is moved aside exactly whenever it leaves
-/// `[2^-500, 2^500]`, so `n` beams cost one `libm::log` instead of `n` (F1's NLL; the scan
+/// `[2^-500, 2^500]`, so `n` beams cost one `vmath::log` instead of `n` (F1's NLL; the scan
 /// log-likelihood of Chapter 10). Equal to the plain sum of `ln` up to rounding;
 /// deterministic (integer exponent arithmetic, a fixed order), so native and wasm32 agree
 /// bit for bit.

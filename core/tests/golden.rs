@@ -24,7 +24,8 @@ fn prng_stream_is_pinned() {
             0x98e3_306a_21ce_59fe
         ]
     );
-    // Derived draws go through libm; their bits are part of the contract too.
+    // Derived draws go through vmath's log and libm's sqrt and cos; their bits are part of
+    // the contract too.
     let mut rng = Rng::seed_from_u64(25);
     let draws = [
         rng.next_f64(),
@@ -65,12 +66,13 @@ const GOLDEN_DRAWS: [u64; 4] = [
     0x3fdd19729b9cf913,
     0xbfe59f105cdec2b8,
 ];
-/// ece = 0.11322222222222221, max gap = 0.23166666666666666, mean NLL = 0.8275338730284242,
-/// chi2 = 1328.725 (the hand-tuned model grading the true sensor's readings).
+/// ece = 0.11322222222222221, max gap = 0.23166666666666666, mean NLL = 0.8275338730284243,
+/// chi2 = 1328.725 (the hand-tuned model grading the true sensor's readings; the NLL's
+/// last bit moved once, on purpose, when the engine's exp and log became vmath's).
 const GOLDEN_REPORT: [u64; 4] = [
     0x3fbcfc21ad9ff8b7,
     0x3fcda740da740da7,
-    0x3fea7b28511fa855,
+    0x3fea7b28511fa856,
     0x4094c2e666666666,
 ];
 const GOLDEN_HISTOGRAM: [usize; 15] = [

@@ -674,7 +674,7 @@ impl ObservationModel for BeamModel {
 
     /// The sum of [`ObservationModel::beam_log_density`] over the beams, taken as one log
     /// of the product of the floored densities ([`LogDensitySum`]): equal to the sum of
-    /// logs up to rounding, at one `libm::log` per scan instead of one per beam.
+    /// logs up to rounding, at one `vmath::log` per scan instead of one per beam.
     fn scan_log_likelihood(&self, z: &[f64], z_star: &[f64]) -> f64 {
         let c = self.constants();
         let mut log_sum = LogDensitySum::new();

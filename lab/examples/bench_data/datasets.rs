@@ -44,7 +44,7 @@ pub type KfCase = (&'static str, TrajLog1d, Vec<(f64, f64)>);
 /// off-centre initial belief (mu0 = 0.5, sigma0 = 0.3), so the peers' initial-state
 /// conventions are exercised too.
 pub fn kf_cases() -> Vec<KfCase> {
-    let ln = libm::log;
+    let ln = inloop_core::vmath::log;
     let bench = kf_bench_log();
     let mut prior = simulate_traj_1d(300, 0.96, 0.1, 0.05, 0.4, &mut Rng::seed_from_u64(2025));
     prior.mu0 = 0.5;
@@ -76,7 +76,7 @@ pub fn kf_bench_log() -> TrajLog1d {
 /// The evidence trainer's start and schedule (`evidence_training_recovers_the_noises...`):
 /// theta0 = (ln 0.4, ln 0.02), lr = 0.05 / T, 12 000 epochs.
 pub fn kf_training() -> (DiffKf1d, f64, usize) {
-    let kf = DiffKf1d::new(libm::log(0.4), libm::log(0.02)).expect("finite log-variances");
+    let kf = DiffKf1d::new(inloop_core::vmath::log(0.4), inloop_core::vmath::log(0.02)).expect("finite log-variances");
     (kf, 0.05 / 1500.0, 12_000)
 }
 
