@@ -131,11 +131,13 @@ wasm_pack_release() {
     ${WASM_FEATURES:+--features "$WASM_FEATURES"} </dev/null
 }
 
-# The wasm32 code generation flags of the release builds: wasm simd128 unless
-# INLOOP_WASM_SIMD=0. vmath gives the same bits with and without it (its tests run both
-# ways); the determinism stage checks the build that ships.
+# The wasm32 code generation flags of the release builds: none by default; with
+# INLOOP_WASM_SIMD=1, wasm simd128. vmath gives the same bits with and without it (its
+# golden digests), but at the page's opt-level "s" simd128 measured slower under Node
+# (README, "Speed and size"), so the page ships without it; the determinism stage checks
+# whichever build ships.
 wasm_rustflags() {
-  if [ "${INLOOP_WASM_SIMD:-1}" = 1 ]; then printf '%s' "-C target-feature=+simd128"; fi
+  if [ "${INLOOP_WASM_SIMD:-0}" = 1 ]; then printf '%s' "-C target-feature=+simd128"; fi
 }
 
 build_web() {

@@ -179,11 +179,14 @@ pub fn calibrate<M: ObservationModel + ?Sized>(
 
 /// The running counts calibrate keeps (lines 5-10 of the box, without a sort): how many
 /// PITs first fall under each claimed level, the histogram, and the sum of log scores.
+/// The counts are kept in four interleaved copies (observation `i` into copy `i mod 4`,
+/// added up at the end: integers, so the same counts), so that consecutive observations
+/// in the same bin do not wait on each other's increment.
 #[derive(Debug, Clone, Copy)]
 struct Tally {
-    /// `first[b - 1]`: PIT values whose first covering reliability bin is `b`.
-    first: [usize; N_BINS],
-    pit_histogram: [usize; N_BINS],
+    /// `first[lane][b - 1]`: PIT values whose first covering reliability bin is `b`.
+    first: [[usize; N_BINS]; 4],
+    pit_histogram: [[usize; N_BINS]; 4],
     /// A plain sum of logs, in order: the golden report pins mean_nll's bits, and a
     /// one-log product (`LogDensitySum`) would move them in the last places.
     log_score: f64,
@@ -193,23 +196,38 @@ struct Tally {
 impl Tally {
     fn new() -> Tally {
         Tally {
-            first: [0; N_BINS],
-            pit_histogram: [0; N_BINS],
+            first: [[0; N_BINS]; 4],
+            pit_histogram: [[0; N_BINS]; 4],
             log_score: 0.0,
             n: 0,
         }
     }
 
+    #[inline]
     fn add(&mut self, v: f64, log_density: f64) {
         let (b, k) = bins_of(v);
-        self.first[b - 1] += 1;
-        self.pit_histogram[k] += 1;
+        let lane = self.n % 4;
+        self.first[lane][b - 1] += 1;
+        self.pit_histogram[lane][k] += 1;
         self.log_score += log_density;
         self.n += 1;
     }
 
+    /// The counts of the four copies added up.
+    fn merged(copies: &[[usize; N_BINS]; 4]) -> [usize; N_BINS] {
+        let mut out = [0; N_BINS];
+        for copy in copies {
+            for (o, &c) in out.iter_mut().zip(copy) {
+                *o += c;
+            }
+        }
+        out
+    }
+
     fn report(&self) -> CalibrationReport {
         let n_f = self.n as f64;
+        let first = Tally::merged(&self.first);
+        let pit_histogram = Tally::merged(&self.pit_histogram);
         let mut bins = [ReliabilityBin {
             nominal: 0.0,
             empirical: 0.0,
@@ -217,7 +235,7 @@ impl Tally {
         }; N_BINS];
         let (mut gap_sum, mut worst, mut count) = (0.0, 0.0_f64, 0usize);
         for (b, bin) in bins.iter_mut().enumerate() {
-            count += self.first[b];
+            count += first[b];
             let nominal = edge(b + 1);
             let empirical = count as f64 / n_f;
             let gap = (empirical - nominal).abs();
@@ -230,8 +248,7 @@ impl Tally {
             };
         }
         let expected = n_f / N_BINS as f64;
-        let pit_chi2 = self
-            .pit_histogram
+        let pit_chi2 = pit_histogram
             .iter()
             .map(|&c| {
                 let d = c as f64 - expected;
@@ -244,7 +261,7 @@ impl Tally {
             max_calibration_error: worst,
             mean_nll: -self.log_score / n_f,
             pit_chi2,
-            pit_histogram: self.pit_histogram,
+            pit_histogram,
             n: self.n,
         }
     }
