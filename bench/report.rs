@@ -57,8 +57,9 @@ fn machine(loadavg_before: &str) -> Value {
     })
 }
 
-/// `perf report --stdio --no-children` lines `  33.09%  comm  dso  [.] symbol` as
-/// `{percent, symbol}`, the symbol without its hash and with `<impl X for Y>` kept short.
+/// `perf report --stdio --no-children --sort symbol` lines `  33.09%  [.] symbol  ...` as
+/// `{percent, symbol}` (user-space symbols only: the kernel's `[k]` are the machine's
+/// noise), the symbol without its hash.
 fn parse_perf(text: &str) -> Value {
     let mut out = Vec::new();
     for line in text.lines() {
@@ -69,10 +70,11 @@ fn parse_perf(text: &str) -> Value {
         let Ok(percent) = pct.trim().parse::<f64>() else {
             continue;
         };
-        let Some((_, symbol)) = rest.split_once("] ") else {
+        let Some((_, symbol)) = rest.split_once("[.] ") else {
             continue;
         };
-        let mut symbol = symbol.trim().to_string();
+        // The symbol ends where perf's next column begins (two or more spaces).
+        let mut symbol = symbol.split("  ").next().unwrap_or("").trim().to_string();
         if let Some(i) = symbol.rfind("::h") {
             if symbol[i + 3..].chars().all(|c| c.is_ascii_hexdigit()) && symbol.len() - i == 19 {
                 symbol.truncate(i);

@@ -2,7 +2,7 @@
 //!
 //! Both algorithms are fixed integer recipes (Blackman and Vigna), so a seed gives
 //! the same stream on x86_64 and wasm32. Every draw from a distribution is built
-//! from [`Rng::next_f64`] with `libm`, never from a platform generator.
+//! from [`Rng::next_f64`] with `vmath` and `libm`, never from a platform generator.
 
 /// xoshiro256++ state. Cheap to clone; `Clone` gives an identical, independent copy.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -78,7 +78,8 @@ impl Rng {
         }
     }
 
-    /// Standard normal draw (Box-Muller, one value per call, via `libm`).
+    /// Standard normal draw (Box-Muller, one value per call: vmath's log, libm's sqrt and
+    /// cos).
     pub fn normal(&mut self) -> f64 {
         // 1 - U lies in (0, 1], so the logarithm is finite.
         let u1 = 1.0 - self.next_f64();

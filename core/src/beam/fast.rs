@@ -765,8 +765,8 @@ impl ObservationModel for BeamModel {
     }
 
     /// [`BeamModel::beam_score`] of every pair (calibrate's loop), the same bits, a block
-    /// of [`BLOCK`] pairs at a time: the block's erfs and exponentials run as vmath slice
-    /// kernels ([`BlockValues`]), then each reading's density and CDF are assembled by the
+    /// of 64 pairs at a time: the block's erfs and exponentials run as vmath slice
+    /// kernels, then each reading's density and CDF are assembled by the
     /// one-reading path's body, then the floored densities' logs run as one more kernel.
     fn beam_scores(&self, eval: &[(f64, f64)], out: &mut [BeamScore]) {
         let c = self.constants();

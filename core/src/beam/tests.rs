@@ -305,11 +305,12 @@ fn extreme_inputs_stay_finite() {
     assert_eq!(model.scaled(2.0).sigma_hit, 0.22);
 }
 
-/// libm facts the shortcuts rely on, read from libm's source (erf: `|x| >= 6` returns
-/// `1 - 2^-1022`, which rounds to 1; exp: `x < -745.1332...` returns 0) and checked on a
-/// log-spaced sweep of arguments up to 1e300 and at the thresholds themselves.
+/// The facts the shortcuts rely on, from vmath's and libm's documented behaviour (vmath's
+/// erf is exactly +-1 for `|x| >= 6`; its exp is exactly 0 below -745.13; libm's erfc
+/// returns exactly 0 from 28 on), checked on a log-spaced sweep of arguments up to 1e300
+/// and at the thresholds themselves.
 #[test]
-fn libm_saturates_where_the_shortcuts_say() {
+fn vmath_and_libm_saturate_where_the_shortcuts_say() {
     let mut x = ERF_SATURATES;
     while x < 1e300 {
         assert_eq!(crate::vmath::erf(x), 1.0, "erf({x})");
@@ -324,9 +325,16 @@ fn libm_saturates_where_the_shortcuts_say() {
         assert_eq!(crate::vmath::exp(-x), 0.0, "exp(-{x})");
         x *= 1.0 + 1.0 / 64.0;
     }
+    let mut x = ERFC_UNDERFLOWS;
+    while x < 1e300 {
+        assert_eq!(libm::erfc(x), 0.0, "erfc({x})");
+        assert_eq!(erfc_sat(x), libm::erfc(x));
+        x *= 1.0 + 1.0 / 64.0;
+    }
     // Just inside the thresholds the functions are not yet saturated, so the shortcuts
-    // are not vacuous: erf(5.8) < 1 and exp(-745) > 0.
+    // are not vacuous: erf(5.8) < 1, exp(-745) > 0 and erfc(27) > 0.
     assert!(crate::vmath::erf(5.8) < 1.0 && crate::vmath::exp(-745.0) > 0.0);
+    assert!(libm::erfc(27.0) > 0.0);
 }
 
 /// Models that reach every branch of the scan path: the chapter's two (true and hand-tuned); one without a

@@ -76,7 +76,8 @@ pub fn kf_bench_log() -> TrajLog1d {
 /// The evidence trainer's start and schedule (`evidence_training_recovers_the_noises...`):
 /// theta0 = (ln 0.4, ln 0.02), lr = 0.05 / T, 12 000 epochs.
 pub fn kf_training() -> (DiffKf1d, f64, usize) {
-    let kf = DiffKf1d::new(inloop_core::vmath::log(0.4), inloop_core::vmath::log(0.02)).expect("finite log-variances");
+    let kf = DiffKf1d::new(inloop_core::vmath::log(0.4), inloop_core::vmath::log(0.02))
+        .expect("finite log-variances");
     (kf, 0.05 / 1500.0, 12_000)
 }
 
