@@ -95,8 +95,8 @@ pageTest("timing page runs and reports (numbers printed, not asserted)", async (
   const f = (v) => v.toFixed(2);
   console.log(
     `timing: clinic slider move p95 ${f(r.clinic_slider_move.p95_ms)} ms (mean ${f(r.clinic_slider_move.mean_ms)}; ` +
-      `compute p95 ${f(r.clinic_slider_compute_only.p95_ms)}, draw p95 ${f(r.clinic_slider_draw_only.p95_ms)}; target <= 8), ` +
-      `tempering step (1000 particles) mean ${f(r.tempering_step_1000_particles.mean_ms)} ms, p95 ${f(r.tempering_step_1000_particles.p95_ms)} ms (target <= 1), ` +
+      `compute p95 ${f(r.clinic_slider_compute_only.p95_ms)}, draw p95 ${f(r.clinic_slider_draw_only.p95_ms)}; target <= 5), ` +
+      `tempering step (1000 particles) mean ${f(r.tempering_step_1000_particles.mean_ms)} ms, p95 ${f(r.tempering_step_1000_particles.p95_ms)} ms (target <= 0.5; 10,000 particles: ${f(r.tempering_step_10000_particles.mean_ms)} ms), ` +
       `trainer 12000 epochs ${f(r.trainer_12000_epochs_ms)} ms (target <= 1000); ` +
       `clinic scene build ${f(r.clinic_scene_build_ms)} ms, table ${f(r.clinic_table_ms)} ms`,
   );
