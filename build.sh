@@ -208,7 +208,7 @@ cmd_bench() {
   bin="$(find "$native_target/release/deps" -maxdepth 1 -type f -executable -name 'lab_bench-*' -printf '%T@ %p\n' | sort -n | tail -1 | cut -d' ' -f2)"
   if command -v perf >/dev/null && [ -n "$bin" ]; then
     local id
-    for id in ess_log ess_soft calibrate_beam kalman; do
+    for id in ess_log ess_soft calibrate_beam kalman tempering_1000; do
       say "bench: perf profile of $id"
       if INLOOP_BENCH_ONLY="$id" perf record -q -e cpu-clock -o "$out/perf-$id.data" "$bin" --bench </dev/null >/dev/null 2>&1 &&
         perf report -i "$out/perf-$id.data" --no-children --stdio --sort symbol 2>/dev/null >"$out/perf-$id.txt"; then

@@ -389,12 +389,17 @@ fn browser_table(s: &mut String, results: &Value) {
 }
 
 /// Where the time goes in each missed goal: the native profile `./build.sh bench` took
-/// of that item alone (perf, sampling the CPU clock), its symbols by share of samples.
+/// of that item alone (perf, sampling the CPU clock), its symbols by share of samples; for
+/// the browser's Tempering Lab step, the native profile of the same step (the same code).
 fn misses(s: &mut String, results: &Value) {
-    let missed: Vec<_> = goals(results)
+    let mut missed: Vec<_> = goals(results)
         .into_iter()
         .filter(|(_, _, goal, r)| r.is_none_or(|r| r < *goal))
         .collect();
+    let step = num(&results["browser"]["bench_page"]["tempering_step_1000_particles"], "mean_ms");
+    if step.is_some_and(|ms| ms > 0.5) && results["profiles"]["tempering_1000"].is_array() {
+        missed.push(("tempering_1000", "browser", 0.5, None));
+    }
     if missed.is_empty() {
         return;
     }
