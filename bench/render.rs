@@ -396,7 +396,10 @@ fn misses(s: &mut String, results: &Value) {
         .into_iter()
         .filter(|(_, _, goal, r)| r.is_none_or(|r| r < *goal))
         .collect();
-    let step = num(&results["browser"]["bench_page"]["tempering_step_1000_particles"], "mean_ms");
+    let step = num(
+        &results["browser"]["bench_page"]["tempering_step_1000_particles"],
+        "mean_ms",
+    );
     if step.is_some_and(|ms| ms > 0.5) && results["profiles"]["tempering_1000"].is_array() {
         missed.push(("tempering_1000", "browser", 0.5, None));
     }
@@ -424,10 +427,17 @@ fn misses(s: &mut String, results: &Value) {
                     .collect()
             })
             .unwrap_or_default();
+        let against = if ours == "tempering_1000" {
+            format!("in Chromium, against a goal of {goal} ms; its native profile")
+        } else {
+            format!(
+                "{} against a goal of {goal}x",
+                r.map_or("not measured".into(), ratio)
+            )
+        };
         let _ = writeln!(
             s,
-            "- **{name}** ({} against a goal of {goal}x): {}.",
-            r.map_or("not measured".into(), ratio),
+            "- **{name}** ({against}): {}.",
             if list.is_empty() {
                 "no profile recorded".to_string()
             } else {
