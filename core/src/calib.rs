@@ -179,11 +179,14 @@ pub fn calibrate<M: ObservationModel + ?Sized>(
 
 /// The running counts calibrate keeps (lines 5-10 of the box, without a sort): how many
 /// PITs first fall under each claimed level, the histogram, and the sum of log scores.
+/// The counts are kept in four interleaved copies (observation `i` into copy `i mod 4`,
+/// added up at the end: integers, so the same counts), so that consecutive observations
+/// in the same bin do not wait on each other's increment.
 #[derive(Debug, Clone, Copy)]
 struct Tally {
-    /// `first[b - 1]`: PIT values whose first covering reliability bin is `b`.
-    first: [usize; N_BINS],
-    pit_histogram: [usize; N_BINS],
+    /// `first[lane][b - 1]`: PIT values whose first covering reliability bin is `b`.
+    first: [[usize; N_BINS]; 4],
+    pit_histogram: [[usize; N_BINS]; 4],
     /// A plain sum of logs, in order: the golden report pins mean_nll's bits, and a
     /// one-log product (`LogDensitySum`) would move them in the last places.
     log_score: f64,
@@ -193,23 +196,38 @@ struct Tally {
 impl Tally {
     fn new() -> Tally {
         Tally {
-            first: [0; N_BINS],
-            pit_histogram: [0; N_BINS],
+            first: [[0; N_BINS]; 4],
+            pit_histogram: [[0; N_BINS]; 4],
             log_score: 0.0,
             n: 0,
         }
     }
 
+    #[inline]
     fn add(&mut self, v: f64, log_density: f64) {
         let (b, k) = bins_of(v);
-        self.first[b - 1] += 1;
-        self.pit_histogram[k] += 1;
+        let lane = self.n % 4;
+        self.first[lane][b - 1] += 1;
+        self.pit_histogram[lane][k] += 1;
         self.log_score += log_density;
         self.n += 1;
     }
 
+    /// The counts of the four copies added up.
+    fn merged(copies: &[[usize; N_BINS]; 4]) -> [usize; N_BINS] {
+        let mut out = [0; N_BINS];
+        for copy in copies {
+            for (o, &c) in out.iter_mut().zip(copy) {
+                *o += c;
+            }
+        }
+        out
+    }
+
     fn report(&self) -> CalibrationReport {
         let n_f = self.n as f64;
+        let first = Tally::merged(&self.first);
+        let pit_histogram = Tally::merged(&self.pit_histogram);
         let mut bins = [ReliabilityBin {
             nominal: 0.0,
             empirical: 0.0,
@@ -217,7 +235,7 @@ impl Tally {
         }; N_BINS];
         let (mut gap_sum, mut worst, mut count) = (0.0, 0.0_f64, 0usize);
         for (b, bin) in bins.iter_mut().enumerate() {
-            count += self.first[b];
+            count += first[b];
             let nominal = edge(b + 1);
             let empirical = count as f64 / n_f;
             let gap = (empirical - nominal).abs();
@@ -230,8 +248,7 @@ impl Tally {
             };
         }
         let expected = n_f / N_BINS as f64;
-        let pit_chi2 = self
-            .pit_histogram
+        let pit_chi2 = pit_histogram
             .iter()
             .map(|&c| {
                 let d = c as f64 - expected;
@@ -244,7 +261,7 @@ impl Tally {
             max_calibration_error: worst,
             mean_nll: -self.log_score / n_f,
             pit_chi2,
-            pit_histogram: self.pit_histogram,
+            pit_histogram,
             n: self.n,
         }
     }
@@ -395,7 +412,7 @@ pub fn chi2_survival_even(x: f64, dof: usize) -> f64 {
         term *= half / k as f64;
         sum += term;
     }
-    (libm::exp(-half) * sum).min(1.0)
+    (crate::vmath::exp(-half) * sum).min(1.0)
 }
 
 impl CalibrationReport {
@@ -698,7 +715,7 @@ mod tests {
     fn chi2_tail_matches_the_integrated_density_and_the_table() {
         // The chi-square(14) density x^6 e^{-x/2} / (2^7 6!) integrated by Simpson's rule
         // from x to 400 (far past any mass), against the closed form.
-        let density = |x: f64| libm::pow(x, 6.0) * libm::exp(-x / 2.0) / (128.0 * 720.0);
+        let density = |x: f64| libm::pow(x, 6.0) * crate::vmath::exp(-x / 2.0) / (128.0 * 720.0);
         for &x in &[0.5, 5.0, 13.3, 23.684_791, 36.12, 60.0, 150.0] {
             let (n, hi) = (200_000, 400.0);
             let h = (hi - x) / n as f64;
@@ -717,7 +734,7 @@ mod tests {
         assert!((chi2_survival_even(23.684_791, 14) - 0.05).abs() < 1e-6);
         assert!((chi2_survival_even(36.123_3, 14) - 0.001).abs() < 1e-6);
         // dof = 2 is the exponential: P(X >= x) = e^{-x/2}.
-        assert_eq!(chi2_survival_even(3.0, 2), libm::exp(-1.5));
+        assert_eq!(chi2_survival_even(3.0, 2), crate::vmath::exp(-1.5));
         assert_eq!(chi2_survival_even(-1.0, 14), 1.0);
         assert!(chi2_survival_even(1.0, 3).is_nan() && chi2_survival_even(f64::NAN, 4).is_nan());
     }

@@ -2,7 +2,7 @@
 //!
 //! Both algorithms are fixed integer recipes (Blackman and Vigna), so a seed gives
 //! the same stream on x86_64 and wasm32. Every draw from a distribution is built
-//! from [`Rng::next_f64`] with `libm`, never from a platform generator.
+//! from [`Rng::next_f64`] with `vmath` and `libm`, never from a platform generator.
 
 /// xoshiro256++ state. Cheap to clone; `Clone` gives an identical, independent copy.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -78,12 +78,13 @@ impl Rng {
         }
     }
 
-    /// Standard normal draw (Box-Muller, one value per call, via `libm`).
+    /// Standard normal draw (Box-Muller, one value per call: vmath's log, libm's sqrt and
+    /// cos).
     pub fn normal(&mut self) -> f64 {
         // 1 - U lies in (0, 1], so the logarithm is finite.
         let u1 = 1.0 - self.next_f64();
         let u2 = self.next_f64();
-        libm::sqrt(-2.0 * libm::log(u1)) * libm::cos(core::f64::consts::TAU * u2)
+        libm::sqrt(-2.0 * crate::vmath::log(u1)) * libm::cos(core::f64::consts::TAU * u2)
     }
 
     /// Normal draw with mean `mean` and standard deviation `sd`.
@@ -93,7 +94,7 @@ impl Rng {
 
     /// Exponential draw with rate `rate` (mean 1/rate).
     pub fn exponential(&mut self, rate: f64) -> f64 {
-        -libm::log(1.0 - self.next_f64()) / rate
+        -crate::vmath::log(1.0 - self.next_f64()) / rate
     }
 }
 

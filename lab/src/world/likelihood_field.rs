@@ -28,7 +28,7 @@ use super::edt::DistanceField;
 use super::grid::OccGrid;
 use super::se2::Se2;
 use inloop_core::error::{check_finite, check_range, Error, Result};
-use inloop_core::ScaleFamily;
+use inloop_core::{vmath, ScaleFamily};
 use inloop_core::{ObservationModel, DENSITY_FLOOR};
 use inloop_core::{BEAM_PARAM_MAX, BEAM_PARAM_MIN};
 
@@ -146,15 +146,67 @@ impl LikelihoodField {
     /// The filter's per-endpoint log density `log(z_hit N(d; 0, sigma^2) + z_rand / max_range)`
     /// for an endpoint `d` metres from the nearest obstacle, floored at `DENSITY_FLOOR`.
     pub fn endpoint_log_likelihood(&self, d: f64) -> f64 {
-        let (w_hit, w_rand) = self.weights();
         let x = d / self.sigma_hit;
         let gauss = if x.is_finite() {
-            INV_SQRT_2PI / self.sigma_hit * libm::exp(-0.5 * x * x)
+            vmath::exp(-0.5 * x * x)
+        } else {
+            0.0
+        };
+        vmath::log(self.endpoint_density(x, gauss))
+    }
+
+    /// The `h = x^2 / 2` (`x = d / sigma`) beyond which the hit term `z_hit e^{-h} / (sigma
+    /// sqrt(2 pi))` is at most 2^-54 of the floor `z_rand / max_range`, so that their
+    /// rounded sum is the floor exactly (below half an ulp of it), whatever the rounding of
+    /// the term: `ln(P / R) + 54 ln 2`, `P = z_hit / (sigma sqrt(2 pi))`, `R` the floor, plus
+    /// one nat for the roundings of the exponential, the products and this bound. `+inf`
+    /// without a floor.
+    fn negligible_beyond(&self) -> f64 {
+        let (w_hit, w_rand) = self.weights();
+        let floor = w_rand / self.max_range;
+        let peak = w_hit * (INV_SQRT_2PI / self.sigma_hit);
+        if peak <= 0.0 {
+            // No hit term at all: every endpoint scores the floor.
+            return 0.0;
+        }
+        if floor <= 0.0 {
+            return f64::INFINITY;
+        }
+        vmath::log(peak / floor) + 54.0 * core::f64::consts::LN_2 + 1.0
+    }
+
+    /// `endpoint_log_likelihood` of every distance in `distances`, into `out` (the same
+    /// bits): the exponentials and the logs as vmath slice kernels over `out` itself.
+    pub fn endpoint_log_likelihoods(&self, distances: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(distances.iter().map(|&d| {
+            let x = d / self.sigma_hit;
+            if x.is_finite() {
+                -0.5 * x * x
+            } else {
+                f64::NEG_INFINITY
+            }
+        }));
+        // exp(-inf) = 0, the value the one-point path uses for a non-finite x.
+        vmath::exp_in_place(out);
+        for (p, &d) in out.iter_mut().zip(distances) {
+            *p = self.endpoint_density(d / self.sigma_hit, *p);
+        }
+        vmath::log_in_place(out);
+    }
+
+    /// The floored endpoint density from `x = d / sigma` and `gauss = exp(-x^2 / 2)` (0 for
+    /// a non-finite `x`): one body for the one-point and the whole-table paths.
+    #[inline(always)]
+    fn endpoint_density(&self, x: f64, gauss: f64) -> f64 {
+        let (w_hit, w_rand) = self.weights();
+        let gauss = if x.is_finite() {
+            INV_SQRT_2PI / self.sigma_hit * gauss
         } else {
             0.0
         };
         let p = w_hit * gauss + w_rand / self.max_range;
-        libm::log(p.max(DENSITY_FLOOR))
+        p.max(DENSITY_FLOOR)
     }
 
     /// The filter's face: whole-scan log-likelihood of the readings `ranges` taken along
@@ -194,7 +246,7 @@ impl LikelihoodField {
             z_star.clamp(0.0, self.max_range)
         };
         let k = INV_SQRT_2 / self.sigma_hit;
-        let norm2 = libm::erf((self.max_range - mu) * k) + libm::erf(mu * k);
+        let norm2 = vmath::erf((self.max_range - mu) * k) + vmath::erf(mu * k);
         (mu, norm2)
     }
 
@@ -207,7 +259,7 @@ impl LikelihoodField {
         let (mu, norm2) = self.hit_geometry(z_star);
         let hit = if norm2 > 0.0 {
             let x = (z - mu) / self.sigma_hit;
-            2.0 * INV_SQRT_2PI / self.sigma_hit * libm::exp(-0.5 * x * x) / norm2
+            2.0 * INV_SQRT_2PI / self.sigma_hit * vmath::exp(-0.5 * x * x) / norm2
         } else {
             // sigma so wide that no Gaussian mass is resolvable: the flat limit.
             1.0 / self.max_range
@@ -238,7 +290,7 @@ fn check_scan(pose: &Se2, angles: &[f64], ranges: &[f64]) -> Result<()> {
 impl ObservationModel for LikelihoodField {
     /// Log of [`LikelihoodField::beam_density`], floored at `DENSITY_FLOOR`.
     fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
-        libm::log(self.beam_density(z, z_star).max(DENSITY_FLOOR))
+        vmath::log(self.beam_density(z, z_star).max(DENSITY_FLOOR))
     }
 
     /// Closed form: `z_hit [Phi((z - z*)/sigma) - Phi(-z*/sigma)] / norm + z_rand z / max_range`
@@ -258,7 +310,7 @@ impl ObservationModel for LikelihoodField {
         let (mu, norm2) = self.hit_geometry(z_star);
         let k = INV_SQRT_2 / self.sigma_hit;
         let hit = if norm2 > 0.0 {
-            (libm::erf((z - mu) * k) + libm::erf(mu * k)) / norm2
+            (vmath::erf((z - mu) * k) + vmath::erf(mu * k)) / norm2
         } else {
             z / self.max_range
         };
@@ -289,6 +341,12 @@ pub struct LikelihoodFieldTable {
     model: LikelihoodField,
     field: DistanceField,
     log_p: Vec<f64>,
+    /// `x^2 / 2` (with `x = d / sigma`) beyond which the hit term cannot change the
+    /// rounded density, and the log density is `floor_log` (see `negligible_beyond`).
+    negligible: f64,
+    /// The log density of an endpoint the hit term does not reach: `log(z_rand / max_range)`
+    /// floored, computed as the one-point path computes it.
+    floor_log: f64,
 }
 
 impl LikelihoodFieldTable {
@@ -304,15 +362,14 @@ impl LikelihoodFieldTable {
         field: DistanceField,
     ) -> Result<LikelihoodFieldTable> {
         LikelihoodField::new(model.z_hit, model.z_rand, model.sigma_hit, model.max_range)?;
-        let log_p = field
-            .values()
-            .iter()
-            .map(|&d| model.endpoint_log_likelihood(d))
-            .collect();
+        let mut log_p = Vec::with_capacity(field.values().len());
+        model.endpoint_log_likelihoods(field.values(), &mut log_p);
         Ok(LikelihoodFieldTable {
             model,
             field,
             log_p,
+            negligible: model.negligible_beyond(),
+            floor_log: model.endpoint_log_likelihood(f64::INFINITY),
         })
     }
 
@@ -340,8 +397,14 @@ impl LikelihoodFieldTable {
         {
             self.log_p[gy as usize * self.field.width() + gx as usize]
         } else {
-            self.model
-                .endpoint_log_likelihood(self.field.distance_at(x, y))
+            let d = self.field.distance_at(x, y);
+            let x = d / self.model.sigma_hit;
+            // Far from every obstacle the hit term moves no bit: skip its exp and log.
+            if !x.is_finite() || 0.5 * x * x > self.negligible {
+                self.floor_log
+            } else {
+                self.model.endpoint_log_likelihood(d)
+            }
         }
     }
 
@@ -351,7 +414,8 @@ impl LikelihoodFieldTable {
     /// beyond the shorter slice are ignored and a NaN reading is skipped; use
     /// [`Self::scan_log_likelihood`] for checked input.
     pub fn score_scan(&self, pose: &Se2, dirs: &[(f64, f64)], ranges: &[f64]) -> (f64, usize) {
-        let (cos_t, sin_t) = (libm::cos(pose.theta), libm::sin(pose.theta));
+        // One argument reduction for both (libm's sincos, the bits of its sin and cos).
+        let (sin_t, cos_t) = libm::sincos(pose.theta);
         let mut total = 0.0;
         let mut used = 0;
         for (&dir, &z) in dirs.iter().zip(ranges) {
@@ -424,7 +488,7 @@ mod tests {
     #[test]
     fn max_range_readings_have_no_density_and_pit_one() {
         let m = model();
-        assert_eq!(m.beam_log_density(8.0, 3.0), libm::log(DENSITY_FLOOR));
+        assert_eq!(m.beam_log_density(8.0, 3.0), vmath::log(DENSITY_FLOOR));
         assert_eq!(m.beam_cdf(8.0, 3.0), 1.0);
         // Far from the hit the density is the uniform floor.
         assert!((m.beam_density(7.0, 1.0) - 0.1 / 8.0).abs() < 1e-15);
@@ -493,10 +557,10 @@ mod tests {
                 let ex = pose.x + z[k] * (ct * ca - st * sa);
                 let ey = pose.y + z[k] * (st * ca + ct * sa);
                 let d = field.distance_at(ex, ey);
-                let p = 0.9 * libm::exp(-0.5 * (d / 0.11) * (d / 0.11))
+                let p = 0.9 * vmath::exp(-0.5 * (d / 0.11) * (d / 0.11))
                     / (0.11 * libm::sqrt(2.0 * core::f64::consts::PI))
                     + 0.1 / 8.0;
-                by_hand += libm::log(p);
+                by_hand += vmath::log(p);
             }
             assert!((direct - by_hand).abs() < 1e-9 * (1.0 + by_hand.abs()));
             // The table face agrees to the bit.
@@ -539,6 +603,61 @@ mod tests {
             );
             let slack = 2.0 * g.resolution();
             assert!(field.distance_at(ex, ey) <= (z - z_star).abs() + slack);
+        }
+    }
+
+    #[test]
+    fn the_table_outside_the_map_and_sincos_give_the_one_point_bits() {
+        // Endpoints outside the grid, from just beyond its edge to far past the distance
+        // where the hit term stops counting (and around that distance), for fields of
+        // several widths: the table's shortcut gives endpoint_log_likelihood's bits.
+        let g = apartment();
+        let field = DistanceField::new(&g);
+        let (w, h) = (
+            g.width() as f64 * g.resolution(),
+            g.height() as f64 * g.resolution(),
+        );
+        let mut rng = Rng::seed_from_u64(5);
+        let mut skipped = 0;
+        for sigma in [0.02, 0.11, 0.15, 1.5] {
+            let model = LikelihoodField::new(0.9, 0.1, sigma, 8.0).unwrap();
+            let table = LikelihoodFieldTable::from_field(model, field.clone()).unwrap();
+            let edge = sigma * libm::sqrt(2.0 * table.negligible);
+            for k in 0..4000 {
+                let out = match k % 3 {
+                    0 => rng.uniform(0.0, 3.0 * edge),
+                    1 => edge * (1.0 + rng.uniform(-1e-6, 1e-6)),
+                    _ => rng.uniform(0.0, 0.5),
+                };
+                let (x, y) = match k % 4 {
+                    0 => (-out, rng.uniform(0.0, h)),
+                    1 => (w + out, rng.uniform(0.0, h)),
+                    2 => (rng.uniform(0.0, w), -out),
+                    _ => (w + out, h + out),
+                };
+                let plain = model.endpoint_log_likelihood(field.distance_at(x, y));
+                let fast = table.endpoint_log_likelihood_at(x, y);
+                assert_eq!(fast.to_bits(), plain.to_bits(), "sigma {sigma}: ({x}, {y})");
+                if fast == table.floor_log {
+                    skipped += 1;
+                }
+            }
+        }
+        assert!(skipped > 1000, "{skipped}");
+        // sincos is libm's sin and cos, bit for bit, tiny and huge angles included.
+        for k in 0..100_000 {
+            let a = match k % 4 {
+                0 => rng.uniform(-4.0, 4.0),
+                1 => rng.uniform(-1e-7, 1e-7),
+                2 => rng.uniform(-1e6, 1e6),
+                _ => rng.gaussian(0.0, 1e-8),
+            };
+            let (s, c) = libm::sincos(a);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (libm::sin(a).to_bits(), libm::cos(a).to_bits()),
+                "{a}"
+            );
         }
     }
 }
