@@ -158,11 +158,12 @@ build_web() {
   rm -f web/pkg*/.gitignore web/pkg*/package.json web/pkg*/README.md
   wasm_size web/pkg/inloop_wasm_bg.wasm
   wasm_size web/pkg-clinic/inloop_wasm_bg.wasm
-  # The grade's Worker loads its own build (feature grade), only when a grade starts.
+  # The grade's Worker loads its own build (feature grade) when a grade starts.
   say "building the grade's Worker module (web/pkg-grade)"
-  WASM_FEATURES=grade wasm_pack_release --target web --out-dir ../web/pkg-grade
+  INLOOP_WASM_LAB_OPT_LEVEL="${INLOOP_WASM_LAB_OPT_LEVEL:-z}" WASM_FEATURES=grade \
+    wasm_pack_release --target web --out-dir ../web/pkg-grade
   rm -f web/pkg-grade/.gitignore web/pkg-grade/package.json web/pkg-grade/README.md
-  wasm_size web/pkg-grade/inloop_wasm_bg.wasm "loaded only when a grade runs"
+  wasm_size web/pkg-grade/inloop_wasm_bg.wasm
 }
 
 build_node_pkg() {
@@ -234,11 +235,12 @@ cmd_bench() {
     done
   fi
 
-  say "bench: the page's wasm (its size) and the same work as wasm32 under Node"
+  say "bench: the page's wasm modules (their sizes) and the same work as wasm32 under Node"
   build_web
-  local wasm="web/pkg/inloop_wasm_bg.wasm" raw gz
-  raw=$(wc -c <"$wasm")
-  gz=$(gzip -9 -c "$wasm" | wc -c)
+  local module sizes=()
+  for module in pkg pkg-clinic pkg-grade; do
+    sizes+=(--size "web/$module=$(wc -c <"web/$module/inloop_wasm_bg.wasm"),$(gzip -9 -c "web/$module/inloop_wasm_bg.wasm" | wc -c)")
+  done
   WASM_CRATE=bench/wasm wasm_pack_release --target nodejs --out-dir "$out/pkg-bench"
   node bench/node.mjs "$out/pkg-bench" "$out/wasm.json" </dev/null
 
@@ -250,11 +252,11 @@ cmd_bench() {
     CHROMIUM="$CHROMIUM" node bench-run.mjs "$out/browser.json" </dev/null)
 
   say "bench: the report"
-  local page_build="opt-level z (core and lab s), fat LTO, stripped"
+  local page_build="opt-level z (core s; the lab s in web/pkg, z in the workers' modules), fat LTO, stripped"
   [ -n "$(wasm_rustflags)" ] && page_build+=", $(wasm_rustflags)"
   cargo run --quiet --release -p inloop-tests --bin bench-report -- \
     --native "$out/native.json" --wasm "$out/wasm.json" --peers "$out/peers.json" \
-    --browser "$out/browser.json" "${profiles[@]}" --size "$raw,$gz" \
+    --browser "$out/browser.json" "${profiles[@]}" "${sizes[@]}" \
     --native-build "release, $native_flags" \
     --wasm-build "the page's release settings ($page_build), Node $(node --version)" \
     --page-build "$page_build" --loadavg-before "$loadavg_before" \

@@ -375,16 +375,22 @@ fn browser_table(s: &mut String, results: &Value) {
         "| the trainer's 12,000 epochs | {} | <= 1 s |",
         ms(num(page, "trainer_12000_epochs_ms"))
     );
-    let size = &results["wasm_size"];
-    if let (Some(raw), Some(gz)) = (num(size, "raw"), num(size, "gzip")) {
-        let _ = writeln!(
-            s,
-            "| wasm for all three widgets ({}) | {:.1} KB raw, {:.1} KB gzip | <= 150 KB gzip: {} |",
-            results["wasm"]["page_build"].as_str().unwrap_or("the page's build"),
-            raw / 1024.0,
-            gz / 1024.0,
-            met(gz / 1024.0 <= 150.0)
-        );
+    // One row per module the page loads (`web/pkg`, `web/pkg-clinic`, `web/pkg-grade`).
+    let build = results["wasm"]["page_build"]
+        .as_str()
+        .unwrap_or("the page's build");
+    for size in results["wasm_size"].as_array().into_iter().flatten() {
+        if let (Some(module), Some(raw), Some(gz)) =
+            (size["module"].as_str(), num(size, "raw"), num(size, "gzip"))
+        {
+            let _ = writeln!(
+                s,
+                "| wasm module `{module}` ({build}) | {:.1} KB raw, {:.1} KB gzip | <= 150 KB gzip: {} |",
+                raw / 1024.0,
+                gz / 1024.0,
+                met(gz / 1024.0 <= 150.0)
+            );
+        }
     }
 }
 

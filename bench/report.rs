@@ -92,6 +92,7 @@ fn run() -> Result<(), String> {
     let mut args = std::env::args().skip(1);
     let mut opts: Map<String, Value> = Map::new();
     let mut profiles: Map<String, Value> = Map::new();
+    let mut sizes: Vec<Value> = Vec::new();
     while let Some(a) = args.next() {
         let key = a
             .strip_prefix("--")
@@ -102,6 +103,20 @@ fn run() -> Result<(), String> {
             let (id, path) = value.split_once('=').ok_or("--profile needs ID=FILE")?;
             let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
             profiles.insert(id.to_string(), parse_perf(&text));
+        } else if key == "size" {
+            // --size MODULE=RAW,GZIP, once per wasm module the page loads.
+            let (module, bytes) = value
+                .split_once('=')
+                .ok_or("--size needs MODULE=RAW,GZIP")?;
+            let (raw, gz) = bytes
+                .split_once(',')
+                .ok_or("--size needs MODULE=RAW,GZIP")?;
+            let parse = |v: &str| {
+                v.trim()
+                    .parse::<u64>()
+                    .map_err(|e| format!("--size {value}: {e}"))
+            };
+            sizes.push(json!({ "module": module, "raw": parse(raw)?, "gzip": parse(gz)? }));
         } else {
             opts.insert(key, Value::String(value));
         }
@@ -119,14 +134,7 @@ fn run() -> Result<(), String> {
         Some(p) => read_json(&p)?,
         None => Value::Null,
     };
-    let size = match opt("size") {
-        Some(s) => {
-            let (raw, gz) = s.split_once(',').ok_or("--size needs RAW,GZIP")?;
-            json!({ "raw": raw.trim().parse::<u64>().map_err(|e| e.to_string())?,
-                    "gzip": gz.trim().parse::<u64>().map_err(|e| e.to_string())? })
-        }
-        None => Value::Null,
-    };
+    let size = Value::Array(sizes);
     let env = &peers["environment"];
     let versions: Vec<String> = env["packages"]
         .as_object()

@@ -40,10 +40,19 @@ async function run() {
   tiny.width = 1;
   tiny.height = 1;
 
-  // Clinic slider moves: re-score on the cached scene, then redraw everything.
+  // Clinic slider moves: re-score on the cached scene (the worker's half, here on this
+  // thread), then redraw what a move redraws (the page's half: the reliability diagram,
+  // the PIT histogram and the clouds after the update) through a ClinicView.
   let t0 = performance.now();
   const clinic = new wasm.Clinic(wasm.bookSeed(), 0.05);
   const clinicBuild = performance.now() - t0;
+  const view = new wasm.ClinicView();
+  view.setGeometry(clinic.geometry());
+  const draw = (r, p, m) => {
+    view.drawReliability(r, dpr, false);
+    view.drawPit(p, dpr, false);
+    view.drawAfter(m, dpr, false);
+  };
   const moves = [];
   const computeOnly = [];
   const drawOnly = [];
@@ -51,8 +60,10 @@ async function run() {
     const sigma = 0.01 + ((i * 7) % 59) * 0.005;
     t0 = performance.now();
     clinic.setSigmaHit(sigma);
+    const picture = clinic.picture();
     const t1 = performance.now();
-    clinic.draw(rel, pit, map, dpr, false);
+    view.show(picture);
+    draw(rel, pit, map);
     const t2 = performance.now();
     moves.push(t2 - t0);
     computeOnly.push(t1 - t0);
@@ -69,13 +80,13 @@ async function run() {
       ["none", [tiny, tiny, tiny]],
     ]) {
       t0 = performance.now();
-      clinic.draw(...canvases, dpr, false);
+      draw(...canvases);
       drawParts[part].push(performance.now() - t0);
     }
   }
   // For the driver's CPU profile of the draw: n full redraws, nothing else.
   window.benchDrawLoop = (n) => {
-    for (let i = 0; i < n; i++) clinic.draw(rel, pit, map, dpr, false);
+    for (let i = 0; i < n; i++) draw(rel, pit, map);
   };
   t0 = performance.now();
   clinic.computeTable();

@@ -9,20 +9,19 @@
 //!   page's own module stays within its size budget;
 //! - `drawGradeRow`, on the page's thread: one graded row's reliability diagram and PIT
 //!   histogram, drawn from the numbers of the report the Worker sent back ([`GradeRowView`]).
-//!   It too is in the `grade` build only, which the page loads beside its own module when
-//!   the first result arrives: the page's module stays within its 150 KB budget.
+//!   It is in the page's module (feature `page`), where all the drawing is.
 
 use inloop_lab::grade::{
     check_file_size, file_label, grade, BeamParams, FileKind, GradeConfig, GradeFiles, GradeMap,
     GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
 };
 use serde::{Deserialize, Serialize};
-#[cfg(feature = "grade")]
+#[cfg(any(feature = "grade", feature = "page"))]
 use wasm_bindgen::prelude::*;
-#[cfg(feature = "grade")]
+#[cfg(feature = "page")]
 use web_sys::HtmlCanvasElement;
 
-#[cfg(feature = "grade")]
+#[cfg(feature = "page")]
 use crate::draw;
 use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
 use crate::picture::ClinicPicture;
@@ -379,8 +378,9 @@ impl GradeRowView<'_> {
 
 /// Draws one graded row of the report as the clinic draws its own: the reliability
 /// diagram (`nominal`, `empirical`, 15 each, from the row's `reliability`) and the PIT
-/// histogram (`histogram`, its 15 counts).
-#[cfg(feature = "grade")]
+/// histogram (`histogram`, its 15 counts). In the page's module (feature `page`): the
+/// grade's Worker module carries no drawing.
+#[cfg(feature = "page")]
 #[wasm_bindgen(js_name = drawGradeRow)]
 #[allow(clippy::too_many_arguments)]
 pub fn draw_grade_row(

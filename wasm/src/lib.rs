@@ -42,6 +42,6 @@ pub use handles::{book_seed, draw_seed, start, widget_constants};
 #[cfg(feature = "report-json")]
 pub use handles::{clinic_json, clinic_json_seeds};
 #[cfg(feature = "clinic")]
-pub use handles::{Clinic, ClinicView, SeedSpread};
+pub use handles::{Clinic, SeedSpread};
 #[cfg(feature = "page")]
-pub use handles::{FilterTrainer, TemperingHandle};
+pub use handles::{ClinicView, FilterTrainer, TemperingHandle};

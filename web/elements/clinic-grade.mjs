@@ -10,7 +10,6 @@
 // report the Worker returns, and the four output files are offered for download.
 
 import { el, fmt, nextId } from "../lib/dom.mjs";
-import { loadGradeWasm } from "../lib/grade-wasm.mjs";
 
 const ROWS = ["given", "em", "temperature_nll", "temperature_ece"];
 const BEAM_FIELDS = [
@@ -62,9 +61,8 @@ function download(text, name, type) {
 /** The grade panel of one clinic element. */
 export class ClinicGrade {
   #widget;
+  /** The page's module (its drawGradeRow draws the charts), from the clinic element. */
   #wasm = null;
-  /** The grade's own build of the module, for the charts (lib/grade-wasm.mjs). */
-  #gradeWasm = null;
   #files = {};
   #worker = null;
   #result = null;
@@ -299,7 +297,6 @@ export class ClinicGrade {
   }
 
   async #show(result) {
-    this.#gradeWasm ??= await loadGradeWasm();
     this.#result = result;
     this.#report = JSON.parse(result.report_json);
     this.#shown = this.#report.written;
@@ -407,7 +404,7 @@ export class ClinicGrade {
   }
 
   #paint() {
-    if (!this.#gradeWasm || !this.#canvases || !this.#report) return;
+    if (!this.#wasm || !this.#canvases || !this.#report) return;
     const row = this.#report.rows.find((x) => x.id === this.#shown);
     if (!row) return;
     const dpr = this.#dpr || window.devicePixelRatio || 1;
@@ -424,7 +421,7 @@ export class ClinicGrade {
     const empirical = Float64Array.from(row.reliability, (p) => p[1]);
     const counts = Float64Array.from(row.pit_histogram);
     this.#guard(() =>
-      this.#gradeWasm.drawGradeRow(row.label, row.ece, row.pit_chi2, row.n, nominal, empirical, counts, rel, pit, dpr, this.#dark),
+      this.#wasm.drawGradeRow(row.label, row.ece, row.pit_chi2, row.n, nominal, empirical, counts, rel, pit, dpr, this.#dark),
     );
   }
 }

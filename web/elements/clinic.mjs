@@ -8,7 +8,7 @@
 
 import { InloopWidget } from "./base.mjs";
 import { el, fmt, setAttr, setText } from "../lib/dom.mjs";
-import { loadClinicWasm } from "../lib/wasm.mjs";
+import { compileClinicWasm, loadPageWasm } from "../lib/wasm.mjs";
 import { ClinicWorker } from "../lib/clinic-client.mjs";
 import { ClinicGrade } from "./clinic-grade.mjs";
 
@@ -73,8 +73,9 @@ export class InloopClinic extends InloopWidget {
   /** The "grade your own sensor" panel (clinic-grade.mjs). */
   #grade = null;
 
+  /** The page's module (the drawing); the Clinic's own module is compiled for its workers. */
   async loadModule() {
-    const { wasm, compiled } = await loadClinicWasm();
+    const [wasm, compiled] = await Promise.all([loadPageWasm(), compileClinicWasm()]);
     this.#compiled = compiled;
     return wasm;
   }
@@ -202,7 +203,7 @@ export class InloopClinic extends InloopWidget {
     this.#placeSlider(this.#sigmaExact);
     this.#tiles.chi2.node.firstChild.textContent = `PIT χ² (${c.pit_dof} d.o.f.)`;
     this.#spreadButton.textContent = `spread over ${c.robustness_seeds} seeds`;
-    this.#rowButtons = this.wasm.Clinic.rows().map(({ id, short_label }) =>
+    this.#rowButtons = this.wasm.ClinicView.rows().map(({ id, short_label }) =>
       this.button(short_label, () => this.#loadRow(id), { "data-row": id, "aria-pressed": "false" }),
     );
     this.#rowGroup.append(...this.#rowButtons);
@@ -372,8 +373,8 @@ export class InloopClinic extends InloopWidget {
   }
 
   /** Offers the baked clinic weights as a file (a local blob: no request leaves the page). */
-  #downloadBaked() {
-    const weights = this.wasm.Clinic.bakedWeights("clinic");
+  async #downloadBaked() {
+    const { weights } = await this.#ask("baked", { which: "clinic" });
     const blob = new Blob([JSON.stringify(weights, null, 1)], { type: "application/json" });
     const a = el("a", { href: URL.createObjectURL(blob), download: "inloop-clinic-weights.json" });
     a.click();

@@ -45,6 +45,10 @@ const ops = {
     need().loadWeights(file);
     return shown();
   },
+  /** A baked model as a weights-file object, for the page to offer as a download. */
+  baked({ which }) {
+    return { weights: Clinic.bakedWeights(which) };
+  },
   table() {
     need().computeTable();
     return { table: clinic.table() };

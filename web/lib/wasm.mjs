@@ -1,10 +1,10 @@
 // The wasm initialisations every widget (and the timing page) shares.
 //
-// Two modules come from the inloop-wasm crate (build.sh): pkg/ holds the page's (the
-// Filter Trainer, the Tempering Lab), pkg-clinic/ the Calibration Clinic's (its
-// computation and claims register, which its Web Worker runs, and its drawing, which the
-// page does). Each widget loads only the module it needs, once; importing this file
-// loads only the wasm-bindgen glue.
+// Modules come from the inloop-wasm crate (build.sh): pkg/ holds the page's (the Filter
+// Trainer, the Tempering Lab, and all the drawing, the Clinic's included), pkg-clinic/ the
+// Calibration Clinic's computation and claims register, which only its Web Workers run
+// (pkg-grade/, the grade's, is its Worker's own: lib/grade-worker.mjs). Each module is
+// fetched once; importing this file loads only the wasm-bindgen glue.
 
 import initPage, * as pageModule from "../pkg/inloop_wasm.js";
 import initClinic, * as clinicModule from "../pkg-clinic/inloop_wasm.js";
@@ -12,25 +12,37 @@ import initClinic, * as clinicModule from "../pkg-clinic/inloop_wasm.js";
 let pageReady = null;
 let clinicReady = null;
 
-/** The page's module (FilterTrainer, TemperingLab, drawSeed, widgetConstants), initialised once. */
+/** The page's module (FilterTrainer, TemperingLab, ClinicView, drawGradeRow, drawSeed, widgetConstants), initialised once. */
 export function loadPageWasm() {
   pageReady ??= initPage().then(() => pageModule);
   return pageReady;
 }
 
+let clinicCompiled = null;
+
 /**
- * The Clinic's module, initialised once on this thread, and its compiled
- * WebAssembly.Module, which the Clinic's workers instantiate without a second download.
+ * The Clinic's module compiled once (not instantiated on this thread): the Clinic's
+ * workers instantiate it without a second download.
  */
-export function loadClinicWasm() {
-  clinicReady ??= (async () => {
+export function compileClinicWasm() {
+  clinicCompiled ??= (async () => {
     const url = new URL("../pkg-clinic/inloop_wasm_bg.wasm", import.meta.url);
     const response = await fetch(url);
     if (!response.ok) throw new Error(`could not load ${url.pathname}: HTTP ${response.status}`);
-    const compiled = await WebAssembly.compileStreaming(response);
+    return WebAssembly.compileStreaming(response);
+  })();
+  return clinicCompiled;
+}
+
+/**
+ * The Clinic's module instantiated on this thread too, for the timing page, which times
+ * the worker's half and the page's half of a slider move apart.
+ */
+export function loadClinicWasm() {
+  clinicReady ??= compileClinicWasm().then(async (compiled) => {
     await initClinic({ module_or_path: compiled });
     return { wasm: clinicModule, compiled };
-  })();
+  });
   return clinicReady;
 }
 

@@ -1,16 +1,14 @@
-//! The Clinic's handles: its state and computation (`Clinic`, which the Clinic's Web
-//! Worker holds), its drawing on the page (`ClinicView`) and its robustness seeds
-//! (`SeedSpread`).
+//! The Clinic's handles in its worker's module (feature `clinic`): its state and
+//! computation (`Clinic`, which the Clinic's Web Worker holds) and its robustness seeds
+//! (`SeedSpread`). Its drawing is the page module's `ClinicView` (`clinic_view.rs`), so
+//! this module carries no drawing code.
 
 use wasm_bindgen::prelude::*;
-use web_sys::HtmlCanvasElement;
 
-use super::{check_dpr, string_arg, to_js};
+use super::{string_arg, to_js};
 #[cfg(feature = "report-json")]
 use crate::clinic::report_json;
 use crate::clinic::{ClinicVm, SeedSpreadVm};
-use crate::draw;
-use crate::picture::{ClinicGeometry, ClinicPicture, ClinicViewVm};
 use crate::weights::JsonWeights;
 
 /// The Calibration Clinic: the opening slider and the clinic table.
@@ -104,153 +102,14 @@ impl Clinic {
         to_js(&self.vm.optima()?)
     }
 
-    /// The clouds of this seed, packed for a [`ClinicView`] (`setGeometry`).
+    /// The clouds of this seed, packed for the page's `ClinicView` (`setGeometry`).
     pub fn geometry(&self) -> Vec<f64> {
         self.vm.geometry().to_flat()
     }
 
-    /// What is on show, packed for a [`ClinicView`] (`show`).
+    /// What is on show, packed for the page's `ClinicView` (`show`).
     pub fn picture(&self) -> Result<Vec<f64>, JsError> {
         Ok(self.vm.picture()?.to_flat())
-    }
-
-    /// Draws the reliability diagram, the PIT histogram and the map of clouds (the timing
-    /// page draws from the handle directly; the widget draws through a [`ClinicView`]).
-    pub fn draw(
-        &self,
-        reliability: &HtmlCanvasElement,
-        pit: &HtmlCanvasElement,
-        map: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        let dpr = check_dpr(dpr)?;
-        let picture = self.vm.picture()?;
-        draw::clinic_reliability(&picture, reliability, dpr, dark)?;
-        draw::clinic_pit(&picture, pit, dpr, dark)?;
-        let geometry = self.vm.geometry();
-        Ok(draw::clinic_map(
-            self.vm.map(),
-            &geometry,
-            &picture,
-            map,
-            dpr,
-            dark,
-        )?)
-    }
-}
-
-/// The Clinic's drawing on the page, fed by a [`Clinic`] that lives in a Web Worker: the
-/// worker sends its `geometry()` once per seed and a `picture()` for every model shown.
-#[wasm_bindgen]
-pub struct ClinicView {
-    vm: ClinicViewVm,
-}
-
-#[wasm_bindgen]
-impl ClinicView {
-    /// Nothing to draw until a geometry and a picture have arrived.
-    #[wasm_bindgen(constructor)]
-    pub fn new() -> ClinicView {
-        ClinicView {
-            vm: ClinicViewVm::new(),
-        }
-    }
-
-    /// A new seed's clouds (a [`Clinic`]'s `geometry()`).
-    #[wasm_bindgen(js_name = setGeometry)]
-    pub fn set_geometry(&mut self, geometry: &[f64]) -> Result<(), JsError> {
-        Ok(self.vm.set_geometry(geometry)?)
-    }
-
-    /// The model now shown (a [`Clinic`]'s `picture()`).
-    pub fn show(&mut self, picture: &[f64]) -> Result<(), JsError> {
-        Ok(self.vm.show(picture)?)
-    }
-
-    /// Whether a geometry and a picture have arrived.
-    pub fn ready(&self) -> bool {
-        self.vm.ready().is_some()
-    }
-
-    /// Draws the reliability diagram of the model shown.
-    #[wasm_bindgen(js_name = drawReliability)]
-    pub fn draw_reliability(
-        &self,
-        canvas: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        let (_, picture) = self.contents()?;
-        Ok(draw::clinic_reliability(
-            picture,
-            canvas,
-            check_dpr(dpr)?,
-            dark,
-        )?)
-    }
-
-    /// Draws the PIT histogram of the model shown.
-    #[wasm_bindgen(js_name = drawPit)]
-    pub fn draw_pit(
-        &self,
-        canvas: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        let (_, picture) = self.contents()?;
-        Ok(draw::clinic_pit(picture, canvas, check_dpr(dpr)?, dark)?)
-    }
-
-    /// Draws the clouds before the update (they change only with the seed).
-    #[wasm_bindgen(js_name = drawBefore)]
-    pub fn draw_before(
-        &self,
-        canvas: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        let (geometry, _) = self.contents()?;
-        Ok(draw::clinic_map_before(
-            self.vm.map(),
-            geometry,
-            canvas,
-            check_dpr(dpr)?,
-            dark,
-        )?)
-    }
-
-    /// Draws the clouds after one update with the model shown.
-    #[wasm_bindgen(js_name = drawAfter)]
-    pub fn draw_after(
-        &self,
-        canvas: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        let (geometry, picture) = self.contents()?;
-        Ok(draw::clinic_map_after(
-            self.vm.map(),
-            geometry,
-            picture,
-            canvas,
-            check_dpr(dpr)?,
-            dark,
-        )?)
-    }
-}
-
-impl ClinicView {
-    fn contents(&self) -> Result<(&ClinicGeometry, &ClinicPicture), JsError> {
-        self.vm
-            .ready()
-            .ok_or_else(|| JsError::new("the clinic has nothing to draw yet"))
-    }
-}
-
-impl Default for ClinicView {
-    fn default() -> ClinicView {
-        ClinicView::new()
     }
 }
 

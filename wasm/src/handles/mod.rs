@@ -3,8 +3,9 @@
 //! Each handle owns one view model; methods validate, delegate, and convert a
 //! [`WidgetError`] into a `JsError` carrying its message (by `?`:
 //! `JsError` takes any error type). The page's module (feature `page`) exports the
-//! trainer's and the Tempering Lab's handles (`page`), the Clinic's module (feature
-//! `clinic`) the Clinic's (`clinic`); both export the functions here.
+//! trainer's and the Tempering Lab's handles (`page`) and the Clinic's drawing
+//! (`clinic_view`); the Clinic's worker module (feature `clinic`) the Clinic's state and
+//! computation (`clinic`); both export the functions here.
 
 use wasm_bindgen::prelude::*;
 
@@ -14,12 +15,16 @@ use crate::error::{WidgetError, WidgetResult};
 #[cfg(feature = "clinic")]
 mod clinic;
 #[cfg(feature = "page")]
+mod clinic_view;
+#[cfg(feature = "page")]
 mod page;
 
 #[cfg(feature = "report-json")]
 pub use clinic::{clinic_json, clinic_json_seeds};
 #[cfg(feature = "clinic")]
-pub use clinic::{Clinic, ClinicView, SeedSpread};
+pub use clinic::{Clinic, SeedSpread};
+#[cfg(feature = "page")]
+pub use clinic_view::ClinicView;
 #[cfg(feature = "page")]
 pub use page::{FilterTrainer, TemperingHandle};
 
@@ -51,7 +56,7 @@ pub(crate) fn string_arg(what: &str, value: &JsValue) -> WidgetResult<String> {
 }
 
 /// A device pixel ratio the drawing accepts, or a message naming it.
-#[cfg(any(feature = "page", feature = "clinic"))]
+#[cfg(feature = "page")]
 pub(crate) fn check_dpr(dpr: f64) -> WidgetResult<f64> {
     if dpr.is_finite() && (0.25..=8.0).contains(&dpr) {
         Ok(dpr)
