@@ -10,12 +10,26 @@
 // shared base in elements/base.mjs, helpers under lib/. Those modules have no side
 // effect on import: a page that wants other tag names imports a class and defines it
 // itself; this module defines the three usual names, each only if the name is still free
-// and the class not yet registered under another one.
+// and the class not yet registered under another one, and links the widgets' stylesheet
+// (widgets.css, beside this file) unless the page already has it: one <script
+// type="module" src=".../inloop.mjs"> and a tag are a whole embedding.
 
 import { InloopWidget } from "./elements/base.mjs";
 import { InloopTrainer } from "./elements/trainer.mjs";
 import { InloopTempering } from "./elements/tempering.mjs";
 import { InloopClinic } from "./elements/clinic.mjs";
+
+/** Links widgets.css from beside this module unless the page has it (its --inloop-css on :root). */
+function linkStyles() {
+  const has = getComputedStyle(document.documentElement).getPropertyValue("--inloop-css").trim() !== "";
+  if (has || document.querySelector("link[data-inloop-css]")) return;
+  const link = document.createElement("link");
+  link.rel = "stylesheet";
+  link.href = new URL("./widgets.css", import.meta.url).href;
+  link.dataset.inloopCss = "";
+  document.head.append(link);
+}
+linkStyles();
 
 // Registration order is upgrade order on a parsed page, and with it the order of the
 // generated control ids (trainer-lr-1, trainer-cheat-2, tempering-kappa-3, clinic-sigma-4).
@@ -30,4 +44,5 @@ for (const [name, cls] of [
 export { InloopWidget, InloopTrainer, InloopTempering, InloopClinic };
 export { loadClinicWasm, loadPageWasm, loadWasm } from "./lib/wasm.mjs";
 export { el, fmt, pct } from "./lib/dom.mjs";
+export { reflectAttributes } from "./elements/base.mjs";
 export { readHash } from "./lib/hash.mjs";

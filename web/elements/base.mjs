@@ -4,6 +4,7 @@
 import { loadPageWasm } from "../lib/wasm.mjs";
 import { clearNamespace, readKey, saveNamespace } from "../lib/hash.mjs";
 import { el, nextId, setAttr, setText } from "../lib/dom.mjs";
+import { downloadBlob, toCsv } from "../lib/export.mjs";
 
 /** A playing widget's text for screen readers changes at most this often (ms). */
 const SPEAK_EVERY_MS = 1000;
@@ -43,6 +44,69 @@ function watchPixelRatio(onChange) {
   return () => query?.removeEventListener("change", changed);
 }
 
+/** A widget starts (and the wasm is fetched) once it comes this close to the viewport. */
+const START_MARGIN = "300px 0px";
+
+/** Widgets listening for a host's theme switch (a class or attribute on html or body). */
+const themed = new Set();
+let themeObserver = null;
+function watchHostTheme(widget) {
+  themed.add(widget);
+  if (themeObserver) return;
+  themeObserver = new MutationObserver(() => {
+    for (const w of themed) w.themeChanged();
+  });
+  const opts = { attributes: true, attributeFilter: ["class", "style", "data-theme"] };
+  themeObserver.observe(document.documentElement, opts);
+  if (document.body) themeObserver.observe(document.body, opts);
+}
+
+/** Printing: every widget paints all its canvases first (an off-screen one may be stale). */
+const printing = new Set();
+let printHooked = false;
+function watchPrint(widget) {
+  printing.add(widget);
+  if (printHooked) return;
+  printHooked = true;
+  addEventListener("beforeprint", () => {
+    for (const w of printing) w.paintAll();
+  });
+}
+
+/** "sigma-hit" -> "sigmaHit". */
+const camel = (name) => name.replace(/-([a-z])/g, (_, c) => c.toUpperCase());
+
+/**
+ * Gives `cls` a property per attribute of `cls.attributes` ({ name: "number" | "string" |
+ * "boolean" }) and per base attribute (panels, theme, ns, hash, paused): reading one reads
+ * the attribute (a number, a string or a boolean; null when absent), writing one sets or
+ * removes it. Called once per element class by its module.
+ */
+export function reflectAttributes(cls) {
+  const all = { ...InloopWidget.baseAttributes, ...cls.attributes };
+  for (const [name, type] of Object.entries(all)) {
+    const prop = camel(name);
+    // A property the class (or the base) defines itself, such as ns, is kept.
+    if (prop in cls.prototype) continue;
+    Object.defineProperty(cls.prototype, prop, {
+      configurable: true,
+      enumerable: true,
+      get() {
+        if (type === "boolean") return this.hasAttribute(name);
+        const v = this.getAttribute(name);
+        if (v === null || type === "string") return v;
+        const n = Number(v);
+        return Number.isFinite(n) ? n : null;
+      },
+      set(value) {
+        if (type === "boolean") this.toggleAttribute(name, Boolean(value));
+        else if (value === null || value === undefined) this.removeAttribute(name);
+        else this.setAttribute(name, String(value));
+      },
+    });
+  }
+}
+
 /**
  * Shared machinery of the Chapter 25 widgets: lazy start on visibility, presets from the
  * URL hash and attributes, HiDPI canvases, dark mode, the error box, the live summary, the
@@ -72,7 +136,7 @@ function watchPixelRatio(onChange) {
  *   canvas backing store was resized, when the colour scheme changes, and when a canvas
  *   skipped off screen scrolls into view; only once `this.handle` is set. Must paint every
  *   canvas for which `paintable(canvas)` is true from the handle at device-pixel ratio
- *   `dpr`, in the dark palette if `dark`; must not change text.
+ *   `dpr`, in the dark palette if `dark` (the widget's theme: see below); must not change text.
  * - `update()`: called by `refresh()` right after `draw`. Must write the tiles, the
  *   canvases' aria-labels and the live summary (`say()`) from the handle's snapshot.
  * - `tick()`: one update while playing, and the Step button (after a pause). Must advance
@@ -90,6 +154,19 @@ function watchPixelRatio(onChange) {
  *   after a change). Must store the current settings with `saveState()`.
  * - `autoplay()`: asked once after `setup()`. Returns whether to start playing; the
  *   default plays unless the element has a `paused` attribute.
+ * - `get state()`: the widget's settings as a plain object (what its link stores); the
+ *   base dispatches a `change` CustomEvent with it as `detail` whenever it changes.
+ * - `numbers()`: the tiles' numbers, `[{ key, label, value }]` (`key` the tile's
+ *   `data-tile`, `value` the full-precision number), for the CSV export.
+ *
+ * For hosts (docs/README "Embedding"): `panels="a,b"` shows only the named panels (each
+ * subclass marks its parts with `panel(name, node)`; the slider always shows), `theme`
+ * ("dark" / "light"; default: the host's `--inloop-theme` custom property, else the
+ * reader's colour scheme), `ns` (the hash prefix; a second widget of a kind on a page
+ * gets its own, "clinic-2"), `hash="off"` (no URL-hash state, for notebooks), and the
+ * author's own children (an image and its caption) shown until the widget starts.
+ * Every attribute has a property (`reflectAttributes`); changing a preset attribute
+ * after the start resets the widget to the new presets.
  *
  * Public state: `this.wasm` (the wasm module, read-only, set before `setup()`),
  * `this.handle` (the widget's wasm object, set by `setup()`), `this.playing`; and
@@ -97,7 +174,22 @@ function watchPixelRatio(onChange) {
  * the handle. The rest of the machinery is private to this class.
  */
 export class InloopWidget extends HTMLElement {
+  /** The attributes every widget has (see the class comment), by type. */
+  static baseAttributes = { panels: "string", theme: "string", ns: "string", hash: "string", paused: "boolean" };
+  /** A subclass's own preset attributes, by type (its properties come from reflectAttributes). */
+  static attributes = {};
+  /** A subclass's panel names, in order (what `panels` may name). */
+  static panelNames = [];
+
+  static get observedAttributes() {
+    return [...Object.keys(InloopWidget.baseAttributes), ...Object.keys(this.attributes)];
+  }
+
   #built = false;
+  #autoNs = null;
+  #fallback = null;
+  #lastState = null;
+  #forcePaint = false;
   #started = false;
   #playing = false;
   #raf = 0;
@@ -126,14 +218,42 @@ export class InloopWidget extends HTMLElement {
   #lastSpoken = 0;
   #speakNow = true;
   #unspoken = new Map();
-  #onScheme = () => this.#redraw();
+  #onScheme = () => this.themeChanged();
 
   /** The widget's wasm object; `setup()` sets it, and nothing is drawn before. */
   handle = null;
 
-  /** Prefix of this widget's keys in the URL hash. */
+  /** Prefix of this widget's keys in the URL hash (see the class comment). */
   get ns() {
-    return this.getAttribute("ns") || this.constructor.ns;
+    return this.getAttribute("ns") || this.#autoNs || this.constructor.ns;
+  }
+  set ns(value) {
+    if (value === null || value === undefined) this.removeAttribute("ns");
+    else this.setAttribute("ns", String(value));
+  }
+
+  /** Whether this widget keeps its settings in the URL hash (`hash="off"`: no). */
+  get #usesHash() {
+    return this.getAttribute("hash") !== "off";
+  }
+
+  constructor() {
+    super();
+    // The controls' own change events stay inside the widget: a listener on the element
+    // hears only the widget's `change` (a CustomEvent whose detail is the state).
+    this.addEventListener("change", (e) => {
+      if (e.target !== this) e.stopImmediatePropagation();
+    });
+  }
+
+  /** The widget's current settings (a copy of the last `change` event's detail). */
+  get state() {
+    return {};
+  }
+
+  /** The tiles' numbers for the CSV export (see the class comment). */
+  numbers() {
+    return [];
   }
 
   /** The wasm module, once loaded (set before `setup()` is called). */
@@ -150,18 +270,25 @@ export class InloopWidget extends HTMLElement {
     if (this.#built) return;
     this.#built = true;
     this.classList.add("inloop-widget");
+    this.#claimNs();
+    this.#keepFallback();
+    this.#resolveTheme();
+    watchHostTheme(this);
+    watchPrint(this);
     this.#errorBox = el("div", { class: "widget-error", role: "alert", hidden: true });
     this.#live = el("p", { class: "live-summary", "aria-live": "polite" });
     this.#paceNote = el("p", { class: "pace-note", hidden: true, "aria-live": "polite" });
     this.build();
     this.append(this.#errorBox, this.#paceNote, this.#live);
+    this.guard(() => this.#applyPanels());
     this.#live.textContent = "Loading when this widget scrolls into view…";
+    // The wasm is fetched when the first widget comes near the viewport, once per page.
     const io = new IntersectionObserver((entries) => {
       if (entries.some((e) => e.isIntersecting)) {
         io.disconnect();
         this.#start();
       }
-    });
+    }, { rootMargin: START_MARGIN });
     io.observe(this);
     mediaQueries().darkScheme.addEventListener("change", this.#onScheme);
     this.#resize = new ResizeObserver(() => this.#sizeCanvases());
@@ -187,6 +314,8 @@ export class InloopWidget extends HTMLElement {
 
   disconnectedCallback() {
     this.pause();
+    themed.delete(this);
+    printing.delete(this);
     mediaQueries().darkScheme.removeEventListener("change", this.#onScheme);
     this.#resize?.disconnect();
     this.#visibility?.disconnect();
@@ -197,7 +326,7 @@ export class InloopWidget extends HTMLElement {
 
   /** Preset value: the URL hash first, then the attribute, then the default. */
   preset(key, fallback) {
-    const fromHash = readKey(this.ns, key);
+    const fromHash = this.#usesHash ? readKey(this.ns, key) : undefined;
     if (fromHash !== undefined) return fromHash;
     const attr = this.getAttribute(key);
     if (attr !== null) return attr;
@@ -206,12 +335,154 @@ export class InloopWidget extends HTMLElement {
 
   /** Stores this widget's settings in the hash (other widgets' keys are kept). */
   saveState(entries) {
-    saveNamespace(this.ns, entries);
+    if (this.#usesHash) saveNamespace(this.ns, entries);
+    this.emitChange();
   }
 
   /** Removes this widget's settings from the hash. */
   clearState() {
-    clearNamespace(this.ns);
+    if (this.#usesHash) clearNamespace(this.ns);
+  }
+
+  // ---------------------------------------------------------------- hosts
+
+  /** A second widget of a kind without an `ns` attribute takes the next free prefix. */
+  #claimNs() {
+    if (this.hasAttribute("ns")) return;
+    const base = this.constructor.ns;
+    const taken = new Set(
+      [...document.querySelectorAll(".inloop-widget")].filter((w) => w !== this && w.isConnected).map((w) => w.ns),
+    );
+    let ns = base;
+    for (let k = 2; taken.has(ns); k++) ns = `${base}-${k}`;
+    this.#autoNs = ns === base ? null : ns;
+  }
+
+  /** The author's children (an image and its caption) show until the widget has started. */
+  #keepFallback() {
+    const authored = [...this.childNodes].filter(
+      (n) => n.nodeType === Node.ELEMENT_NODE || (n.nodeType === Node.TEXT_NODE && n.textContent.trim()),
+    );
+    if (!authored.length) return;
+    this.#fallback = el("div", { class: "inloop-fallback" });
+    this.#fallback.append(...this.childNodes);
+    this.append(this.#fallback);
+    this.classList.add("has-fallback");
+  }
+
+  /** Marks `node` as the panel `name` (which `panels` may show or hide) and returns it. */
+  panel(name, node) {
+    node.dataset.panel = name;
+    return node;
+  }
+
+  /** Shows only the panels the `panels` attribute names (all when it is absent). */
+  #applyPanels() {
+    const names = this.constructor.panelNames;
+    const attr = this.getAttribute("panels");
+    const want = attr === null || !attr.trim() ? null : new Set(attr.split(",").map((p) => p.trim()).filter(Boolean));
+    const unknown = want ? [...want].filter((p) => !names.includes(p)) : [];
+    for (const node of this.querySelectorAll("[data-panel]")) node.hidden = want !== null && !want.has(node.dataset.panel);
+    this.dataset.panels = want ? [...want].filter((p) => names.includes(p)).join(",") : names.join(",");
+    if (unknown.length) {
+      throw new Error(`panels="${attr}": no panel called ${unknown.map((p) => `'${p}'`).join(", ")}; this widget's panels are ${names.join(", ")}`);
+    }
+  }
+
+  /** The theme: the `theme` attribute, else the host's --inloop-theme, else the reader's scheme. */
+  #resolveTheme() {
+    const attr = (this.getAttribute("theme") || "").trim();
+    const host = getComputedStyle(this).getPropertyValue("--inloop-theme").trim();
+    const pick = (v) => (v === "dark" || v === "light" ? v : null);
+    const theme = pick(attr) ?? pick(host) ?? (mediaQueries().darkScheme.matches ? "dark" : "light");
+    const changed = this.dataset.theme !== theme;
+    this.dataset.theme = theme;
+    return changed;
+  }
+
+  /** The host switched theme (or the reader's scheme changed): repaint in the new palette. */
+  themeChanged() {
+    if (this.#resolveTheme()) this.#redraw();
+  }
+
+  /** Paints every canvas now, on screen or not (printing). */
+  paintAll() {
+    if (!this.dataset.ready) return;
+    this.#forcePaint = true;
+    try {
+      this.#redraw();
+    } finally {
+      this.#forcePaint = false;
+    }
+  }
+
+  /** Dispatches `change` (detail: the state) when the state differs from the last one sent. */
+  emitChange() {
+    if (!this.dataset.ready) return;
+    let state;
+    try {
+      state = this.state;
+    } catch {
+      return;
+    }
+    const key = JSON.stringify(state);
+    if (key === this.#lastState) return;
+    const first = this.#lastState === null;
+    this.#lastState = key;
+    if (!first) this.dispatchEvent(new CustomEvent("change", { detail: state }));
+  }
+
+  attributeChangedCallback(name, old, value) {
+    if (old === value || !this.#built) return;
+    if (name === "panels") return void this.guard(() => this.#applyPanels());
+    if (name === "theme") return void this.themeChanged();
+    if (name === "ns" || name === "hash" || name === "paused" || !this.dataset.ready) return;
+    // A new preset: the widget goes back to its presets, as its Reset button does.
+    this.guard(() => {
+      this.pause();
+      this.clearState();
+      return this.resetToPresets();
+    });
+  }
+
+  /** The Export buttons: each shown plot as PNG, the tiles' numbers and the settings as CSV. */
+  exportButtons() {
+    const png = this.button("PNG", () => this.exportPng(), {
+      "data-action": "export-png",
+      title: "Download each plot shown as a PNG image",
+      "aria-label": "Download the plots as PNG",
+    });
+    const csv = this.button("CSV", () => this.exportCsv(), {
+      "data-action": "export-csv",
+      title: "Download the numbers shown as a CSV file",
+      "aria-label": "Download the numbers as CSV",
+    });
+    return [png, csv];
+  }
+
+  /** Downloads every shown, drawn canvas as `<ns>-<name>.png` (its name: data-export). */
+  async exportPng() {
+    this.paintAll();
+    const shown = this.#canvases.filter((c) => !c.closest("[hidden]") && c.width > 1);
+    for (const c of shown) {
+      const blob = await new Promise((ok, fail) =>
+        c.toBlob((b) => (b ? ok(b) : fail(new Error(`could not encode the ${c.dataset.export} plot as PNG`))), "image/png"),
+      );
+      downloadBlob(blob, `${this.ns}-${c.dataset.export || "plot"}.png`);
+    }
+    return shown.length;
+  }
+
+  /** Downloads `<ns>.csv`: the settings, then each tile's number and the text it shows. */
+  exportCsv() {
+    const rows = [["section", "key", "label", "value", "shown"]];
+    for (const [k, v] of Object.entries(this.state)) rows.push(["setting", k, k, v, ""]);
+    for (const { key, label, value } of this.numbers()) {
+      const tile = this.querySelector(`[data-tile="${key}"]`);
+      rows.push(["tile", key, label, value, tile ? tile.textContent : ""]);
+    }
+    downloadBlob(new Blob([toCsv(rows)], { type: "text/csv" }), `${this.ns}.csv`);
+    return rows.length - 1;
   }
 
   // ---------------------------------------------------------------- building blocks for build()
@@ -263,7 +534,8 @@ export class InloopWidget extends HTMLElement {
    * `draw()` runs again when it scrolls into view.
    */
   paintable(canvas) {
-    if (this.#onScreen.has(canvas) || !this.#painted.has(canvas)) {
+    if (canvas.closest("[hidden]") && !this.#forcePaint) return false;
+    if (this.#forcePaint || this.#onScreen.has(canvas) || !this.#painted.has(canvas)) {
       this.#stale.delete(canvas);
       this.#painted.add(canvas);
       return true;
@@ -273,8 +545,8 @@ export class InloopWidget extends HTMLElement {
   }
 
   /** A canvas the base keeps at the device-pixel size of its CSS box. */
-  canvas(label, cls = "") {
-    const c = el("canvas", { role: "img", "aria-label": label, class: cls });
+  canvas(label, cls = "", name = "plot") {
+    const c = el("canvas", { role: "img", "aria-label": label, class: cls, "data-export": name });
     // Opaque (every drawing starts by filling its background): the compositor need not
     // blend it, which a phone without a GPU canvas feels on every frame.
     c.getContext("2d", { alpha: false });
@@ -419,6 +691,8 @@ export class InloopWidget extends HTMLElement {
       this.#sizeCanvases();
       this.refresh();
       this.dataset.ready = "true";
+      if (this.#fallback) this.#fallback.hidden = true;
+      this.emitChange();
       if (!mediaQueries().reducedMotion.matches && this.autoplay()) this.play();
     } catch (e) {
       this.showError(e);
@@ -448,7 +722,7 @@ export class InloopWidget extends HTMLElement {
 
   #redraw() {
     if (!this.handle) return;
-    this.guard(() => this.draw(window.devicePixelRatio || 1, mediaQueries().darkScheme.matches));
+    this.guard(() => this.draw(window.devicePixelRatio || 1, this.dataset.theme === "dark"));
   }
 
   /** Redraws and updates tiles, labels and the live summary. */
@@ -459,6 +733,7 @@ export class InloopWidget extends HTMLElement {
     if (this.#speakNow) this.#lastSpoken = now;
     this.guard(() => this.update());
     this.#speakNow = true;
+    this.emitChange();
   }
 
   // ---------------------------------------------------------------- animation

@@ -6,7 +6,7 @@
 // on the page's thread. The page keeps a ClinicView, which draws the pictures the worker
 // sends, and writes the tiles, the table and the claims from the worker's numbers.
 
-import { InloopWidget } from "./base.mjs";
+import { InloopWidget, reflectAttributes } from "./base.mjs";
 import { el, fmt, setAttr, setText } from "../lib/dom.mjs";
 import { compileClinicWasm, loadPageWasm } from "../lib/wasm.mjs";
 import { ClinicWorker } from "../lib/clinic-client.mjs";
@@ -29,6 +29,12 @@ function figure(v) {
 /** The Calibration Clinic: the opening slider, the PIT instrument, the table and the register. */
 export class InloopClinic extends InloopWidget {
   static ns = "clinic";
+  static attributes = { "sigma-hit": "number", seed: "number", row: "string" };
+  /** "ess" is the chapter's two right-hand tiles with the clouds after the update. */
+  static panelNames = [
+    "controls", "rows", "weights", "export", "tiles", "ess", "reliability", "pit", "before", "after",
+    "optima", "table", "claims", "grade",
+  ];
 
   /** The Clinic's constants from the wasm module (slider, defaults, counts). */
   #c = null;
@@ -118,10 +124,12 @@ export class InloopClinic extends InloopWidget {
       ess: this.tile("ESS after one update", "ess"),
       error: this.tile("posterior error", "error"),
     };
-    this.#relCanvas = this.canvas("Reliability curve");
-    this.#pitCanvas = this.canvas("PIT histogram");
-    this.#beforeCanvas = this.canvas("Particle clouds before the update", "map clinic-map");
-    this.#afterCanvas = this.canvas("Particle clouds after weighting by one scan", "map clinic-map");
+    for (const key of ["sigma", "nll", "ece", "chi2"]) this.panel("tiles", this.#tiles[key].node);
+    for (const key of ["ess", "error"]) this.panel("ess", this.#tiles[key].node);
+    this.#relCanvas = this.panel("reliability", this.canvas("Reliability curve", "", "reliability"));
+    this.#pitCanvas = this.panel("pit", this.canvas("PIT histogram", "", "pit"));
+    this.#beforeCanvas = this.panel("before", this.canvas("Particle clouds before the update", "map clinic-map", "before"));
+    this.#afterCanvas = this.panel("ess", this.canvas("Particle clouds after weighting by one scan", "map clinic-map", "after"));
     this.#optimaBox = el("section", { class: "optima", "aria-label": "Exercise 5: the best width by NLL and by ECE" }, [
       el("p", { class: "caption", text: "Exercise 5: the width that minimizes the held-out NLL and the one that minimizes the ECE, with what one update makes of each (computed once the table is)." }),
     ]);
@@ -147,21 +155,22 @@ export class InloopClinic extends InloopWidget {
     this.#claims = el("details", { class: "claims" }, [this.#claimsSummary, this.#claimsList]);
     this.append(
       el("div", { class: "controls" }, [this.#sigmaSlider.wrap]),
-      el("div", { class: "controls" }, [...this.seedControls(), ...this.linkButtons()]),
-      status,
-      this.#rowGroup,
-      weightsControls,
+      this.panel("controls", el("div", { class: "controls" }, [...this.seedControls(), ...this.linkButtons()])),
+      this.panel("controls", status),
+      this.panel("rows", this.#rowGroup),
+      this.panel("weights", weightsControls),
+      this.panel("export", el("div", { class: "controls", role: "group", "aria-label": "export" }, this.exportButtons())),
       el("div", { class: "tiles" }, Object.values(this.#tiles).map((t) => t.node)),
-      el("div", { class: "pair" }, [this.#relCanvas, this.#pitCanvas]),
-      el("div", { class: "pair" }, [this.#beforeCanvas, this.#afterCanvas]),
-      this.#optimaBox,
-      el("div", { class: "table-box" }, [table]),
-      el("div", { class: "controls" }, [this.#spreadButton, this.#spreadStatus]),
-      this.#claims,
+      // One grid for the four plots: those `panels` hides leave no hole.
+      el("div", { class: "pair" }, [this.#relCanvas, this.#pitCanvas, this.#beforeCanvas, this.#afterCanvas]),
+      this.panel("optima", this.#optimaBox),
+      this.panel("table", el("div", { class: "table-box" }, [table])),
+      this.panel("table", el("div", { class: "controls" }, [this.#spreadButton, this.#spreadStatus])),
+      this.panel("claims", this.#claims),
     );
     // The grade panel for the reader's own files (clinic-grade.mjs).
     this.#grade = new ClinicGrade(this);
-    this.append(this.#grade.node);
+    this.append(this.panel("grade", this.#grade.node));
   }
 
   autoplay() {
@@ -391,6 +400,25 @@ export class InloopClinic extends InloopWidget {
     this.saveState(entries);
   }
 
+  get state() {
+    if (!this.#c) return {};
+    const state = { sigma: Number(this.#sigma().toFixed(4)), seed: this.#seed, shown: this.#snap?.shown ?? "slider" };
+    return state;
+  }
+
+  numbers() {
+    const s = this.#snap;
+    if (!s) return [];
+    return [
+      { key: "sigma", label: "claimed σ_hit (m)", value: s.claimed_sigma_hit },
+      { key: "nll", label: "held-out NLL", value: s.nll },
+      { key: "ece", label: "ECE", value: s.ece },
+      { key: "chi2", label: "PIT χ²", value: s.pit_chi2 },
+      { key: "ess", label: "ESS after one update (%)", value: s.ess_percent },
+      { key: "error", label: "posterior error (m)", value: s.posterior_error },
+    ];
+  }
+
   async resetToPresets() {
     this.clearError();
     this.#sigmaExact = this.#presetSigma();
@@ -592,3 +620,5 @@ export class InloopClinic extends InloopWidget {
     );
   }
 }
+
+reflectAttributes(InloopClinic);

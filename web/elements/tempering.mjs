@@ -1,12 +1,14 @@
 // <inloop-tempering>: the Tempering Lab. Importing this module defines nothing;
 // inloop.mjs registers the element.
 
-import { InloopWidget } from "./base.mjs";
+import { InloopWidget, reflectAttributes } from "./base.mjs";
 import { el, fmt, pct, setText } from "../lib/dom.mjs";
 
 /** The Tempering Lab: MCL with p(z|x)^kappa, kidnapped at intervals. */
 export class InloopTempering extends InloopWidget {
   static ns = "tempering";
+  static attributes = { kappa: "number", seed: "number", particles: "number", "steps-per-frame": "number" };
+  static panelNames = ["transport", "controls", "export", "tiles", "map", "ess"];
 
   #stepsPerFrame = 1;
   #kappaSlider = null;
@@ -41,12 +43,16 @@ export class InloopTempering extends InloopWidget {
       predicted: this.tile("predicted exp(−κ²s²)", "predicted"),
       spread: this.tile("spread s (nats)", "spread"),
     };
-    this.#mapCanvas = this.canvas("Apartment map with particles", "map tempering-map");
-    this.#essCanvas = this.canvas("Effective sample size over time");
+    this.#mapCanvas = this.panel("map", this.canvas("Apartment map with particles", "map tempering-map", "map"));
+    this.#essCanvas = this.panel("ess", this.canvas("Effective sample size over time", "", "ess"));
     this.append(
-      el("div", { class: "controls transport" }, this.transportButtons("Step")),
-      el("div", { class: "controls" }, [this.#kappaSlider.wrap, ...this.seedControls(), ...this.linkButtons()]),
-      el("div", { class: "tiles" }, Object.values(this.#tiles).map((t) => t.node)),
+      this.panel("transport", el("div", { class: "controls transport" }, this.transportButtons("Step"))),
+      el("div", { class: "controls" }, [
+        this.#kappaSlider.wrap,
+        this.panel("controls", el("span", { class: "group" }, [...this.seedControls(), ...this.linkButtons()])),
+        this.panel("export", el("span", { class: "group", role: "group", "aria-label": "export" }, this.exportButtons())),
+      ]),
+      this.panel("tiles", el("div", { class: "tiles" }, Object.values(this.#tiles).map((t) => t.node))),
       el("div", { class: "pair" }, [this.#mapCanvas, this.#essCanvas]),
     );
   }
@@ -112,6 +118,24 @@ export class InloopTempering extends InloopWidget {
     this.saveState(this.#state());
   }
 
+  get state() {
+    return this.#c ? this.#state() : {};
+  }
+
+  numbers() {
+    if (!this.handle) return [];
+    const s = this.handle.snapshot();
+    return [
+      { key: "step", label: "step", value: s.step },
+      { key: "kidnaps", label: "kidnaps", value: s.kidnaps },
+      { key: "recovery", label: "kidnap recovery", value: s.recovery_fraction },
+      { key: "tracking", label: "tracking error (m)", value: s.tracking_error },
+      { key: "ess", label: "observed ESS / M", value: s.ess_fraction },
+      { key: "predicted", label: "predicted exp(−κ²s²)", value: s.predicted_ess_fraction },
+      { key: "spread", label: "spread s (nats)", value: s.spread },
+    ];
+  }
+
   tick() {
     this.handle.step(this.#stepsPerFrame);
   }
@@ -175,3 +199,5 @@ export class InloopTempering extends InloopWidget {
     );
   }
 }
+
+reflectAttributes(InloopTempering);

@@ -1,12 +1,21 @@
 // <inloop-trainer>: the Differentiable Filter Trainer. Importing this module defines
 // nothing; inloop.mjs registers the element.
 
-import { InloopWidget } from "./base.mjs";
+import { InloopWidget, reflectAttributes } from "./base.mjs";
 import { el, fmt, nextId, pct, setText } from "../lib/dom.mjs";
 
 /** The Differentiable Filter Trainer: evidence descent on (log r, log q). */
 export class InloopTrainer extends InloopWidget {
   static ns = "trainer";
+  static attributes = {
+    lr: "number",
+    cheat: "string",
+    seed: "number",
+    steps: "number",
+    epochs: "number",
+    "epochs-per-frame": "number",
+  };
+  static panelNames = ["transport", "cheat", "controls", "export", "tiles", "series", "loss", "params"];
 
   #epochsPerFrame = 40;
   #budget = 12000;
@@ -53,13 +62,18 @@ export class InloopTrainer extends InloopWidget {
       nees: this.tile("mean NEES", "nees"),
       coverage: this.tile("95% band coverage", "coverage"),
     };
-    this.#seriesCanvas = this.canvas("Filter plot", "wide");
-    this.#lossCanvas = this.canvas("Loss curve");
-    this.#paramsCanvas = this.canvas("r and q against truth");
+    this.#seriesCanvas = this.panel("series", this.canvas("Filter plot", "wide", "series"));
+    this.#lossCanvas = this.panel("loss", this.canvas("Loss curve", "", "loss"));
+    this.#paramsCanvas = this.panel("params", this.canvas("r and q against truth", "", "params"));
     this.append(
-      el("div", { class: "controls transport" }, this.transportButtons(`Step ${this.#epochsPerFrame * 5}`)),
-      el("div", { class: "controls" }, [this.#lrSlider.wrap, cheat, ...this.seedControls(), ...this.linkButtons()]),
-      el("div", { class: "tiles" }, Object.values(this.#tiles).map((t) => t.node)),
+      this.panel("transport", el("div", { class: "controls transport" }, this.transportButtons(`Step ${this.#epochsPerFrame * 5}`))),
+      el("div", { class: "controls" }, [
+        this.#lrSlider.wrap,
+        this.panel("cheat", cheat),
+        this.panel("controls", el("span", { class: "group" }, [...this.seedControls(), ...this.linkButtons()])),
+        this.panel("export", el("span", { class: "group", role: "group", "aria-label": "export" }, this.exportButtons())),
+      ]),
+      this.panel("tiles", el("div", { class: "tiles" }, Object.values(this.#tiles).map((t) => t.node))),
       this.#seriesCanvas,
       el("div", { class: "pair" }, [this.#lossCanvas, this.#paramsCanvas]),
     );
@@ -125,6 +139,7 @@ export class InloopTrainer extends InloopWidget {
     if (!this.handle) return;
     this.handle.setLr(this.#lr());
     this.update();
+    this.emitChange();
   }
 
   #applyCheat() {
@@ -142,6 +157,23 @@ export class InloopTrainer extends InloopWidget {
 
   persist() {
     this.saveState(this.#state());
+  }
+
+  get state() {
+    return this.#c ? this.#state() : {};
+  }
+
+  numbers() {
+    if (!this.handle) return [];
+    const s = this.handle.snapshot();
+    return [
+      { key: "epoch", label: "epoch", value: s.epoch },
+      { key: "loss", label: "loss per step", value: s.loss },
+      { key: "r", label: "r", value: s.r },
+      { key: "q", label: "q", value: s.q },
+      { key: "nees", label: "mean NEES", value: s.mean_nees },
+      { key: "coverage", label: "95% band coverage", value: s.coverage },
+    ];
   }
 
   tick(n) {
@@ -197,3 +229,5 @@ export class InloopTrainer extends InloopWidget {
     );
   }
 }
+
+reflectAttributes(InloopTrainer);
