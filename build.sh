@@ -166,6 +166,52 @@ build_web() {
   wasm_size web/pkg-grade/inloop_wasm_bg.wasm
 }
 
+# mdBook, pinned, for the book host (tests/hosts/book); installed once, without its
+# serve and watch features (the browser tests serve the built site themselves).
+MDBOOK_VERSION=0.5.4
+ensure_mdbook() {
+  if [ "$(mdbook --version 2>/dev/null | awk '{print $2}')" != "v$MDBOOK_VERSION" ]; then
+    say "installing mdBook $MDBOOK_VERSION (a few minutes, once)"
+    cargo install mdbook --version "$MDBOOK_VERSION" --locked --no-default-features --features search </dev/null
+  fi
+}
+
+# The widgets' files a host serves (what the npm package holds): the entry point, the
+# stylesheet, the element, library and anywidget modules and the three wasm builds.
+copy_widget_files() {
+  local dest="$1"
+  rm -rf "$dest"
+  mkdir -p "$dest"
+  cp -r web/inloop.mjs web/widgets.css web/elements web/lib web/anywidget web/pkg web/pkg-clinic web/pkg-grade "$dest/"
+}
+
+# The hosts' site, $WORK/hosts (build_web first): the widgets' files as inloop/, the plain
+# pages (tests/hosts/plain) with the clinic example's figures as their fallback images, the
+# anywidget host (tests/hosts/anywidget) and the mdBook book (tests/hosts/book) built with
+# mdBook, its own copy of the widgets' files in its output.
+build_hosts() {
+  ensure_mdbook
+  local hosts="$WORK/hosts"
+  say "building the hosts (plain HTML, anywidget, mdBook) into $hosts"
+  rm -rf "$hosts"
+  mkdir -p "$hosts"
+  copy_widget_files "$hosts/inloop"
+  cp -r tests/hosts/plain tests/hosts/anywidget "$hosts/"
+  cargo run --quiet --release -p inloop-lab --example clinic -- --svg "$hosts/plain/figures" >/dev/null </dev/null
+  mdbook build tests/hosts/book --dest-dir "$hosts/book" </dev/null
+  copy_widget_files "$hosts/book/inloop"
+  build_package
+}
+
+# The npm package's directory, $WORK/npm-pkg: the widgets' files and npm/ (package.json
+# with its exports map, the TypeScript declarations, the package's README). The browser
+# test packs it (npm pack) and installs the tarball into a scratch project.
+build_package() {
+  local pkg="$WORK/npm-pkg"
+  copy_widget_files "$pkg"
+  cp npm/package.json npm/README.md npm/index.d.ts npm/anywidget.d.ts "$pkg/"
+}
+
 build_node_pkg() {
   ensure_rust_tools
   WASM_FEATURES=report-json,grade wasm_pack_release --target nodejs --out-dir "$WORK/pkg-node"
@@ -386,11 +432,13 @@ stage_browser() {
   grade_native
   # A million readings, for the streaming pass and the page's responsiveness.
   cargo run --release -p inloop-lab --example grade_data -- --large 125000 --out "$WORK" >/dev/null
+  # The hosts the widgets are embedded in (hosts.test.mjs drives them).
+  build_hosts
   cd tests/browser
   npm ci --no-audit --no-fund --loglevel=error </dev/null
   # node --test over tests/browser/*.test.mjs (package.json's "test" script).
   CHROMIUM="$CHROMIUM" CLINIC_JSON="$WORK/clinic-native.json" GRADE_NATIVE="$WORK/grade-native" \
-    GRADE_LARGE="$WORK/scans_large.csv" npm test --silent </dev/null
+    GRADE_LARGE="$WORK/scans_large.csv" HOSTS_ROOT="$WORK/hosts" PACKAGE_DIR="$WORK/npm-pkg" npm test --silent </dev/null
 }
 
 ONLY=""

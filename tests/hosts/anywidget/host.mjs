@@ -1,0 +1,68 @@
+// A small anywidget host: a model per widget with the contract's get / set / on / off /
+// save_changes (change:<trait> events on set, "change" once per set), each widget's
+// module imported from the package and rendered into its <div>. The test reads
+// window.hosts: the models, their saved messages (what save_changes would send to the
+// kernel) and the modules' cleanup functions.
+
+/** An in-page model following the anywidget front-end model API. */
+class Model {
+  #attrs;
+  #listeners = new Map();
+  /** Every save_changes: the traits set since the last one. */
+  saved = [];
+  #dirty = {};
+  constructor(attrs) {
+    this.#attrs = { ...attrs };
+  }
+  get(name) {
+    return this.#attrs[name];
+  }
+  set(name, value) {
+    const old = this.#attrs[name];
+    this.#attrs[name] = value;
+    this.#dirty[name] = value;
+    if (JSON.stringify(old) !== JSON.stringify(value)) {
+      this.#emit(`change:${name}`, value);
+      this.#emit("change", value);
+    }
+  }
+  on(name, callback) {
+    if (!this.#listeners.has(name)) this.#listeners.set(name, new Set());
+    this.#listeners.get(name).add(callback);
+  }
+  off(name, callback) {
+    if (!name) return this.#listeners.clear();
+    if (!callback) return this.#listeners.delete(name);
+    this.#listeners.get(name)?.delete(callback);
+  }
+  save_changes() {
+    this.saved.push(this.#dirty);
+    this.#dirty = {};
+  }
+  send() {}
+  /** What a kernel does: set a trait and tell the front end. */
+  fromKernel(name, value) {
+    this.set(name, value);
+    this.#dirty = {};
+  }
+  #emit(name, value) {
+    for (const cb of this.#listeners.get(name) ?? []) cb(value);
+  }
+}
+
+const specs = [
+  ["tempering", { kappa: 1, panels: "transport,tiles,map,ess" }],
+  ["clinic", { sigma_hit: 0.05, panels: "reliability,ess,tiles" }],
+  ["trainer", { lr: 0.05 }],
+];
+
+window.hosts = {};
+for (const [name, traits] of specs) {
+  const model = new Model(traits);
+  const { default: widget } = await import(`../inloop/anywidget/${name}.mjs`);
+  await widget.initialize?.({ model });
+  const el = document.getElementById(name);
+  const cleanup = await widget.render({ model, el });
+  window.hosts[name] = { model, cleanup };
+}
+document.body.dataset.hosted = "true";
