@@ -1,0 +1,708 @@
+// The widgets in their hosts (build.sh's build_hosts lays them out under HOSTS_ROOT): the
+// plain-HTML recipe and two instances on one page, the panels attribute, attributes and
+// properties, the change event, the mdBook book (start, sliders, the content column,
+// the five themes, chapter navigation, one wasm download per page), the anywidget host,
+// axe-core on every host page and the chapter page, keyboard-only use, PNG and CSV
+// export, the author's fallback children (scripts off and before the start), print, and
+// lazy loading with its timing and bytes.
+
+import assert from "node:assert/strict";
+import { execFile } from "node:child_process";
+import { existsSync } from "node:fs";
+import { mkdtemp, readFile, rm, writeFile } from "node:fs/promises";
+import { tmpdir } from "node:os";
+import { promisify } from "node:util";
+import { createRequire } from "node:module";
+import { dirname, join, resolve } from "node:path";
+import { fileURLToPath } from "node:url";
+import { PNG } from "pngjs";
+import { startServer } from "../../tools/serve.mjs";
+
+const here = dirname(fileURLToPath(import.meta.url));
+const target = process.env.CARGO_TARGET_DIR ? resolve(process.env.CARGO_TARGET_DIR) : resolve(here, "../../target");
+const HOSTS = resolve(process.env.HOSTS_ROOT || join(target, "inloop-build", "hosts"));
+const PACKAGE = resolve(process.env.PACKAGE_DIR || join(target, "inloop-build", "npm-pkg"));
+if (!existsSync(join(HOSTS, "inloop", "inloop.mjs"))) {
+  throw new Error(`no hosts' site at ${HOSTS}: run ./build.sh test --only browser (its build_hosts step) or set HOSTS_ROOT`);
+}
+// The harness serves WEB_ROOT: here, the hosts' site.
+process.env.WEB_ROOT = HOSTS;
+const { assertPainted, frames, openWidget, pageTest, pixels, setRange, shotDir, tileTexts } = await import("./harness.mjs");
+const require = createRequire(import.meta.url);
+const AXE = require.resolve("axe-core/axe.min.js");
+
+/** Runs axe-core on the page (WCAG 2 A and AA rules and best practices); returns its violations. */
+async function axe(page, what, include = null) {
+  await page.addScriptTag({ path: AXE });
+  const result = await page.evaluate(async (inc) => {
+    const r = await window.axe.run(inc ? { include: inc } : document, {
+      runOnly: { type: "tag", values: ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "best-practice"] },
+    });
+    return {
+      violations: r.violations.map((v) => ({ id: v.id, impact: v.impact, nodes: v.nodes.map((n) => n.target.join(" ")).slice(0, 5) })),
+      passes: r.passes.length,
+    };
+  }, include);
+  console.log(`axe ${what}: ${result.violations.length} violations, ${result.passes} rules passed`);
+  return result.violations;
+}
+
+function assertNoViolations(violations, what) {
+  assert.equal(violations.length, 0, `${what}: axe violations:\n${JSON.stringify(violations, null, 1)}`);
+}
+
+/** Every response whose URL ends in .wasm, counted by path. */
+function countWasm(page) {
+  const counts = new Map();
+  page.on("request", (r) => {
+    const path = new URL(r.url()).pathname;
+    if (path.endsWith(".wasm")) counts.set(path, (counts.get(path) ?? 0) + 1);
+  });
+  return counts;
+}
+
+/** Waits until the Clinic element `widget` has answered every request sent so far. */
+async function clinicIdle(widget) {
+  await widget.evaluate(
+    (w) =>
+      new Promise((ok, fail) => {
+        const t0 = performance.now();
+        const poll = () => {
+          if (w.dataset.ready === "true" && (w.dataset.busy ?? "0") === "0") ok();
+          else if (performance.now() - t0 > 60000) fail(new Error("clinic never settled"));
+          else setTimeout(poll, 20);
+        };
+        poll();
+      }),
+  );
+}
+
+/** The Clinic's slider moved to `cm` and its answer awaited; returns its tiles. */
+async function moveClinic(widget, cm) {
+  // The Clinic counts the request in data-busy as the input event is dispatched.
+  await setRange(widget.locator('input[type="range"]'), cm);
+  await clinicIdle(widget);
+  await frames(widget.page());
+  return tileTexts(widget);
+}
+
+/**
+ * Whether a Tempering Lab's numbers follow its slider: its first step at the current κ,
+ * then the same first step (Restart) at `kappa` (a log10 slider value); the prediction
+ * exp(-κ²s²) of the two differs. Returns both steps' tiles.
+ */
+async function temperingFollows(w, kappa) {
+  await w.locator('[data-action="restart"]').click();
+  await w.locator('[data-action="step"]').click();
+  const before = await tileTexts(w);
+  await setRange(w.locator('input[type="range"]'), kappa);
+  await w.locator('[data-action="restart"]').click();
+  await w.locator('[data-action="step"]').click();
+  const after = await tileTexts(w);
+  assert.equal(after.step, before.step, "Restart and Step did not repeat the first step");
+  assert.notEqual(after.predicted, before.predicted, `the prediction did not follow κ: ${before.predicted} both times`);
+  return { before, after };
+}
+
+/** The widget's panels shown (data-panel nodes not hidden), as a sorted list of names. */
+async function shownPanels(widget) {
+  return widget.evaluate((w) => [...new Set([...w.querySelectorAll("[data-panel]")].filter((n) => !n.hidden).map((n) => n.dataset.panel))].sort());
+}
+
+// ------------------------------------------------------------------ plain HTML
+
+pageTest("plain HTML: the recipe page (one module script, one tag) starts, shows its panels and answers its slider", async ({ page, base }) => {
+  await page.goto(base + "plain/index.html");
+  assert.equal(await page.locator('script[type="module"]').count(), 1, "the recipe has one module script");
+  assert.equal(await page.locator("inloop-clinic, inloop-tempering, inloop-trainer").count(), 1, "the recipe has one tag");
+  const w = await openWidget(page, "inloop-clinic");
+  await clinicIdle(w);
+  assert.deepEqual(await shownPanels(w), ["ess", "export", "reliability"], "panels=\"reliability,ess,export\" shows those panels only");
+  assert.equal(await w.locator(".inloop-fallback").isHidden(), true, "the fallback figure is hidden once the widget runs");
+  await assertPainted(w.locator('canvas[data-export="reliability"]'), "reliability curve");
+  await assertPainted(w.locator('canvas[data-export="after"]'), "clouds after the update");
+  assert.equal(await w.locator('canvas[data-export="pit"]').isHidden(), true, "the PIT histogram is not a panel shown");
+  const before = await tileTexts(w);
+  const after = await moveClinic(w, 12);
+  assert.notEqual(after.ess, before.ess, "the ESS tile did not follow the slider");
+  assert.equal(after.sigma, "0.120 m");
+  await w.screenshot({ path: join(shotDir, "host-plain.png") });
+  assertNoViolations(await axe(page, "plain/index.html"), "plain/index.html");
+});
+
+pageTest("plain HTML: two instances of one element with different presets stay independent", async ({ page, base }) => {
+  await page.goto(base + "plain/two.html");
+  const a = page.locator("#untempered");
+  const b = page.locator("#tempered");
+  for (const w of [a, b]) {
+    await w.scrollIntoViewIfNeeded();
+    await page.waitForFunction((n) => n.dataset.ready === "true", await w.elementHandle(), { timeout: 60000 });
+  }
+  assert.deepEqual(await Promise.all([a, b].map((w) => w.evaluate((n) => n.ns))), ["tempering", "tempering-2"]);
+  assert.deepEqual(await Promise.all([a, b].map((w) => w.evaluate((n) => n.kappa))), [1, 0.3]);
+  await b.locator('[data-action="step"]').click();
+  const bBefore = await tileTexts(b);
+  // κ = 2 on the first: its numbers follow, the second's do not change.
+  const { after: aAfter } = await temperingFollows(a, Math.log10(2));
+  assert.notDeepEqual(aAfter, bBefore, "two presets, two states");
+  assert.deepEqual(await tileTexts(b), bBefore, "the second widget's numbers changed with the first's slider");
+  assert.equal(await b.evaluate((w) => w.state.kappa), "0.30", "the second widget's κ changed");
+  await b.locator('[data-action="step"]').click();
+  assert.equal(await a.locator('[data-tile="step"]').textContent(), aAfter.step, "stepping the second stepped the first");
+  const hash = decodeURIComponent(await page.evaluate(() => location.hash));
+  assert.match(hash, /tempering\.kappa=2\.00/);
+  assert.doesNotMatch(hash, /tempering-2\./, "the second widget wrote to the hash");
+  assertNoViolations(await axe(page, "plain/two.html"), "plain/two.html");
+});
+
+pageTest("panels, attributes and properties reflect each other, and change events carry the state", async ({ page, base }) => {
+  await page.goto(base + "plain/two.html");
+  const a = await openWidget(page, "#untempered");
+  // A property writes its attribute, an attribute reads back through its property.
+  const reflected = await a.evaluate((w) => {
+    w.panels = "map,tiles";
+    const attr = w.getAttribute("panels");
+    w.setAttribute("particles", "500");
+    const particles = w.particles;
+    w.paused = false;
+    const paused = w.hasAttribute("paused");
+    w.paused = true;
+    return { attr, particles, paused, back: w.hasAttribute("paused") };
+  });
+  assert.deepEqual(reflected, { attr: "map,tiles", particles: 500, paused: false, back: true });
+  assert.deepEqual(await shownPanels(a), ["map", "tiles"]);
+  assert.equal(await a.locator('canvas[data-export="ess"]').isHidden(), true);
+  // The map alone takes the pair's whole width.
+  const [mapWidth, pairWidth] = await a.evaluate((w) => [w.querySelector('canvas[data-export="map"]').getBoundingClientRect().width, w.querySelector(".pair").getBoundingClientRect().width]);
+  assert.ok(Math.abs(mapWidth - pairWidth) < 2, `map ${mapWidth} px in a pair of ${pairWidth} px`);
+  // A slider move: one change event, its detail the state.
+  const events = await a.evaluate(async (w) => {
+    const seen = [];
+    w.addEventListener("change", (e) => seen.push({ custom: e instanceof CustomEvent, target: e.target === w, detail: e.detail }));
+    const input = w.querySelector('input[type="range"]');
+    input.value = String(Math.log10(0.5));
+    input.dispatchEvent(new Event("input", { bubbles: true }));
+    input.dispatchEvent(new Event("change", { bubbles: true }));
+    await new Promise((r) => requestAnimationFrame(r));
+    return { seen, state: w.state };
+  });
+  assert.equal(events.seen.length, 1, `change events: ${JSON.stringify(events.seen)}`);
+  assert.deepEqual(events.seen[0], { custom: true, target: true, detail: events.state });
+  assert.equal(events.state.kappa, "0.50");
+  // A new preset attribute resets the widget to it (as Reset would), and says so.
+  const reset = await a.evaluate(async (w) => {
+    const seen = [];
+    w.addEventListener("change", (e) => seen.push(e.detail));
+    w.kappa = 3;
+    await new Promise((r) => requestAnimationFrame(r));
+    return { seen, slider: Number(w.querySelector('input[type="range"]').value) };
+  });
+  assert.equal(reset.seen.at(-1).kappa, "3.00");
+  assert.ok(Math.abs(reset.slider - Math.log10(3)) < 0.01, `slider at 10^${reset.slider}`);
+  assert.equal(await a.locator('[data-tile="step"]').textContent(), "0 (0)", "the reset did not restart the lab");
+  // An unknown panel is named in the widget's error box.
+  await a.evaluate((w) => (w.panels = "map,histogram"));
+  const msg = await a.locator(".widget-error").textContent();
+  assert.match(msg, /no panel called 'histogram'; this widget's panels are transport, controls, export, tiles, map, ess/);
+});
+
+// ------------------------------------------------------------------ mdBook
+
+const THEMES = ["light", "rust", "coal", "navy", "ayu"];
+
+/** Chooses `theme` in mdBook's theme menu, as a reader does (the menu opens on its button). */
+async function pickTheme(page, theme) {
+  const list = page.locator("#mdbook-theme-list");
+  for (let i = 0; i < 3 && !(await list.isVisible()); i++) {
+    await page.locator("#mdbook-theme-toggle").click();
+    await page.waitForTimeout(100);
+  }
+  await page.locator(`#mdbook-theme-${theme}`).click();
+}
+const DARK = new Set(["coal", "navy", "ayu"]);
+
+/** Every widget's box lies inside the content column and clear of the sidebar (if shown). */
+async function assertInColumn(page, what, expectSidebar) {
+  const boxes = await page.evaluate(() => {
+    const r = (n) => {
+      const b = n.getBoundingClientRect();
+      return { left: b.left, right: b.right, top: b.top, bottom: b.bottom, width: b.width };
+    };
+    const main = document.querySelector("#mdbook-content main");
+    const sidebar = document.querySelector("#mdbook-sidebar");
+    return {
+      main: r(main),
+      sidebar: r(sidebar),
+      sidebarShown: document.documentElement.classList.contains("sidebar-visible"),
+      widgets: [...document.querySelectorAll(".inloop-widget")].map((w) => ({
+        tag: w.localName,
+        box: r(w),
+        // A scrolling box (the Clinic's table) counts by its own edge, not its content's.
+        widest: Math.max(
+          ...[...w.querySelectorAll("*")]
+            .filter((n) => n.offsetParent !== null && !n.parentElement.closest(".table-box"))
+            .map((n) => n.getBoundingClientRect().right),
+        ),
+        scroll: w.scrollWidth - w.clientWidth,
+      })),
+    };
+  });
+  assert.ok(boxes.widgets.length > 0, `${what}: no widget`);
+  for (const w of boxes.widgets) {
+    assert.ok(w.box.left >= boxes.main.left - 0.5 && w.box.right <= boxes.main.right + 0.5, `${what}: ${w.tag} [${w.box.left}, ${w.box.right}] outside main [${boxes.main.left}, ${boxes.main.right}]`);
+    assert.ok(w.widest <= boxes.main.right + 0.5, `${what}: a part of ${w.tag} reaches ${w.widest} px, past main's right edge ${boxes.main.right}`);
+    if (boxes.sidebarShown) assert.ok(w.box.left >= boxes.sidebar.right - 0.5, `${what}: ${w.tag} starts at ${w.box.left}, over the sidebar (to ${boxes.sidebar.right})`);
+  }
+  if (expectSidebar !== null) assert.equal(boxes.sidebarShown, expectSidebar, `${what}: the sidebar's visibility`);
+  return boxes;
+}
+
+pageTest("mdBook: the chapter's three widgets start, answer their sliders and stay in the content column", async ({ page, base }) => {
+  const wasm = countWasm(page);
+  await page.goto(base + "book/chapter_1.html");
+  const clinic = await openWidget(page, "inloop-clinic");
+  await clinicIdle(clinic);
+  const c0 = await tileTexts(clinic);
+  const c1 = await moveClinic(clinic, 20);
+  assert.notEqual(c1.ece, c0.ece, "the Clinic did not follow its slider");
+  assert.equal(c1.sigma, "0.200 m");
+  const temp = await openWidget(page, "inloop-tempering");
+  await temperingFollows(temp, Math.log10(0.2));
+  const trainer = await openWidget(page, "inloop-trainer");
+  await trainer.locator('[data-action="step"]').click();
+  const r0 = await tileTexts(trainer);
+  await setRange(trainer.locator('input[type="range"]'), Math.log10(0.2));
+  await trainer.locator('[data-action="step"]').click();
+  const r1 = await tileTexts(trainer);
+  assert.notEqual(r1.r, r0.r, "the trainer did not train");
+  for (const [tag, w] of [["inloop-clinic", clinic], ["inloop-tempering", temp], ["inloop-trainer", trainer]]) {
+    for (const c of await w.locator("canvas").all()) if (await c.isVisible()) await assertPainted(c, `${tag} canvas in the book`);
+  }
+  await assertInColumn(page, "chapter 1 at 1100 px", true);
+  // Narrower, the sidebar still open: the column shrinks and the widgets with it.
+  await page.setViewportSize({ width: 820, height: 900 });
+  await page.waitForTimeout(300);
+  const narrow = await assertInColumn(page, "chapter 1 at 820 px", null);
+  console.log(`book at 820 px: main ${narrow.main.left.toFixed(0)}-${narrow.main.right.toFixed(0)} px, sidebar ${narrow.sidebarShown ? `to ${narrow.sidebar.right.toFixed(0)} px` : "hidden"}`);
+  await page.locator("inloop-clinic").scrollIntoViewIfNeeded();
+  await page.screenshot({ path: join(shotDir, "host-book.png") });
+  for (const [path, n] of wasm) assert.equal(n, 1, `${path} fetched ${n} times on one page`);
+  assert.deepEqual([...wasm.keys()].sort(), ["/book/inloop/pkg-clinic/inloop_wasm_bg.wasm", "/book/inloop/pkg/inloop_wasm_bg.wasm"]);
+  console.log(`book chapter 1: wasm requests ${JSON.stringify(Object.fromEntries(wasm))}`);
+});
+
+pageTest("mdBook: the widgets follow the five themes and survive chapter navigation", async ({ page, base }) => {
+  await page.goto(base + "book/chapter_1.html");
+  const trainer = await openWidget(page, "inloop-trainer");
+  await trainer.locator('[data-action="step"]').click();
+  const canvas = trainer.locator('canvas[data-export="loss"]');
+  const seen = new Map();
+  for (const theme of THEMES) {
+    await pickTheme(page, theme);
+    await page.waitForFunction((t) => document.documentElement.classList.contains(t), theme);
+    await frames(page);
+    const dataTheme = await trainer.getAttribute("data-theme");
+    assert.equal(dataTheme, DARK.has(theme) ? "dark" : "light", `theme ${theme}: the widget's data-theme is ${dataTheme}`);
+    const p = await pixels(canvas);
+    seen.set(theme, p.hash);
+    const bg = await trainer.evaluate((w) => getComputedStyle(w).backgroundColor);
+    console.log(`book theme ${theme}: widget ${dataTheme}, panel ${bg}, loss canvas ${p.hash}`);
+    await trainer.screenshot({ path: join(shotDir, `host-book-${theme}.png`) });
+  }
+  assert.equal(seen.get("light"), seen.get("rust"), "two light themes, one palette");
+  assert.equal(seen.get("coal"), seen.get("navy"));
+  assert.notEqual(seen.get("light"), seen.get("coal"), "the canvas was not repainted in the dark palette");
+  // Next chapter: a full page load; its Clinic (other presets, the opening figure's panels) starts.
+  await pickTheme(page, "light");
+  const wasm = countWasm(page);
+  await page.locator('a[rel~="next"]:visible').first().click();
+  await page.waitForURL(/chapter_2\.html/);
+  const c2 = await openWidget(page, "inloop-clinic");
+  await clinicIdle(c2);
+  assert.equal(await c2.locator('[data-tile="sigma"]').textContent(), "0.120 m");
+  assert.equal(await c2.locator("[data-seed]").getAttribute("data-seed"), "3");
+  assert.deepEqual(await shownPanels(c2), ["ess", "reliability"]);
+  await assertInColumn(page, "chapter 2", true);
+  await moveClinic(c2, 6);
+  assert.equal(await c2.locator('[data-tile="sigma"]').textContent(), "0.060 m");
+  for (const [path, n] of wasm) assert.equal(n, 1, `${path} fetched ${n} times on chapter 2`);
+  assertNoViolations(await axe(page, "book chapter_2.html (the widget)", ["inloop-clinic"]), "book chapter 2");
+  // And back.
+  await page.locator('a[rel~="prev"]:visible').first().click();
+  await page.waitForURL(/chapter_1\.html/);
+  await openWidget(page, "inloop-clinic");
+  assertNoViolations(await axe(page, "book chapter_1.html (the widgets)", ["inloop-clinic", "inloop-tempering", "inloop-trainer"]), "book widgets");
+  const whole = await axe(page, "book chapter_1.html (the whole page, mdBook's own markup included)");
+  console.log(`book chapter_1.html whole page: ${whole.map((v) => `${v.id} (${v.nodes.join("; ")})`).join(", ") || "none"}`);
+});
+
+// ------------------------------------------------------------------ anywidget
+
+pageTest("anywidget: presets as model traits, state written back with save_changes, traits followed", async ({ page, base }) => {
+  await page.goto(base + "anywidget/index.html");
+  await page.waitForSelector('body[data-hosted="true"]');
+  const t = await openWidget(page, "#tempering inloop-tempering");
+  assert.equal(await t.getAttribute("hash"), "off", "a notebook's URL is not the widget's");
+  assert.deepEqual(await shownPanels(t), ["ess", "map", "tiles", "transport"]);
+  await setRange(t.locator('input[type="range"]'), Math.log10(0.4));
+  await frames(page);
+  const written = await page.evaluate(() => {
+    const m = window.hosts.tempering.model;
+    return { kappa: m.get("kappa"), state: m.get("state"), saved: m.saved };
+  });
+  assert.equal(written.kappa, 0.4);
+  assert.equal(written.state.kappa, "0.40");
+  assert.ok(written.saved.length >= 1 && written.saved.at(-1).kappa === 0.4, `saved: ${JSON.stringify(written.saved)}`);
+  assert.equal(await page.evaluate(() => location.hash), "", "the widget wrote the page's hash");
+  // The kernel sets a trait: the widget takes it as its new preset.
+  await page.evaluate(() => window.hosts.tempering.model.fromKernel("kappa", 2));
+  await frames(page);
+  assert.equal(await t.getAttribute("kappa"), "2");
+  assert.equal(await t.locator(".control.slider output").textContent(), "2.00");
+  await page.evaluate(() => window.hosts.tempering.model.fromKernel("panels", "map"));
+  assert.deepEqual(await shownPanels(t), ["map"]);
+  // The Clinic's and the trainer's modules too.
+  const c = await openWidget(page, "#clinic inloop-clinic");
+  await clinicIdle(c);
+  await moveClinic(c, 8);
+  assert.equal(await page.evaluate(() => window.hosts.clinic.model.get("sigma_hit")), 0.08);
+  const r = await openWidget(page, "#trainer inloop-trainer");
+  await r.locator("input[type=checkbox]").check();
+  await frames(page);
+  assert.equal(await page.evaluate(() => window.hosts.trainer.model.get("state").cheat), true);
+  assertNoViolations(await axe(page, "anywidget/index.html"), "anywidget host");
+  // render's cleanup removes the element and every listener it put on the model.
+  await page.evaluate(() => window.hosts.tempering.cleanup());
+  assert.equal(await page.locator("#tempering inloop-tempering").count(), 0);
+  await page.evaluate(() => window.hosts.tempering.model.fromKernel("kappa", 1));
+});
+
+// ------------------------------------------------------------------ audit and keyboard
+
+pageTest("axe-core: the chapter page has no violations", async ({ page }) => {
+  const { server, url } = await startServer({ root: resolve(here, "../../web") });
+  try {
+    await page.goto(url + "index.html");
+    for (const tag of ["inloop-clinic", "inloop-tempering", "inloop-trainer"]) await openWidget(page, tag);
+    await page.waitForSelector('inloop-clinic[data-table="true"]', { timeout: 60000 });
+    assertNoViolations(await axe(page, "web/index.html (the chapter page)"), "the chapter page");
+  } finally {
+    server.close();
+  }
+});
+
+pageTest("keyboard only: Tab reaches the buttons and the slider, Space steps, arrow keys move κ and the numbers follow", async ({ page, base }) => {
+  await page.goto(base + "plain/two.html");
+  const a = await openWidget(page, "#untempered");
+  /** Presses Tab until the focus is on a control of the first widget matching `test`. */
+  const tabTo = async (what, test) => {
+    for (let i = 0; i < 40; i++) {
+      await page.keyboard.press("Tab");
+      const hit = await page.evaluate((src) => {
+        const n = document.activeElement;
+        return Boolean(n?.closest("#untempered")) && new Function("n", `return ${src}`)(n);
+      }, test);
+      if (hit) return;
+    }
+    assert.fail(`Tab never reached ${what}`);
+  };
+  await tabTo("the Step button", 'n.dataset.action === "step"');
+  await page.keyboard.press("Space");
+  const first = await tileTexts(a);
+  assert.equal(first.step, "1 (0)", "Space on Step did not step");
+  await tabTo("the Restart button", 'n.dataset.action === "restart"');
+  await page.keyboard.press("Enter");
+  await tabTo("the κ slider", 'n.type === "range"');
+  const v0 = await page.evaluate(() => document.activeElement.value);
+  for (let i = 0; i < 20; i++) await page.keyboard.press("ArrowRight");
+  const v1 = await page.evaluate(() => document.activeElement.value);
+  assert.ok(Number(v1) > Number(v0), `ArrowRight: ${v0} -> ${v1}`);
+  // Back to Step with Shift+Tab: the same first step at the larger κ.
+  for (let i = 0; i < 40 && (await page.evaluate(() => document.activeElement?.dataset.action)) !== "step"; i++) await page.keyboard.press("Shift+Tab");
+  await page.keyboard.press("Space");
+  const second = await tileTexts(a);
+  assert.equal(second.step, "1 (0)");
+  assert.notEqual(second.predicted, first.predicted, "the prediction did not follow the keys");
+});
+
+// ------------------------------------------------------------------ export
+
+/** Parses CSV text with quoted fields (RFC 4180). */
+function parseCsv(text) {
+  const rows = [];
+  let row = [];
+  let field = "";
+  let quoted = false;
+  for (let i = 0; i < text.length; i++) {
+    const ch = text[i];
+    if (quoted) {
+      if (ch === '"' && text[i + 1] === '"') (field += '"'), i++;
+      else if (ch === '"') quoted = false;
+      else field += ch;
+    } else if (ch === '"') quoted = true;
+    else if (ch === ",") row.push(field), (field = "");
+    else if (ch === "\n") row.push(field.replace(/\r$/, "")), rows.push(row), (row = []), (field = "");
+    else field += ch;
+  }
+  return rows;
+}
+
+pageTest("export: each shown plot as a PNG equal to its canvas, the numbers as CSV matching the tiles", async ({ page, base }) => {
+  await page.goto(base + "plain/two.html");
+  const a = await openWidget(page, "#untempered");
+  for (let i = 0; i < 3; i++) await a.locator('[data-action="step"]').click();
+  const downloads = [];
+  page.on("download", (d) => downloads.push(d));
+  await a.locator('[data-action="export-png"]').click();
+  for (let i = 0; i < 50 && downloads.length < 2; i++) await page.waitForTimeout(100);
+  assert.deepEqual(downloads.map((d) => d.suggestedFilename()).sort(), ["tempering-ess.png", "tempering-map.png"]);
+  for (const d of downloads) {
+    const png = PNG.sync.read(await readFile(await d.path()));
+    const name = d.suggestedFilename().replace(/^tempering-|\.png$/g, "");
+    const canvas = a.locator(`canvas[data-export="${name}"]`);
+    const p = await pixels(canvas);
+    assert.equal(`${png.width}x${png.height}`, `${p.width}x${p.height}`, `${name}: PNG size`);
+    let hash = 2166136261 >>> 0;
+    for (let i = 0; i < png.data.length; i += 4) hash = Math.imul(hash ^ ((png.data[i] << 16) | (png.data[i + 1] << 8) | png.data[i + 2]), 16777619) >>> 0;
+    assert.equal(hash, p.hash, `${name}: the PNG's pixels are not the canvas's`);
+  }
+  const [csvDownload] = await Promise.all([page.waitForEvent("download"), a.locator('[data-action="export-csv"]').click()]);
+  assert.equal(csvDownload.suggestedFilename(), "tempering.csv");
+  const rows = parseCsv(await readFile(await csvDownload.path(), "utf8"));
+  assert.deepEqual(rows[0], ["section", "key", "label", "value", "shown"]);
+  const tiles = await tileTexts(a);
+  const byKey = new Map(rows.slice(1).map((r) => [`${r[0]}:${r[1]}`, r]));
+  assert.equal(byKey.get("setting:kappa")[3], "1.00");
+  for (const key of ["ess", "predicted", "spread", "tracking"]) {
+    const row = byKey.get(`tile:${key}`);
+    assert.ok(row, `no CSV row for the ${key} tile`);
+    assert.equal(row[4], tiles[key], `${key}: CSV's shown text against the tile`);
+  }
+  // The full-precision numbers round to what the tiles show.
+  assert.equal(`${(100 * Number(byKey.get("tile:ess")[3])).toFixed(1)}%`, tiles.ess);
+  assert.equal(Number(byKey.get("tile:spread")[3]).toFixed(2), tiles.spread);
+  assert.equal(`${byKey.get("tile:step")[3]} (${byKey.get("tile:kidnaps")[3]})`, tiles.step);
+  // The Clinic's CSV: six tiles and the settings.
+  await page.goto(base + "plain/index.html");
+  const c = await openWidget(page, "inloop-clinic");
+  await clinicIdle(c);
+  const [cd] = await Promise.all([page.waitForEvent("download"), c.locator('[data-action="export-csv"]').click()]);
+  const crows = parseCsv(await readFile(await cd.path(), "utf8"));
+  const ctiles = await tileTexts(c);
+  const cby = new Map(crows.slice(1).map((r) => [`${r[0]}:${r[1]}`, r]));
+  assert.equal(cby.get("tile:ece")[4], ctiles.ece);
+  assert.equal(Number(cby.get("tile:ece")[3]).toFixed(4), ctiles.ece);
+  assert.equal(`${Number(cby.get("tile:sigma")[3]).toFixed(3)} m`, ctiles.sigma);
+  assert.equal(cby.get("setting:sigma")[3], "0.05");
+});
+
+// ------------------------------------------------------------------ fallback, print, loading
+
+pageTest(
+  "without scripts the author's image and caption show",
+  async ({ page, base }) => {
+    await page.goto(base + "plain/index.html");
+    const img = page.locator("inloop-clinic figure img");
+    await img.waitFor();
+    assert.equal(await img.evaluate((i) => i.complete && i.naturalWidth > 0), true, "the fallback image did not load");
+    const box = await img.boundingBox();
+    assert.ok(box && box.width > 100 && box.height > 50, `image box ${JSON.stringify(box)}`);
+    assert.match(await page.locator("inloop-clinic figcaption").textContent(), /σ_hit = 5 cm/);
+    await page.screenshot({ path: join(shotDir, "host-noscript.png") });
+  },
+  { context: { javaScriptEnabled: false } },
+);
+
+pageTest("the fallback shows until the widget starts, then the widget replaces it", async ({ page, base }) => {
+  // Hold the wasm back: the widget is built but cannot start.
+  let release;
+  const held = new Promise((r) => (release = r));
+  await page.route("**/*.wasm", async (route) => {
+    await held;
+    await route.continue();
+  });
+  await page.goto(base + "plain/index.html");
+  const w = page.locator("inloop-clinic");
+  await w.locator(".inloop-fallback").waitFor();
+  await page.waitForFunction(() => document.querySelector("inloop-clinic input[type=range]"));
+  assert.equal(await w.locator(".inloop-fallback img").isVisible(), true, "the image is hidden before the start");
+  assert.equal(await w.locator('input[type="range"]').isVisible(), false, "the unstarted controls show beside the image");
+  release();
+  await openWidget(page, "inloop-clinic");
+  assert.equal(await w.locator(".inloop-fallback").isVisible(), false);
+  assert.equal(await w.locator('input[type="range"]').isVisible(), true);
+});
+
+pageTest("print: the current plots print, the controls do not", async ({ page, base }) => {
+  await page.goto(base + "plain/two.html");
+  const a = await openWidget(page, "#untempered");
+  const b = await openWidget(page, "#tempered");
+  for (let i = 0; i < 5; i++) await b.locator('[data-action="step"]').click();
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.emulateMedia({ media: "print" });
+  await page.evaluate(() => window.dispatchEvent(new Event("beforeprint")));
+  await frames(page);
+  assert.equal(await a.locator('[data-action="step"]').isVisible(), false, "buttons print");
+  for (const w of [a, b]) for (const c of await w.locator("canvas").all()) await assertPainted(c, "a canvas in print");
+  // The second lab's map is its state after five steps, not the one before.
+  await page.screenshot({ path: join(shotDir, "host-print.png"), fullPage: true });
+  await page.emulateMedia({ media: "screen" });
+});
+
+/** Records when the first widget on the page got data-ready (performance.now(), ms). */
+async function recordFirstReady(page) {
+  await page.addInitScript(() => {
+    new MutationObserver((records, observer) => {
+      if (records.some((r) => r.target.dataset?.ready === "true")) {
+        window.__firstReady = performance.now();
+        observer.disconnect();
+      }
+    }).observe(document, { subtree: true, attributes: true, attributeFilter: ["data-ready"] });
+  });
+}
+
+/** Bytes the page fetched (resource timing's transfer sizes), all and the wasm's. */
+async function transferred(page) {
+  return page.evaluate(() => {
+    const entries = performance.getEntriesByType("resource");
+    const nav = performance.getEntriesByType("navigation")[0];
+    const sum = (f) => entries.filter(f).reduce((s, e) => s + (e.transferSize || e.encodedBodySize || 0), 0);
+    return { wasm: sum((e) => e.name.endsWith(".wasm")), all: sum(() => true) + (nav?.transferSize ?? 0), requests: entries.length + 1 };
+  });
+}
+
+pageTest(
+  "lazy loading: the book's widgets start as they near the viewport, each module fetched once; time and bytes",
+  async ({ page, base }) => {
+    const wasm = countWasm(page);
+    await recordFirstReady(page);
+    await page.goto(base + "book/chapter_1.html");
+    await openWidget(page, "inloop-clinic");
+    const first = await page.evaluate(() => window.__firstReady);
+    // The trainer is far below a 300 px viewport (under the whole Clinic): not started yet.
+    const trainerTop = await page.locator("inloop-trainer").evaluate((w) => w.getBoundingClientRect().top);
+    assert.ok(trainerTop > 300 + 300, `the trainer is only ${trainerTop} px down`);
+    assert.equal(await page.locator("inloop-trainer").getAttribute("data-ready"), null, "the trainer started far below the viewport");
+    await openWidget(page, "inloop-trainer");
+    await openWidget(page, "inloop-tempering");
+    for (const [path, n] of wasm) assert.equal(n, 1, `${path} fetched ${n} times`);
+    const bytes = await transferred(page);
+    console.log(
+      `lazy loading (book chapter 1, three widgets): first widget interactive ${first.toFixed(0)} ms after navigation; ` +
+        `transferred ${(bytes.all / 1024).toFixed(1)} KiB in ${bytes.requests} requests, of which wasm ${(bytes.wasm / 1024).toFixed(1)} KiB ` +
+        `(${[...wasm.keys()].join(", ")}, each once)`,
+    );
+    assert.ok(bytes.wasm > 0, "no wasm bytes measured");
+  },
+  { context: { viewport: { width: 1100, height: 300 } } },
+);
+
+pageTest("lazy loading: a page whose only widget is far below the fold fetches no wasm until it is scrolled near", async ({ page, base }) => {
+  const wasm = countWasm(page);
+  await recordFirstReady(page);
+  await page.goto(base + "plain/lazy.html");
+  await page.waitForTimeout(500);
+  assert.equal(wasm.size, 0, `wasm fetched before the widget neared the viewport: ${[...wasm.keys()]}`);
+  assert.equal(await page.locator("inloop-trainer").getAttribute("data-ready"), null);
+  const t0 = await page.evaluate(() => performance.now());
+  await page.locator("inloop-trainer").scrollIntoViewIfNeeded();
+  await openWidget(page, "inloop-trainer");
+  const ready = await page.evaluate(() => window.__firstReady);
+  assert.deepEqual([...wasm.entries()], [["/inloop/pkg/inloop_wasm_bg.wasm", 1]]);
+  assertNoViolations(await axe(page, "plain/lazy.html"), "plain/lazy.html");
+  const bytes = await transferred(page);
+  console.log(
+    `lazy loading (plain/lazy.html): the trainer interactive ${(ready - t0).toFixed(0)} ms after the scroll began; ` +
+      `transferred ${(bytes.all / 1024).toFixed(1)} KiB, of which wasm ${(bytes.wasm / 1024).toFixed(1)} KiB`,
+  );
+});
+
+// ------------------------------------------------------------------ the npm package
+
+/** A consumer of the package in TypeScript: the tags, attributes as properties, the change event, an anywidget module. */
+const TYPED_CONSUMER = `import { InloopClinic, type TemperingState, type InloopChangeEvent } from "inloop-widgets";
+import tempering from "inloop-widgets/anywidget/tempering.mjs";
+
+const clinic: InloopClinic | null = document.querySelector("inloop-clinic");
+if (clinic) {
+  clinic.sigmaHit = 0.1;
+  clinic.panels = "reliability,ess";
+  clinic.addEventListener("change", (e) => {
+    const sigma: number = e.detail.sigma;
+    const shown: string = e.detail.shown;
+    console.log(sigma, shown);
+  });
+}
+const lab = document.createElement("inloop-tempering");
+const kappa: number | null = lab.kappa;
+lab.paused = true;
+lab.addEventListener("change", (e: InloopChangeEvent<TemperingState>) => console.log(e.detail.kappa, kappa));
+const trainer = document.createElement("inloop-trainer");
+trainer.epochsPerFrame = 20;
+const n: Promise<number> = trainer.exportPng();
+const values = new Map<string, unknown>();
+const cleanup: () => void = tempering.render({
+  model: {
+    get: (k) => values.get(k),
+    set: (k, v) => void values.set(k, v),
+    on: () => {},
+    off: () => {},
+    save_changes: () => {},
+  },
+  el: document.body,
+});
+console.log(n, cleanup);
+`;
+
+pageTest("npm package: npm pack, installed offline into a scratch project, runs a page from node_modules", async ({ page }) => {
+  const run = promisify(execFile);
+  const scratch = await mkdtemp(join(tmpdir(), "inloop-pack-"));
+  try {
+    const { stdout } = await run("npm", ["pack", "--json", "--pack-destination", scratch], { cwd: PACKAGE, maxBuffer: 16 << 20 });
+    const [packed] = JSON.parse(stdout);
+    const files = packed.files.map((f) => f.path).sort();
+    for (const f of [
+      "package.json", "README.md", "index.d.ts", "anywidget.d.ts", "inloop.mjs", "widgets.css",
+      "elements/base.mjs", "elements/clinic.mjs", "lib/wasm.mjs", "anywidget/clinic.mjs", "anywidget/tempering.mjs", "anywidget/trainer.mjs",
+      "pkg/inloop_wasm.js", "pkg/inloop_wasm_bg.wasm", "pkg-clinic/inloop_wasm_bg.wasm", "pkg-grade/inloop_wasm_bg.wasm",
+    ]) assert.ok(files.includes(f), `the tarball lacks ${f}`);
+    console.log(`npm pack: ${packed.filename}, ${packed.entryCount} files, ${(packed.size / 1024).toFixed(1)} KiB packed, ${(packed.unpackedSize / 1024).toFixed(1)} KiB unpacked`);
+    await writeFile(join(scratch, "package.json"), JSON.stringify({ name: "scratch", private: true, type: "module" }));
+    await run("npm", ["install", `./${packed.filename}`, "--offline", "--no-audit", "--no-fund"], { cwd: scratch });
+    const installed = JSON.parse(await readFile(join(scratch, "node_modules", "inloop-widgets", "package.json"), "utf8"));
+    assert.equal(installed.exports["."].default, "./inloop.mjs");
+    // Node resolves the exports map as a bundler would.
+    const { stdout: resolved } = await run("node", ["--input-type=module", "-e", 'console.log(import.meta.resolve("inloop-widgets"), import.meta.resolve("inloop-widgets/anywidget/clinic.mjs"), import.meta.resolve("inloop-widgets/widgets.css"))'], { cwd: scratch });
+    assert.match(resolved, /node_modules\/inloop-widgets\/inloop\.mjs .*anywidget\/clinic\.mjs .*widgets\.css/);
+    // The declarations type a consumer's code (strict), and reject a wrong type.
+    await writeFile(join(scratch, "check.ts"), TYPED_CONSUMER);
+    const tsc = join(here, "node_modules", ".bin", "tsc");
+    const flags = ["--noEmit", "--strict", "--target", "es2022", "--module", "nodenext", "--moduleResolution", "nodenext", "--lib", "es2022,dom", "check.ts"];
+    const typed = await run(tsc, flags, { cwd: scratch }).then(() => "", (e) => `${e.stdout}${e.stderr}`);
+    assert.equal(typed, "", `tsc on a consumer of the package:\n${typed}`);
+    await writeFile(join(scratch, "wrong.ts"), 'import "inloop-widgets";\nconst t = document.createElement("inloop-tempering");\nt.kappa = "fast";\n');
+    const wrong = await run(tsc, [...flags.slice(0, -1), "wrong.ts"], { cwd: scratch }).then(() => "", (e) => `${e.stdout}`);
+    assert.match(wrong, /wrong\.ts.*Type 'string' is not assignable to type 'number'/s, `tsc accepted a string κ: ${wrong}`);
+    console.log(`tsc ${(await run(tsc, ["--version"])).stdout.trim()}: the consumer type-checks, a string κ is rejected`);
+    await writeFile(
+      join(scratch, "index.html"),
+      `<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>inloop-widgets from npm</title>
+<script type="module" src="node_modules/inloop-widgets/inloop.mjs"></script></head>
+<body><main><h1>From the package</h1><inloop-tempering kappa="0.5" paused></inloop-tempering></main></body></html>
+`,
+    );
+    const { server, url } = await startServer({ root: scratch });
+    try {
+      await page.goto(url + "index.html");
+      const w = await openWidget(page, "inloop-tempering");
+      await temperingFollows(w, Math.log10(2));
+      await assertPainted(w.locator('canvas[data-export="map"]'), "the package's map");
+      assertNoViolations(await axe(page, "the scratch project's page"), "package page");
+    } finally {
+      server.close();
+    }
+  } finally {
+    await rm(scratch, { recursive: true, force: true });
+  }
+});
