@@ -2,6 +2,8 @@
 # inloop: build, serve and test the Chapter 25 engine and its web page.
 #
 #   ./build.sh serve [--port N]   install what is missing, build the wasm, serve web/ on 127.0.0.1
+#   ./build.sh serve --hosts      the same for the hosts' site: the plain pages, the mdBook
+#                                 book and the anywidget host (tests/hosts) built as the tests see them
 #   ./build.sh build              install what is missing and build the wasm into web/pkg
 #   ./build.sh weights [ARGS...]  run the native trainer (inloop-train) with ARGS
 #   ./build.sh bench [--quick]    time the engine natively, as wasm32 under Node and in Chromium,
@@ -224,9 +226,10 @@ cmd_build() {
 }
 
 cmd_serve() {
-  local port=8000
+  local port=8000 hosts=0
   while [ $# -gt 0 ]; do
     case "$1" in
+      --hosts) hosts=1; shift ;;
       --port) port="${2:?--port needs a number}"; shift 2 ;;
       --port=*) port="${1#--port=}"; shift ;;
       *) die "serve: unknown argument '$1'" ;;
@@ -235,6 +238,11 @@ cmd_serve() {
   [[ "$port" =~ ^[0-9]+$ ]] || die "serve: port must be a number, got '$port'"
   ensure_node
   build_web
+  if [ "$hosts" = 1 ]; then
+    build_hosts
+    say "serving the hosts at http://127.0.0.1:$port/ (plain/, book/, anywidget/; Ctrl-C stops)"
+    exec node tools/serve.mjs --port "$port" "$WORK/hosts" </dev/null
+  fi
   say "serving web/ at http://127.0.0.1:$port/ (Ctrl-C stops)"
   # tools/serve.mjs prints the URL once it listens (the browser tests use the same server).
   exec node tools/serve.mjs --port "$port" web </dev/null
