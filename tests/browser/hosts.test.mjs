@@ -344,6 +344,10 @@ pageTest("anywidget: presets as model traits, state written back with save_chang
   const t = await openWidget(page, "#tempering inloop-tempering");
   assert.equal(await t.getAttribute("hash"), "off", "a notebook's URL is not the widget's");
   assert.deepEqual(await shownPanels(t), ["ess", "map", "tiles", "transport"]);
+  // Started: its first state, the seed filled in from the module's default, is on the model.
+  const initial = await page.evaluate(() => window.hosts.tempering.model.get("state"));
+  assert.equal(initial.kappa, "1.00");
+  assert.equal(typeof initial.seed, "number");
   await setRange(t.locator('input[type="range"]'), Math.log10(0.4));
   await frames(page);
   const written = await page.evaluate(() => {

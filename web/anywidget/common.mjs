@@ -43,14 +43,13 @@ export function anywidget(tag, traits) {
         model.on(`change:${t.trait}`, h);
         return [t, h];
       });
-      const onChange = (e) => {
-        if (e.target !== widget || !e.detail) return;
+      const write = (state) => {
         writing = true;
         try {
-          model.set("state", { ...e.detail });
+          model.set("state", { ...state });
           for (const t of traits) {
-            if (!t.state || !(t.state in e.detail)) continue;
-            const v = e.detail[t.state];
+            if (!t.state || !(t.state in state)) continue;
+            const v = state[t.state];
             model.set(t.trait, t.type === "number" ? Number(v) : v);
           }
           model.save_changes();
@@ -58,9 +57,20 @@ export function anywidget(tag, traits) {
           writing = false;
         }
       };
+      const onChange = (e) => {
+        if (e.target === widget && e.detail) write(e.detail);
+      };
       widget.addEventListener("change", onChange);
+      // Once started, the widget's first state (its defaults filled in) goes to the model too.
+      const started = new MutationObserver(() => {
+        if (widget.dataset.ready !== "true") return;
+        started.disconnect();
+        write(widget.state);
+      });
+      started.observe(widget, { attributes: true, attributeFilter: ["data-ready"] });
       el.append(widget);
       return () => {
+        started.disconnect();
         for (const [t, h] of handlers) model.off(`change:${t.trait}`, h);
         widget.removeEventListener("change", onChange);
         widget.remove();
