@@ -537,7 +537,7 @@ pageTest("the fallback shows until the widget starts, then the widget replaces i
   assert.equal(await w.locator('input[type="range"]').isVisible(), true);
 });
 
-pageTest("print: the current plots print, the controls do not", async ({ page, base }) => {
+pageTest("print: the current plots print, the controls do not, an unstarted widget prints no blank canvas", async ({ page, base }) => {
   await page.goto(base + "plain/two.html");
   const a = await openWidget(page, "#untempered");
   const b = await openWidget(page, "#tempered");
@@ -551,6 +551,13 @@ pageTest("print: the current plots print, the controls do not", async ({ page, b
   // The second lab's map is its state after five steps, not the one before.
   await page.screenshot({ path: join(shotDir, "host-print.png"), fullPage: true });
   await page.emulateMedia({ media: "screen" });
+  // A widget that has not started prints no blank canvas (the text says what it is).
+  await page.goto(base + "plain/lazy.html");
+  await page.emulateMedia({ media: "print" });
+  const trainer = page.locator("inloop-trainer");
+  assert.equal(await trainer.getAttribute("data-ready"), null);
+  assert.equal(await trainer.locator("canvas").first().isVisible(), false, "an unstarted widget prints a blank canvas");
+  assert.equal(await trainer.locator(".live-summary").isVisible(), true);
 });
 
 /** Records when the first widget on the page got data-ready (performance.now(), ms). */
