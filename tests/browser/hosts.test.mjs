@@ -200,6 +200,18 @@ pageTest("panels, attributes and properties reflect each other, and change event
   assert.equal(reset.seen.at(-1).kappa, "3.00");
   assert.ok(Math.abs(reset.slider - Math.log10(3)) < 0.01, `slider at 10^${reset.slider}`);
   assert.equal(await a.locator('[data-tile="step"]').textContent(), "0 (0)", "the reset did not restart the lab");
+  // The theme attribute overrides the host and the reader's scheme, and repaints.
+  const map = a.locator('canvas[data-export="map"]');
+  const light = await pixels(map);
+  await a.evaluate((w) => (w.theme = "dark"));
+  await frames(page);
+  assert.equal(await a.getAttribute("data-theme"), "dark");
+  assert.equal(await a.evaluate((w) => getComputedStyle(w).colorScheme), "dark");
+  assert.notEqual((await pixels(map)).hash, light.hash, "theme=dark did not repaint the map");
+  await a.evaluate((w) => (w.theme = null));
+  await frames(page);
+  assert.equal(await a.getAttribute("data-theme"), "light", "without the attribute the reader's light scheme is back");
+  assert.equal((await pixels(map)).hash, light.hash, "back to light, another picture");
   // An unknown panel is named in the widget's error box.
   await a.evaluate((w) => (w.panels = "map,histogram"));
   const msg = await a.locator(".widget-error").textContent();
