@@ -126,6 +126,13 @@ pageTest("plain HTML: the recipe page (one module script, one tag) starts, shows
   const after = await moveClinic(w, 12);
   assert.notEqual(after.ess, before.ess, "the ESS tile did not follow the slider");
   assert.equal(after.sigma, "0.120 m");
+  // The row attribute, set after the start, shows that row of the table.
+  await page.waitForSelector('inloop-clinic[data-table="true"]', { timeout: 60000 });
+  await w.evaluate((n) => (n.row = "em"));
+  await page.waitForFunction(() => document.querySelector("inloop-clinic").state.shown === "em", null, { timeout: 30000 });
+  await clinicIdle(w);
+  const emSigma = await w.locator('tr[data-row="em"] td .v').first().textContent();
+  assert.equal((await tileTexts(w)).sigma, emSigma, "the EM row's width is not the one shown");
   await w.screenshot({ path: join(shotDir, "host-plain.png") });
   assertNoViolations(await axe(page, "plain/index.html"), "plain/index.html");
 });

@@ -424,10 +424,13 @@ export class InloopClinic extends InloopWidget {
     this.#sigmaExact = this.#presetSigma();
     this.#placeSlider(this.#sigmaExact);
     const seed = this.#presetSeed();
+    const row = this.preset("row", null);
     if (seed !== this.#seed) {
       const run = await this.#open(seed);
       this.refresh();
-      this.#continue(run, null);
+      this.#continue(run, row);
+    } else if (row) {
+      await this.#loadRow(row);
     } else {
       const r = await this.#ask("sigma", { sigma: this.#sigmaExact });
       this.#show(r);
