@@ -10,10 +10,13 @@ export interface AnyModel {
   save_changes(): void;
 }
 
-/** An anywidget module's default export: render returns its cleanup. */
+/**
+ * An anywidget module's default export: render resolves to its cleanup. The module has no
+ * static import; inlined by a host, it loads the package from the `inloop_url` trait.
+ */
 export interface AnyWidgetModule {
   initialize(props: { model: AnyModel }): void;
-  render(props: { model: AnyModel; el: HTMLElement }): () => void;
+  render(props: { model: AnyModel; el: HTMLElement }): Promise<() => void>;
 }
 
 declare const widget: AnyWidgetModule;

@@ -671,7 +671,7 @@ const trainer = document.createElement("inloop-trainer");
 trainer.epochsPerFrame = 20;
 const n: Promise<number> = trainer.exportPng();
 const values = new Map<string, unknown>();
-const cleanup: () => void = tempering.render({
+const cleanup: Promise<() => void> = tempering.render({
   model: {
     get: (k) => values.get(k),
     set: (k, v) => void values.set(k, v),

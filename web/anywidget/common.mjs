@@ -6,8 +6,8 @@
 // marimo and MyST's {anywidget} directive share.
 //
 // Importing this module registers the three elements (../inloop.mjs), which links the
-// widgets' stylesheet; the module must be loaded from its URL beside the package's files
-// (its imports are relative), not inlined as a string.
+// widgets' stylesheet. The widget modules (clinic.mjs, tempering.mjs, trainer.mjs) import it
+// from the package's URL at render time, so their own text may be inlined by a host.
 
 import "../inloop.mjs";
 

@@ -50,16 +50,31 @@ class Model {
   }
 }
 
+// The trainer's module is loaded from its text (a blob URL), as a host that inlines a
+// module's source does (anywidget's _esm read from a file): the inloop_url trait then says
+// where the package is.
 const specs = [
   ["tempering", { kappa: 1, panels: "transport,tiles,map,ess" }],
   ["clinic", { sigma_hit: 0.05, panels: "reliability,ess,tiles" }],
-  ["trainer", { lr: 0.05 }],
+  ["trainer", { lr: 0.05, inloop_url: "../inloop/" }, { inline: true }],
 ];
 
+/** The module at `path`, imported from its URL or, inline, from its text alone. */
+async function load(path, inline) {
+  if (!inline) return import(path);
+  const text = await (await fetch(path)).text();
+  const url = URL.createObjectURL(new Blob([text], { type: "text/javascript" }));
+  try {
+    return await import(url);
+  } finally {
+    URL.revokeObjectURL(url);
+  }
+}
+
 window.hosts = {};
-for (const [name, traits] of specs) {
+for (const [name, traits, how = {}] of specs) {
   const model = new Model(traits);
-  const { default: widget } = await import(`../inloop/anywidget/${name}.mjs`);
+  const { default: widget } = await load(`../inloop/anywidget/${name}.mjs`, how.inline);
   await widget.initialize?.({ model });
   const el = document.getElementById(name);
   const cleanup = await widget.render({ model, el });
