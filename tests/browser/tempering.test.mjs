@@ -114,7 +114,14 @@ pageTest("tempering Copy link and Reset", async ({ page, base }) => {
 pageTest("tempering runs through a kidnap: the recovery tile fills in", async ({ page, base }) => {
   const { w, restart } = await openLab(page, base);
   await restart.click();
-  await w.evaluate((node) => node.handle.step(230));
+  // 230 steps, sliced as the page slices them: a call runs at most maxStepsPerCall().
+  await w.evaluate((node) => {
+    for (let left = 230; left > 0; ) {
+      const n = Math.min(left, node.handle.maxStepsPerCall());
+      node.handle.step(n);
+      left -= n;
+    }
+  });
   await w.evaluate((node) => node.refresh());
   const t = await tileTexts(w);
   assert.match(t.step, /\(1\)/, `step tile ${t.step} shows no kidnap`);

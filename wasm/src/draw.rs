@@ -9,9 +9,9 @@ use plotters::chart::MeshStyle;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use web_sys::HtmlCanvasElement;
 
-use crate::backend::TextCanvas as CanvasBackend;
+use crate::backend::CanvasBackend;
+use crate::canvas::Canvas2d;
 use crate::error::{WidgetError, WidgetResult};
 use crate::map::MapRects;
 use crate::paint;
@@ -86,15 +86,10 @@ pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> WidgetError {
 
 /// A drawing area over the whole canvas, cleared to the palette's background.
 pub(crate) fn area(
-    canvas: &HtmlCanvasElement,
+    canvas: &Canvas2d,
     pal: &Palette,
 ) -> WidgetResult<DrawingArea<CanvasBackend, Shift>> {
-    if canvas.width() == 0 || canvas.height() == 0 {
-        return Err(WidgetError::new("canvas has zero size"));
-    }
-    let backend =
-        CanvasBackend::new(canvas).ok_or_else(|| WidgetError::new("canvas has no 2-D context"))?;
-    let root = backend.into_drawing_area();
+    let root = CanvasBackend::new(canvas.clone()).into_drawing_area();
     root.fill(&pal.bg).map_err(plot_err)?;
     Ok(root)
 }
@@ -111,7 +106,7 @@ pub(crate) struct Frame {
 
 impl Frame {
     /// The canvas cleared for a chart in the light (`dark = false`) or dark theme.
-    pub(crate) fn new(canvas: &HtmlCanvasElement, dpr: f64, dark: bool) -> WidgetResult<Frame> {
+    pub(crate) fn new(canvas: &Canvas2d, dpr: f64, dark: bool) -> WidgetResult<Frame> {
         let pal = palette(dark);
         let root = area(canvas, &pal)?;
         let css = (canvas.width() as f64 / dpr, canvas.height() as f64 / dpr);
@@ -235,19 +230,37 @@ where
         .map_err(plot_err)
 }
 
-/// The legend glyph of a line series: a short line of `color` at the legend stroke width.
-fn legend_line(color: RGBColor, dpr: f64) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
-    let (lw, _, ls) = legend_sizes(dpr);
-    move |(x, y)| PathElement::new(vec![(x, y), (x + lw, y)], color.stroke_width(ls))
+/// What stands for a series in its chart's legend.
+#[derive(Debug, Clone, Copy)]
+enum Glyph {
+    /// A short line at the legend stroke width.
+    Line(RGBColor),
+    /// A filled box (a band).
+    Band(RGBAColor),
+    /// A filled dot (scattered points).
+    Dot(RGBColor),
+}
+
+/// A chart's legend: its entries in drawing order.
+#[derive(Debug, Default)]
+struct Legend {
+    entries: Vec<(&'static str, Glyph)>,
+}
+
+impl Legend {
+    fn add(&mut self, label: &'static str, glyph: Glyph) {
+        self.entries.push((label, glyph));
+    }
 }
 
 /// A 2 px line of `color` through `points`, entered in the legend as `label` with a
 /// glyph of the same colour.
 fn labelled_line<X: Ranged, Y: Ranged>(
     chart: &mut Chart<'_, X, Y>,
+    legend: &mut Legend,
     points: impl IntoIterator<Item = (X::ValueType, Y::ValueType)>,
     color: RGBColor,
-    label: &str,
+    label: &'static str,
     dpr: f64,
 ) -> WidgetResult<()>
 where
@@ -256,43 +269,97 @@ where
 {
     chart
         .draw_series(LineSeries::new(points, color.stroke_width(px(dpr, 2.0))))
-        .map_err(plot_err)?
-        .label(label)
-        .legend(legend_line(color, dpr));
+        .map_err(plot_err)?;
+    legend.add(label, Glyph::Line(color));
     Ok(())
 }
 
+/// Where plotters places a legend box of `size` in a plotting area of `area` pixels.
+fn legend_origin(position: SeriesLabelPosition, size: (i32, i32), area: (u32, u32)) -> (i32, i32) {
+    use SeriesLabelPosition::*;
+    let (w, h) = (area.0 as i32, area.1 as i32);
+    let x = match position {
+        UpperLeft | MiddleLeft | LowerLeft => 5,
+        UpperMiddle | MiddleMiddle | LowerMiddle => (w - size.0) / 2,
+        UpperRight | MiddleRight | LowerRight => w - size.0 - 5,
+        Coordinate(x, _) => x,
+    };
+    let y = match position {
+        UpperLeft | UpperMiddle | UpperRight => 5,
+        MiddleLeft | MiddleMiddle | MiddleRight => (h - size.1) / 2,
+        LowerLeft | LowerMiddle | LowerRight => h - size.1 - 5,
+        Coordinate(_, y) => y,
+    };
+    (x, y)
+}
+
 /// Draws the chart's legend at `position` on a translucent background, so curves
-/// behind it stay visible.
-fn draw_legend<CT: CoordTranslate>(
-    chart: &mut ChartContext<'_, CanvasBackend, CT>,
+/// behind it stay visible. The layout is plotters' series-label box (30 px of glyphs, a
+/// 10 px margin, lines 1.25 font sizes apart), with the text measured by the canvas: the
+/// series-label box of plotters measures through the document, which a strict
+/// Content-Security-Policy, a Worker and Node do not offer.
+fn draw_legend<X: Ranged, Y: Ranged>(
+    chart: &Chart<'_, X, Y>,
+    legend: &Legend,
     position: SeriesLabelPosition,
     frame: &Frame,
 ) -> WidgetResult<()> {
+    const GLYPH_AREA: i32 = 30;
+    const MARGIN: i32 = 10;
     let (pal, dpr) = (&frame.pal, frame.dpr);
-    chart
-        .configure_series_labels()
-        .position(position)
-        .background_style(pal.bg.mix(0.85))
-        .border_style(pal.grid)
-        .label_font(font(dpr, 11.0).color(&pal.fg))
-        .draw()
-        .map_err(plot_err)
+    let area = chart.plotting_area().strip_coord_spec();
+    let style = font(dpr, 11.0).color(&pal.fg);
+    let line_height = 11.0 * dpr * 1.25;
+    let mut sizes = Vec::with_capacity(legend.entries.len());
+    let (mut w, mut h) = (0i32, 0i32);
+    for (i, (text, _)) in legend.entries.iter().enumerate() {
+        let (tw, th) = area.estimate_text_size(text, &style).map_err(plot_err)?;
+        let y = (i as f64 * line_height).round() as i32;
+        w = w.max(tw as i32);
+        h = h.max(y + th as i32);
+        sizes.push(th as i32);
+    }
+    let (w, h) = (w + GLYPH_AREA + 2 * MARGIN, h + 2 * MARGIN);
+    let (x0, y0) = legend_origin(position, (w, h), area.dim_in_pixel());
+    let corners = [(x0, y0), (x0 + w, y0 + h)];
+    area.draw(&Rectangle::new(corners, pal.bg.mix(0.85).filled()))
+        .map_err(plot_err)?;
+    area.draw(&Rectangle::new(corners, pal.grid))
+        .map_err(plot_err)?;
+    let (lw, lh, ls) = legend_sizes(dpr);
+    let text_x = x0 + GLYPH_AREA + MARGIN;
+    for (i, ((text, glyph), th)) in legend.entries.iter().zip(sizes).enumerate() {
+        let ty = ((y0 + MARGIN) as f64 + i as f64 * line_height).round() as i32;
+        area.draw(&Text::new(*text, (text_x, ty), style.clone()))
+            .map_err(plot_err)?;
+        let (x, y) = (x0 + MARGIN, (2 * ty + th) / 2);
+        match *glyph {
+            Glyph::Line(color) => area.draw(&PathElement::new(
+                vec![(x, y), (x + lw, y)],
+                color.stroke_width(ls),
+            )),
+            Glyph::Band(color) => area.draw(&Rectangle::new(
+                [(x, y - lh), (x + lw, y + lh)],
+                color.filled(),
+            )),
+            Glyph::Dot(color) => area.draw(&Circle::new(
+                (x + lw / 2, y),
+                lh.max(2) as u32 / 2 + 1,
+                color.filled(),
+            )),
+        }
+        .map_err(plot_err)?;
+    }
+    Ok(())
 }
 
 /// How many of the log's first steps the series plot shows (the rest would be a smear).
 pub const TRAINER_VIEW_STEPS: usize = 240;
 
 /// The trainer's time-series plot: truth (gray dashed), measurements, filter mean, 95% band.
-pub fn trainer_series(
-    vm: &TrainerVm,
-    canvas: &HtmlCanvasElement,
-    dpr: f64,
-    dark: bool,
-) -> WidgetResult<()> {
+pub fn trainer_series(vm: &TrainerVm, canvas: &Canvas2d, dpr: f64, dark: bool) -> WidgetResult<()> {
     let frame = Frame::new(canvas, dpr, dark)?;
     let pal = frame.pal;
-    let (lw, lh, _) = legend_sizes(dpr);
     let log = vm.log();
     let steps = vm.filtered();
     let n = steps.len().min(TRAINER_VIEW_STEPS).min(log.x.len());
@@ -325,11 +392,9 @@ pub fn trainer_series(
     band.extend((0..n).rev().map(|t| (t as f64, steps[t].lo95)));
     chart
         .draw_series(std::iter::once(Polygon::new(band, pal.band.mix(0.28))))
-        .map_err(plot_err)?
-        .label("95% band")
-        .legend(move |(x, y)| {
-            Rectangle::new([(x, y - lh), (x + lw, y + lh)], pal.band.mix(0.4).filled())
-        });
+        .map_err(plot_err)?;
+    let mut legend = Legend::default();
+    legend.add("95% band", Glyph::Band(pal.band.mix(0.4)));
     chart
         .draw_series(LineSeries::new(
             (0..n).map(|t| (t as f64, steps[t].lo95)),
@@ -345,13 +410,11 @@ pub fn trainer_series(
     let dot = px(dpr, 1.6);
     chart
         .draw_series((0..n).map(|t| Circle::new((t as f64, log.z[t]), dot, pal.meas.filled())))
-        .map_err(plot_err)?
-        .label("measurements z")
-        .legend(move |(x, y)| {
-            Circle::new((x + lw / 2, y), lh.max(2) as u32 / 2 + 1, pal.meas.filled())
-        });
+        .map_err(plot_err)?;
+    legend.add("measurements z", Glyph::Dot(pal.meas));
     labelled_line(
         &mut chart,
+        &mut legend,
         (0..n).map(|t| (t as f64, steps[t].mean)),
         pal.mean,
         "filter mean",
@@ -364,20 +427,17 @@ pub fn trainer_series(
             px(dpr, 4.0),
             pal.truth.stroke_width(px(dpr, 2.0)),
         ))
-        .map_err(plot_err)?
-        .label("truth x (never seen by the evidence)")
-        .legend(legend_line(pal.truth, dpr));
-    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, &frame)?;
+        .map_err(plot_err)?;
+    legend.add(
+        "truth x (never seen by the evidence)",
+        Glyph::Line(pal.truth),
+    );
+    draw_legend(&chart, &legend, SeriesLabelPosition::UpperLeft, &frame)?;
     frame.present()
 }
 
 /// The loss curve against epochs.
-pub fn trainer_loss(
-    vm: &TrainerVm,
-    canvas: &HtmlCanvasElement,
-    dpr: f64,
-    dark: bool,
-) -> WidgetResult<()> {
+pub fn trainer_loss(vm: &TrainerVm, canvas: &Canvas2d, dpr: f64, dark: bool) -> WidgetResult<()> {
     let frame = Frame::new(canvas, dpr, dark)?;
     let pal = frame.pal;
     let hist = vm.history();
@@ -406,12 +466,7 @@ pub fn trainer_loss(
 }
 
 /// r and q against epochs on a log axis, with the true values dashed.
-pub fn trainer_params(
-    vm: &TrainerVm,
-    canvas: &HtmlCanvasElement,
-    dpr: f64,
-    dark: bool,
-) -> WidgetResult<()> {
+pub fn trainer_params(vm: &TrainerVm, canvas: &Canvas2d, dpr: f64, dark: bool) -> WidgetResult<()> {
     let frame = Frame::new(canvas, dpr, dark)?;
     let pal = frame.pal;
     let hist = vm.history();
@@ -442,8 +497,10 @@ pub fn trainer_params(
     }
     let start_r = std::iter::once((0.0, cfg.r0));
     let start_q = std::iter::once((0.0, cfg.q0));
+    let mut legend = Legend::default();
     labelled_line(
         &mut chart,
+        &mut legend,
         start_r.chain(hist.iter().map(|p| (p.epoch, p.r))),
         pal.mean,
         "r (process noise)",
@@ -451,19 +508,20 @@ pub fn trainer_params(
     )?;
     labelled_line(
         &mut chart,
+        &mut legend,
         start_q.chain(hist.iter().map(|p| (p.epoch, p.q))),
         pal.band,
         "q (measurement noise)",
         dpr,
     )?;
-    draw_legend(&mut chart, SeriesLabelPosition::UpperRight, &frame)?;
+    draw_legend(&chart, &legend, SeriesLabelPosition::UpperRight, &frame)?;
     frame.present()
 }
 
 /// The reliability diagram: empirical against nominal coverage, with the diagonal.
 pub fn clinic_reliability(
     snap: &ClinicPicture,
-    canvas: &HtmlCanvasElement,
+    canvas: &Canvas2d,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
@@ -520,7 +578,7 @@ pub fn clinic_reliability(
 /// The PIT histogram with the uniform expectation and its chi2.
 pub fn clinic_pit(
     snap: &ClinicPicture,
-    canvas: &HtmlCanvasElement,
+    canvas: &Canvas2d,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
@@ -576,7 +634,7 @@ pub fn clinic_pit(
 /// One canvas ready for direct painting ([`crate::paint`]): its 2-D context cleared to the
 /// theme's background, the theme, the device pixel ratio, and the backing-store size.
 struct PaintFrame {
-    ctx: web_sys::CanvasRenderingContext2d,
+    ctx: Canvas2d,
     pal: Palette,
     dpr: f64,
     width: f64,
@@ -584,12 +642,11 @@ struct PaintFrame {
 }
 
 impl PaintFrame {
-    fn new(canvas: &HtmlCanvasElement, dpr: f64, dark: bool) -> WidgetResult<PaintFrame> {
+    fn new(canvas: &Canvas2d, dpr: f64, dark: bool) -> WidgetResult<PaintFrame> {
         let pal = palette(dark);
-        let ctx = paint::context(canvas)?;
-        paint::clear(&ctx, canvas, pal.bg);
+        paint::clear(canvas, pal.bg)?;
         Ok(PaintFrame {
-            ctx,
+            ctx: canvas.clone(),
             pal,
             dpr,
             width: canvas.width() as f64,
@@ -603,7 +660,7 @@ impl PaintFrame {
 pub fn clinic_map_before(
     map: &MapRects,
     geometry: &ClinicGeometry,
-    canvas: &HtmlCanvasElement,
+    canvas: &Canvas2d,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
@@ -617,7 +674,7 @@ pub fn clinic_map_after(
     map: &MapRects,
     geometry: &ClinicGeometry,
     picture: &ClinicPicture,
-    canvas: &HtmlCanvasElement,
+    canvas: &Canvas2d,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
@@ -632,7 +689,7 @@ pub fn clinic_map(
     map: &MapRects,
     geometry: &ClinicGeometry,
     picture: &ClinicPicture,
-    canvas: &HtmlCanvasElement,
+    canvas: &Canvas2d,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
@@ -662,19 +719,19 @@ fn cloud_panel(
     map: &MapRects,
     text: &str,
 ) -> WidgetResult<()> {
-    paint::walls(&f.ctx, panel, map, f.pal.wall);
+    paint::walls(&f.ctx, panel, map, f.pal.wall)?;
     paint::title(&f.ctx, panel, text, 13.0 * f.dpr, f.pal.fg)
 }
 
 /// The true poses of the clouds (triangles).
-fn truths(f: &PaintFrame, panel: &paint::MapPanel, geometry: &ClinicGeometry) {
+fn truths(f: &PaintFrame, panel: &paint::MapPanel, geometry: &ClinicGeometry) -> WidgetResult<()> {
     paint::triangles(
         &f.ctx,
         panel,
         geometry.clouds.iter().map(|(truth, _)| (truth.x, truth.y)),
         5.0 * f.dpr,
         &paint::css(f.pal.robot, 1.0),
-    );
+    )
 }
 
 /// Every particle as an equal dot.
@@ -695,8 +752,7 @@ fn clouds_before(
             .flat_map(|(_, particles)| particles.iter().map(move |p| (p.x, p.y, dot))),
         &paint::css(f.pal.particle, 0.45),
     )?;
-    truths(f, panel, geometry);
-    Ok(())
+    truths(f, panel, geometry)
 }
 
 /// Every particle with dot area proportional to its weight, and each cloud's weighted mean
@@ -729,17 +785,16 @@ fn clouds_after(
     )?;
     let mean_color = paint::css(f.pal.mean, 1.0);
     for &(mx, my) in &picture.means {
-        paint::cross(&f.ctx, panel, mx, my, 4.0 * dpr, 2.0 * dpr, &mean_color);
+        paint::cross(&f.ctx, panel, mx, my, 4.0 * dpr, 2.0 * dpr, &mean_color)?;
     }
-    truths(f, panel, geometry);
-    Ok(())
+    truths(f, panel, geometry)
 }
 
 /// The Tempering Lab's map: walls, the particles, the estimate (cross) and the true
 /// robot (disc with a heading tick). Painted directly ([`crate::paint`]).
 pub fn tempering_map(
     vm: &TemperingLabVm,
-    canvas: &HtmlCanvasElement,
+    canvas: &Canvas2d,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
@@ -761,7 +816,7 @@ pub fn tempering_map(
         ),
         None => "step 0: the cloud starts around the robot".to_string(),
     };
-    paint::walls(&ctx, &panel, map, pal.wall);
+    paint::walls(&ctx, &panel, map, pal.wall)?;
     paint::title(&ctx, &panel, &text, 13.0 * dpr, pal.fg)?;
     let dot = 1.4 * dpr;
     paint::dots(
@@ -783,7 +838,7 @@ pub fn tempering_map(
             6.0 * dpr,
             2.5 * dpr,
             &color,
-        );
+        )?;
     }
     let truth = vm.lab().truth();
     let robot = paint::css(pal.robot, 1.0);
@@ -798,15 +853,14 @@ pub fn tempering_map(
         truth.x + heading * libm::cos(truth.theta),
         truth.y + heading * libm::sin(truth.theta),
     );
-    paint::segment(&ctx, &panel, (truth.x, truth.y), tip, 2.5 * dpr, &robot);
-    Ok(())
+    paint::segment(&ctx, &panel, (truth.x, truth.y), tip, 2.5 * dpr, &robot)
 }
 
 /// Observed ESS / M against F3's exp(-kappa^2 s^2) over the recent steps (log axis),
 /// with the kidnaps marked.
 pub fn tempering_ess(
     vm: &TemperingLabVm,
-    canvas: &HtmlCanvasElement,
+    canvas: &Canvas2d,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
@@ -838,8 +892,10 @@ pub fn tempering_ess(
             )
         }))
         .map_err(plot_err)?;
+    let mut legend = Legend::default();
     labelled_line(
         &mut chart,
+        &mut legend,
         hist.iter().map(|p| (p.step, p.predicted.max(FLOOR))),
         pal.band,
         "predicted exp(-k^2 s^2)",
@@ -847,11 +903,12 @@ pub fn tempering_ess(
     )?;
     labelled_line(
         &mut chart,
+        &mut legend,
         hist.iter().map(|p| (p.step, p.observed.max(FLOOR))),
         pal.mean,
         "observed ESS / M",
         dpr,
     )?;
-    draw_legend(&mut chart, SeriesLabelPosition::LowerLeft, &frame)?;
+    draw_legend(&chart, &legend, SeriesLabelPosition::LowerLeft, &frame)?;
     frame.present()
 }

@@ -15,15 +15,18 @@ use inloop_lab::grade::{
     check_file_size, file_label, grade, BeamParams, FileKind, GradeConfig, GradeFiles, GradeMap,
     GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
 };
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 #[cfg(any(feature = "grade", feature = "page"))]
 use wasm_bindgen::prelude::*;
-#[cfg(feature = "page")]
-use web_sys::HtmlCanvasElement;
 
 #[cfg(feature = "page")]
 use crate::draw;
 use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
+use crate::input::{Fields, Value};
+#[cfg(any(feature = "grade", feature = "page"))]
+use crate::js;
+#[cfg(any(feature = "grade", feature = "page"))]
+use crate::limits::MAX_NAME_CHARS;
 use crate::picture::ClinicPicture;
 
 impl From<inloop_lab::grade::GradeError> for WidgetError {
@@ -68,8 +71,7 @@ pub struct GradeOutput {
 }
 
 /// A grade's options as the page sends them.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct GradeOptions {
     /// The split's seed (default 25).
     pub seed: Option<f64>,
@@ -297,8 +299,7 @@ fn checked_size(size: f64) -> WidgetResult<u64> {
 }
 
 /// A beam model typed in, as the page sends it.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JsBeamParams {
     /// Weight of the hit Gaussian.
     pub z_hit: f64,
@@ -343,10 +344,12 @@ impl GradeRowView<'_> {
             self.empirical.len(),
             self.histogram.len(),
         ];
-        if sizes != [bins; 3] {
-            return Err(WidgetError::new(
-                "a graded row must have 15 reliability points and 15 PIT bins",
-            ));
+        for (what, size) in ["nominal", "empirical", "histogram"].iter().zip(sizes) {
+            if size != bins {
+                return Err(WidgetError::new(format!(
+                    "{what} has {size} values; a graded row has {bins} reliability points and {bins} PIT bins"
+                )));
+            }
         }
         let whole = |v: f64| v.is_finite() && v >= 0.0 && v.fract() == 0.0;
         let finite = [self.ece, self.pit_chi2]
@@ -354,9 +357,14 @@ impl GradeRowView<'_> {
             .chain(self.nominal)
             .chain(self.empirical)
             .all(|v| v.is_finite());
-        if !finite || !whole(self.n) || !self.histogram.iter().all(|&c| whole(c)) {
+        if !finite {
             return Err(WidgetError::new(
-                "a graded row holds a number that is not finite or not a count",
+                "a graded row's ece, pit_chi2, nominal or empirical holds a number that is not finite",
+            ));
+        }
+        if !whole(self.n) || !self.histogram.iter().all(|&c| whole(c)) {
+            return Err(WidgetError::new(
+                "a graded row's n or histogram holds a number that is not a count",
             ));
         }
         Ok(ClinicPicture {
@@ -379,152 +387,257 @@ impl GradeRowView<'_> {
 /// Draws one graded row of the report as the clinic draws its own: the reliability
 /// diagram (`nominal`, `empirical`, 15 each, from the row's `reliability`) and the PIT
 /// histogram (`histogram`, its 15 counts). In the page's module (feature `page`): the
-/// grade's Worker module carries no drawing.
+/// grade's Worker module carries no drawing. Every argument is checked before drawing.
 #[cfg(feature = "page")]
 #[wasm_bindgen(js_name = drawGradeRow)]
 #[allow(clippy::too_many_arguments)]
 pub fn draw_grade_row(
-    label: &str,
-    ece: f64,
-    pit_chi2: f64,
-    n: f64,
-    nominal: &[f64],
-    empirical: &[f64],
-    histogram: &[f64],
-    reliability: &HtmlCanvasElement,
-    pit: &HtmlCanvasElement,
-    dpr: f64,
-    dark: bool,
+    label: JsValue,
+    ece: JsValue,
+    pit_chi2: JsValue,
+    n: JsValue,
+    nominal: JsValue,
+    empirical: JsValue,
+    histogram: JsValue,
+    reliability: JsValue,
+    pit: JsValue,
+    dpr: JsValue,
+    dark: JsValue,
 ) -> Result<(), JsError> {
+    let bins = 4 * inloop_core::N_BINS;
+    let label = js::string("label", &label, MAX_NAME_CHARS)?;
+    let nominal = js::f64_array("nominal", &nominal, bins)?;
+    let empirical = js::f64_array("empirical", &empirical, bins)?;
+    let histogram = js::f64_array("histogram", &histogram, bins)?;
     let row = GradeRowView {
-        label,
-        ece,
-        pit_chi2,
-        n,
-        nominal,
-        empirical,
-        histogram,
+        label: &label,
+        ece: js::number("ece", &ece)?,
+        pit_chi2: js::number("pit_chi2", &pit_chi2)?,
+        n: js::number("n", &n)?,
+        nominal: &nominal,
+        empirical: &empirical,
+        histogram: &histogram,
     };
     let snap = row.snapshot()?;
-    if !(dpr.is_finite() && (0.25..=8.0).contains(&dpr)) {
-        return Err(JsError::new(
-            "devicePixelRatio is out of range; it must lie in [0.25, 8]",
-        ));
-    }
-    draw::clinic_reliability(&snap, reliability, dpr, dark)?;
-    Ok(draw::clinic_pit(&snap, pit, dpr, dark)?)
+    let reliability = crate::canvas::Canvas2d::from_js("reliability canvas", &reliability)?;
+    let pit = crate::canvas::Canvas2d::from_js("PIT canvas", &pit)?;
+    let (dpr, dark) = crate::handles::draw_args(&dpr, &dark)?;
+    draw::clinic_reliability(&snap, &reliability, dpr, dark)?;
+    Ok(draw::clinic_pit(&snap, &pit, dpr, dark)?)
 }
 
-/// The Worker's handle on a [`GradeVm`] (only in the `grade` build, `web/pkg-grade`).
-#[cfg(feature = "grade")]
-#[wasm_bindgen]
-pub struct Grader {
-    vm: GradeVm,
-}
+impl GradeOptions {
+    /// The fields of the options object, as the page spells them.
+    pub const FIELDS: [&'static str; 4] = ["seed", "pit_seed", "em_iterations", "write"];
 
-#[cfg(feature = "grade")]
-#[wasm_bindgen]
-impl Grader {
-    /// A grader with no files yet and nav2's defaults as the model.
-    #[wasm_bindgen(constructor)]
-    pub fn new() -> Result<Grader, JsError> {
-        Ok(Grader {
-            vm: GradeVm::new()?,
+    /// The options from JavaScript's object (every field optional; unknown fields and wrong
+    /// types refused).
+    pub fn from_value(value: Value) -> WidgetResult<GradeOptions> {
+        let f = Fields::read("grade options", value, &Self::FIELDS)?;
+        Ok(GradeOptions {
+            seed: f.number("seed")?,
+            pit_seed: f.string("pit_seed")?,
+            em_iterations: f.number("em_iterations")?,
+            write: f.string("write")?,
         })
     }
+}
 
-    /// Refuses a file larger than its kind's limit (`"yaml"`, `"pgm"`, `"log"`), before reading it.
-    #[wasm_bindgen(js_name = checkSize)]
-    pub fn check_size(name: &str, kind: &str, size: f64) -> Result<(), JsError> {
-        Ok(GradeVm::check_size(name, kind, size)?)
+impl JsBeamParams {
+    /// The fields of a typed beam model, as the page spells them.
+    pub const FIELDS: [&'static str; 6] = [
+        "z_hit",
+        "z_short",
+        "z_max",
+        "z_rand",
+        "sigma_hit",
+        "lambda_short",
+    ];
+
+    /// A typed beam model from JavaScript's object: every field required, a number.
+    pub fn from_value(value: Value) -> WidgetResult<BeamParams> {
+        let f = Fields::read("typed beam model", value, &Self::FIELDS)?;
+        Ok(BeamParams {
+            z_hit: f.required_number("z_hit")?,
+            z_short: f.required_number("z_short")?,
+            z_max: f.required_number("z_max")?,
+            z_rand: f.required_number("z_rand")?,
+            sigma_hit: f.required_number("sigma_hit")?,
+            lambda_short: f.required_number("lambda_short")?,
+        })
     }
+}
 
-    /// Reads the map (YAML text, image bytes).
-    #[wasm_bindgen(js_name = setMap)]
-    pub fn set_map(
-        &mut self,
-        yaml: &str,
-        yaml_name: &str,
-        pgm: &[u8],
-        pgm_name: &str,
-    ) -> Result<(), JsError> {
-        Ok(self.vm.set_map(yaml, yaml_name, pgm, pgm_name)?)
-    }
+#[cfg(feature = "grade")]
+thread_local! {
+    static GRADERS: crate::registry::Registry<GradeVm> =
+        const { crate::registry::Registry::new("Grader") };
+}
 
-    /// The model from an AMCL parameter file or a model file.
-    #[wasm_bindgen(js_name = setModelFile)]
-    pub fn set_model_file(&mut self, text: &str, name: &str) -> Result<(), JsError> {
-        Ok(self.vm.set_model_file(text, name)?)
-    }
+/// The live graders.
+#[cfg(feature = "grade")]
+pub(crate) fn live() -> [(&'static str, usize); 1] {
+    [("Grader", GRADERS.with(crate::registry::Registry::len))]
+}
 
-    /// The model: the hand-tuned family at `sigma_hit` metres.
-    #[wasm_bindgen(js_name = setHandTuned)]
-    pub fn set_hand_tuned(&mut self, sigma_hit: f64) -> Result<(), JsError> {
-        Ok(self.vm.set_hand_tuned(sigma_hit)?)
-    }
+/// A file name argument (a label in messages and reports).
+#[cfg(feature = "grade")]
+fn name_arg(what: &str, value: &JsValue) -> WidgetResult<String> {
+    js::string(what, value, MAX_NAME_CHARS)
+}
 
-    /// The model: a typed beam model `{z_hit, z_short, z_max, z_rand, sigma_hit, lambda_short}`.
-    #[wasm_bindgen(js_name = setBeam)]
-    pub fn set_beam(&mut self, params: JsValue) -> Result<(), JsError> {
-        let p: JsBeamParams = serde_wasm_bindgen::from_value(params)
-            .map_err(|e| JsError::new(&format!("the typed beam model is not valid: {e}")))?;
-        Ok(self.vm.set_beam(BeamParams {
-            z_hit: p.z_hit,
-            z_short: p.z_short,
-            z_max: p.z_max,
-            z_rand: p.z_rand,
-            sigma_hit: p.sigma_hit,
-            lambda_short: p.lambda_short,
-        })?)
-    }
+/// A grader with no files yet and nav2's defaults as the model (only in the `grade`
+/// build, `web/pkg-grade`); its handle. `web/lib/handles.mjs` wraps it as `Grader`.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderNew)]
+pub fn grader_new() -> Result<f64, JsError> {
+    Ok(crate::handles::insert(&GRADERS, GradeVm::new()?)?)
+}
 
-    /// Starts a scan log of `size` bytes.
-    #[wasm_bindgen(js_name = beginScans)]
-    pub fn begin_scans(&mut self, name: &str, size: f64) -> Result<(), JsError> {
-        Ok(self.vm.begin_scans(name, size)?)
-    }
+/// Drops a grader.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderFree)]
+pub fn grader_free(h: JsValue) -> Result<(), JsError> {
+    Ok(crate::handles::free(&GRADERS, &h)?)
+}
 
-    /// Starts a pair file of `size` bytes; `max_range` metres, or NaN when the file states it.
-    #[wasm_bindgen(js_name = beginPairs)]
-    pub fn begin_pairs(&mut self, name: &str, size: f64, max_range: f64) -> Result<(), JsError> {
-        let max = (!max_range.is_nan()).then_some(max_range);
-        Ok(self.vm.begin_pairs(name, size, max)?)
-    }
+/// Refuses a file larger than its kind's limit (`"yaml"`, `"pgm"`, `"log"`), before reading it.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderCheckSize)]
+pub fn grader_check_size(name: JsValue, kind: JsValue, size: JsValue) -> Result<(), JsError> {
+    let name = name_arg("file name", &name)?;
+    let kind = js::id("file kind", &kind)?;
+    let size = js::number("file size", &size)?;
+    Ok(GradeVm::check_size(&name, &kind, size)?)
+}
 
-    /// Feeds a slice of the log; returns `{bytes, rows}` read so far.
-    pub fn push(&mut self, bytes: &[u8]) -> Result<JsValue, JsError> {
-        let p = self.vm.push(bytes)?;
-        serde_wasm_bindgen::to_value(&p).map_err(|e| JsError::new(&e.to_string()))
-    }
+/// Reads the map (YAML text, image bytes).
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderSetMap)]
+pub fn grader_set_map(
+    h: JsValue,
+    yaml: JsValue,
+    yaml_name: JsValue,
+    pgm: JsValue,
+    pgm_name: JsValue,
+) -> Result<(), JsError> {
+    let yaml_name = name_arg("map YAML name", &yaml_name)?;
+    let pgm_name = name_arg("map image name", &pgm_name)?;
+    let yaml = js::string("map YAML", &yaml, FileKind::Yaml.max_bytes() as usize)?;
+    let pgm = js::u8_array("map image", &pgm, FileKind::Pgm.max_bytes() as usize)?;
+    Ok(crate::handles::with(&GRADERS, &h, |vm| {
+        vm.set_map(&yaml, &yaml_name, &pgm, &pgm_name)
+    })?)
+}
 
-    /// Ends the log.
-    pub fn finish(&mut self) -> Result<(), JsError> {
-        Ok(self.vm.finish()?)
-    }
+/// The model from an AMCL parameter file or a model file.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderSetModelFile)]
+pub fn grader_set_model_file(h: JsValue, text: JsValue, name: JsValue) -> Result<(), JsError> {
+    let name = name_arg("model file name", &name)?;
+    let text = js::string("model file", &text, FileKind::Yaml.max_bytes() as usize)?;
+    Ok(crate::handles::with(&GRADERS, &h, |vm| {
+        vm.set_model_file(&text, &name)
+    })?)
+}
 
-    /// Grades; `progress(step, steps, text)` is called as each step starts. Returns
-    /// `{report_json, report_markdown, amcl_yaml, model_json}`.
-    pub fn grade(&self, options: JsValue, progress: &js_sys::Function) -> Result<JsValue, JsError> {
-        let options: GradeOptions = if options.is_undefined() || options.is_null() {
-            GradeOptions::default()
-        } else {
-            serde_wasm_bindgen::from_value(options)
-                .map_err(|e| JsError::new(&format!("invalid grade options: {e}")))?
-        };
-        let config = options.config()?;
+/// The model: the hand-tuned family at `sigma_hit` metres.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderSetHandTuned)]
+pub fn grader_set_hand_tuned(h: JsValue, sigma_hit: JsValue) -> Result<(), JsError> {
+    let sigma_hit = js::number("sigma_hit", &sigma_hit)?;
+    Ok(crate::handles::with(&GRADERS, &h, |vm| {
+        vm.set_hand_tuned(sigma_hit)
+    })?)
+}
+
+/// The model: a typed beam model `{z_hit, z_short, z_max, z_rand, sigma_hit, lambda_short}`.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderSetBeam)]
+pub fn grader_set_beam(h: JsValue, params: JsValue) -> Result<(), JsError> {
+    let params = JsBeamParams::from_value(js::config("typed beam model", &params)?)?;
+    Ok(crate::handles::with(&GRADERS, &h, |vm| {
+        vm.set_beam(params)
+    })?)
+}
+
+/// Starts a scan log of `size` bytes.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderBeginScans)]
+pub fn grader_begin_scans(h: JsValue, name: JsValue, size: JsValue) -> Result<(), JsError> {
+    let name = name_arg("log name", &name)?;
+    let size = js::number("log size", &size)?;
+    Ok(crate::handles::with(&GRADERS, &h, |vm| {
+        vm.begin_scans(&name, size)
+    })?)
+}
+
+/// Starts a pair file of `size` bytes; `max_range` metres, or NaN (or undefined) when the
+/// file states it.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderBeginPairs)]
+pub fn grader_begin_pairs(
+    h: JsValue,
+    name: JsValue,
+    size: JsValue,
+    max_range: JsValue,
+) -> Result<(), JsError> {
+    let name = name_arg("log name", &name)?;
+    let size = js::number("log size", &size)?;
+    let max_range = if max_range.is_undefined() || max_range.is_null() {
+        None
+    } else {
+        Some(js::number("max_range", &max_range)?).filter(|m| !m.is_nan())
+    };
+    Ok(crate::handles::with(&GRADERS, &h, |vm| {
+        vm.begin_pairs(&name, size, max_range)
+    })?)
+}
+
+/// Feeds a slice of the log (a Uint8Array); returns `{bytes, rows}` read so far.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderPush)]
+pub fn grader_push(h: JsValue, bytes: JsValue) -> Result<JsValue, JsError> {
+    let bytes = js::u8_array("log slice", &bytes, crate::limits::MAX_PUSH_BYTES)?;
+    let p = crate::handles::with(&GRADERS, &h, |vm| vm.push(&bytes))?;
+    crate::handles::to_js(&p)
+}
+
+/// Ends the log.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderFinish)]
+pub fn grader_finish(h: JsValue) -> Result<(), JsError> {
+    Ok(crate::handles::with(&GRADERS, &h, |vm| vm.finish())?)
+}
+
+/// Grades; `progress(step, steps, text)` is called as each step starts (an exception it
+/// throws is caught and ignored; a call back into this grader meanwhile is refused as
+/// busy). Returns `{report_json, report_markdown, amcl_yaml, model_json}`.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderGrade)]
+pub fn grader_grade(h: JsValue, options: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
+    let options = GradeOptions::from_value(js::config("grade options", &options)?)?;
+    let config = options.config()?;
+    let progress = if progress.is_undefined() {
+        None
+    } else {
+        Some(js::function("progress", &progress)?)
+    };
+    let out = crate::handles::with(&GRADERS, &h, |vm| {
         let mut report = |step: GradeStep| {
-            // A failing progress callback must not stop the grade.
-            let _ = progress.call3(
-                &JsValue::NULL,
-                &JsValue::from(step.index() as f64),
-                &JsValue::from(GradeStep::ALL.len() as f64),
-                &JsValue::from_str(step.describe()),
-            );
+            if let Some(progress) = &progress {
+                // Declared `catch` by js-sys: a failing callback must not stop the grade.
+                let _ = progress.call3(
+                    &JsValue::NULL,
+                    &JsValue::from(step.index() as f64),
+                    &JsValue::from(GradeStep::ALL.len() as f64),
+                    &JsValue::from_str(step.describe()),
+                );
+            }
         };
-        let out = self.vm.grade(&config, &mut report)?;
-        out.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-            .map_err(|e| JsError::new(&e.to_string()))
-    }
+        vm.grade(&config, &mut report)
+    })?;
+    crate::handles::to_js(&out)
 }
 
 #[cfg(test)]

@@ -10,9 +10,16 @@
 //! - `draw`: takes a view model and a canvas and places pixels (plotters for the
 //!   charts, `paint` for the batched map views).
 //!
-//! `handles` holds the exported classes; every exported function returns
-//! `Result<_, JsError>` with a readable message, so one widget's bad input or
-//! failure is shown in that widget and the others keep running.
+//! `handles` holds the exported functions: every one takes plain `JsValue`s, read by `js`
+//! (catching reads: no JavaScript exception unwinds through Rust) and checked by `input`
+//! and the view models against `limits` before anything is allocated, and returns
+//! `Result<_, JsError>` with a readable message naming the input, so one widget's bad
+//! input or failure is shown in that widget and the others keep running. Widgets live in
+//! `registry` tables; JavaScript holds numeric handles (`web/lib/handles.mjs` wraps them
+//! as classes), so a freed or forged handle is an error, never a dangling pointer.
+//! Drawing goes through `canvas` (a checked canvas whose every call catches) and
+//! `backend` (plotters' backend over it, text measured by the canvas, so no drawing
+//! needs a `window` or a document).
 //!
 //! Two modules are built from the crate, so each stays within the page's size budget: the
 //! page's (feature `page`: the trainer and the Tempering Lab) and the Clinic's (feature
@@ -24,15 +31,20 @@
 #![deny(missing_docs)]
 
 pub mod backend;
+pub mod canvas;
 pub mod clinic;
 pub mod constants;
 pub mod draw;
 pub mod error;
 pub mod grade;
 pub mod handles;
+pub mod input;
+pub mod js;
+pub mod limits;
 pub mod map;
 pub mod paint;
 pub mod picture;
+pub mod registry;
 pub mod seed;
 pub mod tempering_lab;
 pub mod trainer;
@@ -41,7 +53,3 @@ pub mod weights;
 pub use handles::{book_seed, draw_seed, start, widget_constants};
 #[cfg(feature = "report-json")]
 pub use handles::{clinic_json, clinic_json_seeds};
-#[cfg(feature = "clinic")]
-pub use handles::{Clinic, SeedSpread};
-#[cfg(feature = "page")]
-pub use handles::{ClinicView, FilterTrainer, TemperingHandle};

@@ -7,21 +7,10 @@
 //! with plotters ([`crate::draw`]).
 
 use plotters::style::RGBColor;
-use wasm_bindgen::JsCast;
-use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
-use crate::error::{WidgetError, WidgetResult};
+use crate::canvas::Canvas2d;
+use crate::error::WidgetResult;
 use crate::map::MapRects;
-
-/// The canvas's 2-D context.
-pub fn context(canvas: &HtmlCanvasElement) -> WidgetResult<CanvasRenderingContext2d> {
-    canvas
-        .get_context("2d")
-        .ok()
-        .flatten()
-        .and_then(|c| c.dyn_into::<CanvasRenderingContext2d>().ok())
-        .ok_or_else(|| WidgetError::new("canvas has no 2-D context"))
-}
 
 /// CSS colour string of `color` at opacity `alpha`.
 pub fn css(color: RGBColor, alpha: f64) -> String {
@@ -78,116 +67,117 @@ impl MapPanel {
 }
 
 /// Clears the whole canvas to `bg`.
-pub fn clear(ctx: &CanvasRenderingContext2d, canvas: &HtmlCanvasElement, bg: RGBColor) {
-    ctx.set_fill_style_str(&css(bg, 1.0));
-    ctx.fill_rect(0.0, 0.0, canvas.width() as f64, canvas.height() as f64);
+pub fn clear(ctx: &Canvas2d, bg: RGBColor) -> WidgetResult<()> {
+    ctx.fill_style(&css(bg, 1.0))?;
+    ctx.fill_rect(0.0, 0.0, ctx.width() as f64, ctx.height() as f64)
 }
 
 /// The walls of `map` in one fill.
-pub fn walls(ctx: &CanvasRenderingContext2d, panel: &MapPanel, map: &MapRects, color: RGBColor) {
-    ctx.begin_path();
+pub fn walls(
+    ctx: &Canvas2d,
+    panel: &MapPanel,
+    map: &MapRects,
+    color: RGBColor,
+) -> WidgetResult<()> {
+    ctx.begin_path()?;
     for &(x0, y0, x1, y1) in &map.rects {
         let (px0, py1) = panel.to_px(x0, y1);
         let (px1, py0) = panel.to_px(x1, y0);
-        ctx.rect(px0, py1, px1 - px0, py0 - py1);
+        ctx.rect(px0, py1, px1 - px0, py0 - py1)?;
     }
-    ctx.set_fill_style_str(&css(color, 1.0));
-    ctx.fill();
+    ctx.fill_style(&css(color, 1.0))?;
+    ctx.fill()
 }
 
 /// Filled dots at world points with pixel radii, in one fill.
 pub fn dots(
-    ctx: &CanvasRenderingContext2d,
+    ctx: &Canvas2d,
     panel: &MapPanel,
     points: impl Iterator<Item = (f64, f64, f64)>,
     color: &str,
 ) -> WidgetResult<()> {
-    ctx.begin_path();
+    ctx.begin_path()?;
     for (x, y, r) in points {
         let (px, py) = panel.to_px(x, y);
-        ctx.move_to(px + r, py);
-        ctx.arc(px, py, r, 0.0, core::f64::consts::TAU)
-            .map_err(|_| WidgetError::new("canvas arc failed"))?;
+        ctx.move_to(px + r, py)?;
+        ctx.arc(px, py, r, 0.0, core::f64::consts::TAU)?;
     }
-    ctx.set_fill_style_str(color);
-    ctx.fill();
-    Ok(())
+    ctx.fill_style(color)?;
+    ctx.fill()
 }
 
 /// An x-shaped cross of half-size `r` pixels at a world point.
 pub fn cross(
-    ctx: &CanvasRenderingContext2d,
+    ctx: &Canvas2d,
     panel: &MapPanel,
     x: f64,
     y: f64,
     r: f64,
     width: f64,
     color: &str,
-) {
+) -> WidgetResult<()> {
     let (px, py) = panel.to_px(x, y);
-    ctx.begin_path();
-    ctx.move_to(px - r, py - r);
-    ctx.line_to(px + r, py + r);
-    ctx.move_to(px - r, py + r);
-    ctx.line_to(px + r, py - r);
-    ctx.set_line_width(width);
-    ctx.set_stroke_style_str(color);
-    ctx.stroke();
+    ctx.begin_path()?;
+    ctx.move_to(px - r, py - r)?;
+    ctx.line_to(px + r, py + r)?;
+    ctx.move_to(px - r, py + r)?;
+    ctx.line_to(px + r, py - r)?;
+    ctx.line_width(width)?;
+    ctx.stroke_style(color)?;
+    ctx.stroke()
 }
 
 /// A line segment between two world points.
 pub fn segment(
-    ctx: &CanvasRenderingContext2d,
+    ctx: &Canvas2d,
     panel: &MapPanel,
     a: (f64, f64),
     b: (f64, f64),
     width: f64,
     color: &str,
-) {
+) -> WidgetResult<()> {
     let (ax, ay) = panel.to_px(a.0, a.1);
     let (bx, by) = panel.to_px(b.0, b.1);
-    ctx.begin_path();
-    ctx.move_to(ax, ay);
-    ctx.line_to(bx, by);
-    ctx.set_line_width(width);
-    ctx.set_stroke_style_str(color);
-    ctx.stroke();
+    ctx.begin_path()?;
+    ctx.move_to(ax, ay)?;
+    ctx.line_to(bx, by)?;
+    ctx.line_width(width)?;
+    ctx.stroke_style(color)?;
+    ctx.stroke()
 }
 
 /// Upward triangles of half-size `r` pixels at world points, in one fill.
 pub fn triangles(
-    ctx: &CanvasRenderingContext2d,
+    ctx: &Canvas2d,
     panel: &MapPanel,
     points: impl Iterator<Item = (f64, f64)>,
     r: f64,
     color: &str,
-) {
-    ctx.begin_path();
+) -> WidgetResult<()> {
+    ctx.begin_path()?;
     for (x, y) in points {
         let (px, py) = panel.to_px(x, y);
-        ctx.move_to(px, py - r);
-        ctx.line_to(px + r, py + r * 0.8);
-        ctx.line_to(px - r, py + r * 0.8);
-        ctx.close_path();
+        ctx.move_to(px, py - r)?;
+        ctx.line_to(px + r, py + r * 0.8)?;
+        ctx.line_to(px - r, py + r * 0.8)?;
+        ctx.close_path()?;
     }
-    ctx.set_fill_style_str(color);
-    ctx.fill();
+    ctx.fill_style(color)?;
+    ctx.fill()
 }
 
 /// A centred title line at the top of a panel.
 pub fn title(
-    ctx: &CanvasRenderingContext2d,
+    ctx: &Canvas2d,
     panel: &MapPanel,
     text: &str,
     px_size: f64,
     color: RGBColor,
 ) -> WidgetResult<()> {
-    ctx.set_font(&format!("{px_size:.0}px sans-serif"));
-    ctx.set_text_align("center");
-    ctx.set_text_baseline("top");
-    ctx.set_fill_style_str(&css(color, 1.0));
+    ctx.font(&format!("{px_size:.0}px sans-serif"))?;
+    ctx.text_anchor("center", "top")?;
+    ctx.fill_style(&css(color, 1.0))?;
     ctx.fill_text(text, panel.centre_x, panel.top)
-        .map_err(|_| WidgetError::new("canvas text failed"))
 }
 
 #[cfg(test)]

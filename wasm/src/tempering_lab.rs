@@ -8,9 +8,11 @@
 use std::collections::VecDeque;
 
 use inloop_lab::{LabPhase, StepReport, TemperingLab, TemperingLabConfig};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
+use crate::input::{Fields, Value};
+use crate::limits::max_lab_steps_per_call;
 use crate::map::MapRects;
 
 /// Range of the kappa slider (log scale on the page).
@@ -34,8 +36,8 @@ pub fn check_kappa(kappa: f64) -> WidgetResult<f64> {
 }
 
 /// The lab's preset, as the page's attributes or URL hash give it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct TemperingLabPreset {
     /// Seed of the run (robot, scans, kidnaps and the filter's draws).
     pub seed: f64,
@@ -52,6 +54,23 @@ impl Default for TemperingLabPreset {
             n_particles: 1000.0,
             kappa: 1.0,
         }
+    }
+}
+
+impl TemperingLabPreset {
+    /// The preset object's fields, as JavaScript spells them.
+    pub const FIELDS: [&'static str; 3] = ["seed", "nParticles", "kappa"];
+
+    /// A preset from JavaScript's object (every field optional: the defaults fill in;
+    /// unknown fields and wrong types are refused), not yet range-checked.
+    pub fn from_value(value: Value) -> WidgetResult<TemperingLabPreset> {
+        let f = Fields::read("lab config", value, &Self::FIELDS)?;
+        let d = TemperingLabPreset::default();
+        Ok(TemperingLabPreset {
+            seed: f.number("seed")?.unwrap_or(d.seed),
+            n_particles: f.number("nParticles")?.unwrap_or(d.n_particles),
+            kappa: f.number("kappa")?.unwrap_or(d.kappa),
+        })
     }
 }
 
@@ -138,9 +157,17 @@ impl TemperingLabVm {
         })
     }
 
-    /// Runs `steps` steps of the lab.
+    /// The most steps one [`TemperingLabVm::step`] runs with this lab's particles (the
+    /// page slices longer runs over frames): [`crate::limits::LAB_WORK_PER_CALL`]
+    /// particle-steps of work.
+    pub fn max_steps_per_call(&self) -> usize {
+        max_lab_steps_per_call(self.lab.config().n_particles)
+    }
+
+    /// Runs `steps` steps of the lab, at most [`TemperingLabVm::max_steps_per_call`]
+    /// (more is refused before any step runs).
     pub fn step(&mut self, steps: f64) -> WidgetResult<()> {
-        let steps = check_count("steps", steps, 1, 100_000)?;
+        let steps = check_count("steps", steps, 1, self.max_steps_per_call())?;
         for _ in 0..steps {
             let report = self.lab.step();
             self.history.push_back(EssPoint {
@@ -288,6 +315,41 @@ mod tests {
         vm.reset();
         assert_eq!(vm.snapshot().step, 0.0);
         assert!(vm.history().is_empty());
+    }
+
+    /// A call's work is bounded: more steps than the budget allows are refused before any
+    /// runs, the budget shrinks as the particles grow, and presets are typed and closed.
+    #[test]
+    fn work_per_call_is_capped_and_presets_are_closed() {
+        let mut vm = TemperingLabVm::new(small(1.0)).unwrap();
+        let max = vm.max_steps_per_call();
+        assert_eq!(max, crate::limits::LAB_WORK_PER_CALL / 200);
+        let e = vm.step((max + 1) as f64).unwrap_err();
+        assert!(e.0.contains(&format!("steps = {}", max + 1)), "{e}");
+        assert_eq!(vm.snapshot().step, 0.0);
+        vm.step(max as f64).unwrap();
+        assert_eq!(vm.snapshot().step, max as f64);
+
+        let p = TemperingLabPreset::from_value(Value::Object(vec![(
+            "nParticles".into(),
+            Value::Number(500.0),
+        )]))
+        .unwrap();
+        assert_eq!((p.n_particles, p.seed), (500.0, 25.0));
+        let e = TemperingLabPreset::from_value(Value::Object(vec![(
+            "nparticles".into(),
+            Value::Number(500.0),
+        )]))
+        .unwrap_err();
+        assert!(e.0.contains("unknown field 'nparticles'"), "{e}");
+        let e = TemperingLabPreset::from_value(Value::Other("Map")).unwrap_err();
+        assert!(e.0.contains("lab config") && e.0.contains("Map"), "{e}");
+        let e = TemperingLabPreset::from_value(Value::Object(vec![(
+            "kappa".into(),
+            Value::Bool(true),
+        )]))
+        .unwrap_err();
+        assert!(e.0.contains("'kappa' must be a number"), "{e}");
     }
 
     /// The history window stays bounded however long the lab runs.

@@ -7,16 +7,18 @@
 //! instead, which needs ground truth. Every number comes from `inloop_core`.
 
 use inloop_core::{simulate_traj_1d, DiffKf1d, DkfLoss, FilterStep, Rng, TrajLog1d};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
+use crate::input::{Fields, Value};
+use crate::limits::max_epochs_per_call;
 
 /// Most points kept in the loss and parameter history before it is thinned 2:1.
 const HISTORY_CAP: usize = 4096;
 
 /// The trainer's preset, as the page's attributes or URL hash give it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct TrainerConfig {
     /// Seed of the simulated trajectory (a whole number).
     pub seed: f64,
@@ -42,7 +44,7 @@ pub struct TrainerConfig {
 }
 
 /// Which loss the trainer descends, as JavaScript names it (`"evidence"`, `"state_nll"`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LossKind {
     /// F4's evidence via innovations: no ground truth.
@@ -121,6 +123,33 @@ pub fn check_lr(lr: f64) -> WidgetResult<f64> {
 }
 
 impl TrainerConfig {
+    /// The configuration object's fields, as JavaScript spells them.
+    pub const FIELDS: [&'static str; 10] = [
+        "seed", "steps", "a", "b", "rTrue", "qTrue", "r0", "q0", "lr", "loss",
+    ];
+
+    /// A configuration from JavaScript's object (every field optional: the defaults fill
+    /// in; unknown fields and wrong types are refused), not yet range-checked.
+    pub fn from_value(value: Value) -> WidgetResult<TrainerConfig> {
+        let f = Fields::read("trainer config", value, &Self::FIELDS)?;
+        let d = TrainerConfig::default();
+        Ok(TrainerConfig {
+            seed: f.number("seed")?.unwrap_or(d.seed),
+            steps: f.number("steps")?.unwrap_or(d.steps),
+            a: f.number("a")?.unwrap_or(d.a),
+            b: f.number("b")?.unwrap_or(d.b),
+            r_true: f.number("rTrue")?.unwrap_or(d.r_true),
+            q_true: f.number("qTrue")?.unwrap_or(d.q_true),
+            r0: f.number("r0")?.unwrap_or(d.r0),
+            q0: f.number("q0")?.unwrap_or(d.q0),
+            lr: f.number("lr")?.unwrap_or(d.lr),
+            loss: match f.string("loss")? {
+                Some(name) => LossKind::parse(&name)?,
+                None => d.loss,
+            },
+        })
+    }
+
     /// Checks every field, naming the first one at fault.
     pub fn validate(&self) -> WidgetResult<()> {
         check_seed(self.seed)?;
@@ -260,7 +289,7 @@ impl TrainerVm {
     /// refilters. If a step would make θ or the loss non-finite, θ stays at its last
     /// good value and the reader is told to lower the learning rate.
     pub fn step(&mut self, epochs: f64) -> WidgetResult<()> {
-        let epochs = check_count("epochs", epochs, 1, 1_000_000)?;
+        let epochs = check_count("epochs", epochs, 1, self.max_epochs_per_call())?;
         let t = self.log.z.len() as f64;
         let rate = self.config.lr / t;
         let loss = self.loss();
@@ -295,6 +324,12 @@ impl TrainerVm {
             }
         }
         self.refilter()
+    }
+
+    /// The most epochs one [`TrainerVm::step`] runs on this log (the page slices longer
+    /// runs over frames): [`crate::limits::TRAINER_WORK_PER_CALL`] time steps of work.
+    pub fn max_epochs_per_call(&self) -> usize {
+        max_epochs_per_call(self.log.z.len())
     }
 
     /// Back to epoch 0 and the initial θ, keeping the log, the rate and the loss.
@@ -373,7 +408,9 @@ mod tests {
     fn training_lowers_the_loss_and_moves_r_and_q_toward_truth() {
         let mut vm = TrainerVm::new(small()).unwrap();
         let start = vm.snapshot().unwrap();
-        vm.step(2000.0).unwrap();
+        for _ in 0..4 {
+            vm.step(500.0).unwrap();
+        }
         let end = vm.snapshot().unwrap();
         assert!(end.loss < start.loss, "{} !< {}", end.loss, start.loss);
         let dist = |v: f64, truth: f64| libm::fabs(libm::log(v / truth));
@@ -440,6 +477,37 @@ mod tests {
         assert!(vm.set_lr(f64::NAN).is_err());
         assert!(vm.step(0.0).is_err());
         assert!(vm.step(-3.0).is_err());
+        // More than one call's work is refused before any epoch runs.
+        let e = vm.step(1e6).unwrap_err();
+        assert!(
+            e.0.contains("epochs = 1000000") && e.0.contains("1747"),
+            "{e}"
+        );
+        assert_eq!(vm.snapshot().unwrap().epoch, 0.0);
+    }
+
+    /// Configurations from JavaScript: typed, unknown fields refused, defaults filled in.
+    #[test]
+    fn configs_are_typed_and_closed() {
+        let c = TrainerConfig::from_value(Value::Object(vec![
+            ("steps".into(), Value::Number(300.0)),
+            ("loss".into(), Value::Str("state_nll".into())),
+        ]))
+        .unwrap();
+        assert_eq!((c.steps, c.loss, c.lr), (300.0, LossKind::StateNll, 0.05));
+        let e =
+            TrainerConfig::from_value(Value::Object(vec![("nSteps".into(), Value::Number(3.0))]))
+                .unwrap_err();
+        assert!(e.0.contains("unknown field 'nSteps'"), "{e}");
+        let e =
+            TrainerConfig::from_value(Value::Object(vec![("lr".into(), Value::Str("0.1".into()))]))
+                .unwrap_err();
+        assert!(e.0.contains("'lr' must be a number (got string)"), "{e}");
+        assert!(TrainerConfig::from_value(Value::Other("array")).is_err());
+        assert_eq!(
+            TrainerConfig::from_value(Value::Undefined).unwrap(),
+            TrainerConfig::default()
+        );
     }
 
     /// A history longer than the cap is thinned, never grown without bound.
@@ -450,7 +518,10 @@ mod tests {
             ..TrainerConfig::default()
         };
         let mut vm = TrainerVm::new(cfg).unwrap();
-        vm.step(10_000.0).unwrap();
+        assert!(
+            vm.step(10_000.0).is_ok(),
+            "a 10-step log allows 10,000 epochs a call"
+        );
         assert!(vm.history().len() < HISTORY_CAP);
         assert!(vm.history().len() > HISTORY_CAP / 4);
         let last = vm.history().last().unwrap();

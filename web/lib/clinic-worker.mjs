@@ -7,7 +7,10 @@
 // { id, result } or { id, error }, and { id, progress: { done, total } } during "spread".
 // Float64Arrays in a result are transferred, not copied.
 
-import init, { Clinic, SeedSpread } from "../pkg-clinic/inloop_wasm.js";
+import init, * as clinicModule from "../pkg-clinic/inloop_wasm.js";
+import { wrapClinic } from "./handles.mjs";
+
+const { Clinic, SeedSpread } = wrapClinic(clinicModule);
 
 let clinic = null;
 
@@ -41,13 +44,25 @@ const ops = {
     need().loadRow(id);
     return shown();
   },
-  weights({ file }) {
-    need().loadWeights(file);
+  /**
+   * A weights file: its text (read by the module's bounded reader), or the object
+   * `JSON.parse` made of it, turned back into text here; `name` labels the messages.
+   */
+  weights({ file, name }) {
+    let text = file;
+    if (typeof file !== "string") {
+      try {
+        text = JSON.stringify(file);
+      } catch (e) {
+        throw new Error(`${name ?? "the weights file"} could not be read: ${e && e.message ? e.message : e}`);
+      }
+    }
+    need().loadWeights(text, name ?? "weights file");
     return shown();
   },
-  /** A baked model as a weights-file object, for the page to offer as a download. */
+  /** A baked model as a weights-file object (its text parsed), for the page to offer as a download. */
   baked({ which }) {
-    return { weights: Clinic.bakedWeights(which) };
+    return { weights: JSON.parse(Clinic.bakedWeights(which)) };
   },
   table() {
     need().computeTable();

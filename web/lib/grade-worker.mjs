@@ -13,7 +13,10 @@
 //   {type: "done", report_json, report_markdown, amcl_yaml, model_json},
 //   {type: "error", message}.
 
-import init, { Grader } from "../pkg-grade/inloop_wasm.js";
+import init, * as gradeModule from "../pkg-grade/inloop_wasm.js";
+import { wrapGrade } from "./handles.mjs";
+
+const { Grader } = wrapGrade(gradeModule);
 
 /** Bytes of the log read per slice (a progress message after each). */
 const SLICE = 1 << 20;

@@ -4,17 +4,20 @@
 // Trainer, the Tempering Lab, and all the drawing, the Clinic's included), pkg-clinic/ the
 // Calibration Clinic's computation and claims register, which only its Web Workers run
 // (pkg-grade/, the grade's, is its Worker's own: lib/grade-worker.mjs). Each module is
-// fetched once; importing this file loads only the wasm-bindgen glue.
+// fetched once; importing this file loads only the wasm-bindgen glue. The modules export
+// functions over numeric handles; what these loaders return are the classes of
+// lib/handles.mjs over them (FilterTrainer, TemperingLab, ClinicView, Clinic, ...).
 
 import initPage, * as pageModule from "../pkg/inloop_wasm.js";
 import initClinic, * as clinicModule from "../pkg-clinic/inloop_wasm.js";
+import { wrapClinic, wrapPage } from "./handles.mjs";
 
 let pageReady = null;
 let clinicReady = null;
 
 /** The page's module (FilterTrainer, TemperingLab, ClinicView, drawGradeRow, drawSeed, widgetConstants), initialised once. */
 export function loadPageWasm() {
-  pageReady ??= initPage().then(() => pageModule);
+  pageReady ??= initPage().then(() => wrapPage(pageModule));
   return pageReady;
 }
 
@@ -41,7 +44,7 @@ export function compileClinicWasm() {
 export function loadClinicWasm() {
   clinicReady ??= compileClinicWasm().then(async (compiled) => {
     await initClinic({ module_or_path: compiled });
-    return { wasm: clinicModule, compiled };
+    return { wasm: wrapClinic(clinicModule), compiled };
   });
   return clinicReady;
 }

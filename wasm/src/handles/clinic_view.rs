@@ -1,131 +1,135 @@
-//! The Clinic's drawing on the page (feature `page`): `ClinicView` paints the pictures the
+//! The Clinic's drawing on the page (feature `page`): a view paints the pictures the
 //! Clinic's worker sends (`crate::picture`), so the page's module holds all the plotting and
-//! the worker's module none.
+//! the worker's module none. `web/lib/handles.mjs` wraps it as the class `ClinicView`.
 
 use wasm_bindgen::prelude::*;
-use web_sys::HtmlCanvasElement;
 
-use super::{check_dpr, to_js};
+use super::{canvas_arg, draw_args, free, insert, with, JsResult};
 use crate::draw;
-use crate::picture::{ClinicGeometry, ClinicPicture, ClinicViewVm};
+use crate::error::WidgetError;
+use crate::js;
+use crate::limits::MAX_PICTURE_VALUES;
+use crate::picture::ClinicViewVm;
+use crate::registry::Registry;
 
-/// The Clinic's drawing on the page, fed by a `Clinic` that lives in a Web Worker (the
-/// `clinic` module): the worker sends its `geometry()` once per seed and a `picture()` for
-/// every model shown.
-#[wasm_bindgen]
-pub struct ClinicView {
-    vm: ClinicViewVm,
+thread_local! {
+    static VIEWS: Registry<ClinicViewVm> = const { Registry::new("ClinicView") };
 }
 
-#[wasm_bindgen]
-impl ClinicView {
-    /// Nothing to draw until a geometry and a picture have arrived.
-    #[wasm_bindgen(constructor)]
-    pub fn new() -> ClinicView {
-        ClinicView {
-            vm: ClinicViewVm::new(),
-        }
-    }
-
-    /// A new seed's clouds (a worker `Clinic`'s `geometry()`).
-    #[wasm_bindgen(js_name = setGeometry)]
-    pub fn set_geometry(&mut self, geometry: &[f64]) -> Result<(), JsError> {
-        Ok(self.vm.set_geometry(geometry)?)
-    }
-
-    /// The model now shown (a worker `Clinic`'s `picture()`).
-    pub fn show(&mut self, picture: &[f64]) -> Result<(), JsError> {
-        Ok(self.vm.show(picture)?)
-    }
-
-    /// Every row of the clinic table in its order: `{id, label, short_label}` (the
-    /// buttons the page builds before its worker has a scene).
-    pub fn rows() -> Result<JsValue, JsError> {
-        to_js(&crate::clinic::row_names())
-    }
-
-    /// Whether a geometry and a picture have arrived.
-    pub fn ready(&self) -> bool {
-        self.vm.ready().is_some()
-    }
-
-    /// Draws the reliability diagram of the model shown.
-    #[wasm_bindgen(js_name = drawReliability)]
-    pub fn draw_reliability(
-        &self,
-        canvas: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        let (_, picture) = self.contents()?;
-        Ok(draw::clinic_reliability(
-            picture,
-            canvas,
-            check_dpr(dpr)?,
-            dark,
-        )?)
-    }
-
-    /// Draws the PIT histogram of the model shown.
-    #[wasm_bindgen(js_name = drawPit)]
-    pub fn draw_pit(
-        &self,
-        canvas: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        let (_, picture) = self.contents()?;
-        Ok(draw::clinic_pit(picture, canvas, check_dpr(dpr)?, dark)?)
-    }
-
-    /// Draws the clouds before the update (they change only with the seed).
-    #[wasm_bindgen(js_name = drawBefore)]
-    pub fn draw_before(
-        &self,
-        canvas: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        let (geometry, _) = self.contents()?;
-        Ok(draw::clinic_map_before(
-            self.vm.map(),
-            geometry,
-            canvas,
-            check_dpr(dpr)?,
-            dark,
-        )?)
-    }
-
-    /// Draws the clouds after one update with the model shown.
-    #[wasm_bindgen(js_name = drawAfter)]
-    pub fn draw_after(
-        &self,
-        canvas: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        let (geometry, picture) = self.contents()?;
-        Ok(draw::clinic_map_after(
-            self.vm.map(),
-            geometry,
-            picture,
-            canvas,
-            check_dpr(dpr)?,
-            dark,
-        )?)
-    }
+/// The live objects of this file's kind.
+pub(super) fn live() -> [(&'static str, usize); 1] {
+    [("ClinicView", VIEWS.with(Registry::len))]
 }
 
-impl ClinicView {
-    fn contents(&self) -> Result<(&ClinicGeometry, &ClinicPicture), JsError> {
-        self.vm
+/// A view with nothing to draw until a geometry and a picture have arrived; its handle.
+#[wasm_bindgen(js_name = clinicViewNew)]
+pub fn clinic_view_new() -> JsResult<f64> {
+    Ok(insert(&VIEWS, ClinicViewVm::new())?)
+}
+
+/// Drops a view.
+#[wasm_bindgen(js_name = clinicViewFree)]
+pub fn clinic_view_free(h: JsValue) -> JsResult<()> {
+    Ok(free(&VIEWS, &h)?)
+}
+
+/// A new seed's clouds (a worker `Clinic`'s `geometry()`, a Float64Array).
+#[wasm_bindgen(js_name = clinicViewSetGeometry)]
+pub fn clinic_view_set_geometry(h: JsValue, geometry: JsValue) -> JsResult<()> {
+    let data = js::f64_array("geometry", &geometry, MAX_PICTURE_VALUES)?;
+    Ok(with(&VIEWS, &h, |vm| vm.set_geometry(&data))?)
+}
+
+/// The model now shown (a worker `Clinic`'s `picture()`, a Float64Array).
+#[wasm_bindgen(js_name = clinicViewShow)]
+pub fn clinic_view_show(h: JsValue, picture: JsValue) -> JsResult<()> {
+    let data = js::f64_array("picture", &picture, MAX_PICTURE_VALUES)?;
+    Ok(with(&VIEWS, &h, |vm| vm.show(&data))?)
+}
+
+/// Whether a geometry and a picture have arrived.
+#[wasm_bindgen(js_name = clinicViewReady)]
+pub fn clinic_view_ready(h: JsValue) -> JsResult<bool> {
+    Ok(with(&VIEWS, &h, |vm| Ok(vm.ready().is_some()))?)
+}
+
+/// Which drawing of the Clinic.
+#[derive(Clone, Copy)]
+enum Chart {
+    Reliability,
+    Pit,
+    Before,
+    After,
+}
+
+fn draw_chart(
+    chart: Chart,
+    h: JsValue,
+    canvas: JsValue,
+    dpr: JsValue,
+    dark: JsValue,
+) -> JsResult<()> {
+    let what = match chart {
+        Chart::Reliability => "reliability canvas",
+        Chart::Pit => "PIT canvas",
+        Chart::Before => "before-update canvas",
+        Chart::After => "after-update canvas",
+    };
+    let canvas = canvas_arg(what, &canvas)?;
+    let (dpr, dark) = draw_args(&dpr, &dark)?;
+    Ok(with(&VIEWS, &h, |vm| {
+        let (geometry, picture) = vm
             .ready()
-            .ok_or_else(|| JsError::new("the clinic has nothing to draw yet"))
-    }
+            .ok_or_else(|| WidgetError::new("the clinic has nothing to draw yet"))?;
+        match chart {
+            Chart::Reliability => draw::clinic_reliability(picture, &canvas, dpr, dark),
+            Chart::Pit => draw::clinic_pit(picture, &canvas, dpr, dark),
+            Chart::Before => draw::clinic_map_before(vm.map(), geometry, &canvas, dpr, dark),
+            Chart::After => draw::clinic_map_after(vm.map(), geometry, picture, &canvas, dpr, dark),
+        }
+    })?)
 }
 
-impl Default for ClinicView {
-    fn default() -> ClinicView {
-        ClinicView::new()
-    }
+/// Draws the reliability diagram of the model shown.
+#[wasm_bindgen(js_name = clinicViewDrawReliability)]
+pub fn clinic_view_draw_reliability(
+    h: JsValue,
+    canvas: JsValue,
+    dpr: JsValue,
+    dark: JsValue,
+) -> JsResult<()> {
+    draw_chart(Chart::Reliability, h, canvas, dpr, dark)
+}
+
+/// Draws the PIT histogram of the model shown.
+#[wasm_bindgen(js_name = clinicViewDrawPit)]
+pub fn clinic_view_draw_pit(
+    h: JsValue,
+    canvas: JsValue,
+    dpr: JsValue,
+    dark: JsValue,
+) -> JsResult<()> {
+    draw_chart(Chart::Pit, h, canvas, dpr, dark)
+}
+
+/// Draws the clouds before the update (they change only with the seed).
+#[wasm_bindgen(js_name = clinicViewDrawBefore)]
+pub fn clinic_view_draw_before(
+    h: JsValue,
+    canvas: JsValue,
+    dpr: JsValue,
+    dark: JsValue,
+) -> JsResult<()> {
+    draw_chart(Chart::Before, h, canvas, dpr, dark)
+}
+
+/// Draws the clouds after one update with the model shown.
+#[wasm_bindgen(js_name = clinicViewDrawAfter)]
+pub fn clinic_view_draw_after(
+    h: JsValue,
+    canvas: JsValue,
+    dpr: JsValue,
+    dark: JsValue,
+) -> JsResult<()> {
+    draw_chart(Chart::After, h, canvas, dpr, dark)
 }

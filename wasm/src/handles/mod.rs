@@ -1,16 +1,29 @@
-//! The classes and functions JavaScript sees.
+//! The functions JavaScript sees.
 //!
-//! Each handle owns one view model; methods validate, delegate, and convert a
-//! [`WidgetError`] into a `JsError` carrying its message (by `?`:
-//! `JsError` takes any error type). The page's module (feature `page`) exports the
-//! trainer's and the Tempering Lab's handles (`page`) and the Clinic's drawing
-//! (`clinic_view`); the Clinic's worker module (feature `clinic`) the Clinic's state and
-//! computation (`clinic`); both export the functions here.
+//! Every export takes plain `JsValue`s and returns `Result<_, JsError>`: each argument is
+//! read by [`crate::js`] (catching reads, no coercion, sizes checked before copying), so a
+//! wrong type is a message naming the argument and no JavaScript exception ever unwinds
+//! through a Rust frame. A widget's state lives in a [`Registry`] table per kind and
+//! JavaScript holds its handle, a number: `trainerNew(config)` answers one, `trainerStep(h,
+//! epochs)` looks it up, `trainerFree(h)` drops it, and a freed or forged handle is an
+//! error. `web/lib/handles.mjs` wraps these functions in the classes the elements use
+//! (`FilterTrainer`, `TemperingLab`, `ClinicView`, `Clinic`, `SeedSpread`, `Grader`).
+//!
+//! The page's module (feature `page`) exports the trainer's, the Tempering Lab's and the
+//! Clinic's drawing (`page`, `clinic_view`); the Clinic's worker module (feature `clinic`)
+//! the Clinic's state and computation (`clinic`); both the functions here.
 
 use wasm_bindgen::prelude::*;
 
-#[cfg(any(feature = "page", feature = "clinic"))]
-use crate::error::{WidgetError, WidgetResult};
+#[cfg(feature = "page")]
+use crate::canvas::Canvas2d;
+#[cfg(feature = "page")]
+use crate::error::WidgetError;
+#[cfg(any(feature = "page", feature = "clinic", feature = "grade"))]
+use crate::error::WidgetResult;
+use crate::js;
+#[cfg(any(feature = "page", feature = "clinic", feature = "grade"))]
+use crate::registry::Registry;
 
 #[cfg(feature = "clinic")]
 mod clinic;
@@ -21,43 +34,61 @@ mod page;
 
 #[cfg(feature = "report-json")]
 pub use clinic::{clinic_json, clinic_json_seeds};
-#[cfg(feature = "clinic")]
-pub use clinic::{Clinic, SeedSpread};
-#[cfg(feature = "page")]
-pub use clinic_view::ClinicView;
-#[cfg(feature = "page")]
-pub use page::{FilterTrainer, TemperingHandle};
 
-pub(crate) fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
+/// What every export returns.
+pub(crate) type JsResult<T> = Result<T, JsError>;
+
+/// A result passed to JavaScript as a plain object (JSON-compatible: maps as objects).
+pub(crate) fn to_js<T: serde::Serialize>(value: &T) -> JsResult<JsValue> {
     value
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(|e| JsError::new(&format!("could not pass the result to JavaScript: {e}")))
 }
 
-#[cfg(feature = "page")]
-pub(crate) fn from_js<T: serde::de::DeserializeOwned + Default>(value: JsValue) -> WidgetResult<T> {
-    if value.is_undefined() || value.is_null() {
-        return Ok(T::default());
-    }
-    serde_wasm_bindgen::from_value(value)
-        .map_err(|e| WidgetError::new(format!("invalid configuration: {e}")))
+/// The handle argument of a call on a `what` (a number; the registry checks the rest).
+#[cfg(any(feature = "page", feature = "clinic", feature = "grade"))]
+pub(crate) fn handle(what: &str, value: &JsValue) -> WidgetResult<f64> {
+    js::number(&format!("the {what} handle"), value)
 }
 
-/// A string argument from JavaScript, refused with a message if it is anything else (a
-/// number or an object where a string belongs never reaches the glue's string copy).
-#[cfg(any(feature = "page", feature = "clinic"))]
-pub(crate) fn string_arg(what: &str, value: &JsValue) -> WidgetResult<String> {
-    value.as_string().ok_or_else(|| {
-        WidgetError::new(format!(
-            "{what} must be a string (got {})",
-            value.js_typeof().as_string().unwrap_or_default()
-        ))
+/// Runs `f` on the object `handle` names in `table` (the thread-local registry of its kind).
+#[cfg(any(feature = "page", feature = "clinic", feature = "grade"))]
+pub(crate) fn with<T: 'static, R>(
+    table: &'static std::thread::LocalKey<Registry<T>>,
+    handle_value: &JsValue,
+    f: impl FnOnce(&mut T) -> WidgetResult<R>,
+) -> WidgetResult<R> {
+    table.with(|t| {
+        let h = handle(t.what(), handle_value)?;
+        t.with(h, f)
     })
 }
 
-/// A device pixel ratio the drawing accepts, or a message naming it.
+/// Adds `item` to `table`; its handle.
+#[cfg(any(feature = "page", feature = "clinic", feature = "grade"))]
+pub(crate) fn insert<T: 'static>(
+    table: &'static std::thread::LocalKey<Registry<T>>,
+    item: T,
+) -> WidgetResult<f64> {
+    table.with(|t| t.insert(item))
+}
+
+/// Drops the object `handle` names in `table`.
+#[cfg(any(feature = "page", feature = "clinic", feature = "grade"))]
+pub(crate) fn free<T: 'static>(
+    table: &'static std::thread::LocalKey<Registry<T>>,
+    handle_value: &JsValue,
+) -> WidgetResult<()> {
+    table.with(|t| {
+        let h = handle(t.what(), handle_value)?;
+        t.remove(h)
+    })
+}
+
+/// A device pixel ratio argument the drawing accepts, or a message naming it.
 #[cfg(feature = "page")]
-pub(crate) fn check_dpr(dpr: f64) -> WidgetResult<f64> {
+pub(crate) fn dpr_arg(value: &JsValue) -> WidgetResult<f64> {
+    let dpr = js::number("devicePixelRatio", value)?;
     if dpr.is_finite() && (0.25..=8.0).contains(&dpr) {
         Ok(dpr)
     } else {
@@ -65,6 +96,19 @@ pub(crate) fn check_dpr(dpr: f64) -> WidgetResult<f64> {
             "devicePixelRatio = {dpr} is out of range; it must lie in [0.25, 8]"
         )))
     }
+}
+
+/// The drawing arguments every draw call ends with: canvases first, then the device pixel
+/// ratio and the theme, all checked before any state is borrowed.
+#[cfg(feature = "page")]
+pub(crate) fn draw_args(dpr: &JsValue, dark: &JsValue) -> WidgetResult<(f64, bool)> {
+    Ok((dpr_arg(dpr)?, js::boolean("dark", dark)?))
+}
+
+/// A canvas argument, checked once (see [`Canvas2d::from_js`]).
+#[cfg(feature = "page")]
+pub(crate) fn canvas_arg(what: &str, value: &JsValue) -> WidgetResult<Canvas2d> {
+    Canvas2d::from_js(what, value)
 }
 
 /// Installs the panic hook, so a bug (never bad input) is logged to the console
@@ -77,14 +121,14 @@ pub fn start() {
 /// The widgets' ranges, defaults and model constants, so the page's JavaScript holds none
 /// of its own (see [`crate::constants`]).
 #[wasm_bindgen(js_name = widgetConstants)]
-pub fn widget_constants() -> Result<JsValue, JsError> {
+pub fn widget_constants() -> JsResult<JsValue> {
     to_js(&crate::constants::widget_constants())
 }
 
 /// A fresh seed from the browser's entropy (the widgets' "new seed" buttons), as a whole
 /// number below 2^32.
 #[wasm_bindgen(js_name = drawSeed)]
-pub fn draw_seed() -> Result<f64, JsError> {
+pub fn draw_seed() -> JsResult<f64> {
     Ok(crate::seed::draw_seed()? as f64)
 }
 
@@ -92,4 +136,41 @@ pub fn draw_seed() -> Result<f64, JsError> {
 #[wasm_bindgen(js_name = bookSeed)]
 pub fn book_seed() -> f64 {
     inloop_lab::BOOK_SEED as f64
+}
+
+/// Every row of the clinic table in its order: `{id, label, short_label}` (the page builds
+/// its buttons before its worker has a scene).
+#[cfg(any(feature = "page", feature = "clinic"))]
+#[wasm_bindgen(js_name = clinicRowNames)]
+pub fn clinic_row_names() -> JsResult<JsValue> {
+    to_js(&crate::clinic::row_names())
+}
+
+/// The limits every call is held to (the README's "Limits" table), for the page's slicing
+/// and for tests: `{maxIdChars, maxWeightsBytes, maxPageHidden, ...}`.
+#[wasm_bindgen]
+pub fn limits() -> JsResult<JsValue> {
+    to_js(&crate::limits::Limits::current())
+}
+
+/// How many objects of each kind are alive, `{FilterTrainer, TemperingLab, ...}` (a test
+/// of the wrappers' `free`, and of the fuzz harness, which must not grow them).
+#[wasm_bindgen(js_name = liveHandles)]
+pub fn live_handles() -> JsResult<JsValue> {
+    #[allow(unused_mut)]
+    let mut live: Vec<(&'static str, usize)> = Vec::new();
+    #[cfg(feature = "page")]
+    live.extend(page::live());
+    #[cfg(feature = "page")]
+    live.extend(clinic_view::live());
+    #[cfg(feature = "clinic")]
+    live.extend(clinic::live());
+    #[cfg(feature = "grade")]
+    live.extend(crate::grade::live());
+    let out = js_sys::Object::new();
+    for (kind, n) in live {
+        // A fresh plain object: setting a property runs no caller code and cannot throw.
+        let _ = js_sys::Reflect::set(&out, &JsValue::from_str(kind), &JsValue::from(n as f64));
+    }
+    Ok(out.into())
 }

@@ -1,185 +1,202 @@
 //! The page's handles: the Differentiable Filter Trainer and the Tempering Lab.
+//!
+//! `web/lib/handles.mjs` wraps them as the classes `FilterTrainer` and `TemperingLab`.
 
 use wasm_bindgen::prelude::*;
-use web_sys::HtmlCanvasElement;
 
-use super::{check_dpr, from_js, string_arg, to_js};
+use super::{canvas_arg, draw_args, free, insert, to_js, with, JsResult};
 use crate::draw;
+use crate::js;
+use crate::registry::Registry;
 use crate::tempering_lab::{TemperingLabPreset, TemperingLabVm};
 use crate::trainer::{LossKind, TrainerConfig, TrainerVm};
 
-/// The Differentiable Filter Trainer (the widget after `train_dkf`, F4-F5).
-#[wasm_bindgen]
-pub struct FilterTrainer {
-    vm: TrainerVm,
+thread_local! {
+    static TRAINERS: Registry<TrainerVm> = const { Registry::new("FilterTrainer") };
+    static LABS: Registry<TemperingLabVm> = const { Registry::new("TemperingLab") };
 }
 
-#[wasm_bindgen]
-impl FilterTrainer {
-    /// A trainer from a preset object (`{seed, steps, lr, loss, ...}`; every
-    /// field optional, unknown fields rejected).
-    #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<FilterTrainer, JsError> {
-        let config: TrainerConfig = from_js(config)?;
-        Ok(FilterTrainer {
-            vm: TrainerVm::new(config)?,
-        })
-    }
-
-    /// Runs `epochs` gradient epochs over the whole log.
-    pub fn step(&mut self, epochs: f64) -> Result<(), JsError> {
-        Ok(self.vm.step(epochs)?)
-    }
-
-    /// Back to epoch 0 and the initial (wrong) noises.
-    pub fn reset(&mut self) -> Result<(), JsError> {
-        Ok(self.vm.reset()?)
-    }
-
-    /// Sets the learning rate (per time step).
-    #[wasm_bindgen(js_name = setLr)]
-    pub fn set_lr(&mut self, lr: f64) -> Result<(), JsError> {
-        Ok(self.vm.set_lr(lr)?)
-    }
-
-    /// Chooses the loss: `"evidence"` (F4, no ground truth) or `"state_nll"` (the
-    /// "cheat", which needs the truth); switching restarts the run.
-    #[wasm_bindgen(js_name = setLoss)]
-    pub fn set_loss(&mut self, loss: JsValue) -> Result<(), JsError> {
-        let name = string_arg("loss", &loss)?;
-        Ok(self.vm.set_loss(LossKind::parse(&name)?)?)
-    }
-
-    /// The tiles' numbers: epoch, loss, r, q, truths, mean NEES, coverage.
-    pub fn snapshot(&self) -> Result<JsValue, JsError> {
-        to_js(&self.vm.snapshot()?)
-    }
-
-    /// The configuration in use (after defaults were filled in).
-    pub fn config(&self) -> Result<JsValue, JsError> {
-        to_js(self.vm.config())
-    }
-
-    /// Draws the time series alone (the page skips canvases off screen).
-    #[wasm_bindgen(js_name = drawSeries)]
-    pub fn draw_series(
-        &self,
-        canvas: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        Ok(draw::trainer_series(
-            &self.vm,
-            canvas,
-            check_dpr(dpr)?,
-            dark,
-        )?)
-    }
-
-    /// Draws the loss curve alone.
-    #[wasm_bindgen(js_name = drawLoss)]
-    pub fn draw_loss(
-        &self,
-        canvas: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        Ok(draw::trainer_loss(&self.vm, canvas, check_dpr(dpr)?, dark)?)
-    }
-
-    /// Draws r and q against the truth alone.
-    #[wasm_bindgen(js_name = drawParams)]
-    pub fn draw_params(
-        &self,
-        canvas: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        Ok(draw::trainer_params(
-            &self.vm,
-            canvas,
-            check_dpr(dpr)?,
-            dark,
-        )?)
-    }
-
-    /// Draws the series, loss and parameter plots into three canvases.
-    pub fn draw(
-        &self,
-        series: &HtmlCanvasElement,
-        loss: &HtmlCanvasElement,
-        params: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        let dpr = check_dpr(dpr)?;
-        draw::trainer_series(&self.vm, series, dpr, dark)?;
-        draw::trainer_loss(&self.vm, loss, dpr, dark)?;
-        Ok(draw::trainer_params(&self.vm, params, dpr, dark)?)
-    }
+/// The live objects of this file's kinds.
+pub(super) fn live() -> [(&'static str, usize); 2] {
+    [
+        ("FilterTrainer", TRAINERS.with(Registry::len)),
+        ("TemperingLab", LABS.with(Registry::len)),
+    ]
 }
 
-/// The Tempering Lab (F3): MCL with p(z|x)^kappa on a kidnapped robot.
-#[wasm_bindgen(js_name = TemperingLab)]
-pub struct TemperingHandle {
-    vm: TemperingLabVm,
+/// A trainer (the widget after `train_dkf`, F4-F5) from a preset object (`{seed, steps,
+/// lr, loss, ...}`; every field optional, unknown fields and wrong types refused); its
+/// handle.
+#[wasm_bindgen(js_name = trainerNew)]
+pub fn trainer_new(config: JsValue) -> JsResult<f64> {
+    let config = TrainerConfig::from_value(js::config("trainer config", &config)?)?;
+    Ok(insert(&TRAINERS, TrainerVm::new(config)?)?)
 }
 
-#[wasm_bindgen(js_class = TemperingLab)]
-impl TemperingHandle {
-    /// A lab from a preset object (`{seed, nParticles, kappa}`; every field optional).
-    #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<TemperingHandle, JsError> {
-        let config: TemperingLabPreset = from_js(config)?;
-        Ok(TemperingHandle {
-            vm: TemperingLabVm::new(config)?,
-        })
-    }
+/// Drops a trainer.
+#[wasm_bindgen(js_name = trainerFree)]
+pub fn trainer_free(h: JsValue) -> JsResult<()> {
+    Ok(free(&TRAINERS, &h)?)
+}
 
-    /// Runs `steps` steps (drive, kidnap when due, weight, resample).
-    pub fn step(&mut self, steps: f64) -> Result<(), JsError> {
-        Ok(self.vm.step(steps)?)
-    }
+/// Runs `epochs` gradient epochs over the whole log (at most `trainerMaxEpochsPerCall`).
+#[wasm_bindgen(js_name = trainerStep)]
+pub fn trainer_step(h: JsValue, epochs: JsValue) -> JsResult<()> {
+    let epochs = js::number("epochs", &epochs)?;
+    Ok(with(&TRAINERS, &h, |vm| vm.step(epochs))?)
+}
 
-    /// Back to step 0 with the same seed, keeping kappa.
-    pub fn reset(&mut self) {
-        self.vm.reset();
-    }
+/// The most epochs one `trainerStep` runs on this trainer's log (the page slices more).
+#[wasm_bindgen(js_name = trainerMaxEpochsPerCall)]
+pub fn trainer_max_epochs_per_call(h: JsValue) -> JsResult<f64> {
+    Ok(with(&TRAINERS, &h, |vm| {
+        Ok(vm.max_epochs_per_call() as f64)
+    })?)
+}
 
-    /// Sets kappa (0.1-5) from the next step on.
-    #[wasm_bindgen(js_name = setKappa)]
-    pub fn set_kappa(&mut self, kappa: f64) -> Result<(), JsError> {
-        Ok(self.vm.set_kappa(kappa)?)
-    }
+/// Back to epoch 0 and the initial (wrong) noises.
+#[wasm_bindgen(js_name = trainerReset)]
+pub fn trainer_reset(h: JsValue) -> JsResult<()> {
+    Ok(with(&TRAINERS, &h, |vm| vm.reset())?)
+}
 
-    /// The tiles' numbers.
-    pub fn snapshot(&self) -> Result<JsValue, JsError> {
-        to_js(&self.vm.snapshot())
-    }
+/// Sets the learning rate (per time step).
+#[wasm_bindgen(js_name = trainerSetLr)]
+pub fn trainer_set_lr(h: JsValue, lr: JsValue) -> JsResult<()> {
+    let lr = js::number("learning rate", &lr)?;
+    Ok(with(&TRAINERS, &h, |vm| vm.set_lr(lr))?)
+}
 
-    /// Draws the map with the particles (alone: a slow device redraws the ESS history
-    /// less often than the map).
-    #[wasm_bindgen(js_name = drawMap)]
-    pub fn draw_map(&self, map: &HtmlCanvasElement, dpr: f64, dark: bool) -> Result<(), JsError> {
-        Ok(draw::tempering_map(&self.vm, map, check_dpr(dpr)?, dark)?)
-    }
+/// Chooses the loss: `"evidence"` (F4, no ground truth) or `"state_nll"` (the "cheat",
+/// which needs the truth); switching restarts the run.
+#[wasm_bindgen(js_name = trainerSetLoss)]
+pub fn trainer_set_loss(h: JsValue, loss: JsValue) -> JsResult<()> {
+    let loss = LossKind::parse(&js::id("loss", &loss)?)?;
+    Ok(with(&TRAINERS, &h, |vm| vm.set_loss(loss))?)
+}
 
-    /// Draws the ESS history (alone).
-    #[wasm_bindgen(js_name = drawEss)]
-    pub fn draw_ess(&self, ess: &HtmlCanvasElement, dpr: f64, dark: bool) -> Result<(), JsError> {
-        Ok(draw::tempering_ess(&self.vm, ess, check_dpr(dpr)?, dark)?)
-    }
+/// The tiles' numbers: epoch, loss, r, q, truths, mean NEES, coverage.
+#[wasm_bindgen(js_name = trainerSnapshot)]
+pub fn trainer_snapshot(h: JsValue) -> JsResult<JsValue> {
+    let snap = with(&TRAINERS, &h, |vm| vm.snapshot())?;
+    to_js(&snap)
+}
 
-    /// Draws the map with the particles and the ESS history.
-    pub fn draw(
-        &self,
-        map: &HtmlCanvasElement,
-        ess: &HtmlCanvasElement,
-        dpr: f64,
-        dark: bool,
-    ) -> Result<(), JsError> {
-        let dpr = check_dpr(dpr)?;
-        draw::tempering_map(&self.vm, map, dpr, dark)?;
-        Ok(draw::tempering_ess(&self.vm, ess, dpr, dark)?)
-    }
+/// The configuration in use (after defaults were filled in).
+#[wasm_bindgen(js_name = trainerConfig)]
+pub fn trainer_config(h: JsValue) -> JsResult<JsValue> {
+    let config = with(&TRAINERS, &h, |vm| Ok(vm.config().clone()))?;
+    to_js(&config)
+}
+
+/// Draws the time series alone (the page skips canvases off screen).
+#[wasm_bindgen(js_name = trainerDrawSeries)]
+pub fn trainer_draw_series(
+    h: JsValue,
+    canvas: JsValue,
+    dpr: JsValue,
+    dark: JsValue,
+) -> JsResult<()> {
+    let canvas = canvas_arg("series canvas", &canvas)?;
+    let (dpr, dark) = draw_args(&dpr, &dark)?;
+    Ok(with(&TRAINERS, &h, |vm| {
+        draw::trainer_series(vm, &canvas, dpr, dark)
+    })?)
+}
+
+/// Draws the loss curve alone.
+#[wasm_bindgen(js_name = trainerDrawLoss)]
+pub fn trainer_draw_loss(h: JsValue, canvas: JsValue, dpr: JsValue, dark: JsValue) -> JsResult<()> {
+    let canvas = canvas_arg("loss canvas", &canvas)?;
+    let (dpr, dark) = draw_args(&dpr, &dark)?;
+    Ok(with(&TRAINERS, &h, |vm| {
+        draw::trainer_loss(vm, &canvas, dpr, dark)
+    })?)
+}
+
+/// Draws r and q against the truth alone.
+#[wasm_bindgen(js_name = trainerDrawParams)]
+pub fn trainer_draw_params(
+    h: JsValue,
+    canvas: JsValue,
+    dpr: JsValue,
+    dark: JsValue,
+) -> JsResult<()> {
+    let canvas = canvas_arg("params canvas", &canvas)?;
+    let (dpr, dark) = draw_args(&dpr, &dark)?;
+    Ok(with(&TRAINERS, &h, |vm| {
+        draw::trainer_params(vm, &canvas, dpr, dark)
+    })?)
+}
+
+/// A Tempering Lab (F3: MCL with p(z|x)^kappa on a kidnapped robot) from a preset object
+/// (`{seed, nParticles, kappa}`; every field optional); its handle.
+#[wasm_bindgen(js_name = labNew)]
+pub fn lab_new(config: JsValue) -> JsResult<f64> {
+    let config = TemperingLabPreset::from_value(js::config("lab config", &config)?)?;
+    Ok(insert(&LABS, TemperingLabVm::new(config)?)?)
+}
+
+/// Drops a lab.
+#[wasm_bindgen(js_name = labFree)]
+pub fn lab_free(h: JsValue) -> JsResult<()> {
+    Ok(free(&LABS, &h)?)
+}
+
+/// Runs `steps` steps (drive, kidnap when due, weight, resample), at most
+/// `labMaxStepsPerCall`.
+#[wasm_bindgen(js_name = labStep)]
+pub fn lab_step(h: JsValue, steps: JsValue) -> JsResult<()> {
+    let steps = js::number("steps", &steps)?;
+    Ok(with(&LABS, &h, |vm| vm.step(steps))?)
+}
+
+/// The most steps one `labStep` runs with this lab's particles (the page slices more).
+#[wasm_bindgen(js_name = labMaxStepsPerCall)]
+pub fn lab_max_steps_per_call(h: JsValue) -> JsResult<f64> {
+    Ok(with(&LABS, &h, |vm| Ok(vm.max_steps_per_call() as f64))?)
+}
+
+/// Back to step 0 with the same seed, keeping kappa.
+#[wasm_bindgen(js_name = labReset)]
+pub fn lab_reset(h: JsValue) -> JsResult<()> {
+    Ok(with(&LABS, &h, |vm| {
+        vm.reset();
+        Ok(())
+    })?)
+}
+
+/// Sets kappa (0.1-5) from the next step on.
+#[wasm_bindgen(js_name = labSetKappa)]
+pub fn lab_set_kappa(h: JsValue, kappa: JsValue) -> JsResult<()> {
+    let kappa = js::number("kappa", &kappa)?;
+    Ok(with(&LABS, &h, |vm| vm.set_kappa(kappa))?)
+}
+
+/// The tiles' numbers.
+#[wasm_bindgen(js_name = labSnapshot)]
+pub fn lab_snapshot(h: JsValue) -> JsResult<JsValue> {
+    let snap = with(&LABS, &h, |vm| Ok(vm.snapshot()))?;
+    to_js(&snap)
+}
+
+/// Draws the map with the particles (alone: a slow device redraws the ESS history less
+/// often than the map).
+#[wasm_bindgen(js_name = labDrawMap)]
+pub fn lab_draw_map(h: JsValue, canvas: JsValue, dpr: JsValue, dark: JsValue) -> JsResult<()> {
+    let canvas = canvas_arg("map canvas", &canvas)?;
+    let (dpr, dark) = draw_args(&dpr, &dark)?;
+    Ok(with(&LABS, &h, |vm| {
+        draw::tempering_map(vm, &canvas, dpr, dark)
+    })?)
+}
+
+/// Draws the ESS history (alone).
+#[wasm_bindgen(js_name = labDrawEss)]
+pub fn lab_draw_ess(h: JsValue, canvas: JsValue, dpr: JsValue, dark: JsValue) -> JsResult<()> {
+    let canvas = canvas_arg("ESS canvas", &canvas)?;
+    let (dpr, dark) = draw_args(&dpr, &dark)?;
+    Ok(with(&LABS, &h, |vm| {
+        draw::tempering_ess(vm, &canvas, dpr, dark)
+    })?)
 }
