@@ -283,6 +283,7 @@ STAGE_LIST=(
   "wasm test lab:stage_wasm_test_lab"
   "wasm test wasm:stage_wasm_test_wasm"
   "determinism:stage_determinism"
+  "fuzz:stage_fuzz"
   "browser:stage_browser"
 )
 STAGES=()
@@ -375,6 +376,15 @@ grade_native() {
     --model tests/data/amcl_hand_tuned.yaml >/dev/null
   cargo run --release -p inloop-lab --example grade -- --quiet --out "$WORK/grade-native-pairs" \
     --pairs tests/data/pairs_lidar.csv --model tests/data/amcl_hand_tuned.yaml >/dev/null
+}
+
+# Every export of the three web builds under Node with hostile arguments (tests/fuzz/fuzz.mjs:
+# seeded, 100,000 calls; 0 panics, 0 module deaths, every refusal naming its input, memory
+# within its bound). Its native half is inloop-wasm's fuzz_tests, in the cargo test stage.
+stage_fuzz() {
+  ensure_node
+  build_web
+  node tests/fuzz/fuzz.mjs </dev/null
 }
 
 stage_browser() {
