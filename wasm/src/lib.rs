@@ -50,6 +50,9 @@ pub mod tempering_lab;
 pub mod trainer;
 pub mod weights;
 
+#[cfg(test)]
+mod fuzz_tests;
+
 pub use handles::{book_seed, draw_seed, start, widget_constants};
 #[cfg(feature = "report-json")]
 pub use handles::{clinic_json, clinic_json_seeds};

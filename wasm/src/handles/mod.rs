@@ -174,3 +174,6 @@ pub fn live_handles() -> JsResult<JsValue> {
     }
     Ok(out.into())
 }
+
+#[cfg(all(test, target_arch = "wasm32", feature = "page", feature = "clinic"))]
+mod tests;
