@@ -31,14 +31,17 @@ pub const MAX_PAGE_HIDDEN: usize = 256;
 /// Deepest nesting a weights file may have: the object and its `params` array.
 pub const MAX_WEIGHTS_DEPTH: usize = 2;
 
-/// The trainer's work per call, in epochs times time steps of the log: about 20 ms of
-/// wasm on this project's 2-core test machine, so a call stays inside the 50 ms a page may
-/// block even on a device a few times slower. 349 epochs on the chapter's 1500-step log.
+/// The trainer's work per call, in epochs times time steps of the log: well under 20 ms of
+/// wasm on this project's 2-core test machine (8 ms measured under Node), so a call stays
+/// inside the 50 ms a page may block even on a device a few times slower. 349 epochs on the
+/// chapter's 1500-step log.
 pub const TRAINER_WORK_PER_CALL: usize = 1 << 19;
 
-/// The Tempering Lab's work per call, in steps times particles: one step of the largest
-/// lab (20,000 particles, about 15-20 ms here) or 32 steps of the default 1000.
-pub const LAB_WORK_PER_CALL: usize = 1 << 15;
+/// The Tempering Lab's work per call, in steps times particles: 16 steps of the default
+/// 1000 particles (8 steps took 5 ms of wasm under Node on the 2-core test machine); a call
+/// always runs at least one step, so the largest lab (20,000 particles, 14 ms a step there)
+/// runs one.
+pub const LAB_WORK_PER_CALL: usize = 1 << 14;
 
 /// Widest or tallest canvas backing store drawn on, in device pixels.
 pub const MAX_CANVAS_SIDE: u32 = 8192;
@@ -124,7 +127,7 @@ mod tests {
     fn work_budgets_give_at_least_one_unit_and_fit_the_defaults() {
         assert_eq!(max_epochs_per_call(1500), 349);
         assert_eq!(max_epochs_per_call(usize::MAX), 1);
-        assert_eq!(max_lab_steps_per_call(1000), 32);
+        assert_eq!(max_lab_steps_per_call(1000), 16);
         assert_eq!(max_lab_steps_per_call(20_000), 1);
         assert_eq!(max_lab_steps_per_call(0), LAB_WORK_PER_CALL);
     }
