@@ -2,7 +2,8 @@
 //! nothing uploaded. The computation is the lab's `grade` module, the very functions the
 //! `grade` example runs, so the page writes the example's bytes.
 //!
-//! Two halves, because plotters measures text through `window()` and panics in a Worker:
+//! Two halves, so the Worker's module carries no drawing and every module keeps its size
+//! budget:
 //! - [`GradeVm`], the state machine the Worker drives (map, model, the log pushed in
 //!   slices, then the grade), exported as the `Grader` class only in the build with the
 //!   `grade` feature (`web/pkg-grade`, loaded by the Worker when a grade starts), so the

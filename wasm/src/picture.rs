@@ -1,8 +1,8 @@
 //! The Clinic's pictures on their way from the worker to the page.
 //!
 //! On the page the Clinic's state ([`crate::clinic::ClinicVm`]) lives in a Web Worker, so
-//! a slider move or a new seed never blocks the page; but plotters measures text through
-//! `window`, so the drawing stays on the page. What a drawing needs crosses between the two
+//! a slider move or a new seed never blocks the page; the drawing stays on the page, whose
+//! module holds all the plotting (each module keeps its size budget) and its canvases. What a drawing needs crosses between the two
 //! as one flat array of numbers: the clouds' particles once per seed
 //! ([`ClinicGeometry`]), and for every model shown its calibration plots and the clouds'
 //! weights ([`ClinicPicture`]). [`ClinicViewVm`] is the page's half: it keeps the last

@@ -1,6 +1,6 @@
 // The Calibration Clinic's Web Worker: it holds the Clinic's state (its scene, its table,
-// the claims register) and computes; the page only draws. It never touches the DOM:
-// plotters measures text through `window`, which a worker has not.
+// the claims register) and computes; the page only draws (the drawing is the page's
+// module's, and the canvases the page's). It never touches the DOM.
 //
 // Messages in: { id, op, args }. The first must be { op: "init", args: { module } } with
 // the compiled pkg-clinic module (loadClinicWasm() in wasm.mjs). Messages out:

@@ -3,8 +3,8 @@
 // read here, in slices, and only the four output documents go back.
 //
 // It loads its own build of the wasm module (../pkg-grade, the `grade` feature: the
-// lab's grade module behind the `Grader` class) and draws nothing: plotters measures
-// text through `window()`, which a Worker does not have.
+// lab's grade module behind the `Grader` class of lib/handles.mjs) and draws nothing:
+// the drawing is the page's module's.
 //
 // Message in: { map: File|null, pgm: File|null, model: {file: File} | {kind: "nav2"} |
 //   {kind: "hand_tuned", sigmaHit} | {kind: "typed", params}, log: {kind: "scans"|"pairs",
