@@ -107,10 +107,14 @@ async function run() {
   const steps = labSteps(1000, 300);
   const steps10k = labSteps(10000, 60);
 
-  // The trainer's 12,000 epochs on the 1500-step log.
+  // The trainer's 12,000 epochs on the 1500-step log, in calls of at most maxEpochsPerCall().
   const trainer = new wasm.FilterTrainer({});
   t0 = performance.now();
-  trainer.step(12000);
+  for (let left = 12000; left > 0; ) {
+    const n = Math.min(left, trainer.maxEpochsPerCall());
+    trainer.step(n);
+    left -= n;
+  }
   const trainMs = performance.now() - t0;
   const snap = trainer.snapshot();
   trainer.free();
