@@ -3,8 +3,8 @@
 // read here, in slices, and only the four output documents go back.
 //
 // It loads its own build of the wasm module (../pkg-grade, the `grade` feature: the
-// lab's grade module behind the `Grader` class) and draws nothing: plotters measures
-// text through `window()`, which a Worker does not have.
+// lab's grade module behind the `Grader` class of lib/handles.mjs) and draws nothing:
+// the drawing is the page's module's.
 //
 // Message in: { map: File|null, pgm: File|null, model: {file: File} | {kind: "nav2"} |
 //   {kind: "hand_tuned", sigmaHit} | {kind: "typed", params}, log: {kind: "scans"|"pairs",
@@ -13,7 +13,10 @@
 //   {type: "done", report_json, report_markdown, amcl_yaml, model_json},
 //   {type: "error", message}.
 
-import init, { Grader } from "../pkg-grade/inloop_wasm.js";
+import init, * as gradeModule from "../pkg-grade/inloop_wasm.js";
+import { wrapGrade } from "./handles.mjs";
+
+const { Grader } = wrapGrade(gradeModule);
 
 /** Bytes of the log read per slice (a progress message after each). */
 const SLICE = 1 << 20;
