@@ -218,6 +218,10 @@ const handleOf = (kind) => arg(() => live(kind), "handle", kind);
 const canvasArg = () => arg(() => new Canvas(), "canvas");
 const drawTail = [canvasArg(), arg(() => pick([1, 2]), "devicePixelRatio"), arg(() => random() < 0.5, "dark")];
 const slow = { slow: true };
+/** An SVG export's arguments after the handle: a plot of the kind, then what draws it. */
+const svgTail = (panels) => [arg(() => pick(panels), "panel"), arg(() => pick([null, new Canvas()]), "measuring canvas"),
+  arg(() => pick([120, 333.5]), "cssWidth"), arg(() => pick([90, 200]), "cssHeight"),
+  arg(() => pick([1, 2]), "devicePixelRatio"), arg(() => random() < 0.5, "dark")];
 
 const specs = {
   [page.dir]: {
@@ -233,6 +237,7 @@ const specs = {
     trainerDrawSeries: [handleOf("FilterTrainer"), ...drawTail],
     trainerDrawLoss: [handleOf("FilterTrainer"), ...drawTail],
     trainerDrawParams: [handleOf("FilterTrainer"), ...drawTail],
+    trainerSvg: [handleOf("FilterTrainer"), ...svgTail(["series", "loss", "params"])],
     labNew: [arg(() => ({ nParticles: 50, kappa: 1 }), "lab config", "seed", "nParticles", "particles", "kappa")],
     labFree: [arg(() => page.m.labNew({ nParticles: 10 }), "handle", "TemperingLab")],
     labStep: [handleOf("TemperingLab"), arg(() => 2, "steps")],
@@ -242,6 +247,7 @@ const specs = {
     labSnapshot: [handleOf("TemperingLab")],
     labDrawMap: [handleOf("TemperingLab"), ...drawTail],
     labDrawEss: [handleOf("TemperingLab"), ...drawTail],
+    labSvg: [handleOf("TemperingLab"), ...svgTail(["map", "ess"])],
     clinicViewNew: [],
     clinicViewFree: [arg(() => page.m.clinicViewNew(), "handle", "ClinicView")],
     clinicViewSetGeometry: [handleOf("ClinicView"), arg(() => geometry, "geometry")],
@@ -251,6 +257,7 @@ const specs = {
     clinicViewDrawPit: [arg(readyView, "handle", "ClinicView"), ...drawTail],
     clinicViewDrawBefore: [arg(readyView, "handle", "ClinicView"), ...drawTail],
     clinicViewDrawAfter: [arg(readyView, "handle", "ClinicView"), ...drawTail],
+    clinicViewSvg: [arg(readyView, "handle", "ClinicView"), ...svgTail(["reliability", "pit", "before", "after"])],
     drawGradeRow: [arg(() => "given", "label"), arg(() => 0.05, "ece"), arg(() => 12, "pit_chi2"), arg(() => 1000, "n"),
       arg(() => Float64Array.from({ length: 15 }, (_, i) => (i + 1) / 16), "nominal"),
       arg(() => Float64Array.from({ length: 15 }, (_, i) => (i + 1) / 17), "empirical"),

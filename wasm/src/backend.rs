@@ -1,4 +1,6 @@
-//! plotters' drawing backend on a checked [`Canvas2d`].
+//! plotters' drawing backends: a checked [`Canvas2d`], or plotters' own SVG backend
+//! ([`SvgBackend`]), behind one [`PageBackend`] so every chart is drawn by the same code
+//! for the page and for the SVG export.
 //!
 //! The drawing calls follow `plotters-canvas` 0.3 (MIT; the half-pixel shift of axis-aligned
 //! lines, the text anchors and rotations), but every call goes through the catching
@@ -9,10 +11,11 @@
 //! each, refused under a strict Content-Security-Policy, and impossible in a Worker or
 //! Node, which have no document).
 
-use plotters_backend::text_anchor::{HPos, VPos};
+use plotters::backend::SVGBackend;
+use plotters_backend::text_anchor::{HPos, Pos, VPos};
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
-    FontTransform,
+    FontFamily, FontStyle, FontTransform,
 };
 
 use crate::canvas::Canvas2d;
@@ -21,7 +24,7 @@ use crate::error::WidgetError;
 /// Height of a line of text in font sizes when the browser reports no font box.
 const LINE_HEIGHT: f64 = 1.2;
 
-/// A failed canvas call, as plotters carries it.
+/// A failed canvas call (or SVG write), as plotters carries it.
 #[derive(Debug)]
 pub struct CanvasError(pub String);
 
@@ -53,6 +56,11 @@ impl CanvasBackend {
     /// The backend over a checked canvas.
     pub fn new(canvas: Canvas2d) -> CanvasBackend {
         CanvasBackend { canvas }
+    }
+
+    /// The canvas drawn on (the map panels paint it directly).
+    pub fn canvas(&self) -> &Canvas2d {
+        &self.canvas
     }
 
     fn line_style(&self, style: &impl BackendStyle) -> Result<(), WidgetError> {
@@ -292,24 +300,229 @@ impl DrawingBackend for CanvasBackend {
         text: &str,
         style: &S,
     ) -> Result<(u32, u32), DrawingErrorKind<CanvasError>> {
-        let size = style.size();
-        let measured = self
-            .canvas
-            .font(&Self::font_css(style))
-            .and_then(|_| self.canvas.measure(text))
-            .map_err(|e| DrawingErrorKind::DrawingError(CanvasError(e.0)))?;
-        let (width, height) = measured;
-        let width = if width.is_finite() && width >= 0.0 {
-            width
-        } else {
-            // A context that cannot measure (never seen in a browser): a wide guess.
-            0.6 * size * text.chars().count() as f64
-        };
-        let height = if height.is_finite() && height > 0.0 {
-            height
-        } else {
-            LINE_HEIGHT * size
-        };
-        Ok((width.ceil().min(1e6) as u32, height.ceil().min(1e6) as u32))
+        measure_text(Some(&self.canvas), text, style)
+    }
+}
+
+/// Average advance of a sans-serif character in font sizes, for the fixed-metric estimate.
+const CHAR_WIDTH: f64 = 0.6;
+
+/// The advance width and line height of `text` in backing pixels: measured by `canvas`'s
+/// `measureText` in the font `draw_text` sets, or, without a canvas (or where it reports
+/// nothing), the fixed-metric estimate of [`CHAR_WIDTH`] font sizes a character and
+/// [`LINE_HEIGHT`] a line (a wide guess, so labels get room rather than overlap).
+fn measure_text<S: BackendTextStyle>(
+    canvas: Option<&Canvas2d>,
+    text: &str,
+    style: &S,
+) -> Result<(u32, u32), DrawingErrorKind<CanvasError>> {
+    let size = style.size();
+    let (width, height) = match canvas {
+        Some(c) => c
+            .font(&CanvasBackend::font_css(style))
+            .and_then(|_| c.measure(text))
+            .map_err(|e| DrawingErrorKind::DrawingError(CanvasError(e.0)))?,
+        None => (f64::NAN, f64::NAN),
+    };
+    let width = if width.is_finite() && width >= 0.0 {
+        width
+    } else {
+        CHAR_WIDTH * size * text.chars().count() as f64
+    };
+    let height = if height.is_finite() && height > 0.0 {
+        height
+    } else {
+        LINE_HEIGHT * size
+    };
+    Ok((width.ceil().min(1e6) as u32, height.ceil().min(1e6) as u32))
+}
+
+/// plotters-svg writes a font of size `s` as `font-size = s / 1.24`; the canvas draws it at
+/// `s` px. This factor undoes the shrink, so the SVG's labels are the canvas's size.
+const SVG_FONT_SHRINK: f64 = 1.24;
+
+/// A text style as plotters-svg should write it: the same, at the size the canvas draws.
+struct SvgText<'s, S>(&'s S);
+
+impl<S: BackendTextStyle> BackendTextStyle for SvgText<'_, S> {
+    type FontError = S::FontError;
+    fn color(&self) -> BackendColor {
+        self.0.color()
+    }
+    fn size(&self) -> f64 {
+        self.0.size() * SVG_FONT_SHRINK
+    }
+    fn transform(&self) -> FontTransform {
+        self.0.transform()
+    }
+    fn style(&self) -> FontStyle {
+        self.0.style()
+    }
+    fn anchor(&self) -> Pos {
+        self.0.anchor()
+    }
+    fn family(&self) -> FontFamily<'_> {
+        self.0.family()
+    }
+    fn layout_box(&self, text: &str) -> Result<((i32, i32), (i32, i32)), Self::FontError> {
+        self.0.layout_box(text)
+    }
+    fn draw<E, F: FnMut(i32, i32, BackendColor) -> Result<(), E>>(
+        &self,
+        text: &str,
+        pos: BackendCoord,
+        draw: F,
+    ) -> Result<Result<(), E>, Self::FontError> {
+        self.0.draw(text, pos, draw)
+    }
+}
+
+/// plotters' SVG backend writing into a string, with text measured as on the page: by the
+/// panel's canvas when one is given (the same widths, so the same layout as the canvas), else
+/// by the fixed-metric estimate of [`measure_text`]. Nothing here needs `window` (plotters'
+/// own measure would build a `<span>` in the document).
+pub struct SvgBackend<'a> {
+    svg: SVGBackend<'a>,
+    measure: Option<Canvas2d>,
+}
+
+impl<'a> SvgBackend<'a> {
+    /// An SVG of `size` backing pixels written into `out`, text measured by `measure`.
+    pub fn new(out: &'a mut String, size: (u32, u32), measure: Option<Canvas2d>) -> Self {
+        SvgBackend {
+            svg: SVGBackend::with_string(out, size),
+            measure,
+        }
+    }
+}
+
+/// A failed SVG write as a drawing error.
+fn svg_err(e: DrawingErrorKind<std::io::Error>) -> DrawingErrorKind<CanvasError> {
+    DrawingErrorKind::DrawingError(CanvasError(format!("writing the SVG failed: {e}")))
+}
+
+/// The page's backend: a canvas, or an SVG for the export.
+pub enum PageBackend<'a> {
+    /// Drawing on a checked canvas.
+    Canvas(CanvasBackend),
+    /// Writing an SVG document.
+    Svg(SvgBackend<'a>),
+}
+
+impl DrawingBackend for PageBackend<'_> {
+    type ErrorType = CanvasError;
+
+    fn get_size(&self) -> (u32, u32) {
+        match self {
+            PageBackend::Canvas(c) => c.get_size(),
+            PageBackend::Svg(s) => s.svg.get_size(),
+        }
+    }
+
+    fn ensure_prepared(&mut self) -> Drawn {
+        Ok(())
+    }
+
+    fn present(&mut self) -> Drawn {
+        match self {
+            PageBackend::Canvas(c) => c.present(),
+            PageBackend::Svg(s) => s.svg.present().map_err(svg_err),
+        }
+    }
+
+    fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Drawn {
+        match self {
+            PageBackend::Canvas(c) => c.draw_pixel(point, color),
+            PageBackend::Svg(s) => s.svg.draw_pixel(point, color).map_err(svg_err),
+        }
+    }
+
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Drawn {
+        match self {
+            PageBackend::Canvas(c) => c.draw_line(from, to, style),
+            PageBackend::Svg(s) => s.svg.draw_line(from, to, style).map_err(svg_err),
+        }
+    }
+
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Drawn {
+        match self {
+            PageBackend::Canvas(c) => c.draw_rect(upper_left, bottom_right, style, fill),
+            PageBackend::Svg(s) => s
+                .svg
+                .draw_rect(upper_left, bottom_right, style, fill)
+                .map_err(svg_err),
+        }
+    }
+
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Drawn {
+        match self {
+            PageBackend::Canvas(c) => c.draw_path(path, style),
+            PageBackend::Svg(s) => s.svg.draw_path(path, style).map_err(svg_err),
+        }
+    }
+
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Drawn {
+        match self {
+            PageBackend::Canvas(c) => c.fill_polygon(vert, style),
+            PageBackend::Svg(s) => s.svg.fill_polygon(vert, style).map_err(svg_err),
+        }
+    }
+
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Drawn {
+        match self {
+            PageBackend::Canvas(c) => c.draw_circle(center, radius, style, fill),
+            PageBackend::Svg(s) => s
+                .svg
+                .draw_circle(center, radius, style, fill)
+                .map_err(svg_err),
+        }
+    }
+
+    fn draw_text<S: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &S,
+        pos: BackendCoord,
+    ) -> Drawn {
+        match self {
+            PageBackend::Canvas(c) => c.draw_text(text, style, pos),
+            PageBackend::Svg(s) => s.svg.draw_text(text, &SvgText(style), pos).map_err(svg_err),
+        }
+    }
+
+    fn estimate_text_size<S: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &S,
+    ) -> Result<(u32, u32), DrawingErrorKind<CanvasError>> {
+        match self {
+            PageBackend::Canvas(c) => c.estimate_text_size(text, style),
+            PageBackend::Svg(s) => measure_text(s.measure.as_ref(), text, style),
+        }
     }
 }

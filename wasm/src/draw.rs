@@ -1,4 +1,6 @@
-//! Drawing: view model in, pixels out, with plotters on an HTML canvas.
+//! Drawing: view model in, pixels out, with plotters on an HTML canvas, or the same
+//! drawing as an SVG document for the export (every function draws on a
+//! [`PageBackend`]: the canvas, or plotters' SVG backend).
 //!
 //! Nothing here computes a number the reader is asked to believe; it only places
 //! what a view model already holds. The page sizes each canvas's backing store by
@@ -10,7 +12,7 @@ use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::backend::CanvasBackend;
+use crate::backend::{CanvasBackend, PageBackend};
 use crate::canvas::Canvas2d;
 use crate::error::{WidgetError, WidgetResult};
 use crate::map::MapRects;
@@ -84,32 +86,38 @@ pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> WidgetError {
     WidgetError::new(format!("drawing failed: {e:?}"))
 }
 
-/// A drawing area over the whole canvas, cleared to the palette's background.
-pub(crate) fn area(
-    canvas: &Canvas2d,
+/// The page's backend on a checked canvas.
+pub fn on_canvas(canvas: &Canvas2d) -> PageBackend<'static> {
+    PageBackend::Canvas(CanvasBackend::new(canvas.clone()))
+}
+
+/// A drawing area over the whole canvas (or SVG), cleared to the palette's background.
+pub(crate) fn area<'a>(
+    target: PageBackend<'a>,
     pal: &Palette,
-) -> WidgetResult<DrawingArea<CanvasBackend, Shift>> {
-    let root = CanvasBackend::new(canvas.clone()).into_drawing_area();
+) -> WidgetResult<DrawingArea<PageBackend<'a>, Shift>> {
+    let root = target.into_drawing_area();
     root.fill(&pal.bg).map_err(plot_err)?;
     Ok(root)
 }
 
 /// One canvas ready for a chart: its drawing area cleared to the theme's background, the
 /// theme, and the device pixel ratio every size is scaled by. Every chart starts here.
-pub(crate) struct Frame {
-    root: DrawingArea<CanvasBackend, Shift>,
+pub(crate) struct Frame<'t> {
+    root: DrawingArea<PageBackend<'t>, Shift>,
     pal: Palette,
     dpr: f64,
     /// The canvas's size in CSS pixels.
     css: (f64, f64),
 }
 
-impl Frame {
+impl<'t> Frame<'t> {
     /// The canvas cleared for a chart in the light (`dark = false`) or dark theme.
-    pub(crate) fn new(canvas: &Canvas2d, dpr: f64, dark: bool) -> WidgetResult<Frame> {
+    pub(crate) fn new(target: PageBackend<'t>, dpr: f64, dark: bool) -> WidgetResult<Frame<'t>> {
         let pal = palette(dark);
-        let root = area(canvas, &pal)?;
-        let css = (canvas.width() as f64 / dpr, canvas.height() as f64 / dpr);
+        let (w, h) = target.get_size();
+        let root = area(target, &pal)?;
+        let css = (w as f64 / dpr, h as f64 / dpr);
         Ok(Frame {
             root,
             pal,
@@ -144,7 +152,7 @@ impl Frame {
         label_areas: (f64, f64),
         x: X,
         y: Y,
-    ) -> WidgetResult<Chart<'_, X::CoordDescType, Y::CoordDescType>> {
+    ) -> WidgetResult<Chart<'_, 't, X::CoordDescType, Y::CoordDescType>> {
         ChartBuilder::on(&self.root)
             .margin(px(self.dpr, 8.0))
             .x_label_area_size(px(self.dpr, label_areas.0))
@@ -190,15 +198,15 @@ pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
-/// A 2-D cartesian chart on a canvas.
-type Chart<'a, X, Y> = ChartContext<'a, CanvasBackend, Cartesian2d<X, Y>>;
+/// A 2-D cartesian chart on a canvas (or SVG).
+type Chart<'a, 't, X, Y> = ChartContext<'a, PageBackend<'t>, Cartesian2d<X, Y>>;
 
 /// The shared axis style: major grid only, axes and 11 px tick labels in the text
 /// colour. The caller adds descriptions, label counts and formatters, then draws.
-fn mesh<'a, 'b, X, Y>(
-    chart: &'b mut Chart<'a, X, Y>,
-    frame: &Frame,
-) -> MeshStyle<'a, 'b, X, Y, CanvasBackend>
+fn mesh<'a, 'b, 't, X, Y>(
+    chart: &'b mut Chart<'a, 't, X, Y>,
+    frame: &Frame<'_>,
+) -> MeshStyle<'a, 'b, X, Y, PageBackend<'t>>
 where
     X: Ranged + ValueFormatter<X::ValueType>,
     Y: Ranged + ValueFormatter<Y::ValueType>,
@@ -216,7 +224,7 @@ where
 
 /// The axes of the trainer's two plots against epochs (loss, and r and q): whole
 /// epochs along x, three decimals along y.
-fn epoch_axes<X, Y>(chart: &mut Chart<'_, X, Y>, frame: &Frame) -> WidgetResult<()>
+fn epoch_axes<X, Y>(chart: &mut Chart<'_, '_, X, Y>, frame: &Frame<'_>) -> WidgetResult<()>
 where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
@@ -256,7 +264,7 @@ impl Legend {
 /// A 2 px line of `color` through `points`, entered in the legend as `label` with a
 /// glyph of the same colour.
 fn labelled_line<X: Ranged, Y: Ranged>(
-    chart: &mut Chart<'_, X, Y>,
+    chart: &mut Chart<'_, '_, X, Y>,
     legend: &mut Legend,
     points: impl IntoIterator<Item = (X::ValueType, Y::ValueType)>,
     color: RGBColor,
@@ -299,10 +307,10 @@ fn legend_origin(position: SeriesLabelPosition, size: (i32, i32), area: (u32, u3
 /// series-label box of plotters measures through the document, which a strict
 /// Content-Security-Policy, a Worker and Node do not offer.
 fn draw_legend<X: Ranged, Y: Ranged>(
-    chart: &Chart<'_, X, Y>,
+    chart: &Chart<'_, '_, X, Y>,
     legend: &Legend,
     position: SeriesLabelPosition,
-    frame: &Frame,
+    frame: &Frame<'_>,
 ) -> WidgetResult<()> {
     const GLYPH_AREA: i32 = 30;
     const MARGIN: i32 = 10;
@@ -357,8 +365,13 @@ fn draw_legend<X: Ranged, Y: Ranged>(
 pub const TRAINER_VIEW_STEPS: usize = 240;
 
 /// The trainer's time-series plot: truth (gray dashed), measurements, filter mean, 95% band.
-pub fn trainer_series(vm: &TrainerVm, canvas: &Canvas2d, dpr: f64, dark: bool) -> WidgetResult<()> {
-    let frame = Frame::new(canvas, dpr, dark)?;
+pub fn trainer_series(
+    vm: &TrainerVm,
+    target: PageBackend<'_>,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let frame = Frame::new(target, dpr, dark)?;
     let pal = frame.pal;
     let log = vm.log();
     let steps = vm.filtered();
@@ -437,8 +450,13 @@ pub fn trainer_series(vm: &TrainerVm, canvas: &Canvas2d, dpr: f64, dark: bool) -
 }
 
 /// The loss curve against epochs.
-pub fn trainer_loss(vm: &TrainerVm, canvas: &Canvas2d, dpr: f64, dark: bool) -> WidgetResult<()> {
-    let frame = Frame::new(canvas, dpr, dark)?;
+pub fn trainer_loss(
+    vm: &TrainerVm,
+    target: PageBackend<'_>,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let frame = Frame::new(target, dpr, dark)?;
     let pal = frame.pal;
     let hist = vm.history();
     // At least ten epochs wide, so whole-epoch tick labels stay distinct.
@@ -466,8 +484,13 @@ pub fn trainer_loss(vm: &TrainerVm, canvas: &Canvas2d, dpr: f64, dark: bool) -> 
 }
 
 /// r and q against epochs on a log axis, with the true values dashed.
-pub fn trainer_params(vm: &TrainerVm, canvas: &Canvas2d, dpr: f64, dark: bool) -> WidgetResult<()> {
-    let frame = Frame::new(canvas, dpr, dark)?;
+pub fn trainer_params(
+    vm: &TrainerVm,
+    target: PageBackend<'_>,
+    dpr: f64,
+    dark: bool,
+) -> WidgetResult<()> {
+    let frame = Frame::new(target, dpr, dark)?;
     let pal = frame.pal;
     let hist = vm.history();
     let cfg = vm.config();
@@ -521,11 +544,11 @@ pub fn trainer_params(vm: &TrainerVm, canvas: &Canvas2d, dpr: f64, dark: bool) -
 /// The reliability diagram: empirical against nominal coverage, with the diagonal.
 pub fn clinic_reliability(
     snap: &ClinicPicture,
-    canvas: &Canvas2d,
+    target: PageBackend<'_>,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let frame = Frame::new(canvas, dpr, dark)?;
+    let frame = Frame::new(target, dpr, dark)?;
     let pal = frame.pal;
     let mut chart = frame.chart(
         format!("reliability (ECE {:.4})", snap.ece),
@@ -578,11 +601,11 @@ pub fn clinic_reliability(
 /// The PIT histogram with the uniform expectation and its chi2.
 pub fn clinic_pit(
     snap: &ClinicPicture,
-    canvas: &Canvas2d,
+    target: PageBackend<'_>,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let frame = Frame::new(canvas, dpr, dark)?;
+    let frame = Frame::new(target, dpr, dark)?;
     let pal = frame.pal;
     let bins = snap.pit_histogram.len().max(1);
     let expected = snap.n as f64 / bins as f64;
@@ -631,26 +654,27 @@ pub fn clinic_pit(
     frame.present()
 }
 
-/// One canvas ready for direct painting ([`crate::paint`]): its 2-D context cleared to the
+/// One canvas (or SVG) ready for direct painting ([`crate::paint`]): cleared to the
 /// theme's background, the theme, the device pixel ratio, and the backing-store size.
-struct PaintFrame {
-    ctx: Canvas2d,
+struct PaintFrame<'t> {
+    ctx: PageBackend<'t>,
     pal: Palette,
     dpr: f64,
     width: f64,
     height: f64,
 }
 
-impl PaintFrame {
-    fn new(canvas: &Canvas2d, dpr: f64, dark: bool) -> WidgetResult<PaintFrame> {
+impl<'t> PaintFrame<'t> {
+    fn new(mut target: PageBackend<'t>, dpr: f64, dark: bool) -> WidgetResult<PaintFrame<'t>> {
         let pal = palette(dark);
-        paint::clear(canvas, pal.bg)?;
+        paint::clear(&mut target, pal.bg)?;
+        let (w, h) = target.get_size();
         Ok(PaintFrame {
-            ctx: canvas.clone(),
+            ctx: target,
             pal,
             dpr,
-            width: canvas.width() as f64,
-            height: canvas.height() as f64,
+            width: w as f64,
+            height: h as f64,
         })
     }
 }
@@ -660,13 +684,13 @@ impl PaintFrame {
 pub fn clinic_map_before(
     map: &MapRects,
     geometry: &ClinicGeometry,
-    canvas: &Canvas2d,
+    target: PageBackend<'_>,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let f = PaintFrame::new(canvas, dpr, dark)?;
+    let mut f = PaintFrame::new(target, dpr, dark)?;
     let panel = map_panel(map, 0.0, 0.0, f.width, f.height, f.dpr);
-    clouds_before(&f, &panel, map, geometry)
+    clouds_before(&mut f, &panel, map, geometry)
 }
 
 /// The clouds after one weighting step on the whole canvas (the Clinic's right map).
@@ -674,13 +698,13 @@ pub fn clinic_map_after(
     map: &MapRects,
     geometry: &ClinicGeometry,
     picture: &ClinicPicture,
-    canvas: &Canvas2d,
+    target: PageBackend<'_>,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let f = PaintFrame::new(canvas, dpr, dark)?;
+    let mut f = PaintFrame::new(target, dpr, dark)?;
     let panel = map_panel(map, 0.0, 0.0, f.width, f.height, f.dpr);
-    clouds_after(&f, &panel, map, geometry, picture)
+    clouds_after(&mut f, &panel, map, geometry, picture)
 }
 
 /// Both maps on one canvas, side by side on a wide canvas and one above the other on a
@@ -689,11 +713,11 @@ pub fn clinic_map(
     map: &MapRects,
     geometry: &ClinicGeometry,
     picture: &ClinicPicture,
-    canvas: &Canvas2d,
+    target: PageBackend<'_>,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let f = PaintFrame::new(canvas, dpr, dark)?;
+    let mut f = PaintFrame::new(target, dpr, dark)?;
     let (w, h) = (f.width, f.height);
     let fit = |x, y, pw, ph| map_panel(map, x, y, pw, ph, f.dpr);
     let (side_l, side_r) = (fit(0.0, 0.0, w / 2.0, h), fit(w / 2.0, 0.0, w / 2.0, h));
@@ -703,8 +727,8 @@ pub fn clinic_map(
     } else {
         (side_l, side_r)
     };
-    clouds_before(&f, &before, map, geometry)?;
-    clouds_after(&f, &after, map, geometry, picture)
+    clouds_before(&mut f, &before, map, geometry)?;
+    clouds_after(&mut f, &after, map, geometry, picture)
 }
 
 /// A map panel under a title band, in the Clinic's margins.
@@ -714,29 +738,33 @@ fn map_panel(map: &MapRects, x: f64, y: f64, w: f64, h: f64, dpr: f64) -> paint:
 
 /// The walls and the title of one map panel.
 fn cloud_panel(
-    f: &PaintFrame,
+    f: &mut PaintFrame<'_>,
     panel: &paint::MapPanel,
     map: &MapRects,
     text: &str,
 ) -> WidgetResult<()> {
-    paint::walls(&f.ctx, panel, map, f.pal.wall)?;
-    paint::title(&f.ctx, panel, text, 13.0 * f.dpr, f.pal.fg)
+    paint::walls(&mut f.ctx, panel, map, f.pal.wall)?;
+    paint::title(&mut f.ctx, panel, text, 13.0 * f.dpr, f.pal.fg)
 }
 
 /// The true poses of the clouds (triangles).
-fn truths(f: &PaintFrame, panel: &paint::MapPanel, geometry: &ClinicGeometry) -> WidgetResult<()> {
+fn truths(
+    f: &mut PaintFrame<'_>,
+    panel: &paint::MapPanel,
+    geometry: &ClinicGeometry,
+) -> WidgetResult<()> {
     paint::triangles(
-        &f.ctx,
+        &mut f.ctx,
         panel,
         geometry.clouds.iter().map(|(truth, _)| (truth.x, truth.y)),
         5.0 * f.dpr,
-        &paint::css(f.pal.robot, 1.0),
+        f.pal.robot.mix(1.0),
     )
 }
 
 /// Every particle as an equal dot.
 fn clouds_before(
-    f: &PaintFrame,
+    f: &mut PaintFrame<'_>,
     panel: &paint::MapPanel,
     map: &MapRects,
     geometry: &ClinicGeometry,
@@ -744,13 +772,13 @@ fn clouds_before(
     cloud_panel(f, panel, map, "clouds before the update")?;
     let dot = 1.3 * f.dpr;
     paint::dots(
-        &f.ctx,
+        &mut f.ctx,
         panel,
         geometry
             .clouds
             .iter()
             .flat_map(|(_, particles)| particles.iter().map(move |p| (p.x, p.y, dot))),
-        &paint::css(f.pal.particle, 0.45),
+        f.pal.particle.mix(0.45),
     )?;
     truths(f, panel, geometry)
 }
@@ -758,7 +786,7 @@ fn clouds_before(
 /// Every particle with dot area proportional to its weight, and each cloud's weighted mean
 /// as a cross.
 fn clouds_after(
-    f: &PaintFrame,
+    f: &mut PaintFrame<'_>,
     panel: &paint::MapPanel,
     map: &MapRects,
     geometry: &ClinicGeometry,
@@ -768,7 +796,7 @@ fn clouds_after(
     let dpr = f.dpr;
     // Radius grows with the square root of w M, so dot area is proportional to weight.
     paint::dots(
-        &f.ctx,
+        &mut f.ctx,
         panel,
         geometry
             .clouds
@@ -781,11 +809,11 @@ fn clouds_after(
                     (r >= 0.35).then_some((p.x, p.y, r.min(9.0) * dpr))
                 })
             }),
-        &paint::css(f.pal.band, 0.55),
+        f.pal.band.mix(0.55),
     )?;
-    let mean_color = paint::css(f.pal.mean, 1.0);
+    let mean_color = f.pal.mean.mix(1.0);
     for &(mx, my) in &picture.means {
-        paint::cross(&f.ctx, panel, mx, my, 4.0 * dpr, 2.0 * dpr, &mean_color)?;
+        paint::cross(&mut f.ctx, panel, mx, my, 4.0 * dpr, 2.0 * dpr, mean_color)?;
     }
     truths(f, panel, geometry)
 }
@@ -794,17 +822,17 @@ fn clouds_after(
 /// robot (disc with a heading tick). Painted directly ([`crate::paint`]).
 pub fn tempering_map(
     vm: &TemperingLabVm,
-    canvas: &Canvas2d,
+    target: PageBackend<'_>,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
     let PaintFrame {
-        ctx,
+        mut ctx,
         pal,
         dpr,
         width: w,
         height: h,
-    } = PaintFrame::new(canvas, dpr, dark)?;
+    } = PaintFrame::new(target, dpr, dark)?;
     let map = vm.map();
     let panel = paint::MapPanel::fit(map, 0.0, 0.0, w, h, 22.0 * dpr, 6.0 * dpr);
     let text = match vm.last() {
@@ -816,55 +844,55 @@ pub fn tempering_map(
         ),
         None => "step 0: the cloud starts around the robot".to_string(),
     };
-    paint::walls(&ctx, &panel, map, pal.wall)?;
-    paint::title(&ctx, &panel, &text, 13.0 * dpr, pal.fg)?;
+    paint::walls(&mut ctx, &panel, map, pal.wall)?;
+    paint::title(&mut ctx, &panel, &text, 13.0 * dpr, pal.fg)?;
     let dot = 1.4 * dpr;
     paint::dots(
-        &ctx,
+        &mut ctx,
         &panel,
         vm.lab()
             .particles()
             .iter()
             .map(|p| (p.state.x, p.state.y, dot)),
-        &paint::css(pal.particle, 0.5),
+        pal.particle.mix(0.5),
     )?;
     if let Some(r) = vm.last() {
-        let color = paint::css(pal.mean, 1.0);
+        let color = pal.mean.mix(1.0);
         paint::cross(
-            &ctx,
+            &mut ctx,
             &panel,
             r.estimate.x,
             r.estimate.y,
             6.0 * dpr,
             2.5 * dpr,
-            &color,
+            color,
         )?;
     }
     let truth = vm.lab().truth();
-    let robot = paint::css(pal.robot, 1.0);
+    let robot = pal.robot.mix(1.0);
     paint::dots(
-        &ctx,
+        &mut ctx,
         &panel,
         std::iter::once((truth.x, truth.y, 5.0 * dpr)),
-        &robot,
+        robot,
     )?;
     let heading = 0.35;
     let tip = (
         truth.x + heading * libm::cos(truth.theta),
         truth.y + heading * libm::sin(truth.theta),
     );
-    paint::segment(&ctx, &panel, (truth.x, truth.y), tip, 2.5 * dpr, &robot)
+    paint::segment(&mut ctx, &panel, (truth.x, truth.y), tip, 2.5 * dpr, robot)
 }
 
 /// Observed ESS / M against F3's exp(-kappa^2 s^2) over the recent steps (log axis),
 /// with the kidnaps marked.
 pub fn tempering_ess(
     vm: &TemperingLabVm,
-    canvas: &Canvas2d,
+    target: PageBackend<'_>,
     dpr: f64,
     dark: bool,
 ) -> WidgetResult<()> {
-    let frame = Frame::new(canvas, dpr, dark)?;
+    let frame = Frame::new(target, dpr, dark)?;
     let pal = frame.pal;
     let hist = vm.history();
     const FLOOR: f64 = 1e-4;

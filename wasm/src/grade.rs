@@ -423,8 +423,8 @@ pub fn draw_grade_row(
     let reliability = crate::canvas::Canvas2d::from_js("reliability canvas", &reliability)?;
     let pit = crate::canvas::Canvas2d::from_js("PIT canvas", &pit)?;
     let (dpr, dark) = crate::handles::draw_args(&dpr, &dark)?;
-    draw::clinic_reliability(&snap, &reliability, dpr, dark)?;
-    Ok(draw::clinic_pit(&snap, &pit, dpr, dark)?)
+    draw::clinic_reliability(&snap, draw::on_canvas(&reliability), dpr, dark)?;
+    Ok(draw::clinic_pit(&snap, draw::on_canvas(&pit), dpr, dark)?)
 }
 
 impl GradeOptions {

@@ -1,20 +1,47 @@
-//! Map panels painted straight onto the canvas's 2-D context, one path per colour.
+//! Map panels painted straight onto the canvas's 2-D context, one path per colour, or
+//! written element by element through plotters' SVG backend for the export.
 //!
 //! The Apartment views hold a few hundred wall rectangles and up to a few thousand
 //! particle dots. Drawn as separate plotters elements each costs a style change and a
 //! fill; batched into one path per colour the whole map is a handful of canvas calls,
-//! which is what keeps a Clinic slider move inside its frame budget. The charts stay
-//! with plotters ([`crate::draw`]).
+//! which is what keeps a Clinic slider move inside its frame budget. An SVG has no such
+//! cost, so there each wall, dot and mark is its own element (plotters' backend calls,
+//! at whole backing pixels). The charts stay with plotters ([`crate::draw`]).
 
-use plotters::style::RGBColor;
+use plotters::style::{
+    FontDesc, FontFamily, FontStyle, RGBAColor, RGBColor, ShapeStyle, TextStyle,
+};
+use plotters_backend::text_anchor::{HPos, Pos, VPos};
+use plotters_backend::{BackendCoord, DrawingBackend};
 
+use crate::backend::PageBackend;
 use crate::canvas::Canvas2d;
+use crate::draw::plot_err;
 use crate::error::WidgetResult;
 use crate::map::MapRects;
 
 /// CSS colour string of `color` at opacity `alpha`.
 pub fn css(color: RGBColor, alpha: f64) -> String {
     format!("rgba({},{},{},{alpha})", color.0, color.1, color.2)
+}
+
+/// CSS colour string of a colour with its opacity.
+fn css_rgba(c: RGBAColor) -> String {
+    css(RGBColor(c.0, c.1, c.2), c.3)
+}
+
+/// A pixel position rounded to the whole backing pixel an SVG element is placed at.
+fn at(x: f64, y: f64) -> BackendCoord {
+    (x.round() as i32, y.round() as i32)
+}
+
+/// A stroke of `color` `width` pixels wide (at least one).
+fn stroke(color: RGBAColor, width: f64) -> ShapeStyle {
+    ShapeStyle {
+        color,
+        filled: false,
+        stroke_width: width.round().max(1.0) as u32,
+    }
 }
 
 /// Where a map sits on the canvas: metres to backing-store pixels, y up, square cells.
@@ -67,117 +94,218 @@ impl MapPanel {
 }
 
 /// Clears the whole canvas to `bg`.
-pub fn clear(ctx: &Canvas2d, bg: RGBColor) -> WidgetResult<()> {
-    ctx.fill_style(&css(bg, 1.0))?;
-    ctx.fill_rect(0.0, 0.0, ctx.width() as f64, ctx.height() as f64)
+pub fn clear(b: &mut PageBackend<'_>, bg: RGBColor) -> WidgetResult<()> {
+    let (w, h) = b.get_size();
+    match b {
+        PageBackend::Canvas(c) => {
+            let ctx = c.canvas();
+            ctx.fill_style(&css(bg, 1.0))?;
+            ctx.fill_rect(0.0, 0.0, w as f64, h as f64)
+        }
+        PageBackend::Svg(_) => b
+            .draw_rect((0, 0), (w as i32, h as i32), &bg, true)
+            .map_err(plot_err),
+    }
 }
 
 /// The walls of `map` in one fill.
 pub fn walls(
-    ctx: &Canvas2d,
+    b: &mut PageBackend<'_>,
     panel: &MapPanel,
     map: &MapRects,
     color: RGBColor,
 ) -> WidgetResult<()> {
-    ctx.begin_path()?;
-    for &(x0, y0, x1, y1) in &map.rects {
+    let corners = map.rects.iter().map(|&(x0, y0, x1, y1)| {
         let (px0, py1) = panel.to_px(x0, y1);
         let (px1, py0) = panel.to_px(x1, y0);
-        ctx.rect(px0, py1, px1 - px0, py0 - py1)?;
+        (px0, py1, px1, py0)
+    });
+    match b {
+        PageBackend::Canvas(c) => {
+            let ctx = c.canvas();
+            ctx.begin_path()?;
+            for (px0, py1, px1, py0) in corners {
+                ctx.rect(px0, py1, px1 - px0, py0 - py1)?;
+            }
+            ctx.fill_style(&css(color, 1.0))?;
+            ctx.fill()
+        }
+        PageBackend::Svg(_) => {
+            for (px0, py1, px1, py0) in corners {
+                b.draw_rect(at(px0, py1), at(px1, py0), &color, true)
+                    .map_err(plot_err)?;
+            }
+            Ok(())
+        }
     }
-    ctx.fill_style(&css(color, 1.0))?;
-    ctx.fill()
 }
 
 /// Filled dots at world points with pixel radii, in one fill.
 pub fn dots(
-    ctx: &Canvas2d,
+    b: &mut PageBackend<'_>,
     panel: &MapPanel,
     points: impl Iterator<Item = (f64, f64, f64)>,
-    color: &str,
+    color: RGBAColor,
 ) -> WidgetResult<()> {
-    ctx.begin_path()?;
-    for (x, y, r) in points {
-        let (px, py) = panel.to_px(x, y);
-        ctx.move_to(px + r, py)?;
-        ctx.arc(px, py, r, 0.0, core::f64::consts::TAU)?;
+    match b {
+        PageBackend::Canvas(c) => {
+            let ctx = c.canvas();
+            ctx.begin_path()?;
+            for (x, y, r) in points {
+                let (px, py) = panel.to_px(x, y);
+                ctx.move_to(px + r, py)?;
+                ctx.arc(px, py, r, 0.0, core::f64::consts::TAU)?;
+            }
+            ctx.fill_style(&css_rgba(color))?;
+            ctx.fill()
+        }
+        PageBackend::Svg(_) => {
+            for (x, y, r) in points {
+                let (px, py) = panel.to_px(x, y);
+                let r = r.round().max(1.0) as u32;
+                b.draw_circle(at(px, py), r, &color, true)
+                    .map_err(plot_err)?;
+            }
+            Ok(())
+        }
     }
-    ctx.fill_style(color)?;
-    ctx.fill()
+}
+
+/// A straight stroke between two pixel points.
+type Segment = ((f64, f64), (f64, f64));
+
+/// Straight strokes between pixel points, in one stroke.
+fn lines(
+    b: &mut PageBackend<'_>,
+    segments: &[Segment],
+    width: f64,
+    color: RGBAColor,
+) -> WidgetResult<()> {
+    match b {
+        PageBackend::Canvas(c) => {
+            let ctx = c.canvas();
+            ctx.begin_path()?;
+            for &((ax, ay), (bx, by)) in segments {
+                ctx.move_to(ax, ay)?;
+                ctx.line_to(bx, by)?;
+            }
+            ctx.line_width(width)?;
+            ctx.stroke_style(&css_rgba(color))?;
+            ctx.stroke()
+        }
+        PageBackend::Svg(_) => {
+            let style = stroke(color, width);
+            for &((ax, ay), (bx, by)) in segments {
+                b.draw_line(at(ax, ay), at(bx, by), &style)
+                    .map_err(plot_err)?;
+            }
+            Ok(())
+        }
+    }
 }
 
 /// An x-shaped cross of half-size `r` pixels at a world point.
 pub fn cross(
-    ctx: &Canvas2d,
+    b: &mut PageBackend<'_>,
     panel: &MapPanel,
     x: f64,
     y: f64,
     r: f64,
     width: f64,
-    color: &str,
+    color: RGBAColor,
 ) -> WidgetResult<()> {
     let (px, py) = panel.to_px(x, y);
-    ctx.begin_path()?;
-    ctx.move_to(px - r, py - r)?;
-    ctx.line_to(px + r, py + r)?;
-    ctx.move_to(px - r, py + r)?;
-    ctx.line_to(px + r, py - r)?;
-    ctx.line_width(width)?;
-    ctx.stroke_style(color)?;
-    ctx.stroke()
+    lines(
+        b,
+        &[
+            ((px - r, py - r), (px + r, py + r)),
+            ((px - r, py + r), (px + r, py - r)),
+        ],
+        width,
+        color,
+    )
 }
 
 /// A line segment between two world points.
 pub fn segment(
-    ctx: &Canvas2d,
+    b: &mut PageBackend<'_>,
     panel: &MapPanel,
     a: (f64, f64),
-    b: (f64, f64),
+    z: (f64, f64),
     width: f64,
-    color: &str,
+    color: RGBAColor,
 ) -> WidgetResult<()> {
-    let (ax, ay) = panel.to_px(a.0, a.1);
-    let (bx, by) = panel.to_px(b.0, b.1);
-    ctx.begin_path()?;
-    ctx.move_to(ax, ay)?;
-    ctx.line_to(bx, by)?;
-    ctx.line_width(width)?;
-    ctx.stroke_style(color)?;
-    ctx.stroke()
+    lines(
+        b,
+        &[(panel.to_px(a.0, a.1), panel.to_px(z.0, z.1))],
+        width,
+        color,
+    )
 }
 
 /// Upward triangles of half-size `r` pixels at world points, in one fill.
 pub fn triangles(
-    ctx: &Canvas2d,
+    b: &mut PageBackend<'_>,
     panel: &MapPanel,
     points: impl Iterator<Item = (f64, f64)>,
     r: f64,
-    color: &str,
+    color: RGBAColor,
 ) -> WidgetResult<()> {
-    ctx.begin_path()?;
-    for (x, y) in points {
+    let corners = points.map(|(x, y)| {
         let (px, py) = panel.to_px(x, y);
-        ctx.move_to(px, py - r)?;
-        ctx.line_to(px + r, py + r * 0.8)?;
-        ctx.line_to(px - r, py + r * 0.8)?;
-        ctx.close_path()?;
+        [(px, py - r), (px + r, py + r * 0.8), (px - r, py + r * 0.8)]
+    });
+    match b {
+        PageBackend::Canvas(c) => {
+            let ctx = c.canvas();
+            ctx.begin_path()?;
+            for [p, q, s] in corners {
+                ctx.move_to(p.0, p.1)?;
+                ctx.line_to(q.0, q.1)?;
+                ctx.line_to(s.0, s.1)?;
+                ctx.close_path()?;
+            }
+            ctx.fill_style(&css_rgba(color))?;
+            ctx.fill()
+        }
+        PageBackend::Svg(_) => {
+            for [p, q, s] in corners {
+                b.fill_polygon([at(p.0, p.1), at(q.0, q.1), at(s.0, s.1)], &color)
+                    .map_err(plot_err)?;
+            }
+            Ok(())
+        }
     }
-    ctx.fill_style(color)?;
-    ctx.fill()
 }
 
 /// A centred title line at the top of a panel.
 pub fn title(
-    ctx: &Canvas2d,
+    b: &mut PageBackend<'_>,
     panel: &MapPanel,
     text: &str,
     px_size: f64,
     color: RGBColor,
 ) -> WidgetResult<()> {
-    ctx.font(&format!("{px_size:.0}px sans-serif"))?;
-    ctx.text_anchor("center", "top")?;
-    ctx.fill_style(&css(color, 1.0))?;
-    ctx.fill_text(text, panel.centre_x, panel.top)
+    match b {
+        PageBackend::Canvas(c) => {
+            let ctx: &Canvas2d = c.canvas();
+            ctx.font(&format!("{px_size:.0}px sans-serif"))?;
+            ctx.text_anchor("center", "top")?;
+            ctx.fill_style(&css(color, 1.0))?;
+            ctx.fill_text(text, panel.centre_x, panel.top)
+        }
+        PageBackend::Svg(_) => {
+            let style = TextStyle::from(FontDesc::new(
+                FontFamily::SansSerif,
+                px_size.round(),
+                FontStyle::Normal,
+            ))
+            .color(&color)
+            .pos(Pos::new(HPos::Center, VPos::Top));
+            b.draw_text(text, &style, at(panel.centre_x, panel.top))
+                .map_err(plot_err)
+        }
+    }
 }
 
 #[cfg(test)]

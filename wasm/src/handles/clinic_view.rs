@@ -4,7 +4,7 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::{canvas_arg, draw_args, free, insert, with, JsResult};
+use super::{canvas_arg, draw_args, free, insert, svg_args, svg_document, with, JsResult};
 use crate::draw;
 use crate::error::WidgetError;
 use crate::js;
@@ -82,11 +82,53 @@ fn draw_chart(
             .ready()
             .ok_or_else(|| WidgetError::new("the clinic has nothing to draw yet"))?;
         match chart {
-            Chart::Reliability => draw::clinic_reliability(picture, &canvas, dpr, dark),
-            Chart::Pit => draw::clinic_pit(picture, &canvas, dpr, dark),
-            Chart::Before => draw::clinic_map_before(vm.map(), geometry, &canvas, dpr, dark),
-            Chart::After => draw::clinic_map_after(vm.map(), geometry, picture, &canvas, dpr, dark),
+            Chart::Reliability => {
+                draw::clinic_reliability(picture, draw::on_canvas(&canvas), dpr, dark)
+            }
+            Chart::Pit => draw::clinic_pit(picture, draw::on_canvas(&canvas), dpr, dark),
+            Chart::Before => {
+                draw::clinic_map_before(vm.map(), geometry, draw::on_canvas(&canvas), dpr, dark)
+            }
+            Chart::After => draw::clinic_map_after(
+                vm.map(),
+                geometry,
+                picture,
+                draw::on_canvas(&canvas),
+                dpr,
+                dark,
+            ),
         }
+    })?)
+}
+
+/// One of the Clinic's plots (`"reliability"`, `"pit"`, `"before"` or `"after"`) as an SVG
+/// document drawn by the same code as its canvas (see `trainerSvg`).
+#[wasm_bindgen(js_name = clinicViewSvg)]
+pub fn clinic_view_svg(
+    h: JsValue,
+    panel: JsValue,
+    measure: JsValue,
+    css_width: JsValue,
+    css_height: JsValue,
+    dpr: JsValue,
+    dark: JsValue,
+) -> JsResult<String> {
+    let panel = js::id("panel", &panel)?;
+    let args = svg_args(&measure, &css_width, &css_height, &dpr, &dark)?;
+    Ok(with(&VIEWS, &h, |vm| {
+        let (geometry, picture) = vm
+            .ready()
+            .ok_or_else(|| WidgetError::new("the clinic has nothing to draw yet"))?;
+        svg_document(&args, |target, dpr, dark| match panel.as_str() {
+            "reliability" => draw::clinic_reliability(picture, target, dpr, dark),
+            "pit" => draw::clinic_pit(picture, target, dpr, dark),
+            "before" => draw::clinic_map_before(vm.map(), geometry, target, dpr, dark),
+            "after" => draw::clinic_map_after(vm.map(), geometry, picture, target, dpr, dark),
+            other => Err(super::page::unknown(
+                other,
+                "reliability, pit, before, after",
+            )),
+        })
     })?)
 }
 

@@ -4,15 +4,16 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::{canvas_arg, draw_args, free, insert, to_js, with, JsResult};
+use super::{canvas_arg, draw_args, free, insert, svg_args, svg_document, to_js, with, JsResult};
 use crate::draw;
+use crate::error::WidgetError;
 use crate::js;
 use crate::registry::Registry;
 use crate::tempering_lab::{TemperingLabPreset, TemperingLabVm};
 use crate::trainer::{LossKind, TrainerConfig, TrainerVm};
 
 thread_local! {
-    static TRAINERS: Registry<TrainerVm> = const { Registry::new("FilterTrainer") };
+    pub(super) static TRAINERS: Registry<TrainerVm> = const { Registry::new("FilterTrainer") };
     static LABS: Registry<TemperingLabVm> = const { Registry::new("TemperingLab") };
 }
 
@@ -100,7 +101,7 @@ pub fn trainer_draw_series(
     let canvas = canvas_arg("series canvas", &canvas)?;
     let (dpr, dark) = draw_args(&dpr, &dark)?;
     Ok(with(&TRAINERS, &h, |vm| {
-        draw::trainer_series(vm, &canvas, dpr, dark)
+        draw::trainer_series(vm, draw::on_canvas(&canvas), dpr, dark)
     })?)
 }
 
@@ -110,7 +111,7 @@ pub fn trainer_draw_loss(h: JsValue, canvas: JsValue, dpr: JsValue, dark: JsValu
     let canvas = canvas_arg("loss canvas", &canvas)?;
     let (dpr, dark) = draw_args(&dpr, &dark)?;
     Ok(with(&TRAINERS, &h, |vm| {
-        draw::trainer_loss(vm, &canvas, dpr, dark)
+        draw::trainer_loss(vm, draw::on_canvas(&canvas), dpr, dark)
     })?)
 }
 
@@ -125,8 +126,40 @@ pub fn trainer_draw_params(
     let canvas = canvas_arg("params canvas", &canvas)?;
     let (dpr, dark) = draw_args(&dpr, &dark)?;
     Ok(with(&TRAINERS, &h, |vm| {
-        draw::trainer_params(vm, &canvas, dpr, dark)
+        draw::trainer_params(vm, draw::on_canvas(&canvas), dpr, dark)
     })?)
+}
+
+/// One of the trainer's plots (`"series"`, `"loss"` or `"params"`) as an SVG document drawn
+/// by the same code as its canvas, through plotters' SVG backend: `measure` is the plot's
+/// canvas (text measured as there) or `null`, then the CSS size, the ratio and the theme.
+#[wasm_bindgen(js_name = trainerSvg)]
+pub fn trainer_svg(
+    h: JsValue,
+    panel: JsValue,
+    measure: JsValue,
+    css_width: JsValue,
+    css_height: JsValue,
+    dpr: JsValue,
+    dark: JsValue,
+) -> JsResult<String> {
+    let panel = js::id("panel", &panel)?;
+    let args = svg_args(&measure, &css_width, &css_height, &dpr, &dark)?;
+    Ok(with(&TRAINERS, &h, |vm| {
+        svg_document(&args, |target, dpr, dark| match panel.as_str() {
+            "series" => draw::trainer_series(vm, target, dpr, dark),
+            "loss" => draw::trainer_loss(vm, target, dpr, dark),
+            "params" => draw::trainer_params(vm, target, dpr, dark),
+            other => Err(unknown_panel(other, "series, loss, params")),
+        })
+    })?)
+}
+
+/// An SVG request for a plot this widget does not have.
+fn unknown_panel(name: &str, valid: &str) -> WidgetError {
+    WidgetError::new(format!(
+        "panel: no plot called '{name}'; this widget's plots are {valid}"
+    ))
 }
 
 /// A Tempering Lab (F3: MCL with p(z|x)^kappa on a kidnapped robot) from a preset object
@@ -187,7 +220,7 @@ pub fn lab_draw_map(h: JsValue, canvas: JsValue, dpr: JsValue, dark: JsValue) ->
     let canvas = canvas_arg("map canvas", &canvas)?;
     let (dpr, dark) = draw_args(&dpr, &dark)?;
     Ok(with(&LABS, &h, |vm| {
-        draw::tempering_map(vm, &canvas, dpr, dark)
+        draw::tempering_map(vm, draw::on_canvas(&canvas), dpr, dark)
     })?)
 }
 
@@ -197,6 +230,33 @@ pub fn lab_draw_ess(h: JsValue, canvas: JsValue, dpr: JsValue, dark: JsValue) ->
     let canvas = canvas_arg("ESS canvas", &canvas)?;
     let (dpr, dark) = draw_args(&dpr, &dark)?;
     Ok(with(&LABS, &h, |vm| {
-        draw::tempering_ess(vm, &canvas, dpr, dark)
+        draw::tempering_ess(vm, draw::on_canvas(&canvas), dpr, dark)
     })?)
+}
+
+/// One of the lab's plots (`"map"` or `"ess"`) as an SVG document (see `trainerSvg`).
+#[wasm_bindgen(js_name = labSvg)]
+pub fn lab_svg(
+    h: JsValue,
+    panel: JsValue,
+    measure: JsValue,
+    css_width: JsValue,
+    css_height: JsValue,
+    dpr: JsValue,
+    dark: JsValue,
+) -> JsResult<String> {
+    let panel = js::id("panel", &panel)?;
+    let args = svg_args(&measure, &css_width, &css_height, &dpr, &dark)?;
+    Ok(with(&LABS, &h, |vm| {
+        svg_document(&args, |target, dpr, dark| match panel.as_str() {
+            "map" => draw::tempering_map(vm, target, dpr, dark),
+            "ess" => draw::tempering_ess(vm, target, dpr, dark),
+            other => Err(unknown_panel(other, "map, ess")),
+        })
+    })?)
+}
+
+/// The plot names of this file's kinds, for `clinic_view`'s message.
+pub(super) fn unknown(name: &str, valid: &str) -> WidgetError {
+    unknown_panel(name, valid)
 }

@@ -255,3 +255,152 @@ fn work_and_messages_are_bounded() {
     assert!(e.len() < 200 && e.contains("268435456 characters"), "{e}");
     clinic_free(h).unwrap();
 }
+
+/// The points of every `<polyline>` in `svg` whose stroke is `color`, one list each.
+fn polylines(svg: &str, color: &str) -> Vec<usize> {
+    svg.lines()
+        .filter(|l| l.starts_with("<polyline") && l.contains(&format!("stroke=\"{color}\"")))
+        .map(|l| {
+            let points = l.split("points=\"").nth(1).unwrap_or("");
+            points
+                .split('"')
+                .next()
+                .unwrap_or("")
+                .split_whitespace()
+                .count()
+        })
+        .collect()
+}
+
+/// The hex colour plotters-svg writes for a palette colour.
+fn hex(c: plotters::style::RGBColor) -> String {
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+}
+
+/// An SVG export is a whole document at the CSS size over the backing-pixel viewBox, drawn
+/// from the same view model as the canvas (the loss curve has a point per history entry,
+/// the map a dot per particle), measures its text with the canvas given and draws nothing
+/// on it, and refuses a plot it does not have and a size out of the limits.
+#[test]
+fn svg_exports_draw_the_view_model() {
+    let pal = crate::draw::palette(false);
+    let t = num(trainer_new(obj(&[("steps", num(60.0))])).unwrap());
+    trainer_step(t.clone(), num(7.0)).unwrap();
+    let svg = trainer_svg(
+        t.clone(),
+        "loss".into(),
+        JsValue::NULL,
+        num(300.0),
+        num(150.0),
+        num(2.0),
+        JsValue::FALSE,
+    )
+    .unwrap();
+    assert!(
+        svg.starts_with("<svg width=\"300\" height=\"150\" viewBox=\"0 0 600 300\""),
+        "{}",
+        &svg[..svg.len().min(120)]
+    );
+    assert!(svg.trim_end().ends_with("</svg>"));
+    assert!(svg.contains("evidence loss per step (nats)"));
+    let history = super::with(&TRAINERS, &t, |vm| Ok(vm.history().len())).unwrap();
+    assert!(history > 0);
+    assert_eq!(polylines(&svg, &hex(pal.mean)), vec![history]);
+
+    // Text measured by the canvas given, and nothing drawn on it.
+    let canvas = js(r#"(() => {
+        class CanvasRenderingContext2D {
+            constructor() { this.measured = 0; this.drawn = 0; }
+            measureText(t) { this.measured++; return { width: 6 * t.length, fontBoundingBoxAscent: 9, fontBoundingBoxDescent: 3 }; }
+        }
+        for (const m of ["fillRect", "strokeRect", "rect", "beginPath", "closePath", "moveTo", "lineTo", "arc", "stroke", "fill", "fillText", "save", "restore", "translate", "rotate"])
+            CanvasRenderingContext2D.prototype[m] = function () { this.drawn++; };
+        globalThis.CanvasRenderingContext2D = CanvasRenderingContext2D;
+        globalThis.HTMLCanvasElement ??= class HTMLCanvasElement {};
+        const c = new HTMLCanvasElement();
+        c.width = 640; c.height = 400;
+        const ctx = new CanvasRenderingContext2D();
+        c.getContext = () => ctx;
+        c.ctx = ctx;
+        return c;
+    })()"#);
+    let l = num(lab_new(obj(&[("nParticles", num(200.0))])).unwrap());
+    lab_step(l.clone(), num(3.0)).unwrap();
+    let map = lab_svg(
+        l.clone(),
+        "map".into(),
+        canvas.clone(),
+        num(320.0),
+        num(200.0),
+        num(1.0),
+        JsValue::FALSE,
+    )
+    .unwrap();
+    let particles = map
+        .lines()
+        .filter(|l| {
+            l.starts_with("<circle") && l.contains(&format!("fill=\"{}\"", hex(pal.particle)))
+        })
+        .count();
+    assert_eq!(particles, 200);
+    assert!(map.contains("step 3: estimate"));
+    let ess = lab_svg(
+        l.clone(),
+        "ess".into(),
+        canvas.clone(),
+        num(320.0),
+        num(200.0),
+        num(1.0),
+        JsValue::TRUE,
+    )
+    .unwrap();
+    assert_eq!(
+        polylines(&ess, &hex(crate::draw::palette(true).mean)),
+        vec![3, 2],
+        "one observed-ESS point a step, then the legend's glyph"
+    );
+    let ctx = js_sys::Reflect::get(&canvas, &"ctx".into()).unwrap();
+    let count = |k: &str| {
+        js_sys::Reflect::get(&ctx, &k.into())
+            .unwrap()
+            .as_f64()
+            .unwrap()
+    };
+    assert!(
+        count("measured") >= 3.0,
+        "the caption and the legend's two entries were not measured by the canvas: {}",
+        count("measured")
+    );
+    assert_eq!(count("drawn"), 0.0, "the SVG export drew on the canvas");
+
+    let e = refused(lab_svg(
+        l.clone(),
+        "pit".into(),
+        JsValue::NULL,
+        num(320.0),
+        num(200.0),
+        num(1.0),
+        JsValue::FALSE,
+    ));
+    assert!(
+        e.contains("no plot called 'pit'") && e.contains("map, ess"),
+        "{e}"
+    );
+    for (w, h) in [(0.0, 100.0), (f64::NAN, 100.0), (100.0, 1e9)] {
+        let e = refused(lab_svg(
+            l.clone(),
+            "ess".into(),
+            JsValue::NULL,
+            num(w),
+            num(h),
+            num(1.0),
+            JsValue::FALSE,
+        ));
+        assert!(
+            e.contains(if w == 100.0 { "cssHeight" } else { "cssWidth" }),
+            "{e}"
+        );
+    }
+    trainer_free(t).unwrap();
+    lab_free(l).unwrap();
+}
