@@ -53,6 +53,10 @@ export declare class InloopWidget<S extends object = Record<string, unknown>> ex
   togglePlay(): void;
   /** Downloads each plot shown as `<ns>-<name>.png`; resolves to how many. */
   exportPng(): Promise<number>;
+  /** Downloads each plot shown as `<ns>-<name>.svg` (plotters' SVG backend); returns how many. */
+  exportSvg(): number;
+  /** The plot drawn on `canvas` as an SVG document's text, at the canvas's CSS size. */
+  svg(canvas: HTMLCanvasElement, dpr: number, dark: boolean): string;
   /** Downloads `<ns>.csv` (settings, then each tile's number and text); returns the rows written. */
   exportCsv(): number;
   addEventListener(type: "change", listener: (this: this, ev: InloopChangeEvent<S>) => unknown, options?: boolean | AddEventListenerOptions): void;

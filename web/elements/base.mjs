@@ -445,19 +445,27 @@ export class InloopWidget extends HTMLElement {
     });
   }
 
-  /** The Export buttons: each shown plot as PNG, the tiles' numbers and the settings as CSV. */
+  /**
+   * The Export buttons: each shown plot as PNG and as SVG, the tiles' numbers and the
+   * settings as CSV.
+   */
   exportButtons() {
     const png = this.button("PNG", () => this.exportPng(), {
       "data-action": "export-png",
       title: "Download each plot shown as a PNG image",
       "aria-label": "Download the plots as PNG",
     });
+    const svg = this.button("SVG", () => this.exportSvg(), {
+      "data-action": "export-svg",
+      title: "Download each plot shown as an SVG drawing",
+      "aria-label": "Download the plots as SVG",
+    });
     const csv = this.button("CSV", () => this.exportCsv(), {
       "data-action": "export-csv",
       title: "Download the numbers shown as a CSV file",
       "aria-label": "Download the numbers as CSV",
     });
-    return [png, csv];
+    return [png, svg, csv];
   }
 
   /** Downloads every shown, drawn canvas as `<ns>-<name>.png` (its name: data-export). */
@@ -471,6 +479,27 @@ export class InloopWidget extends HTMLElement {
       downloadBlob(blob, `${this.ns}-${c.dataset.export || "plot"}.png`);
     }
     return shown.length;
+  }
+
+  /**
+   * The plot drawn on `canvas` (its `data-export` name) as an SVG document's text, at the
+   * canvas's CSS size: the handle's `svg`, which draws it with the canvas's code through
+   * plotters' SVG backend and measures its labels with the canvas.
+   */
+  svg(canvas, dpr, dark) {
+    return this.handle.svg(canvas.dataset.export, canvas, canvas.clientWidth, canvas.clientHeight, dpr, dark);
+  }
+
+  /** Downloads every shown plot as `<ns>-<name>.svg`, the same plots the PNG button saves. */
+  exportSvg() {
+    const dpr = window.devicePixelRatio || 1;
+    const dark = this.dataset.theme === "dark";
+    const shown = this.#canvases.filter((c) => !c.closest("[hidden]") && c.width > 1);
+    const docs = shown.map((c) => [c.dataset.export || "plot", this.svg(c, dpr, dark)]);
+    for (const [name, text] of docs) {
+      downloadBlob(new Blob([text], { type: "image/svg+xml" }), `${this.ns}-${name}.svg`);
+    }
+    return docs.length;
   }
 
   /** Downloads `<ns>.csv`: the settings, then each tile's number and the text it shows. */

@@ -63,6 +63,13 @@ export function wrapPage(m) {
     drawSeries(canvas, dpr, dark) { m.trainerDrawSeries(this.handle, canvas, dpr, dark); }
     drawLoss(canvas, dpr, dark) { m.trainerDrawLoss(this.handle, canvas, dpr, dark); }
     drawParams(canvas, dpr, dark) { m.trainerDrawParams(this.handle, canvas, dpr, dark); }
+    /**
+     * The plot `panel` ("series", "loss", "params") as an SVG document's text, drawn as on its
+     * canvas: `measure` (the plot's canvas, or null for fixed metrics) sizes the labels.
+     */
+    svg(panel, measure, cssWidth, cssHeight, dpr, dark) {
+      return m.trainerSvg(this.handle, panel, measure, cssWidth, cssHeight, dpr, dark);
+    }
     draw(series, loss, params, dpr, dark) {
       this.drawSeries(series, dpr, dark);
       this.drawLoss(loss, dpr, dark);
@@ -82,6 +89,10 @@ export function wrapPage(m) {
     snapshot() { return m.labSnapshot(this.handle); }
     drawMap(canvas, dpr, dark) { m.labDrawMap(this.handle, canvas, dpr, dark); }
     drawEss(canvas, dpr, dark) { m.labDrawEss(this.handle, canvas, dpr, dark); }
+    /** The plot `panel` ("map", "ess") as an SVG document's text (see FilterTrainer.svg). */
+    svg(panel, measure, cssWidth, cssHeight, dpr, dark) {
+      return m.labSvg(this.handle, panel, measure, cssWidth, cssHeight, dpr, dark);
+    }
     draw(map, ess, dpr, dark) {
       this.drawMap(map, dpr, dark);
       this.drawEss(ess, dpr, dark);
@@ -100,6 +111,10 @@ export function wrapPage(m) {
     drawPit(canvas, dpr, dark) { m.clinicViewDrawPit(this.handle, canvas, dpr, dark); }
     drawBefore(canvas, dpr, dark) { m.clinicViewDrawBefore(this.handle, canvas, dpr, dark); }
     drawAfter(canvas, dpr, dark) { m.clinicViewDrawAfter(this.handle, canvas, dpr, dark); }
+    /** The plot `panel` ("reliability", "pit", "before", "after") as an SVG document's text. */
+    svg(panel, measure, cssWidth, cssHeight, dpr, dark) {
+      return m.clinicViewSvg(this.handle, panel, measure, cssWidth, cssHeight, dpr, dark);
+    }
   }
 
   return {
