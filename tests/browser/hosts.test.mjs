@@ -2,7 +2,7 @@
 // plain-HTML recipe and two instances on one page, the panels attribute, attributes and
 // properties, the change event, the mdBook book (start, sliders, the content column,
 // the five themes, chapter navigation, one wasm download per page), the anywidget host,
-// axe-core on every host page and the chapter page, keyboard-only use, PNG and CSV
+// axe-core on every host page and the chapter page, keyboard-only use, PNG, SVG and CSV
 // export, the author's fallback children (scripts off and before the start), print, and
 // lazy loading with its timing and bytes.
 
@@ -450,6 +450,48 @@ pageTest("keyboard only: Tab reaches the buttons and the slider, Space steps, ar
 
 // ------------------------------------------------------------------ export
 
+/**
+ * An SVG download parsed in the page (DOMParser) beside the canvas it exports: the parser's
+ * errors, the root's size and viewBox, the canvas's CSS and backing sizes, every text, the
+ * point count of every polyline and the number of circles; the drawing is also shown as an
+ * image (it must decode) and screenshot to `shot`.
+ */
+async function readSvg(widget, download, shot) {
+  const text = await readFile(await download.path(), "utf8");
+  const name = download.suggestedFilename().replace(/^[a-z0-9-]*?-(?=[a-z]+\.svg$)/, "").replace(/\.svg$/, "");
+  const info = await widget.evaluate(async (w, [text, name]) => {
+    const doc = new DOMParser().parseFromString(text, "image/svg+xml");
+    const root = doc.documentElement;
+    const c = w.querySelector(`canvas[data-export="${name}"]`);
+    const img = new Image();
+    img.src = URL.createObjectURL(new Blob([text], { type: "image/svg+xml" }));
+    img.dataset.svgShot = name;
+    document.body.prepend(img);
+    await img.decode();
+    return {
+      errors: doc.getElementsByTagName("parsererror").length,
+      tag: root.localName,
+      width: root.getAttribute("width"),
+      height: root.getAttribute("height"),
+      viewBox: root.getAttribute("viewBox"),
+      css: [c.clientWidth, c.clientHeight],
+      backing: [c.width, c.height],
+      texts: [...doc.getElementsByTagName("text")].map((t) => t.textContent.trim()),
+      polylines: [...doc.getElementsByTagName("polyline")].map((p) => p.getAttribute("points").trim().split(/\s+/).length),
+      circles: doc.getElementsByTagName("circle").length,
+      image: [img.naturalWidth, img.naturalHeight],
+    };
+  }, [text, name]);
+  await widget.page().locator(`img[data-svg-shot="${name}"]`).screenshot({ path: join(shotDir, shot) });
+  await widget.page().evaluate(() => document.querySelectorAll("img[data-svg-shot]").forEach((i) => i.remove()));
+  assert.equal(info.errors, 0, `${name}: the SVG does not parse`);
+  assert.equal(info.tag, "svg");
+  assert.deepEqual([Number(info.width), Number(info.height)], info.css, `${name}: the SVG's size is not the canvas's CSS size`);
+  assert.equal(info.viewBox, `0 0 ${info.backing[0]} ${info.backing[1]}`, `${name}: the viewBox is not the canvas's backing store`);
+  assert.deepEqual(info.image, info.css, `${name}: the SVG as an image`);
+  return { name, ...info };
+}
+
 /** Parses CSV text with quoted fields (RFC 4180). */
 function parseCsv(text) {
   const rows = [];
@@ -470,7 +512,7 @@ function parseCsv(text) {
   return rows;
 }
 
-pageTest("export: each shown plot as a PNG equal to its canvas, the numbers as CSV matching the tiles", async ({ page, base }) => {
+pageTest("export: each shown plot as a PNG equal to its canvas and as an SVG of its view model, the numbers as CSV matching the tiles", async ({ page, base }) => {
   await page.goto(base + "plain/two.html");
   const a = await openWidget(page, "#untempered");
   for (let i = 0; i < 3; i++) await a.locator('[data-action="step"]').click();
@@ -505,10 +547,46 @@ pageTest("export: each shown plot as a PNG equal to its canvas, the numbers as C
   assert.equal(`${(100 * Number(byKey.get("tile:ess")[3])).toFixed(1)}%`, tiles.ess);
   assert.equal(Number(byKey.get("tile:spread")[3]).toFixed(2), tiles.spread);
   assert.equal(`${byKey.get("tile:step")[3]} (${byKey.get("tile:kidnaps")[3]})`, tiles.step);
+  // SVG: the same two plots, drawn by plotters' SVG backend from the lab's view model.
+  const before = downloads.length;
+  await a.locator('[data-action="export-svg"]').click();
+  for (let i = 0; i < 50 && downloads.length < before + 2; i++) await page.waitForTimeout(100);
+  const svgs = downloads.slice(before);
+  assert.deepEqual(svgs.map((d) => d.suggestedFilename()).sort(), ["tempering-ess.svg", "tempering-map.svg"]);
+  const snap = await a.evaluate((w) => w.handle.snapshot());
+  const steps = Number(snap.step);
+  assert.equal(steps, 3);
+  for (const d of svgs) {
+    const svg = await readSvg(a, d, `host-svg-${d.suggestedFilename().replace(/\.svg$/, "")}.png`);
+    if (svg.name === "map") {
+      // A dot per particle of the view model, and the robot's.
+      assert.equal(svg.circles, snap.n_particles + 1, "map: particles drawn");
+      assert.ok(svg.texts.some((t) => t.startsWith(`step ${steps}:`)), `map: title ${JSON.stringify(svg.texts)}`);
+    } else {
+      // The observed and the predicted ESS, a point per step taken; the caption and the axis.
+      assert.equal(svg.polylines.filter((n) => n === steps).length, 2, `ess: polylines ${JSON.stringify(svg.polylines)}`);
+      assert.ok(svg.texts.includes("ESS / M: observed vs exp(-k^2 s^2)"), `ess: texts ${JSON.stringify(svg.texts)}`);
+      assert.ok(svg.texts.includes("step"), "ess: the x axis's description");
+    }
+    console.log(`svg ${d.suggestedFilename()}: ${svg.width}x${svg.height} CSS px over ${svg.viewBox}, ${svg.polylines.length} polylines, ${svg.circles} circles, ${svg.texts.length} texts`);
+  }
   // The Clinic's CSV: six tiles and the settings.
   await page.goto(base + "plain/index.html");
   const c = await openWidget(page, "inloop-clinic");
   await clinicIdle(c);
+  // Its SVGs: the reliability curve under the ECE the tile shows, a point per bin.
+  const cdl = [];
+  page.on("download", (d) => cdl.push(d));
+  await c.locator('[data-action="export-svg"]').click();
+  for (let i = 0; i < 50 && cdl.length < 2; i++) await page.waitForTimeout(100);
+  assert.deepEqual(cdl.map((d) => d.suggestedFilename()).sort(), ["clinic-after.svg", "clinic-reliability.svg"]);
+  const rel = await readSvg(c, cdl.find((d) => d.suggestedFilename() === "clinic-reliability.svg"), "host-svg-clinic-reliability.png");
+  const ece = (await tileTexts(c)).ece;
+  assert.ok(rel.texts.includes(`reliability (ECE ${ece})`), `reliability: caption against the ECE tile ${ece}: ${JSON.stringify(rel.texts)}`);
+  const after = await readSvg(c, cdl.find((d) => d.suggestedFilename() === "clinic-after.svg"), "host-svg-clinic-after.png");
+  assert.ok(after.texts.includes("after weighting by one scan"), "after: the map's title");
+  // The dots drawn are the particles heavy enough to see (each cloud's heaviest at least).
+  assert.ok(after.circles > 0, "after: no particle dots");
   const [cd] = await Promise.all([page.waitForEvent("download"), c.locator('[data-action="export-csv"]').click()]);
   const crows = parseCsv(await readFile(await cd.path(), "utf8"));
   const ctiles = await tileTexts(c);
