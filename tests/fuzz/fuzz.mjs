@@ -411,6 +411,10 @@ for (let i = 0; i < CALLS; i++) {
     if (bad === -1) {
       // Every argument valid: a refusal is the object's state speaking (a grade before its log).
       stats.stateRefusals++;
+    } else if (!ok && spec[bad].names[0] === "handle" && pools[spec[bad].names[1]]?.live.includes(values[bad])) {
+      // A hostile handle that is a live object of the right kind (a number two kinds share)
+      // is a valid argument: the refusal is that object's state.
+      stats.stateRefusals++;
     } else if (!ok) {
       // The same refusal with valid arguments is the state's, not the input's.
       // The other arguments (the same handles) are kept; the replaced one is made valid.
