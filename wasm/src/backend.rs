@@ -379,7 +379,7 @@ impl<S: BackendTextStyle> BackendTextStyle for SvgText<'_, S> {
 
 /// plotters' SVG backend writing into a string, with text measured as on the page: by the
 /// panel's canvas when one is given (the same widths, so the same layout as the canvas), else
-/// by the fixed-metric estimate of [`measure_text`]. Nothing here needs `window` (plotters'
+/// by a fixed-metric estimate (0.6 font sizes a character, 1.2 a line). Nothing here needs `window` (plotters'
 /// own measure would build a `<span>` in the document).
 pub struct SvgBackend<'a> {
     svg: SVGBackend<'a>,
