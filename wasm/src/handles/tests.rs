@@ -306,6 +306,33 @@ fn svg_exports_draw_the_view_model() {
     let history = super::with(&TRAINERS, &t, |vm| Ok(vm.history().len())).unwrap();
     assert!(history > 0);
     assert_eq!(polylines(&svg, &hex(pal.mean)), vec![history]);
+    // The series plot: the filter mean over the whole 60-step log (shorter than the view's
+    // window), then its legend glyph.
+    let series = trainer_svg(
+        t.clone(),
+        "series".into(),
+        JsValue::NULL,
+        num(600.0),
+        num(260.0),
+        num(1.0),
+        JsValue::FALSE,
+    )
+    .unwrap();
+    let steps = 60.min(crate::draw::TRAINER_VIEW_STEPS);
+    assert_eq!(polylines(&series, &hex(pal.mean)), vec![steps, 2]);
+    assert!(series.contains("filter mean") && series.contains("state x_t over time"));
+    let params = trainer_svg(
+        t.clone(),
+        "params".into(),
+        JsValue::NULL,
+        num(300.0),
+        num(150.0),
+        num(1.5),
+        JsValue::TRUE,
+    )
+    .unwrap();
+    assert!(params.starts_with("<svg width=\"300\" height=\"150\" viewBox=\"0 0 450 225\""));
+    assert!(params.contains("r (process noise)") && params.trim_end().ends_with("</svg>"));
 
     // Text measured by the canvas given, and nothing drawn on it.
     let canvas = js(r#"(() => {
