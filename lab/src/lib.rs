@@ -30,6 +30,7 @@ pub mod clinic;
 pub mod grade;
 pub mod json;
 pub mod mcl;
+pub mod median;
 pub mod readme;
 pub mod register;
 pub mod robot;

@@ -30,6 +30,7 @@ use crate::mcl::{
     check_kappa, log_mean_exp, sample_motion_model_odometry, tempered_weights, MotionNoise,
     OdometryDelta, RecoveryMonitor,
 };
+use crate::median::RunningMedian;
 use crate::world::{
     apartment, beam_angles, beam_directions, expected_ranges, wrap_angle, FreeSpace,
     LikelihoodField, LikelihoodFieldTable, OccGrid, Se2, MAX_RANGE, PATROL_LOOP,
@@ -50,21 +51,6 @@ struct Weighted {
     predicted: f64,
     /// Observed ESS / M of the tempered weights.
     ess_fraction: f64,
-}
-
-/// Median of finite values (mean of the two middle ones for an even count); 0 if empty.
-fn median(values: &[f64]) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    let mut sorted = values.to_vec();
-    sorted.sort_by(|a, b| a.total_cmp(b));
-    let n = sorted.len();
-    if n % 2 == 1 {
-        sorted[n / 2]
-    } else {
-        0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
-    }
 }
 
 /// Weighted mean pose: arithmetic mean of positions, circular mean of headings.
@@ -420,8 +406,8 @@ pub struct TemperingLab {
     phase: LabPhase,
     step: usize,
     tally: Tally,
-    /// Errors of the `Tracking` steps, in order (for the median).
-    tracking_errors: Vec<f64>,
+    /// Errors of the `Tracking` steps, for their median.
+    tracking_errors: RunningMedian,
     log_lik: Vec<f64>,
 }
 
@@ -455,7 +441,7 @@ impl TemperingLab {
             phase: LabPhase::Tracking,
             step: 0,
             tally: Tally::default(),
-            tracking_errors: Vec::new(),
+            tracking_errors: RunningMedian::new(),
             log_lik: Vec::new(),
         };
         lab.reset();
@@ -774,7 +760,7 @@ impl TemperingLab {
             recovery_percent: mean(100.0 * t.recoveries as f64, t.decided),
             mean_recovery_steps: mean(t.recovery_steps as f64, t.recoveries),
             tracking_error: mean(t.tracking_error, t.tracking_steps),
-            tracking_median_error: median(&self.tracking_errors),
+            tracking_median_error: self.tracking_errors.median(),
             tracking_lost_fraction: mean(t.tracking_lost as f64, t.tracking_steps),
             tracking_steps: t.tracking_steps,
             mean_ess_fraction: mean(t.ess, t.steps),

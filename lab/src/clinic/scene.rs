@@ -76,13 +76,7 @@ pub struct Downstream {
 /// The median of `values` (the mean of the middle two for an even count; NaN if empty),
 /// sorting them in place.
 pub(crate) fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    match n {
-        0 => f64::NAN,
-        _ if n % 2 == 1 => values[n / 2],
-        _ => 0.5 * (values[n / 2 - 1] + values[n / 2]),
-    }
+    crate::median::median_in_place(values).unwrap_or(f64::NAN)
 }
 
 /// The weighted mean position `(sum w_i x_i, sum w_i y_i)` of particles whose weights are
