@@ -2,18 +2,61 @@
 //
 // Every widget owns the keys under its prefix (its `ns`) and leaves the others alone.
 // The hash is rewritten with history.replaceState, so no navigation and no history entry.
+//
+// A shared link is untrusted input: a part whose percent-encoding is malformed
+// ("clinic.sigma=%E0%A4%A", a lone "%") is skipped, never thrown, and reported by
+// `malformedParts()` so the widget it names (or the page) can say it was ignored.
 
-/** The hash as a Map of decoded keys to decoded values (parts without "=" are skipped). */
-export function readHash() {
-  const map = new Map();
+/** The longest part of the hash a note quotes (a link may hold megabytes). */
+export const QUOTE_MAX = 60;
+
+/** `s` cut to QUOTE_MAX characters, with an ellipsis when cut. */
+export function quote(s) {
+  return s.length <= QUOTE_MAX ? s : `${s.slice(0, QUOTE_MAX)}…`;
+}
+
+function decode(s) {
+  try {
+    return decodeURIComponent(s);
+  } catch {
+    return null;
+  }
+}
+
+/**
+ * The hash split into parts with "=": `{ entries: Map of decoded key -> decoded value,
+ * malformed: [{ raw, ns }] }`, where `ns` is the prefix before the first "." of the raw
+ * key (what widget the part was meant for), or "" when it has none.
+ */
+function parseHash() {
+  const entries = new Map();
+  const malformed = [];
   const raw = location.hash.replace(/^#/, "");
-  if (!raw) return map;
+  if (!raw) return { entries, malformed };
   for (const part of raw.split("&")) {
     const eq = part.indexOf("=");
     if (eq < 0) continue;
-    map.set(decodeURIComponent(part.slice(0, eq)), decodeURIComponent(part.slice(eq + 1)));
+    const key = decode(part.slice(0, eq));
+    const value = decode(part.slice(eq + 1));
+    if (key === null || value === null) {
+      const rawKey = part.slice(0, eq);
+      const dot = rawKey.indexOf(".");
+      malformed.push({ raw: part, ns: dot > 0 ? rawKey.slice(0, dot) : "" });
+      continue;
+    }
+    entries.set(key, value);
   }
-  return map;
+  return { entries, malformed };
+}
+
+/** The hash as a Map of decoded keys to decoded values (parts without "=" or with malformed percent-encoding are skipped). */
+export function readHash() {
+  return parseHash().entries;
+}
+
+/** The parts of the hash that were skipped for malformed percent-encoding, as `{ raw, ns }`. */
+export function malformedParts() {
+  return parseHash().malformed;
 }
 
 /** Replaces the hash with `map` (an empty map removes it). */
@@ -35,14 +78,14 @@ function withoutNamespace(ns) {
   return map;
 }
 
-/** Replaces every `ns.*` key by `entries` (other widgets' keys are kept). */
+/** Replaces every `ns.*` key by `entries` (other widgets' keys are kept; malformed parts are dropped). */
 export function saveNamespace(ns, entries) {
   const map = withoutNamespace(ns);
   for (const [k, v] of Object.entries(entries)) map.set(`${ns}.${k}`, String(v));
   writeHash(map);
 }
 
-/** Removes every `ns.*` key (other widgets' keys are kept). */
+/** Removes every `ns.*` key (other widgets' keys are kept; malformed parts are dropped). */
 export function clearNamespace(ns) {
   writeHash(withoutNamespace(ns));
 }
