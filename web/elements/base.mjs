@@ -2,8 +2,9 @@
 // entry point (inloop.mjs) registers the elements.
 
 import { loadPageWasm } from "../lib/wasm.mjs";
-import { clearNamespace, readKey, saveNamespace } from "../lib/hash.mjs";
+import { clearNamespace, malformedParts, quote, readKey, saveNamespace } from "../lib/hash.mjs";
 import { el, nextId, setAttr, setText } from "../lib/dom.mjs";
+import { nextFrame } from "../lib/slice.mjs";
 
 /** A playing widget's text for screen readers changes at most this often (ms). */
 const SPEAK_EVERY_MS = 1000;
@@ -13,6 +14,13 @@ const MIN_PAGE_FPS = 30;
 const FRAME_MS = 1000 / 60;
 /** The most frames one update of a playing widget may be spread over. */
 const MAX_FRAMES_PER_UPDATE = 12;
+/** How often a sliced run (a long Step) shows its progress (ms). */
+const SLICED_REFRESH_MS = 100;
+/** The longest error message a widget shows (a message may echo a huge input). */
+const MESSAGE_MAX = 600;
+
+/** Malformed parts of the hash that belong to no widget, already noted by one (each is noted once per page). */
+const notedOrphans = new Set();
 
 let media = null;
 /** The page's media queries, created on first use (not on import). */
@@ -75,12 +83,17 @@ function watchPixelRatio(onChange) {
  *   `dpr`, in the dark palette if `dark`; must not change text.
  * - `update()`: called by `refresh()` right after `draw`. Must write the tiles, the
  *   canvases' aria-labels and the live summary (`say()`) from the handle's snapshot.
- * - `tick()`: one update while playing, and the Step button (after a pause). Must advance
- *   the handle; the base calls `refresh()` afterwards. `this.playing` tells an update
- *   from a Step. While playing, the base updates once per animation frame unless an
+ * - `tick()`: one update while playing. Must advance the handle by at most what fits in a
+ *   slice of the main thread (`WorkMeter`, lib/slice.mjs); the base calls `refresh()`
+ *   afterwards. While playing, the base updates once per animation frame unless an
  *   update and its drawing take so long that the page would render fewer than 30 frames
  *   a second: it then updates every k-th frame (the widget's step rate falls, the page
  *   keeps rendering) and says so in the widget (`.pace-note`).
+ * - `step()`: the Step button, after a pause. The default runs `tick()` and `refresh()`;
+ *   a widget whose Step is long work returns `this.runSliced(...)` (one slice a frame).
+ * - `teardown()`: before Retry rebuilds the widget (Retry then runs `setup()` again as at
+ *   the start). The default frees `this.handle` and clears it; a widget holding more (a
+ *   worker, buttons made in `setup()`) releases that too.
  * - `restart()`: the Restart button, after the error box is cleared. Must return the
  *   handle to its start with the current settings; the base calls `refresh()` afterwards.
  * - `resetToPresets()`: the Reset button, after a pause and after this widget's keys are
@@ -95,6 +108,14 @@ function watchPixelRatio(onChange) {
  * `this.handle` (the widget's wasm object, set by `setup()`), `this.playing`; and
  * `refresh()`, which a subclass (or a script holding the element) calls after changing
  * the handle. The rest of the machinery is private to this class.
+ *
+ * Failures: no failure leaves a widget dead without a word. A hook or an action that
+ * throws (or rejects) shows its message in this widget's error box, with a Retry button
+ * that tears the widget down and starts it again (`retry()`); the other widgets keep
+ * running. The message clears by itself once an action or a refresh succeeds again (a
+ * failed weights load, then a good slider move), unless it was shown as `sticky` (the
+ * start, a background stage), which only Retry clears. Notes that are not failures (a
+ * part of the link ignored, an attribute clamped) go to the note box (`note()`).
  */
 export class InloopWidget extends HTMLElement {
   #built = false;
@@ -110,6 +131,14 @@ export class InloopWidget extends HTMLElement {
   #painted = new WeakSet();
   #visibility = null;
   #errorBox = null;
+  #errorText = null;
+  #noteBox = null;
+  #notes = new Map();
+  /** Counts the errors shown: an action that saw none clears the box when it succeeds. */
+  #errorSeq = 0;
+  #errorSticky = false;
+  /** Counts the sliced runs started: a pause, Play or a new Step ends the one under way. */
+  #sliceToken = 0;
   #live = null;
   #playButton = null;
   #resize = null;
@@ -150,11 +179,15 @@ export class InloopWidget extends HTMLElement {
     if (this.#built) return;
     this.#built = true;
     this.classList.add("inloop-widget");
-    this.#errorBox = el("div", { class: "widget-error", role: "alert", hidden: true });
+    this.#errorText = el("p", { class: "widget-error-text" });
+    const retry = el("button", { type: "button", "data-action": "retry", text: "Retry" });
+    retry.addEventListener("click", () => this.retry());
+    this.#errorBox = el("div", { class: "widget-error", role: "alert", hidden: true }, [this.#errorText, retry]);
+    this.#noteBox = el("div", { class: "widget-note", role: "status", hidden: true });
     this.#live = el("p", { class: "live-summary", "aria-live": "polite" });
     this.#paceNote = el("p", { class: "pace-note", hidden: true, "aria-live": "polite" });
     this.build();
-    this.append(this.#errorBox, this.#paceNote, this.#live);
+    this.append(this.#noteBox, this.#errorBox, this.#paceNote, this.#live);
     this.#live.textContent = "Loading when this widget scrolls into view…";
     const io = new IntersectionObserver((entries) => {
       if (entries.some((e) => e.isIntersecting)) {
@@ -204,14 +237,59 @@ export class InloopWidget extends HTMLElement {
     return fallback;
   }
 
+  /**
+   * A whole-number attribute in [1, `max`] for build(): `fallback` when absent; when not
+   * such a number, `fallback` with a note saying so; above `max`, `max` with a note.
+   */
+  countAttribute(name, fallback, max) {
+    const raw = this.getAttribute(name);
+    if (raw === null) return fallback;
+    const n = Number(raw);
+    const shown = quote(raw);
+    if (raw.trim() === "" || !Number.isFinite(n) || n < 1) {
+      this.note(name, `${name}="${shown}" is not a count from 1 to ${max}: using ${fallback}.`);
+      return fallback;
+    }
+    if (n > max) {
+      this.note(name, `${name}="${shown}" is above the maximum of ${max}: using ${max}.`);
+      return max;
+    }
+    return Math.floor(n);
+  }
+
   /** Stores this widget's settings in the hash (other widgets' keys are kept). */
   saveState(entries) {
     saveNamespace(this.ns, entries);
+    this.clearNote("hash");
   }
 
   /** Removes this widget's settings from the hash. */
   clearState() {
     clearNamespace(this.ns);
+    this.clearNote("hash");
+  }
+
+  /**
+   * Notes the parts of the link this widget ignored (malformed percent-encoding): those
+   * under its prefix, and those under no widget's prefix on the page if no widget has
+   * noted them yet. Saving state rewrites the hash without them, and clears the note.
+   */
+  #noteMalformedHash() {
+    const bad = malformedParts();
+    if (!bad.length) return;
+    const prefixes = new Set(
+      [...document.querySelectorAll("*")].filter((n) => n instanceof InloopWidget).map((n) => n.ns),
+    );
+    const mine = bad.filter(({ raw, ns }) => {
+      if (ns === this.ns) return true;
+      if (prefixes.has(ns) || notedOrphans.has(raw)) return false;
+      notedOrphans.add(raw);
+      return true;
+    });
+    if (!mine.length) return;
+    const list = mine.map(({ raw }) => `"${quote(raw)}"`).join(", ");
+    const s = mine.length > 1 ? "s" : "";
+    this.note("hash", `Ignored ${mine.length} part${s} of the link with malformed percent-encoding: ${list}. The rest of the link was used.`);
   }
 
   // ---------------------------------------------------------------- building blocks for build()
@@ -337,8 +415,7 @@ export class InloopWidget extends HTMLElement {
     });
     const step = this.button(stepLabel, () => {
       this.pause();
-      this.tick();
-      this.refresh();
+      return this.step();
     }, { "data-action": "step" });
     const restart = this.button("Restart", () => {
       this.clearError();
@@ -379,24 +456,74 @@ export class InloopWidget extends HTMLElement {
     }
   }
 
-  /** Shows `e` in this widget's error box and stops its animation. */
-  showError(e) {
-    const message = e && e.message ? e.message : String(e);
-    this.#errorBox.hidden = false;
-    this.#errorBox.textContent = `This widget hit a problem: ${message}`;
+  /**
+   * Shows `e` in this widget's error box (with Retry) and stops its animation. A `sticky`
+   * error stays until Retry; any other clears once an action or a refresh succeeds.
+   */
+  showError(e, { sticky = false } = {}) {
+    let message;
+    try {
+      message = e && typeof e.message === "string" && e.message ? e.message : String(e);
+    } catch {
+      message = "an error that cannot be printed";
+    }
+    if (message.length > MESSAGE_MAX) message = `${message.slice(0, MESSAGE_MAX)}…`;
+    // Paused first: a pause may refresh (the lab's does), and that refresh must not count
+    // as the recovery from this error.
     this.pause();
+    this.#errorSeq += 1;
+    this.#errorSticky ||= sticky;
+    this.#errorBox.hidden = false;
+    this.#errorText.textContent = `This widget hit a problem: ${message}`;
+    this.dataset.error = this.#errorSticky ? "sticky" : "true";
   }
 
+  /** Hides the error box. */
   clearError() {
     this.#errorBox.hidden = true;
-    this.#errorBox.textContent = "";
+    this.#errorText.textContent = "";
+    this.#errorSticky = false;
+    delete this.dataset.error;
   }
 
-  /** Runs `fn`, showing any error inside this widget rather than breaking the page. */
-  guard(fn) {
+  /** Clears a non-sticky error once the widget works again: nothing failed since `seq`. */
+  #recovered(seq) {
+    if (seq !== this.#errorSeq || this.#errorSticky || this.#errorBox.hidden) return;
+    if (this.handle && this.dataset.ready) this.clearError();
+  }
+
+  /** Shows `text` in the note box under `key` (a later note with that key replaces it). */
+  note(key, text) {
+    this.#notes.set(key, text);
+    this.#showNotes();
+  }
+
+  /** Removes the note under `key`. */
+  clearNote(key) {
+    if (this.#notes.delete(key)) this.#showNotes();
+  }
+
+  #showNotes() {
+    this.#noteBox.replaceChildren(...[...this.#notes].map(([key, text]) => el("p", { "data-note": key, text })));
+    this.#noteBox.hidden = this.#notes.size === 0;
+  }
+
+  /**
+   * Runs `fn`, showing any error (thrown, or a rejection of the promise it returns) inside
+   * this widget rather than breaking the page; when it succeeds and no error was shown
+   * meanwhile, a non-sticky error shown before is cleared (unless `recovers` is false: an
+   * action that proves nothing about the widget, such as saving the link).
+   */
+  guard(fn, { recovers = true } = {}) {
+    const seq = this.#errorSeq;
+    const done = () => recovers && this.#recovered(seq);
     try {
       const out = fn();
-      if (out && typeof out.catch === "function") out.catch((e) => this.showError(e));
+      if (out && typeof out.then === "function") {
+        out.then(done, (e) => this.showError(e));
+      } else {
+        done();
+      }
       return out;
     } catch (e) {
       this.showError(e);
@@ -404,11 +531,98 @@ export class InloopWidget extends HTMLElement {
     }
   }
 
+  /** Runs `fn`, showing any error in this widget (no clearing: a part of a larger action). */
+  #try(fn) {
+    try {
+      fn();
+      return true;
+    } catch (e) {
+      this.showError(e);
+      return false;
+    }
+  }
+
+  /**
+   * Runs `total` units of work as calls `run(n)`, each sized by `meter` (and at most `cap`
+   * units) to fit a slice of the main thread, one call an animation frame; every
+   * SLICED_REFRESH_MS a frame of its own refreshes the widget (so a frame computes or
+   * draws, never both), and a last refresh shows the result. A Step of a million epochs
+   * never blocks the page. Resolves to true when done, false when ended early by a pause,
+   * Play, Restart, Reset or another sliced run.
+   */
+  async runSliced(total, meter, run, cap = Infinity) {
+    const token = ++this.#sliceToken;
+    this.dataset.working = "true";
+    const ended = async () => {
+      await nextFrame();
+      return token !== this.#sliceToken;
+    };
+    try {
+      let left = Math.max(0, Math.floor(total));
+      let shown = performance.now();
+      while (left > 0) {
+        const n = meter.fit(left, cap);
+        meter.run(n, run);
+        left -= n;
+        if (left === 0) break;
+        if (performance.now() - shown >= SLICED_REFRESH_MS) {
+          if (await ended()) return false;
+          this.refresh();
+          shown = performance.now();
+        }
+        if (await ended()) return false;
+      }
+      this.refresh();
+      return true;
+    } finally {
+      if (token === this.#sliceToken) delete this.dataset.working;
+    }
+  }
+
+  /** Ends the sliced run under way, if any. */
+  #endSlicedRun() {
+    this.#sliceToken += 1;
+    delete this.dataset.working;
+  }
+
+  /** The Step button's work (see the class comment). */
+  step() {
+    this.tick();
+    this.refresh();
+  }
+
+  /** Releases what `setup()` built, before Retry runs it again (see the class comment). */
+  teardown() {
+    const h = this.handle;
+    this.handle = null;
+    h?.free?.();
+  }
+
+  /**
+   * Rebuilds this widget after a failure: pauses, tears it down, and starts it again as
+   * when it first scrolled into view (the module, `setup()`, sizing, a refresh). The
+   * other widgets are not touched.
+   */
+  async retry() {
+    this.pause();
+    this.clearError();
+    try {
+      this.teardown();
+    } catch {
+      // A handle that cannot be freed (a module that died) is dropped all the same.
+      this.handle = null;
+    }
+    delete this.dataset.ready;
+    this.#started = false;
+    await this.#start();
+  }
+
   // ---------------------------------------------------------------- life cycle
 
   async #start() {
     if (this.#started) return;
     this.#started = true;
+    this.#noteMalformedHash();
     try {
       this.#wasm = await this.loadModule();
       await this.setup();
@@ -421,7 +635,7 @@ export class InloopWidget extends HTMLElement {
       this.dataset.ready = "true";
       if (!mediaQueries().reducedMotion.matches && this.autoplay()) this.play();
     } catch (e) {
-      this.showError(e);
+      this.showError(e, { sticky: true });
     }
   }
 
@@ -448,23 +662,29 @@ export class InloopWidget extends HTMLElement {
 
   #redraw() {
     if (!this.handle) return;
-    this.guard(() => this.draw(window.devicePixelRatio || 1, mediaQueries().darkScheme.matches));
+    this.#try(() => this.draw(window.devicePixelRatio || 1, mediaQueries().darkScheme.matches));
   }
 
-  /** Redraws and updates tiles, labels and the live summary. */
+  /**
+   * Redraws and updates tiles, labels and the live summary. When both succeed and no
+   * error was shown meanwhile, a non-sticky error shown before is cleared.
+   */
   refresh() {
+    const seq = this.#errorSeq;
     this.#redraw();
     const now = performance.now();
     this.#speakNow = !this.#playing || now - this.#lastSpoken >= SPEAK_EVERY_MS;
     if (this.#speakNow) this.#lastSpoken = now;
-    this.guard(() => this.update());
+    this.#try(() => this.update());
     this.#speakNow = true;
+    this.#recovered(seq);
   }
 
   // ---------------------------------------------------------------- animation
 
   play() {
     if (this.#playing) return;
+    this.#endSlicedRun();
     this.#playing = true;
     this.#playButton?.setAttribute("aria-pressed", "true");
     if (this.#playButton) this.#playButton.textContent = "Pause";
@@ -534,6 +754,7 @@ export class InloopWidget extends HTMLElement {
   }
 
   pause() {
+    this.#endSlicedRun();
     this.#playing = false;
     if (this.#raf) cancelAnimationFrame(this.#raf);
     this.#raf = 0;

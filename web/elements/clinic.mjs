@@ -92,7 +92,7 @@ export class InloopClinic extends InloopWidget {
       this.#sigmaExact = null;
       this.#requestSigma();
     });
-    input.addEventListener("change", () => this.persist());
+    input.addEventListener("change", () => this.guard(() => this.persist(), { recovers: false }));
     // Exercise 5's two optimal widths, marked under the slider's track once computed.
     this.#markers = el("div", { class: "markers", "aria-hidden": "true" });
     track.append(this.#markers);
@@ -283,8 +283,9 @@ export class InloopClinic extends InloopWidget {
       this.dataset.intervals = "true";
       this.#stage(STAGES.length, run);
     };
+    // A stage that fails leaves the table incomplete: only Retry clears that message.
     step().catch((e) => {
-      if (run === this.#run) this.showError(e);
+      if (run === this.#run) this.showError(e, { sticky: true });
     });
   }
 
@@ -298,6 +299,20 @@ export class InloopClinic extends InloopWidget {
     const run = await this.#open(seed);
     this.refresh();
     this.#continue(run, null);
+  }
+
+  /** Before Retry: the worker ended, the row buttons removed, the view freed; runs under way are stale. */
+  teardown() {
+    this.#run += 1;
+    this.#worker?.terminate();
+    this.#worker = null;
+    this.#busy = 0;
+    this.dataset.busy = "0";
+    this.#sigmaInFlight = false;
+    this.#sigmaAgain = false;
+    for (const b of this.#rowButtons) b.remove();
+    this.#rowButtons = [];
+    super.teardown();
   }
 
   /** The worker's answer to an operation that changes what is shown. */
@@ -487,16 +502,18 @@ export class InloopClinic extends InloopWidget {
     // The narrower width's label sits left of its tick, the wider's right, so they never overlap.
     const wider = o.ece.sigma_hit >= o.nll.sigma_hit ? "ece" : "nll";
     this.#markers.replaceChildren(
-      ...entries.map(([key, name, t]) =>
-        el("span", {
+      ...entries.map(([key, name, t]) => {
+        const marker = el("span", {
           class: `marker ${key} ${key === wider ? "right" : "left"}`,
           "data-marker": key,
           "data-sigma": String(t.sigma_hit),
-          style: `--at: ${where(t.sigma_hit)}`,
           text: key === "nll" ? "NLL" : "ECE",
           title: `${name} width ${fmt(t.sigma_hit, 3)} m`,
-        }),
-      ),
+        });
+        // Through the CSSOM: a strict Content-Security-Policy refuses style attributes.
+        marker.style.setProperty("--at", String(where(t.sigma_hit)));
+        return marker;
+      }),
     );
     const panel = ([key, name, t]) =>
       el("div", { class: "optimum", "data-optimum": key }, [

@@ -3,12 +3,35 @@
 
 import { InloopWidget } from "./base.mjs";
 import { el, fmt, pct, setText } from "../lib/dom.mjs";
+import { PLAY_SLICE_MS, WorkMeter } from "../lib/slice.mjs";
+
+/** The `steps-per-frame` attribute's default and its maximum (larger values are clamped, with a note). */
+export const STEPS_PER_FRAME_DEFAULT = 1;
+export const STEPS_PER_FRAME_MAX = 1000;
+
+/**
+ * Steps per call of `TemperingLab.step` for `particles` particles: the module's stated cap
+ * (`maxStepsPerCall`, or `maxParticleStepsPerCall` over the particles) when it states one.
+ */
+function stepsPerCallCap(wasm, constants, particles) {
+  const read = (v) => (typeof v === "function" ? v() : v);
+  const ok = (v) => Number.isFinite(v) && v >= 1;
+  const steps = [wasm?.TemperingLab?.maxStepsPerCall, constants?.maxStepsPerCall, constants?.max_steps_per_call].map(read).find(ok);
+  const work = [wasm?.TemperingLab?.maxParticleStepsPerCall, constants?.maxParticleStepsPerCall, constants?.max_particle_steps_per_call]
+    .map(read)
+    .find(ok);
+  const fromWork = work && particles > 0 ? Math.max(1, Math.floor(work / particles)) : Infinity;
+  return Math.min(steps ?? Infinity, fromWork);
+}
 
 /** The Tempering Lab: MCL with p(z|x)^kappa, kidnapped at intervals. */
 export class InloopTempering extends InloopWidget {
   static ns = "tempering";
 
-  #stepsPerFrame = 1;
+  #stepsPerFrame = STEPS_PER_FRAME_DEFAULT;
+  /** The price of a step, learned from the calls timed: how many fit in a slice. */
+  #meter = new WorkMeter({ first: 1 });
+  #perCall = Infinity;
   #kappaSlider = null;
   /** A preset keeps its exact value until the slider is moved (the slider snaps to 0.01 in log10). */
   #kappaExact = null;
@@ -20,7 +43,7 @@ export class InloopTempering extends InloopWidget {
   #c = null;
 
   build() {
-    this.#stepsPerFrame = Number(this.getAttribute("steps-per-frame") || 1);
+    this.#stepsPerFrame = this.countAttribute("steps-per-frame", STEPS_PER_FRAME_DEFAULT, STEPS_PER_FRAME_MAX);
     // The range and the default come from the wasm module: configured in setup().
     this.#kappaSlider = this.slider({
       key: "kappa",
@@ -32,7 +55,7 @@ export class InloopTempering extends InloopWidget {
       this.#kappaExact = null;
       this.guard(() => this.#applyKappa());
     });
-    this.#kappaSlider.input.addEventListener("change", () => this.persist());
+    this.#kappaSlider.input.addEventListener("change", () => this.guard(() => this.persist(), { recovers: false }));
     this.#tiles = {
       step: this.tile("step (kidnaps)", "step"),
       recovery: this.tile("kidnap recovery", "recovery"),
@@ -83,7 +106,11 @@ export class InloopTempering extends InloopWidget {
       this.#configureSlider();
     }
     const config = this.#config();
-    this.handle?.free();
+    this.#perCall = stepsPerCallCap(this.wasm, this.#c, config.nParticles);
+    // Never left holding a freed handle: if the new one fails, there is none.
+    const old = this.handle;
+    this.handle = null;
+    old?.free();
     this.handle = new this.wasm.TemperingLab(config);
     this.showSeed(config.seed);
   }
@@ -112,8 +139,15 @@ export class InloopTempering extends InloopWidget {
     this.saveState(this.#state());
   }
 
+  /** One frame while playing: `steps-per-frame` steps, or as many of them as fit in a slice. */
   tick() {
-    this.handle.step(this.#stepsPerFrame);
+    const n = this.#meter.fit(this.#stepsPerFrame, this.#perCall, PLAY_SLICE_MS);
+    this.#meter.run(n, (k) => this.handle.step(k));
+  }
+
+  /** The Step button: `steps-per-frame` steps, sliced over animation frames. */
+  step() {
+    return this.runSliced(this.#stepsPerFrame, this.#meter, (k) => this.handle.step(k), this.#perCall);
   }
 
   restart() {

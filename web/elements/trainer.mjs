@@ -3,12 +3,31 @@
 
 import { InloopWidget } from "./base.mjs";
 import { el, fmt, nextId, pct, setText } from "../lib/dom.mjs";
+import { PLAY_SLICE_MS, WorkMeter } from "../lib/slice.mjs";
+
+/** The `epochs-per-frame` attribute's default and its maximum (larger values are clamped, with a note). */
+export const EPOCHS_PER_FRAME_DEFAULT = 40;
+export const EPOCHS_PER_FRAME_MAX = 20000;
+/** A Step of at most this many epochs runs in one call (the default Step is 200). */
+export const EPOCHS_AT_ONCE = 400;
+/** Epochs per call of `FilterTrainer.step` when the module states no cap of its own. */
+export const EPOCHS_PER_CALL_MAX = 20000;
+
+/** The per-call cap the module states (`maxEpochsPerCall`, on the class or its constants), else ours. */
+function epochsPerCallCap(wasm, constants) {
+  const stated = [wasm?.FilterTrainer?.maxEpochsPerCall, constants?.maxEpochsPerCall, constants?.max_epochs_per_call];
+  const cap = stated.map((v) => (typeof v === "function" ? v() : v)).find((v) => Number.isFinite(v) && v >= 1);
+  return cap ?? EPOCHS_PER_CALL_MAX;
+}
 
 /** The Differentiable Filter Trainer: evidence descent on (log r, log q). */
 export class InloopTrainer extends InloopWidget {
   static ns = "trainer";
 
-  #epochsPerFrame = 40;
+  #epochsPerFrame = EPOCHS_PER_FRAME_DEFAULT;
+  /** The price of an epoch, learned from the calls timed: how many fit in a slice. */
+  #meter = new WorkMeter({ first: 200 });
+  #perCall = EPOCHS_PER_CALL_MAX;
   #budget = 12000;
   #lrSlider = null;
   /** A preset keeps its exact value until the slider is moved (the slider snaps to 0.01 in log10). */
@@ -23,7 +42,7 @@ export class InloopTrainer extends InloopWidget {
   #c = null;
 
   build() {
-    this.#epochsPerFrame = Number(this.getAttribute("epochs-per-frame") || 40);
+    this.#epochsPerFrame = this.countAttribute("epochs-per-frame", EPOCHS_PER_FRAME_DEFAULT, EPOCHS_PER_FRAME_MAX);
     this.#budget = Number(this.getAttribute("epochs") || 12000);
     // The range and the default come from the wasm module: configured in setup().
     this.#lrSlider = this.slider({
@@ -36,7 +55,7 @@ export class InloopTrainer extends InloopWidget {
       this.#lrExact = null;
       this.guard(() => this.#applyLr());
     });
-    this.#lrSlider.input.addEventListener("change", () => this.persist());
+    this.#lrSlider.input.addEventListener("change", () => this.guard(() => this.persist(), { recovers: false }));
     const cheatId = nextId("trainer-cheat");
     this.#cheatBox = el("input", { type: "checkbox", id: cheatId, name: "cheat" });
     this.#cheatBox.checked = this.preset("cheat", "false") === "true";
@@ -102,8 +121,12 @@ export class InloopTrainer extends InloopWidget {
       this.#tiles.r.node.firstChild.textContent = `r (true ${this.#c.r_true})`;
       this.#tiles.q.node.firstChild.textContent = `q (true ${this.#c.q_true})`;
     }
+    this.#perCall = epochsPerCallCap(this.wasm, this.#c);
     const config = this.#config();
-    this.handle?.free();
+    // Never left holding a freed handle: if the new one fails, there is none.
+    const old = this.handle;
+    this.handle = null;
+    old?.free();
     this.handle = new this.wasm.FilterTrainer(config);
     this.showSeed(config.seed);
   }
@@ -144,14 +167,29 @@ export class InloopTrainer extends InloopWidget {
     this.saveState(this.#state());
   }
 
-  tick(n) {
-    const epochs = n ?? (this.playing ? this.#epochsPerFrame : this.#epochsPerFrame * 5);
-    this.handle.step(epochs);
+  /** One frame while playing: `epochs-per-frame` epochs, or as many of them as fit in a slice. */
+  tick() {
+    const n = this.#meter.fit(this.#epochsPerFrame, this.#perCall, PLAY_SLICE_MS);
+    this.#meter.run(n, (k) => this.handle.step(k));
     const snap = this.handle.snapshot();
-    if (this.playing && snap.epoch >= this.#budget) {
+    if (snap.epoch >= this.#budget) {
       this.#budget += 12000;
       this.pause();
     }
+  }
+
+  /**
+   * The Step button: five frames' epochs; up to EPOCHS_AT_ONCE at once (the default Step,
+   * about 5 ms here), more sliced over animation frames.
+   */
+  step() {
+    const epochs = this.#epochsPerFrame * 5;
+    if (epochs <= Math.min(EPOCHS_AT_ONCE, this.#perCall)) {
+      this.#meter.run(epochs, (k) => this.handle.step(k));
+      this.refresh();
+      return true;
+    }
+    return this.runSliced(epochs, this.#meter, (k) => this.handle.step(k), this.#perCall);
   }
 
   restart() {
