@@ -1,6 +1,7 @@
 // The timing page: wall-clock times of the widgets' hot paths, measured in the page.
 // Results are shown and left in window.benchResults for the browser test to print.
 import { loadWasm } from "./lib/wasm.mjs";
+import { withCssomStyles } from "./lib/csp.mjs";
 
 function quantile(sorted, q) {
   if (!sorted.length) return NaN;
@@ -48,11 +49,13 @@ async function run() {
   const clinicBuild = performance.now() - t0;
   const view = new wasm.ClinicView();
   view.setGeometry(clinic.geometry());
-  const draw = (r, p, m) => {
-    view.drawReliability(r, dpr, false);
-    view.drawPit(p, dpr, false);
-    view.drawAfter(m, dpr, false);
-  };
+  // Labels measured as under the page's strict CSP (lib/csp.mjs).
+  const draw = (r, p, m) =>
+    withCssomStyles(() => {
+      view.drawReliability(r, dpr, false);
+      view.drawPit(p, dpr, false);
+      view.drawAfter(m, dpr, false);
+    });
   const moves = [];
   const computeOnly = [];
   const drawOnly = [];

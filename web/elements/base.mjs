@@ -5,6 +5,7 @@ import { loadPageWasm } from "../lib/wasm.mjs";
 import { clearNamespace, malformedParts, quote, readKey, saveNamespace } from "../lib/hash.mjs";
 import { el, nextId, setAttr, setText } from "../lib/dom.mjs";
 import { nextFrame } from "../lib/slice.mjs";
+import { withCssomStyles } from "../lib/csp.mjs";
 
 /** A playing widget's text for screen readers changes at most this often (ms). */
 const SPEAK_EVERY_MS = 1000;
@@ -662,7 +663,7 @@ export class InloopWidget extends HTMLElement {
 
   #redraw() {
     if (!this.handle) return;
-    this.#try(() => this.draw(window.devicePixelRatio || 1, mediaQueries().darkScheme.matches));
+    this.#try(() => withCssomStyles(() => this.draw(window.devicePixelRatio || 1, mediaQueries().darkScheme.matches)));
   }
 
   /**

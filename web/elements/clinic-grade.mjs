@@ -10,6 +10,7 @@
 // report the Worker returns, and the four output files are offered for download.
 
 import { el, fmt, nextId } from "../lib/dom.mjs";
+import { withCssomStyles } from "../lib/csp.mjs";
 
 const ROWS = ["given", "em", "temperature_nll", "temperature_ece"];
 const BEAM_FIELDS = [
@@ -421,7 +422,9 @@ export class ClinicGrade {
     const empirical = Float64Array.from(row.reliability, (p) => p[1]);
     const counts = Float64Array.from(row.pit_histogram);
     this.#guard(() =>
-      this.#wasm.drawGradeRow(row.label, row.ece, row.pit_chi2, row.n, nominal, empirical, counts, rel, pit, dpr, this.#dark),
+      withCssomStyles(() =>
+        this.#wasm.drawGradeRow(row.label, row.ece, row.pit_chi2, row.n, nominal, empirical, counts, rel, pit, dpr, this.#dark),
+      ),
     );
   }
 }
