@@ -1,7 +1,12 @@
 // A small static file server for the page: `./build.sh serve` runs it, and the browser
 // tests start it in-process.
 //
-//   node tools/serve.mjs [--port N] [ROOT]     (default port 8000, default root web/)
+//   node tools/serve.mjs [--port N] [--csp] [ROOT]   (default port 8000, default root web/)
+//
+// --csp (or INLOOP_CSP=1 in the environment) sends every response with the strict
+// Content-Security-Policy the page must run under (STRICT_CSP): scripts, styles, workers,
+// images and connections from this origin only, wasm compiled but no eval, no inline
+// script or style.
 //
 // It listens on 127.0.0.1 only, serves regular files under ROOT with the MIME types the
 // page needs (a .wasm must be application/wasm for streaming compilation), answers
@@ -27,6 +32,9 @@ export const MIME = {
 
 const HOST = "127.0.0.1";
 
+/** The strictest policy the page runs under (worker-src, img-src, connect-src fall back to default-src). */
+export const STRICT_CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; style-src 'self'";
+
 /** The file under `root` (a real path) that `pathname` names, or null if it names none. */
 async function resolveFile(root, pathname) {
   let path;
@@ -50,14 +58,18 @@ async function resolveFile(root, pathname) {
 }
 
 /**
- * Serves `root` on 127.0.0.1:`port` (0: any free port). Resolves to the listening
+ * Serves `root` on 127.0.0.1:`port` (0: any free port), every response under the
+ * Content-Security-Policy `csp` if given (true: STRICT_CSP). Resolves to the listening
  * server and its base URL ("http://127.0.0.1:N/").
  */
-export async function startServer({ root, port = 0 }) {
+export async function startServer({ root, port = 0, csp = null }) {
   const realRoot = await realpath(resolve(root));
+  const policy = csp === true ? STRICT_CSP : csp || null;
   const server = createServer(async (req, res) => {
     const send = (status, body, type = "text/plain; charset=utf-8", extra = {}) => {
-      res.writeHead(status, { "content-type": type, "cache-control": "no-store", ...extra });
+      const headers = { "content-type": type, "cache-control": "no-store", ...extra };
+      if (policy) headers["content-security-policy"] = policy;
+      res.writeHead(status, headers);
       res.end(req.method === "HEAD" ? undefined : body);
     };
     if (req.method !== "GET" && req.method !== "HEAD") return send(405, "method not allowed\n", undefined, { allow: "GET, HEAD" });
@@ -84,17 +96,19 @@ export async function startServer({ root, port = 0 }) {
 
 async function main(argv) {
   let port = 8000;
+  let csp = process.env.INLOOP_CSP === "1";
   let root = resolve(fileURLToPath(new URL("../web", import.meta.url)));
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i];
     if (a === "--port") port = argv[++i];
     else if (a.startsWith("--port=")) port = a.slice("--port=".length);
+    else if (a === "--csp") csp = true;
     else if (!a.startsWith("-")) root = resolve(a);
     else throw new Error(`unknown argument '${a}'`);
   }
   if (!/^[0-9]+$/.test(String(port)) || Number(port) > 65535) throw new Error(`port must be a number, got '${port}'`);
-  const { url } = await startServer({ root, port: Number(port) });
-  console.log(url);
+  const { url } = await startServer({ root, port: Number(port), csp });
+  console.log(csp ? `${url} (Content-Security-Policy: ${STRICT_CSP})` : url);
 }
 
 if (process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {

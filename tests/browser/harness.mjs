@@ -72,7 +72,20 @@ function shared() {
   return sharedSetup;
 }
 
+let cspSetup = null;
+
+/**
+ * The base URL of a second server of the same directory whose every response carries the
+ * strict Content-Security-Policy (tools/serve.mjs's STRICT_CSP), started on first use.
+ */
+export async function cspBase() {
+  await shared();
+  cspSetup ??= startServer({ root: webRoot, csp: true });
+  return (await cspSetup).url;
+}
+
 after(async () => {
+  if (cspSetup) (await cspSetup).server.close();
   if (!sharedSetup) return;
   const { server, browser } = await sharedSetup;
   await browser.close();
