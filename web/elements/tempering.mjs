@@ -10,16 +10,18 @@ export const STEPS_PER_FRAME_DEFAULT = 1;
 export const STEPS_PER_FRAME_MAX = 1000;
 
 /**
- * Steps per call of `TemperingLab.step` for `particles` particles: the module's stated cap
- * (`maxStepsPerCall`, or `maxParticleStepsPerCall` over the particles) when it states one.
+ * The most steps one `step` call may run with `particles` particles: the cap the module
+ * states (the handle's `maxStepsPerCall()`, a `maxStepsPerCall` on the class or its
+ * constants, or a `maxParticleStepsPerCall` over the particles), else no cap.
  */
-function stepsPerCallCap(wasm, constants, particles) {
-  const read = (v) => (typeof v === "function" ? v() : v);
+function stepsPerCallCap(wasm, constants, handle, particles) {
+  const read = (owner, key) => {
+    const v = owner?.[key];
+    return typeof v === "function" ? v.call(owner) : v;
+  };
   const ok = (v) => Number.isFinite(v) && v >= 1;
-  const steps = [wasm?.TemperingLab?.maxStepsPerCall, constants?.maxStepsPerCall, constants?.max_steps_per_call].map(read).find(ok);
-  const work = [wasm?.TemperingLab?.maxParticleStepsPerCall, constants?.maxParticleStepsPerCall, constants?.max_particle_steps_per_call]
-    .map(read)
-    .find(ok);
+  const steps = [read(handle, "maxStepsPerCall"), read(wasm?.TemperingLab, "maxStepsPerCall"), constants?.maxStepsPerCall, constants?.max_steps_per_call].find(ok);
+  const work = [read(wasm?.TemperingLab, "maxParticleStepsPerCall"), constants?.maxParticleStepsPerCall, constants?.max_particle_steps_per_call].find(ok);
   const fromWork = work && particles > 0 ? Math.max(1, Math.floor(work / particles)) : Infinity;
   return Math.min(steps ?? Infinity, fromWork);
 }
@@ -106,12 +108,12 @@ export class InloopTempering extends InloopWidget {
       this.#configureSlider();
     }
     const config = this.#config();
-    this.#perCall = stepsPerCallCap(this.wasm, this.#c, config.nParticles);
     // Never left holding a freed handle: if the new one fails, there is none.
     const old = this.handle;
     this.handle = null;
     old?.free();
     this.handle = new this.wasm.TemperingLab(config);
+    this.#perCall = stepsPerCallCap(this.wasm, this.#c, this.handle, config.nParticles);
     this.showSeed(config.seed);
   }
 

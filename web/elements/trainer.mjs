@@ -13,11 +13,18 @@ export const EPOCHS_AT_ONCE = 400;
 /** Epochs per call of `FilterTrainer.step` when the module states no cap of its own. */
 export const EPOCHS_PER_CALL_MAX = 20000;
 
-/** The per-call cap the module states (`maxEpochsPerCall`, on the class or its constants), else ours. */
-function epochsPerCallCap(wasm, constants) {
-  const stated = [wasm?.FilterTrainer?.maxEpochsPerCall, constants?.maxEpochsPerCall, constants?.max_epochs_per_call];
-  const cap = stated.map((v) => (typeof v === "function" ? v() : v)).find((v) => Number.isFinite(v) && v >= 1);
-  return cap ?? EPOCHS_PER_CALL_MAX;
+/**
+ * The most epochs one `step` call may run: the cap the module states (the handle's
+ * `maxEpochsPerCall()`, or a `maxEpochsPerCall` on the class or its constants), else
+ * EPOCHS_PER_CALL_MAX.
+ */
+function epochsPerCallCap(wasm, constants, handle) {
+  const read = (owner, key) => {
+    const v = owner?.[key];
+    return typeof v === "function" ? v.call(owner) : v;
+  };
+  const stated = [read(handle, "maxEpochsPerCall"), read(wasm?.FilterTrainer, "maxEpochsPerCall"), constants?.maxEpochsPerCall, constants?.max_epochs_per_call];
+  return stated.find((v) => Number.isFinite(v) && v >= 1) ?? EPOCHS_PER_CALL_MAX;
 }
 
 /** The Differentiable Filter Trainer: evidence descent on (log r, log q). */
@@ -121,13 +128,13 @@ export class InloopTrainer extends InloopWidget {
       this.#tiles.r.node.firstChild.textContent = `r (true ${this.#c.r_true})`;
       this.#tiles.q.node.firstChild.textContent = `q (true ${this.#c.q_true})`;
     }
-    this.#perCall = epochsPerCallCap(this.wasm, this.#c);
     const config = this.#config();
     // Never left holding a freed handle: if the new one fails, there is none.
     const old = this.handle;
     this.handle = null;
     old?.free();
     this.handle = new this.wasm.FilterTrainer(config);
+    this.#perCall = epochsPerCallCap(this.wasm, this.#c, this.handle);
     this.showSeed(config.seed);
   }
 
