@@ -12,7 +12,7 @@ import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 import { PNG } from "pngjs";
 import { diffPng } from "./compare-screenshots.mjs";
-import { clinicSettled, cspBase, frames, openWidget, pageTest, shotDir } from "./harness.mjs";
+import { DEFAULT_CONTEXT, clinicSettled, cspBase, frames, openWidget, pageTest, shotDir } from "./harness.mjs";
 import { STRICT_CSP } from "../../tools/serve.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
@@ -101,20 +101,27 @@ pageTest("CSP: the timing page runs with no violation", async ({ page, watch }) 
   assert.deepEqual(v, [], "violations of the strict policy");
 });
 
-/**
- * A full-page screenshot of index.html from `base` in a page of its own (a page that
- * navigated before can keep a sticky row a pixel off), every widget started and settled.
- */
+/** A screenshot of all of index.html from `base` in a page of its own, every widget started and settled. */
 async function shot(context, base, name) {
   const page = await context.newPage();
   try {
     await page.goto(base + "index.html");
     await openAll(page);
-    await page.evaluate(() => window.scrollTo(0, 0));
+    // The whole page in one viewport, and the sticky transport rows made static (through
+    // the CSSOM, in both captures): a sticky row is a layer of its own, which Chromium can
+    // place a pixel apart from one load to the next, with or without the policy. Unscrolled,
+    // a sticky row sits where a static one does, so the layout compared is the same.
+    await page.evaluate(() => {
+      window.scrollTo(0, 0);
+      for (const n of document.querySelectorAll(".controls.transport")) n.style.position = "static";
+    });
+    const height = await page.evaluate(() => Math.ceil(document.documentElement.scrollHeight));
+    await page.setViewportSize({ width: DEFAULT_CONTEXT.viewport.width, height });
     await frames(page);
     await page.waitForTimeout(300);
+    await frames(page);
     const path = join(shotDir, name);
-    await page.screenshot({ path, fullPage: true });
+    await page.screenshot({ path });
     return PNG.sync.read(await readFile(path));
   } finally {
     await page.close();
