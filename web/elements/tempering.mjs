@@ -3,6 +3,28 @@
 
 import { InloopWidget, reflectAttributes } from "./base.mjs";
 import { el, fmt, pct, setText } from "../lib/dom.mjs";
+import { PLAY_SLICE_MS, WorkMeter } from "../lib/slice.mjs";
+
+/** The `steps-per-frame` attribute's default and its maximum (larger values are clamped, with a note). */
+export const STEPS_PER_FRAME_DEFAULT = 1;
+export const STEPS_PER_FRAME_MAX = 1000;
+
+/**
+ * The most steps one `step` call may run with `particles` particles: the cap the module
+ * states (the handle's `maxStepsPerCall()`, a `maxStepsPerCall` on the class or its
+ * constants, or a `maxParticleStepsPerCall` over the particles), else no cap.
+ */
+function stepsPerCallCap(wasm, constants, handle, particles) {
+  const read = (owner, key) => {
+    const v = owner?.[key];
+    return typeof v === "function" ? v.call(owner) : v;
+  };
+  const ok = (v) => Number.isFinite(v) && v >= 1;
+  const steps = [read(handle, "maxStepsPerCall"), read(wasm?.TemperingLab, "maxStepsPerCall"), constants?.maxStepsPerCall, constants?.max_steps_per_call].find(ok);
+  const work = [read(wasm?.TemperingLab, "maxParticleStepsPerCall"), constants?.maxParticleStepsPerCall, constants?.max_particle_steps_per_call].find(ok);
+  const fromWork = work && particles > 0 ? Math.max(1, Math.floor(work / particles)) : Infinity;
+  return Math.min(steps ?? Infinity, fromWork);
+}
 
 /** The Tempering Lab: MCL with p(z|x)^kappa, kidnapped at intervals. */
 export class InloopTempering extends InloopWidget {
@@ -10,7 +32,10 @@ export class InloopTempering extends InloopWidget {
   static attributes = { kappa: "number", seed: "number", particles: "number", "steps-per-frame": "number" };
   static panelNames = ["transport", "controls", "export", "tiles", "map", "ess"];
 
-  #stepsPerFrame = 1;
+  #stepsPerFrame = STEPS_PER_FRAME_DEFAULT;
+  /** The price of a step, learned from the calls timed: how many fit in a slice. */
+  #meter = new WorkMeter({ first: 1 });
+  #perCall = Infinity;
   #kappaSlider = null;
   /** A preset keeps its exact value until the slider is moved (the slider snaps to 0.01 in log10). */
   #kappaExact = null;
@@ -22,7 +47,7 @@ export class InloopTempering extends InloopWidget {
   #c = null;
 
   build() {
-    this.#stepsPerFrame = Number(this.getAttribute("steps-per-frame") || 1);
+    this.#stepsPerFrame = this.countAttribute("steps-per-frame", STEPS_PER_FRAME_DEFAULT, STEPS_PER_FRAME_MAX);
     // The range and the default come from the wasm module: configured in setup().
     this.#kappaSlider = this.slider({
       key: "kappa",
@@ -34,7 +59,7 @@ export class InloopTempering extends InloopWidget {
       this.#kappaExact = null;
       this.guard(() => this.#applyKappa());
     });
-    this.#kappaSlider.input.addEventListener("change", () => this.persist());
+    this.#kappaSlider.input.addEventListener("change", () => this.guard(() => this.persist(), { recovers: false }));
     this.#tiles = {
       step: this.tile("step (kidnaps)", "step"),
       recovery: this.tile("kidnap recovery", "recovery"),
@@ -89,8 +114,12 @@ export class InloopTempering extends InloopWidget {
       this.#configureSlider();
     }
     const config = this.#config();
-    this.handle?.free();
+    // Never left holding a freed handle: if the new one fails, there is none.
+    const old = this.handle;
+    this.handle = null;
+    old?.free();
     this.handle = new this.wasm.TemperingLab(config);
+    this.#perCall = stepsPerCallCap(this.wasm, this.#c, this.handle, config.nParticles);
     this.showSeed(config.seed);
   }
 
@@ -136,8 +165,15 @@ export class InloopTempering extends InloopWidget {
     ];
   }
 
+  /** One frame while playing: `steps-per-frame` steps, or as many of them as fit in a slice. */
   tick() {
-    this.handle.step(this.#stepsPerFrame);
+    const n = this.#meter.fit(this.#stepsPerFrame, this.#perCall, PLAY_SLICE_MS);
+    this.#meter.run(n, (k) => this.handle.step(k));
+  }
+
+  /** The Step button: `steps-per-frame` steps, sliced over animation frames. */
+  step() {
+    return this.runSliced(this.#stepsPerFrame, this.#meter, (k) => this.handle.step(k), this.#perCall);
   }
 
   restart() {

@@ -3,6 +3,29 @@
 
 import { InloopWidget, reflectAttributes } from "./base.mjs";
 import { el, fmt, nextId, pct, setText } from "../lib/dom.mjs";
+import { PLAY_SLICE_MS, WorkMeter } from "../lib/slice.mjs";
+
+/** The `epochs-per-frame` attribute's default and its maximum (larger values are clamped, with a note). */
+export const EPOCHS_PER_FRAME_DEFAULT = 40;
+export const EPOCHS_PER_FRAME_MAX = 20000;
+/** A Step of at most this many epochs runs in one call (the default Step is 200). */
+export const EPOCHS_AT_ONCE = 400;
+/** Epochs per call of `FilterTrainer.step` when the module states no cap of its own. */
+export const EPOCHS_PER_CALL_MAX = 20000;
+
+/**
+ * The most epochs one `step` call may run: the cap the module states (the handle's
+ * `maxEpochsPerCall()`, or a `maxEpochsPerCall` on the class or its constants), else
+ * EPOCHS_PER_CALL_MAX.
+ */
+function epochsPerCallCap(wasm, constants, handle) {
+  const read = (owner, key) => {
+    const v = owner?.[key];
+    return typeof v === "function" ? v.call(owner) : v;
+  };
+  const stated = [read(handle, "maxEpochsPerCall"), read(wasm?.FilterTrainer, "maxEpochsPerCall"), constants?.maxEpochsPerCall, constants?.max_epochs_per_call];
+  return stated.find((v) => Number.isFinite(v) && v >= 1) ?? EPOCHS_PER_CALL_MAX;
+}
 
 /** The Differentiable Filter Trainer: evidence descent on (log r, log q). */
 export class InloopTrainer extends InloopWidget {
@@ -17,7 +40,10 @@ export class InloopTrainer extends InloopWidget {
   };
   static panelNames = ["transport", "cheat", "controls", "export", "tiles", "series", "loss", "params"];
 
-  #epochsPerFrame = 40;
+  #epochsPerFrame = EPOCHS_PER_FRAME_DEFAULT;
+  /** The price of an epoch, learned from the calls timed: how many fit in a slice. */
+  #meter = new WorkMeter({ first: 200 });
+  #perCall = EPOCHS_PER_CALL_MAX;
   #budget = 12000;
   #lrSlider = null;
   /** A preset keeps its exact value until the slider is moved (the slider snaps to 0.01 in log10). */
@@ -32,7 +58,7 @@ export class InloopTrainer extends InloopWidget {
   #c = null;
 
   build() {
-    this.#epochsPerFrame = Number(this.getAttribute("epochs-per-frame") || 40);
+    this.#epochsPerFrame = this.countAttribute("epochs-per-frame", EPOCHS_PER_FRAME_DEFAULT, EPOCHS_PER_FRAME_MAX);
     this.#budget = Number(this.getAttribute("epochs") || 12000);
     // The range and the default come from the wasm module: configured in setup().
     this.#lrSlider = this.slider({
@@ -45,7 +71,7 @@ export class InloopTrainer extends InloopWidget {
       this.#lrExact = null;
       this.guard(() => this.#applyLr());
     });
-    this.#lrSlider.input.addEventListener("change", () => this.persist());
+    this.#lrSlider.input.addEventListener("change", () => this.guard(() => this.persist(), { recovers: false }));
     const cheatId = nextId("trainer-cheat");
     this.#cheatBox = el("input", { type: "checkbox", id: cheatId, name: "cheat" });
     this.#cheatBox.checked = this.preset("cheat", "false") === "true";
@@ -117,8 +143,12 @@ export class InloopTrainer extends InloopWidget {
       this.#tiles.q.node.firstChild.textContent = `q (true ${this.#c.q_true})`;
     }
     const config = this.#config();
-    this.handle?.free();
+    // Never left holding a freed handle: if the new one fails, there is none.
+    const old = this.handle;
+    this.handle = null;
+    old?.free();
     this.handle = new this.wasm.FilterTrainer(config);
+    this.#perCall = epochsPerCallCap(this.wasm, this.#c, this.handle);
     this.showSeed(config.seed);
   }
 
@@ -176,14 +206,29 @@ export class InloopTrainer extends InloopWidget {
     ];
   }
 
-  tick(n) {
-    const epochs = n ?? (this.playing ? this.#epochsPerFrame : this.#epochsPerFrame * 5);
-    this.handle.step(epochs);
+  /** One frame while playing: `epochs-per-frame` epochs, or as many of them as fit in a slice. */
+  tick() {
+    const n = this.#meter.fit(this.#epochsPerFrame, this.#perCall, PLAY_SLICE_MS);
+    this.#meter.run(n, (k) => this.handle.step(k));
     const snap = this.handle.snapshot();
-    if (this.playing && snap.epoch >= this.#budget) {
+    if (snap.epoch >= this.#budget) {
       this.#budget += 12000;
       this.pause();
     }
+  }
+
+  /**
+   * The Step button: five frames' epochs; up to EPOCHS_AT_ONCE at once (the default Step,
+   * about 5 ms here), more sliced over animation frames.
+   */
+  step() {
+    const epochs = this.#epochsPerFrame * 5;
+    if (epochs <= Math.min(EPOCHS_AT_ONCE, this.#perCall)) {
+      this.#meter.run(epochs, (k) => this.handle.step(k));
+      this.refresh();
+      return true;
+    }
+    return this.runSliced(epochs, this.#meter, (k) => this.handle.step(k), this.#perCall);
   }
 
   restart() {
