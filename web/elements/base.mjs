@@ -14,6 +14,8 @@ const SPEAK_EVERY_MS = 1000;
 const MIN_PAGE_FPS = 30;
 /** The display's frame interval the pacing assumes (60 Hz). */
 const FRAME_MS = 1000 / 60;
+/** How many recent frames of each kind (update, idle) the pacing averages. */
+const PACE_WINDOW = 30;
 /** The most frames one update of a playing widget may be spread over. */
 const MAX_FRAMES_PER_UPDATE = 12;
 /** How often a sliced run (a long Step) shows its progress (ms). */
@@ -240,8 +242,9 @@ export class InloopWidget extends HTMLElement {
   #paceNote = null;
   /** Animation frames per update while playing, and the smoothed duration of an update frame. */
   #framesPerUpdate = 1;
-  #updateFrameMs = 0;
-  #idleFrameMs = 0;
+  /** The durations of the last PACE_WINDOW update frames and idle frames (ms). */
+  #updateFrames = [];
+  #idleFrames = [];
   /** The times of the last updates while playing (for the rate the pace note states). */
   #updates = [];
   #notedAt = -Infinity;
@@ -1028,14 +1031,17 @@ export class InloopWidget extends HTMLElement {
   /**
    * Spreads each update over as many frames k as keep the page at MIN_PAGE_FPS or more:
    * k frames last about D + (k - 1) I, where D is an update frame's duration and I an
-   * idle frame's (both smoothed). The note states D and the rate of the last updates.
+   * idle frame's, each the mean over its last PACE_WINDOW frames (a mean, not a decaying
+   * average, so the occasional long frame counts as much as the page's frame rate feels
+   * it). The note states D and the rate of the last updates.
    */
   #pace(ms, updated) {
-    const smooth = (old, v) => (old ? 0.8 * old + 0.2 * v : v);
-    if (updated) this.#updateFrameMs = smooth(this.#updateFrameMs, ms);
-    else this.#idleFrameMs = smooth(this.#idleFrameMs, ms);
-    const d = this.#updateFrameMs;
-    const idle = Math.max(FRAME_MS, this.#idleFrameMs || FRAME_MS);
+    const window = updated ? this.#updateFrames : this.#idleFrames;
+    window.push(ms);
+    if (window.length > PACE_WINDOW) window.shift();
+    const mean = (a) => (a.length ? a.reduce((x, y) => x + y, 0) / a.length : 0);
+    const d = mean(this.#updateFrames);
+    const idle = Math.max(FRAME_MS, mean(this.#idleFrames) || FRAME_MS);
     const target = 1000 / MIN_PAGE_FPS;
     // Idle frames alone slower than the target: the device is slow whatever the widget does;
     // updating once per as many idle frames as an update lasts keeps the widget to half the
