@@ -62,7 +62,7 @@ impl<'a> Cursor<'a> {
         self.bytes.get(self.at).copied()
     }
 
-    fn expect(&mut self, byte: u8, what: &str) -> WidgetResult<()> {
+    fn expect_byte(&mut self, byte: u8, what: &str) -> WidgetResult<()> {
         if self.peek() == Some(byte) {
             self.at += 1;
             Ok(())
@@ -73,7 +73,7 @@ impl<'a> Cursor<'a> {
 
     /// A JSON string of at most `max` characters (escapes decoded).
     fn string(&mut self, max: usize) -> WidgetResult<String> {
-        self.expect(b'"', "a string")?;
+        self.expect_byte(b'"', "a string")?;
         let mut out = String::new();
         let mut chars = 0usize;
         loop {
@@ -204,7 +204,7 @@ pub fn parse_weights(text: &str, name: &str) -> WidgetResult<WeightsFile> {
     if text.starts_with('\u{feff}') {
         c.at = 3;
     }
-    c.expect(b'{', "a JSON object")?;
+    c.expect_byte(b'{', "a JSON object")?;
     let mut format = None;
     let mut hidden = None;
     let mut numbers: [Option<f64>; 3] = [None; 3];
@@ -227,7 +227,7 @@ pub fn parse_weights(text: &str, name: &str) -> WidgetResult<WeightsFile> {
                 return Err(c.err(format!("the field '{key}' is given twice")));
             }
             seen[k] = true;
-            c.expect(b':', "':' after a field name")?;
+            c.expect_byte(b':', "':' after a field name")?;
             let what = format!("'{key}'");
             if key != "params" {
                 c.no_container(&what)?;
@@ -278,7 +278,7 @@ pub fn parse_weights(text: &str, name: &str) -> WidgetResult<WeightsFile> {
 /// The `params` array: numbers only, at most [`max_params`] of them.
 fn read_params(c: &mut Cursor<'_>) -> WidgetResult<Vec<f64>> {
     let max = max_params();
-    c.expect(b'[', "'params' to be an array of numbers")?;
+    c.expect_byte(b'[', "'params' to be an array of numbers")?;
     let mut out = Vec::new();
     if c.peek() == Some(b']') {
         c.at += 1;
