@@ -240,7 +240,7 @@ export class InloopWidget extends HTMLElement {
   #seedOutput = null;
   #unwatchRatio = null;
   #paceNote = null;
-  /** Animation frames per update while playing, and the smoothed duration of an update frame. */
+  /** Animation frames per update while playing. */
   #framesPerUpdate = 1;
   /** The durations of the last PACE_WINDOW update frames and idle frames (ms). */
   #updateFrames = [];
@@ -1005,6 +1005,9 @@ export class InloopWidget extends HTMLElement {
     let last = null;
     let updated = false;
     this.#updates = [];
+    // Each play measures afresh (the device, the particle count or the tab may have changed).
+    this.#updateFrames = [];
+    this.#idleFrames = [];
     const frame = (now) => {
       if (!this.#playing) return;
       this.#raf = requestAnimationFrame(frame);
@@ -1031,9 +1034,12 @@ export class InloopWidget extends HTMLElement {
   /**
    * Spreads each update over as many frames k as keep the page at MIN_PAGE_FPS or more:
    * k frames last about D + (k - 1) I, where D is an update frame's duration and I an
-   * idle frame's, each the mean over its last PACE_WINDOW frames (a mean, not a decaying
-   * average, so the occasional long frame counts as much as the page's frame rate feels
-   * it). The note states D and the rate of the last updates.
+   * idle frame's, each the mean over its last PACE_WINDOW frames of this play (a mean, not
+   * a decaying average, so the occasional long frame counts as much as the page's frame
+   * rate feels it). Where even idle frames are too slow for that, the device is slow
+   * whatever the widget does: the widget still updates at most every other frame, and
+   * once per as many idle frames as an update lasts, so it takes at most half the page's
+   * time. The note states what it measured and the rate of the last updates.
    */
   #pace(ms, updated) {
     const window = updated ? this.#updateFrames : this.#idleFrames;
@@ -1043,11 +1049,12 @@ export class InloopWidget extends HTMLElement {
     const d = mean(this.#updateFrames);
     const idle = Math.max(FRAME_MS, mean(this.#idleFrames) || FRAME_MS);
     const target = 1000 / MIN_PAGE_FPS;
-    // Idle frames alone slower than the target: the device is slow whatever the widget does;
-    // updating once per as many idle frames as an update lasts keeps the widget to half the
-    // page's time.
-    const k = d <= target ? 1 : idle < target - 2 ? Math.ceil((d - idle) / (target - idle)) : Math.ceil(d / idle);
+    const slowDevice = d > target && idle >= target - 2;
+    const k = d <= target ? 1 : slowDevice ? Math.max(2, Math.ceil(d / idle)) : Math.ceil((d - idle) / (target - idle));
     const frames = Math.min(MAX_FRAMES_PER_UPDATE, Math.max(1, k));
+    // Back at one update a frame there are no idle frames to measure: the next slowdown
+    // starts from a fresh idle window, not from what the device did minutes ago.
+    if (frames === 1) this.#idleFrames = [];
     const now = performance.now();
     if (frames === this.#framesPerUpdate && (frames === 1 || now - this.#notedAt < SPEAK_EVERY_MS)) return;
     this.#framesPerUpdate = frames;
@@ -1057,16 +1064,19 @@ export class InloopWidget extends HTMLElement {
     if (frames === 1) {
       note.hidden = true;
       note.textContent = "";
-    } else {
-      const u = this.#updates;
-      const rate = u.length > 2 ? (1000 * (u.length - 1)) / (u[u.length - 1] - u[0]) : 1000 / (d + (frames - 1) * idle);
-      note.hidden = false;
-      setText(
-        note,
-        `This device needs about ${Math.round(d)} ms to update and draw this widget, so it updates ` +
-          `${rate.toFixed(0)} times a second (once every ${frames} frames) to keep the page at ${MIN_PAGE_FPS} frames a second or more.`,
-      );
+      return;
     }
+    const u = this.#updates;
+    const rate = u.length > 2 ? (1000 * (u.length - 1)) / (u[u.length - 1] - u[0]) : 1000 / (d + (frames - 1) * idle);
+    note.hidden = false;
+    const updates = `so it updates ${rate.toFixed(0)} times a second (once every ${frames} frames)`;
+    setText(
+      note,
+      slowDevice
+        ? `This device renders the page at about ${(1000 / idle).toFixed(0)} frames a second even between this widget's updates, ` +
+            `which take about ${Math.round(d)} ms; ${updates} to leave the page most of its time.`
+        : `This device needs about ${Math.round(d)} ms to update and draw this widget, ${updates} to keep the page at ${MIN_PAGE_FPS} frames a second or more.`,
+    );
   }
 
   pause() {
