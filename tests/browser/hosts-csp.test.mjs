@@ -1,10 +1,10 @@
 // The host pages under the strict Content-Security-Policy (tools/serve.mjs's STRICT_CSP):
 // the plain recipe, two instances, the lazy page, the anywidget host and both mdBook
 // chapters, each widget started and used. The widgets' own files (everything under
-// /inloop/ and /book/inloop/) raise no violation on any of them; the plain pages raise
-// none at all. What a host itself brings is printed, not asserted: mdBook's theme runs
-// inline scripts, and the anywidget host imports a module from a blob: URL, as a notebook
-// inlining a widget's text would; a policy that strict is theirs to relax.
+// /inloop/ and /book/inloop/) raise no violation on any of them; the plain pages and the
+// book (its theme/ moves mdBook's inline scripts into files) raise none at all. What the
+// anywidget host brings is printed, not asserted: it imports a module from a blob: URL, as
+// a notebook inlining a widget's text does; a policy that strict is the notebook's to relax.
 
 import assert from "node:assert/strict";
 import { existsSync } from "node:fs";
@@ -30,8 +30,8 @@ const PAGES = [
   // Two of its three: the host imports the trainer's module from a blob: URL, which the
   // policy refuses (a violation of the host's, printed below).
   ["anywidget/index.html", 2, false],
-  ["book/chapter_1.html", 3, false],
-  ["book/chapter_2.html", 1, false],
+  ["book/chapter_1.html", 3, true],
+  ["book/chapter_2.html", 1, true],
 ];
 
 pageTest(
@@ -74,7 +74,7 @@ pageTest(
       const errors = await page.locator(".widget-error:not([hidden])").count();
       assert.equal(errors, 0, `${path}: a widget shows an error under the policy`);
       // On a host page that breaks the policy itself, what its blocked scripts then fail
-      // at (mdBook's theme globals, the blob import) is the host's: printed, not held
+      // at (the blob import) is the host's: printed, not held
       // against the widgets, whose own violations are asserted above.
       const logged = watch.consoleErrors.slice(before);
       if (!strictPage) {

@@ -298,6 +298,21 @@ pageTest("mdBook: the chapter's three widgets start, answer their sliders and st
     for (const c of await w.locator("canvas").all()) if (await c.isVisible()) await assertPainted(c, `${tag} canvas in the book`);
   }
   await assertInColumn(page, "chapter 1 at 1100 px", true);
+  // The book's theme (tests/hosts/book/theme) makes the sidebar toggle a button driving
+  // mdBook's checkbox: a click and a keyboard press close and reopen the sidebar.
+  const toggle = page.locator("#mdbook-sidebar-toggle");
+  assert.equal(await toggle.getAttribute("aria-expanded"), "true");
+  await toggle.click();
+  await page.waitForFunction(() => !document.documentElement.classList.contains("sidebar-visible"));
+  assert.equal(await toggle.getAttribute("aria-expanded"), "false");
+  await page.waitForTimeout(400);
+  await assertInColumn(page, "chapter 1 at 1100 px, the sidebar closed", false);
+  await toggle.focus();
+  await page.keyboard.press("Enter");
+  await page.waitForFunction(() => document.documentElement.classList.contains("sidebar-visible"));
+  assert.equal(await toggle.getAttribute("aria-expanded"), "true");
+  await page.waitForTimeout(400);
+  await assertInColumn(page, "chapter 1 at 1100 px, the sidebar reopened", true);
   // Narrower, the sidebar still open: the column shrinks and the widgets with it.
   await page.setViewportSize({ width: 820, height: 900 });
   await page.waitForTimeout(300);
@@ -346,13 +361,14 @@ pageTest("mdBook: the widgets follow the five themes and survive chapter navigat
   assert.equal(await c2.locator('[data-tile="sigma"]').textContent(), "0.060 m");
   for (const [path, n] of wasm) assert.equal(n, 1, `${path} fetched ${n} times on chapter 2`);
   assertNoViolations(await axe(page, "book chapter_2.html (the widget)", ["inloop-clinic"]), "book chapter 2");
+  assertNoViolations(await axe(page, "book chapter_2.html (the whole page)"), "book chapter 2, the whole page");
   // And back.
   await page.locator('a[rel~="prev"]:visible').first().click();
   await page.waitForURL(/chapter_1\.html/);
   await openWidget(page, "inloop-clinic");
   assertNoViolations(await axe(page, "book chapter_1.html (the widgets)", ["inloop-clinic", "inloop-tempering", "inloop-trainer"]), "book widgets");
-  const whole = await axe(page, "book chapter_1.html (the whole page, mdBook's own markup included)");
-  console.log(`book chapter_1.html whole page: ${whole.map((v) => `${v.id} (${v.nodes.join("; ")})`).join(", ") || "none"}`);
+  // The whole page, mdBook's own markup included (its template, as the book's theme/ changes it).
+  assertNoViolations(await axe(page, "book chapter_1.html (the whole page)"), "book chapter 1, the whole page");
 });
 
 // ------------------------------------------------------------------ anywidget
