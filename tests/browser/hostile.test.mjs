@@ -103,6 +103,34 @@ pageTest("a widget that fails to start says why; Retry rebuilds it while the oth
   assert.equal((await tileTexts(bad)).step, "1 (0)");
 });
 
+pageTest("a wasm module that fails to load: the widget says so, and Retry fetches it again", async ({ page, base, watch }) => {
+  // The server answers the page's module with 503 until the test lets it through.
+  let refuse = true;
+  let fetched = 0;
+  await page.route(/\/pkg\/inloop_wasm_bg\.wasm$/, (route) => {
+    fetched += 1;
+    return refuse ? route.fulfill({ status: 503, body: "down for maintenance" }) : route.continue();
+  });
+  await page.goto(base + "index.html");
+  const trainer = page.locator("inloop-trainer");
+  await trainer.scrollIntoViewIfNeeded();
+  await waitError(trainer, /could not load \/pkg\/inloop_wasm_bg\.wasm: HTTP 503/);
+  const refused = fetched;
+  assert.ok(refused >= 1, "the module was never requested");
+  refuse = false;
+  await trainer.locator('[data-action="retry"]').click();
+  await page.waitForSelector('inloop-trainer[data-ready="true"]', { timeout: 30000 });
+  await waitNoError(trainer, "after Retry");
+  assert.ok(fetched > refused, "Retry did not fetch the module again");
+  await trainerStillSteps(page);
+  // The browser logs each refused request; those are the 503s this test served, and only those.
+  const refusedLog = /status of 503/;
+  assert.equal(watch.consoleErrors.filter((m) => refusedLog.test(m)).length, refused, "one console line per refused request");
+  const rest = watch.consoleErrors.filter((m) => !refusedLog.test(m));
+  watch.consoleErrors.length = 0;
+  watch.consoleErrors.push(...rest);
+});
+
 pageTest("a failed slider move and a failed Step leave a message and Retry; the next good move clears it", async ({ page, base }) => {
   await page.goto(base + "index.html");
   const w = await openAll(page);

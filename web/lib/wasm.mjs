@@ -12,42 +12,56 @@ import initPage, * as pageModule from "../pkg/inloop_wasm.js";
 import initClinic, * as clinicModule from "../pkg-clinic/inloop_wasm.js";
 import { wrapClinic, wrapPage } from "./handles.mjs";
 
-let pageReady = null;
-let clinicReady = null;
-
-/** The page's module (FilterTrainer, TemperingLab, ClinicView, drawGradeRow, drawSeed, widgetConstants), initialised once. */
-export function loadPageWasm() {
-  pageReady ??= initPage().then(() => wrapPage(pageModule));
-  return pageReady;
+/**
+ * `start()` run once and its promise shared, unless it fails: a failed load (the network
+ * dropped, the server answered 503) is forgotten, so a widget's Retry fetches again.
+ */
+function shared(start) {
+  let pending = null;
+  return () => {
+    pending ??= start().catch((e) => {
+      pending = null;
+      throw e;
+    });
+    return pending;
+  };
 }
 
-let clinicCompiled = null;
+/** The response for a module's `.wasm` file, or an error that names the file and why. */
+async function fetchWasm(relative) {
+  const url = new URL(relative, import.meta.url);
+  let response;
+  try {
+    response = await fetch(url);
+  } catch (e) {
+    throw new Error(`could not load ${url.pathname}: ${e.message}`);
+  }
+  if (!response.ok) throw new Error(`could not load ${url.pathname}: HTTP ${response.status}`);
+  return response;
+}
+
+/** The page's module (FilterTrainer, TemperingLab, ClinicView, drawGradeRow, drawSeed, widgetConstants), initialised once. */
+export const loadPageWasm = shared(async () => {
+  await initPage({ module_or_path: await fetchWasm("../pkg/inloop_wasm_bg.wasm") });
+  return wrapPage(pageModule);
+});
 
 /**
  * The Clinic's module compiled once (not instantiated on this thread): the Clinic's
  * workers instantiate it without a second download.
  */
-export function compileClinicWasm() {
-  clinicCompiled ??= (async () => {
-    const url = new URL("../pkg-clinic/inloop_wasm_bg.wasm", import.meta.url);
-    const response = await fetch(url);
-    if (!response.ok) throw new Error(`could not load ${url.pathname}: HTTP ${response.status}`);
-    return WebAssembly.compileStreaming(response);
-  })();
-  return clinicCompiled;
-}
+export const compileClinicWasm = shared(async () => WebAssembly.compileStreaming(await fetchWasm("../pkg-clinic/inloop_wasm_bg.wasm")));
 
 /**
  * The Clinic's module instantiated on this thread too, for the timing page, which times
  * the worker's half and the page's half of a slider move apart.
  */
-export function loadClinicWasm() {
-  clinicReady ??= compileClinicWasm().then(async (compiled) => {
+export const loadClinicWasm = shared(() =>
+  compileClinicWasm().then(async (compiled) => {
     await initClinic({ module_or_path: compiled });
     return { wasm: wrapClinic(clinicModule), compiled };
-  });
-  return clinicReady;
-}
+  }),
+);
 
 /** Both modules' exports in one object (Clinic, ClinicView, FilterTrainer, TemperingLab, ...). */
 export function loadWasm() {
