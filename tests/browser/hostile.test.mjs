@@ -8,7 +8,8 @@
 // long-task threshold, read by a PerformanceObserver).
 
 import assert from "node:assert/strict";
-import { clinicSettled, openWidget, pageTest, setRange, tileTexts } from "./harness.mjs";
+import { join } from "node:path";
+import { assertPainted, clinicSettled, openWidget, pageTest, setRange, shotDir, tileTexts } from "./harness.mjs";
 
 const TAGS = ["inloop-clinic", "inloop-tempering", "inloop-trainer"];
 
@@ -289,10 +290,9 @@ pageTest("Tempering Lab at its most particles: Steps and Play are sliced (no lon
     return (await loadPageWasm()).widgetConstants().tempering.particles_range[1];
   });
   const w = await addWidget(page, "inloop-tempering", { particles: String(max), "steps-per-frame": "40", ns: "big" });
-  // Painting the map's dots is one canvas path whose rasterisation alone outlasts 50 ms at
-  // this many particles (the wasm drawing's cost, not the steps': see the README's
-  // "Hostile input" section). The steps are timed with the lab scrolled out of view, so
-  // only its tiles and text update; the figures on screen are printed, not asserted.
+  // First with the lab scrolled out of view (only its tiles and text update: the steps'
+  // cost), then on screen, the map drawn each update (this many dots are painted as one
+  // path of squares, wasm/src/paint.rs: a path of 20,000 arcs took 600 ms to raster).
   await page.evaluate(() => window.scrollTo(0, document.body.scrollHeight));
   await page.waitForTimeout(300);
   const click = (action) => w.evaluate((n, a) => n.querySelector(`[data-action="${a}"]`).click(), action);
@@ -317,5 +317,9 @@ pageTest("Tempering Lab at its most particles: Steps and Play are sliced (no lon
   console.log(`tempering: ${max} particles on screen, 1.5 s of play (the map drawn): ${summary(drawn)}`);
   assert.ok(step > 40, `playing did not step: step ${step}`);
   assert.deepEqual(tasks.busy, [], "a task of the main thread computed for 50 ms or more while the lab stepped");
+  assert.deepEqual(drawn.busy, [], "a task of the main thread computed for 50 ms or more while the lab stepped and drew its map");
+  const map = w.locator("canvas.tempering-map");
+  await assertPainted(map, `the map at ${max} particles`);
+  await map.screenshot({ path: join(shotDir, "tempering-map-max-particles.png") });
   assert.equal(await errorText(w), null);
 });

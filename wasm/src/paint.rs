@@ -140,7 +140,17 @@ pub fn walls(
     }
 }
 
-/// Filled dots at world points with pixel radii, in one fill.
+/// Above this many dots a canvas gets pixel-aligned squares, not discs: the raster of a
+/// path of 20,000 arcs takes a desktop's main thread about 100 ms (a phone's far more),
+/// squares about 15 ms. Chosen above the lab's default 1,000 particles, which stay round.
+pub const SQUARE_DOTS_ABOVE: usize = 4000;
+
+/// The square root of pi (a square of side r * SQRT_PI has a disc of radius r's area).
+const SQRT_PI: f64 = 1.772_453_850_905_516;
+
+/// Filled dots at world points with pixel radii, in one fill (so overlaps do not darken).
+/// On a canvas, more than [`SQUARE_DOTS_ABOVE`] of them are squares of about a disc's area
+/// on whole pixels; the SVG export keeps discs.
 pub fn dots(
     b: &mut PageBackend<'_>,
     panel: &MapPanel,
@@ -150,11 +160,26 @@ pub fn dots(
     match b {
         PageBackend::Canvas(c) => {
             let ctx = c.canvas();
+            let points: Vec<(f64, f64, f64)> = points.collect();
             ctx.begin_path()?;
-            for (x, y, r) in points {
-                let (px, py) = panel.to_px(x, y);
-                ctx.move_to(px + r, py)?;
-                ctx.arc(px, py, r, 0.0, core::f64::consts::TAU)?;
+            if points.len() > SQUARE_DOTS_ABOVE {
+                for &(x, y, r) in &points {
+                    let (px, py) = panel.to_px(x, y);
+                    // A side of r * sqrt(pi) has the disc's area.
+                    let side = libm::round(r * SQRT_PI).max(1.0);
+                    ctx.rect(
+                        libm::round(px - side / 2.0),
+                        libm::round(py - side / 2.0),
+                        side,
+                        side,
+                    )?;
+                }
+            } else {
+                for &(x, y, r) in &points {
+                    let (px, py) = panel.to_px(x, y);
+                    ctx.move_to(px + r, py)?;
+                    ctx.arc(px, py, r, 0.0, core::f64::consts::TAU)?;
+                }
             }
             ctx.fill_style(&css_rgba(color))?;
             ctx.fill()
