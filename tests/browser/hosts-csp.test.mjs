@@ -2,9 +2,10 @@
 // the plain recipe, two instances, the lazy page, the anywidget host and both mdBook
 // chapters, each widget started and used. The widgets' own files (everything under
 // /inloop/ and /book/inloop/) raise no violation on any of them; the plain pages and the
-// book (its theme/ moves mdBook's inline scripts into files) raise none at all. What the
-// anywidget host brings is printed, not asserted: it imports a module from a blob: URL, as
-// a notebook inlining a widget's text does; a policy that strict is the notebook's to relax.
+// book (its theme/ moves mdBook's inline scripts into files) raise none at all, nor does the
+// anywidget host when it imports the modules from their URLs. What it brings when it
+// imports a module from a blob: URL, as a notebook inlining a widget's text does, is
+// printed, not asserted: a policy that strict is that notebook's to relax.
 
 import assert from "node:assert/strict";
 import { existsSync } from "node:fs";
@@ -28,8 +29,10 @@ const PAGES = [
   ["plain/two.html", 2, true],
   ["plain/lazy.html", 1, true],
   // Two of its three: the host imports the trainer's module from a blob: URL, which the
-  // policy refuses (a violation of the host's, printed below).
+  // policy refuses (a violation of the host's, printed below) ...
   ["anywidget/index.html", 2, false],
+  // ... and all three, with none, when it imports each module from its URL.
+  ["anywidget/index.html?esm-by-url", 3, true],
   ["book/chapter_1.html", 3, true],
   ["book/chapter_2.html", 1, true],
 ];

@@ -52,11 +52,13 @@ class Model {
 
 // The trainer's module is loaded from its text (a blob URL), as a host that inlines a
 // module's source does (anywidget's _esm read from a file): the inloop_url trait then says
-// where the package is.
+// where the package is. With `?esm-by-url` every module is imported from its URL, as
+// anywidget does when _esm is one: what a page under `script-src 'self'` (no blob:) needs.
+const byUrl = new URLSearchParams(location.search).has("esm-by-url");
 const specs = [
   ["tempering", { kappa: 1, panels: "transport,tiles,map,ess" }],
   ["clinic", { sigma_hit: 0.05, panels: "reliability,ess,tiles" }],
-  ["trainer", { lr: 0.05, inloop_url: "../inloop/" }, { inline: true }],
+  ["trainer", { lr: 0.05, inloop_url: "../inloop/" }, { inline: !byUrl }],
 ];
 
 /** The module at `path`, imported from its URL or, inline, from its text alone. */
