@@ -359,6 +359,13 @@ fn browser_table(s: &mut String, results: &Value) {
         n_run,
         met(n_run == 0)
     );
+    if let Some(traced) = pg["long_tasks_traced_while_running"].as_array() {
+        let _ = writeln!(
+            s,
+            "| the same run traced: tasks of the page's thread of 50 ms or more, and what ran in them | {} | - |",
+            traced_causes(traced)
+        );
+    }
     let (n_start, max_start) = longest("long_tasks_before_run");
     let _ = writeln!(
         s,
@@ -475,4 +482,47 @@ pub fn splice(text: &str, body: &str) -> Result<String, String> {
         marked(body),
         &text[end..]
     ))
+}
+
+/// The traced long tasks in a cell: how many, how many of them the thread spent 50 ms of
+/// CPU in (the rest waited for a core), and the largest self times summed over all of them.
+fn traced_causes(traced: &[Value]) -> String {
+    if traced.is_empty() {
+        return "none".to_string();
+    }
+    let cpu_bound = traced
+        .iter()
+        .filter(|t| num(t, "cpu_ms").is_some_and(|c| c >= 50.0))
+        .count();
+    let wall: f64 = traced.iter().filter_map(|t| num(t, "wall_ms")).sum();
+    let cpu: f64 = traced.iter().filter_map(|t| num(t, "cpu_ms")).sum();
+    let mut by_what: Vec<(String, f64, usize)> = Vec::new();
+    for t in traced {
+        for part in t["self_ms"].as_array().into_iter().flatten() {
+            let (Some(what), Some(ms)) = (part["what"].as_str(), num(part, "ms")) else {
+                continue;
+            };
+            match by_what.iter_mut().find(|(w, _, _)| w == what) {
+                Some(entry) => {
+                    entry.1 += ms;
+                    entry.2 += 1;
+                }
+                None => by_what.push((what.to_string(), ms, 1)),
+            }
+        }
+    }
+    by_what.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
+    let parts: Vec<String> = by_what
+        .iter()
+        .take(5)
+        .map(|(what, ms, n)| format!("`{what}` {ms:.0} ms (in {n})"))
+        .collect();
+    format!(
+        "{} traced, {:.0} ms wall and {:.0} ms CPU in all; {} of them with 50 ms of CPU or more; most self time: {}",
+        traced.len(),
+        wall,
+        cpu,
+        cpu_bound,
+        parts.join(", ")
+    )
 }

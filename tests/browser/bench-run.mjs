@@ -6,7 +6,10 @@
 //      where the time went (wasm, the canvas 2-D calls, JavaScript, the rest);
 //   3. web/index.html with all three widgets started and running: the time from
 //      navigation to the first widget that is ready for input, and every long task
-//      (> 50 ms, the Long Tasks API) on the main thread meanwhile.
+//      (> 50 ms, the Long Tasks API) on the main thread meanwhile; the run is traced, and
+//      each task of the page's main thread that lasted 50 ms is attributed to what ran in
+//      it (its CPU time beside its wall time, and the trace event with the most self time:
+//      a script's function by file, a layout, a paint, a garbage collection).
 //
 //   node bench-run.mjs OUT.json      (CHROMIUM: the browser, default /usr/bin/chromium)
 import { writeFile } from "node:fs/promises";
@@ -22,6 +25,68 @@ if (!out) {
   process.exit(2);
 }
 const RUN_MS = 6000;
+/** The trace's categories: the main thread's tasks, and what ran inside them. */
+const TRACE_CATEGORIES = ["toplevel", "devtools.timeline", "v8.execute", "disabled-by-default-devtools.timeline"];
+/** A task this long (ms, wall) is a long task (the Long Tasks API's threshold). */
+const LONG_TASK_MS = 50;
+
+/** What a trace event stands for in an attribution: a function by its file, else its name. */
+function label(e) {
+  const d = e.args?.data;
+  if ((e.name === "FunctionCall" || e.name === "EvaluateScript" || e.name === "v8.compile") && d) {
+    const file = (d.url || "").split("/").pop() || "(inline)";
+    return `${file} ${d.functionName || "(top level)"}`.trim();
+  }
+  if (e.name === "EventDispatch" && d?.type) return `event ${d.type}`;
+  return e.name;
+}
+
+/**
+ * Each task of the renderers' main threads that lasted LONG_TASK_MS or more in `trace`:
+ * its wall and CPU time (ms) and its events' self times by label, largest first. Self time
+ * is an event's duration less its children's, nested by the trace's timestamps.
+ */
+function longTaskCauses(trace) {
+  const events = trace.traceEvents ?? trace;
+  const main = new Set(events.filter((e) => e.ph === "M" && e.name === "thread_name" && e.args?.name === "CrRendererMain").map((e) => `${e.pid}:${e.tid}`));
+  const byThread = new Map();
+  for (const e of events) {
+    const key = `${e.pid}:${e.tid}`;
+    if (e.ph !== "X" || !main.has(key) || typeof e.dur !== "number") continue;
+    if (!byThread.has(key)) byThread.set(key, []);
+    byThread.get(key).push(e);
+  }
+  const tasks = [];
+  for (const list of byThread.values()) {
+    list.sort((a, b) => a.ts - b.ts || b.dur - a.dur);
+    for (let i = 0; i < list.length; i++) {
+      const task = list[i];
+      if (task.name !== "ThreadControllerImpl::RunTask" || task.dur < LONG_TASK_MS * 1000) continue;
+      const end = task.ts + task.dur;
+      const self = new Map();
+      const stack = [{ e: task, self: task.dur }];
+      const close = (frame) => self.set(label(frame.e), (self.get(label(frame.e)) ?? 0) + Math.max(0, frame.self));
+      for (let j = i + 1; j < list.length && list[j].ts < end; j++) {
+        const e = list[j];
+        while (stack.length > 1 && stack[stack.length - 1].e.ts + stack[stack.length - 1].e.dur <= e.ts) close(stack.pop());
+        stack[stack.length - 1].self -= e.dur;
+        stack.push({ e, self: e.dur });
+      }
+      while (stack.length) close(stack.pop());
+      tasks.push({
+        start_us: task.ts,
+        wall_ms: task.dur / 1000,
+        cpu_ms: (task.tdur ?? task.dur) / 1000,
+        self_ms: [...self.entries()]
+          .map(([what, us]) => ({ what, ms: us / 1000 }))
+          .filter((x) => x.ms >= 0.5)
+          .sort((a, b) => b.ms - a.ms)
+          .slice(0, 6),
+      });
+    }
+  }
+  return tasks.sort((a, b) => a.start_us - b.start_us);
+}
 const TAGS = ["inloop-clinic", "inloop-tempering", "inloop-trainer"];
 
 const { server, url: base } = await startServer({ root: resolve(here, "../../web") });
@@ -106,11 +171,17 @@ try {
     await page.waitForFunction(() => window.__firstReady !== null, null, { timeout: 60000 });
     const firstReady = await page.evaluate(() => window.__firstReady);
     const runStart = await page.evaluate(() => performance.now());
-    for (const tag of TAGS) {
-      await page.locator(tag).scrollIntoViewIfNeeded();
-      await page.waitForSelector(`${tag}[data-ready="true"]`, { timeout: 60000 });
+    await browser.startTracing(page, { categories: TRACE_CATEGORIES });
+    let trace;
+    try {
+      for (const tag of TAGS) {
+        await page.locator(tag).scrollIntoViewIfNeeded();
+        await page.waitForSelector(`${tag}[data-ready="true"]`, { timeout: 60000 });
+      }
+      await page.waitForTimeout(RUN_MS);
+    } finally {
+      trace = JSON.parse((await browser.stopTracing()).toString());
     }
-    await page.waitForTimeout(RUN_MS);
     const tasks = await page.evaluate(() => window.__longTasks);
     result.page = {
       first_interactive_ms: firstReady.ms,
@@ -118,6 +189,7 @@ try {
       run_ms: RUN_MS,
       long_tasks_before_run: tasks.filter((t) => t.start_ms < runStart),
       long_tasks_while_running: tasks.filter((t) => t.start_ms >= runStart),
+      long_tasks_traced_while_running: longTaskCauses(trace),
     };
     await context.close();
   }
@@ -134,4 +206,7 @@ console.log(
     `(10k: ${b.tempering_step_10000_particles.mean_ms.toFixed(2)} ms); first widget ready at ${result.page.first_interactive_ms.toFixed(0)} ms; ` +
     `long tasks while running: ${result.page.long_tasks_while_running.length}`,
 );
+for (const t of result.page.long_tasks_traced_while_running) {
+  console.log(`  traced task ${t.wall_ms.toFixed(0)} ms wall, ${t.cpu_ms.toFixed(0)} ms CPU: ${t.self_ms.map((x) => `${x.what} ${x.ms.toFixed(1)}`).join(", ")}`);
+}
 console.log(`wrote ${out}`);
