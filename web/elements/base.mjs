@@ -16,6 +16,8 @@ const MIN_PAGE_FPS = 30;
 const FRAME_MS = 1000 / 60;
 /** How many recent frames of each kind (update, idle) the pacing averages. */
 const PACE_WINDOW = 30;
+/** A playing update whose steps and drawing would last longer (ms) is split over two frames. */
+const SPLIT_UPDATE_MS = 25;
 /** The most frames one update of a playing widget may be spread over. */
 const MAX_FRAMES_PER_UPDATE = 12;
 /** How often a sliced run (a long Step) shows its progress (ms). */
@@ -152,7 +154,8 @@ export function reflectAttributes(cls) {
  *   canvases' aria-labels and the live summary (`say()`) from the handle's snapshot.
  * - `tick()`: one update while playing. Must advance the handle by at most what fits in a
  *   slice of the main thread (`WorkMeter`, lib/slice.mjs); the base calls `refresh()`
- *   afterwards. While playing, the base updates once per animation frame unless an
+ *   afterwards (in the next frame when the steps and the last drawing together take
+ *   over SPLIT_UPDATE_MS). While playing, the base updates once per animation frame unless an
  *   update and its drawing take so long that the page would render fewer than 30 frames
  *   a second: it then updates every k-th frame (the widget's step rate falls, the page
  *   keeps rendering) and says so in the widget (`.pace-note`).
@@ -1004,6 +1007,9 @@ export class InloopWidget extends HTMLElement {
     let frames = 0;
     let last = null;
     let updated = false;
+    // The last update's drawing (ms), and whether this update's drawing waits for the next frame.
+    let drawMs = 0;
+    let drawNext = false;
     this.#updates = [];
     // Each play measures afresh (the device, the particle count or the tab may have changed).
     this.#updateFrames = [];
@@ -1015,18 +1021,33 @@ export class InloopWidget extends HTMLElement {
       if (last !== null) this.#pace(now - last, updated);
       last = now;
       updated = false;
+      const draw = () => {
+        const t0 = performance.now();
+        this.refresh();
+        drawMs = performance.now() - t0;
+        this.#updates.push(now);
+        if (this.#updates.length > 10) this.#updates.shift();
+        updated = true;
+      };
+      if (drawNext) {
+        drawNext = false;
+        draw();
+        return;
+      }
       frames += 1;
       if (frames < this.#framesPerUpdate) return;
       frames = 0;
+      const t0 = performance.now();
       const ok = this.guard(() => {
         this.tick();
         return true;
       });
       if (!ok) return;
-      this.refresh();
-      this.#updates.push(now);
-      if (this.#updates.length > 10) this.#updates.shift();
       updated = true;
+      // An update whose steps and drawing together would near a long task (a Tempering
+      // Lab of 20,000 particles: 16 ms a step, 22 ms its map) draws in the next frame.
+      if (performance.now() - t0 + drawMs > SPLIT_UPDATE_MS) drawNext = true;
+      else draw();
     };
     this.#raf = requestAnimationFrame(frame);
   }
