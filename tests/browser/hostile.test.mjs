@@ -283,6 +283,64 @@ pageTest("trainer: epochs-per-frame=200000 is clamped with a note and its Step i
   assert.equal(await errorText(w), null);
 });
 
+pageTest("a map of many dots: its image of squares is, pixel for pixel, the path of the same squares", async ({ page, base }) => {
+  await page.goto(base + "index.html");
+  const r = await page.evaluate(async () => {
+    const { loadPageWasm } = await import("./lib/wasm.mjs");
+    const wasm = await loadPageWasm();
+    const lab = new wasm.TemperingLab({ nParticles: 5000, kappa: 1, seed: 5 });
+    // Which way each picture was drawn: the canvas calls counted.
+    const calls = { rect: 0, drawImage: 0 };
+    const proto = CanvasRenderingContext2D.prototype;
+    const originals = { rect: proto.rect, drawImage: proto.drawImage };
+    for (const name of Object.keys(calls)) {
+      proto[name] = function (...a) {
+        calls[name] += 1;
+        return originals[name].apply(this, a);
+      };
+    }
+    const draw = () => {
+      const c = document.createElement("canvas");
+      c.width = 900;
+      c.height = 640;
+      calls.rect = calls.drawImage = 0;
+      lab.drawMap(c, 2, false);
+      return { pixels: c.getContext("2d").getImageData(0, 0, c.width, c.height).data, calls: { ...calls } };
+    };
+    const { pixels: image, calls: imageCalls } = draw();
+    // Without OffscreenCanvas the same squares are drawn as one path (wasm/src/paint.rs).
+    const saved = window.OffscreenCanvas;
+    window.OffscreenCanvas = undefined;
+    let path;
+    let pathCalls;
+    try {
+      ({ pixels: path, calls: pathCalls } = draw());
+    } finally {
+      window.OffscreenCanvas = saved;
+      Object.assign(proto, originals);
+    }
+    lab.free();
+    let differ = 0;
+    let worst = 0;
+    for (let i = 0; i < image.length; i++) {
+      const d = Math.abs(image[i] - path[i]);
+      worst = Math.max(worst, d);
+      if (d > 1) differ += 1;
+    }
+    // The dots' pixels: those of the particles' colour blended, found in either picture.
+    let tinted = 0;
+    for (let i = 0; i < image.length; i += 4) if (image[i] !== image[i + 2] || image[i + 1] !== image[i + 2]) tinted += 1;
+    return { differ, worst, tinted, pixels: image.length / 4, imageCalls, pathCalls };
+  });
+  // The walls are rects in both; the second adds one per particle and draws no image.
+  assert.equal(r.imageCalls.drawImage, 1, `the first map's dots were not one image: ${JSON.stringify(r.imageCalls)}`);
+  assert.equal(r.pathCalls.drawImage, 0, `the second map drew an image: ${JSON.stringify(r.pathCalls)}`);
+  assert.equal(r.pathCalls.rect - r.imageCalls.rect, 5000, `the second map's dots were not a path of squares: ${JSON.stringify(r)}`);
+  console.log(`map of 5000 dots, image vs path: ${r.differ} channel values differ by more than 1 (largest difference ${r.worst}); ${r.tinted} of ${r.pixels} pixels coloured`);
+  assert.ok(r.tinted > 1000, "the map shows no dots");
+  assert.equal(r.differ, 0, "the image of squares and the path of squares disagree");
+});
+
 pageTest("Tempering Lab at its most particles: Steps and Play are sliced (no long task)", async ({ page, base }) => {
   await page.goto(base + "index.html");
   const max = await page.evaluate(async () => {

@@ -9,7 +9,7 @@
 //! drawing then touches only that context.
 
 use wasm_bindgen::prelude::*;
-use wasm_bindgen::JsCast;
+use wasm_bindgen::{Clamped, JsCast};
 
 use crate::error::{WidgetError, WidgetResult};
 use crate::js::{describe_exception, kind};
@@ -81,6 +81,34 @@ extern "C" {
     fn rotate(this: &Context2d, angle: f64) -> Result<(), JsValue>;
     #[wasm_bindgen(method, catch, js_name = measureText)]
     fn measure_text(this: &Context2d, text: &str) -> Result<TextMetrics, JsValue>;
+
+    #[wasm_bindgen(method, catch, js_name = drawImage)]
+    fn draw_image(this: &Context2d, image: &Offscreen, x: f64, y: f64) -> Result<(), JsValue>;
+
+    /// `OffscreenCanvas`: the scratch surface an image of pixels is put on before it is
+    /// drawn, blended, onto a canvas (putImageData itself replaces the pixels under it).
+    #[wasm_bindgen(js_name = OffscreenCanvas)]
+    type Offscreen;
+    #[wasm_bindgen(constructor, catch, js_class = OffscreenCanvas)]
+    fn new(width: u32, height: u32) -> Result<Offscreen, JsValue>;
+    #[wasm_bindgen(method, catch, js_name = getContext)]
+    fn get_context(this: &Offscreen, kind: &str) -> Result<JsValue, JsValue>;
+
+    /// `OffscreenCanvasRenderingContext2D`.
+    #[wasm_bindgen(js_name = OffscreenCanvasRenderingContext2D)]
+    type OffscreenContext2d;
+    #[wasm_bindgen(method, catch, js_name = putImageData)]
+    fn put_image_data(
+        this: &OffscreenContext2d,
+        image: &ImageData,
+        x: f64,
+        y: f64,
+    ) -> Result<(), JsValue>;
+
+    /// `ImageData`, over a copy of the pixels handed to it.
+    type ImageData;
+    #[wasm_bindgen(constructor, catch, js_class = ImageData)]
+    fn new(data: Clamped<&[u8]>, width: u32, height: u32) -> Result<ImageData, JsValue>;
 
     /// What `measureText` answers.
     type TextMetrics;
@@ -177,6 +205,33 @@ impl Canvas2d {
     /// Backing-store height in device pixels.
     pub fn height(&self) -> u32 {
         self.height
+    }
+
+    /// Draws `rgba` (`width` x `height` pixels, row-major, not premultiplied) with its
+    /// top-left pixel at (x, y), blended over the canvas as a fill would be.
+    pub fn draw_rgba(
+        &self,
+        x: f64,
+        y: f64,
+        width: u32,
+        height: u32,
+        rgba: &[u8],
+    ) -> WidgetResult<()> {
+        let image =
+            ImageData::new(Clamped(rgba), width, height).map_err(|e| failed("ImageData", e))?;
+        let scratch = Offscreen::new(width, height).map_err(|e| failed("OffscreenCanvas", e))?;
+        let ctx = scratch
+            .get_context("2d")
+            .map_err(|e| failed("OffscreenCanvas getContext", e))?
+            .dyn_into::<OffscreenContext2d>()
+            .map_err(|_| {
+                WidgetError::new("drawing failed: an OffscreenCanvas has no 2-D context")
+            })?;
+        ctx.put_image_data(&image, 0.0, 0.0)
+            .map_err(|e| failed("putImageData", e))?;
+        self.ctx
+            .draw_image(&scratch, x, y)
+            .map_err(|e| failed("drawImage", e))
     }
 
     /// Sets the fill colour (a CSS colour).

@@ -44,6 +44,7 @@ pub mod limits;
 pub mod map;
 pub mod paint;
 pub mod picture;
+pub mod raster;
 pub mod registry;
 pub mod seed;
 pub mod tempering_lab;

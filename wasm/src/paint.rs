@@ -19,6 +19,7 @@ use crate::canvas::Canvas2d;
 use crate::draw::plot_err;
 use crate::error::WidgetResult;
 use crate::map::MapRects;
+use crate::raster::{self, Square};
 
 /// CSS colour string of `color` at opacity `alpha`.
 pub fn css(color: RGBColor, alpha: f64) -> String {
@@ -140,17 +141,19 @@ pub fn walls(
     }
 }
 
-/// Above this many dots a canvas gets pixel-aligned squares, not discs: the raster of a
-/// path of 20,000 arcs takes a desktop's main thread about 100 ms (a phone's far more),
-/// squares about 15 ms. Chosen above the lab's default 1,000 particles, which stay round.
-pub const SQUARE_DOTS_ABOVE: usize = 4000;
+/// Above this many dots a canvas gets whole-pixel squares, not discs. Measured in headless
+/// Chromium on a desktop core, a Tempering Lab map with its dots as a path of arcs takes
+/// about 8 ms to draw at 1,000 particles and 30 ms at 4,000 (a phone's far more); as one
+/// image of squares, 2-4 ms from 1,001 to 20,000. The lab's default 1,000 stay round.
+pub const SQUARE_DOTS_ABOVE: usize = 1000;
 
 /// The square root of pi (a square of side r * SQRT_PI has a disc of radius r's area).
 const SQRT_PI: f64 = 1.772_453_850_905_516;
 
 /// Filled dots at world points with pixel radii, in one fill (so overlaps do not darken).
-/// On a canvas, more than [`SQUARE_DOTS_ABOVE`] of them are squares of about a disc's area
-/// on whole pixels; the SVG export keeps discs.
+/// On a canvas, more than [`SQUARE_DOTS_ABOVE`] of them are squares of a disc's area on
+/// whole pixels, filled into one image ([`crate::raster`]; as a path where there is no
+/// `OffscreenCanvas` or the image would be too large); the SVG export keeps discs.
 pub fn dots(
     b: &mut PageBackend<'_>,
     panel: &MapPanel,
@@ -161,25 +164,26 @@ pub fn dots(
         PageBackend::Canvas(c) => {
             let ctx = c.canvas();
             let points: Vec<(f64, f64, f64)> = points.collect();
-            ctx.begin_path()?;
             if points.len() > SQUARE_DOTS_ABOVE {
-                for &(x, y, r) in &points {
-                    let (px, py) = panel.to_px(x, y);
-                    // A side of r * sqrt(pi) has the disc's area.
-                    let side = libm::round(r * SQRT_PI).max(1.0);
-                    ctx.rect(
-                        libm::round(px - side / 2.0),
-                        libm::round(py - side / 2.0),
-                        side,
-                        side,
-                    )?;
-                }
-            } else {
-                for &(x, y, r) in &points {
-                    let (px, py) = panel.to_px(x, y);
-                    ctx.move_to(px + r, py)?;
-                    ctx.arc(px, py, r, 0.0, core::f64::consts::TAU)?;
-                }
+                let squares: Vec<Square> = points
+                    .iter()
+                    .map(|&(x, y, r)| {
+                        let (px, py) = panel.to_px(x, y);
+                        let side = libm::round(r * SQRT_PI).max(1.0);
+                        Square {
+                            x: libm::round(px - side / 2.0) as i64,
+                            y: libm::round(py - side / 2.0) as i64,
+                            side: side as i64,
+                        }
+                    })
+                    .collect();
+                return squares_on(ctx, &squares, color);
+            }
+            ctx.begin_path()?;
+            for &(x, y, r) in &points {
+                let (px, py) = panel.to_px(x, y);
+                ctx.move_to(px + r, py)?;
+                ctx.arc(px, py, r, 0.0, core::f64::consts::TAU)?;
             }
             ctx.fill_style(&css_rgba(color))?;
             ctx.fill()
@@ -194,6 +198,35 @@ pub fn dots(
             Ok(())
         }
     }
+}
+
+/// Whole-pixel squares in one colour: one image where the canvas can take it, else the
+/// same squares as one path.
+fn squares_on(ctx: &Canvas2d, squares: &[Square], color: RGBAColor) -> WidgetResult<()> {
+    let alpha = libm::round(color.3.clamp(0.0, 1.0) * 255.0) as u8;
+    if let Some(image) = raster::rasterize(
+        squares,
+        ctx.width(),
+        ctx.height(),
+        [color.0, color.1, color.2, alpha],
+    ) {
+        let drawn = ctx.draw_rgba(
+            image.x as f64,
+            image.y as f64,
+            image.width,
+            image.height,
+            &image.rgba,
+        );
+        if drawn.is_ok() {
+            return Ok(());
+        }
+    }
+    ctx.begin_path()?;
+    for s in squares {
+        ctx.rect(s.x as f64, s.y as f64, s.side as f64, s.side as f64)?;
+    }
+    ctx.fill_style(&css_rgba(color))?;
+    ctx.fill()
 }
 
 /// A straight stroke between two pixel points.
