@@ -939,6 +939,9 @@ export class InloopWidget extends HTMLElement {
     try {
       this.#wasm = await this.loadModule();
       await this.setup();
+      // The first drawing (its code's first run: tens of ms) is a task of its own, not
+      // the tail of setup's (a timer, not a frame: a hidden tab starts its widgets too).
+      await new Promise((resolve) => setTimeout(resolve, 0));
       for (const c of this.#canvases) {
         this.#resize.observe(c);
         this.#visibility.observe(c);
