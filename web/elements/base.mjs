@@ -1047,8 +1047,8 @@ export class InloopWidget extends HTMLElement {
       });
       if (!ok) return;
       updated = true;
-      // An update whose steps and drawing together would near a long task (a Tempering
-      // Lab of 20,000 particles: 16 ms a step, 22 ms its map) draws in the next frame.
+      // An update whose steps and drawing together would near a long task draws in the
+      // next frame (a Tempering Lab of 20,000 particles: one step alone takes 16-19 ms).
       if (performance.now() - t0 + drawMs > SPLIT_UPDATE_MS) drawNext = true;
       else draw();
     };
