@@ -8,17 +8,8 @@
 // printed, not asserted: a policy that strict is that notebook's to relax.
 
 import assert from "node:assert/strict";
-import { existsSync } from "node:fs";
-import { dirname, join, resolve } from "node:path";
-import { fileURLToPath } from "node:url";
+import "./hosts-root.mjs";
 
-const here = dirname(fileURLToPath(import.meta.url));
-const target = process.env.CARGO_TARGET_DIR ? resolve(process.env.CARGO_TARGET_DIR) : resolve(here, "../../target");
-const HOSTS = resolve(process.env.HOSTS_ROOT || join(target, "inloop-build", "hosts"));
-if (!existsSync(join(HOSTS, "inloop", "inloop.mjs"))) {
-  throw new Error(`no hosts' site at ${HOSTS}: run ./build.sh test --only browser (its build_hosts step) or set HOSTS_ROOT`);
-}
-process.env.WEB_ROOT = HOSTS;
 const { cspBase, frames, pageTest } = await import("./harness.mjs");
 const { STRICT_CSP } = await import("../../tools/serve.mjs");
 

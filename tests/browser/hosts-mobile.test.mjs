@@ -5,17 +5,9 @@
 // is at least 44 x 44 px. Screenshots: screenshots/phone-host-*.png.
 
 import assert from "node:assert/strict";
-import { existsSync } from "node:fs";
-import { join, resolve, dirname } from "node:path";
-import { fileURLToPath } from "node:url";
+import { join } from "node:path";
+import { target } from "./hosts-root.mjs";
 
-const here = dirname(fileURLToPath(import.meta.url));
-const target = process.env.CARGO_TARGET_DIR ? resolve(process.env.CARGO_TARGET_DIR) : resolve(here, "../../target");
-const HOSTS = resolve(process.env.HOSTS_ROOT || join(target, "inloop-build", "hosts"));
-if (!existsSync(join(HOSTS, "inloop", "inloop.mjs"))) {
-  throw new Error(`no hosts' site at ${HOSTS}: run ./build.sh test --only browser (its build_hosts step) or set HOSTS_ROOT`);
-}
-process.env.WEB_ROOT = HOSTS;
 const { frames, pageTest, phoneContext, shotDir } = await import("./harness.mjs");
 
 const PHONES = [

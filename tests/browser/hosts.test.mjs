@@ -8,7 +8,6 @@
 
 import assert from "node:assert/strict";
 import { execFile } from "node:child_process";
-import { existsSync } from "node:fs";
 import { mkdtemp, readFile, rm, writeFile } from "node:fs/promises";
 import { tmpdir } from "node:os";
 import { promisify } from "node:util";
@@ -17,16 +16,10 @@ import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 import { PNG } from "pngjs";
 import { startServer } from "../../tools/serve.mjs";
+import { target } from "./hosts-root.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
-const target = process.env.CARGO_TARGET_DIR ? resolve(process.env.CARGO_TARGET_DIR) : resolve(here, "../../target");
-const HOSTS = resolve(process.env.HOSTS_ROOT || join(target, "inloop-build", "hosts"));
 const PACKAGE = resolve(process.env.PACKAGE_DIR || join(target, "inloop-build", "npm-pkg"));
-if (!existsSync(join(HOSTS, "inloop", "inloop.mjs"))) {
-  throw new Error(`no hosts' site at ${HOSTS}: run ./build.sh test --only browser (its build_hosts step) or set HOSTS_ROOT`);
-}
-// The harness serves WEB_ROOT: here, the hosts' site.
-process.env.WEB_ROOT = HOSTS;
 const { assertPainted, frames, openWidget, pageTest, pixels, setRange, shotDir, tileTexts } = await import("./harness.mjs");
 const require = createRequire(import.meta.url);
 const AXE = require.resolve("axe-core/axe.min.js");
