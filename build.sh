@@ -364,8 +364,9 @@ stage_doc() { RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps; }
 stage_cargo_test() { cargo test --workspace --release; }
 
 # The peer fixtures regenerated from the pinned peers (tests/peers/requirements.txt, a
-# venv) on the engine's datasets, diffed against the committed ones, and the engine held
-# to them at 1e-9 relative (tests/tests/peers.rs).
+# venv) on the engine's datasets, under the default CPU dispatch and under narrowed ones,
+# diffed against the committed ones, and the engine held to them (tests/tests/peers.rs),
+# each value within the bound its fixture states (tests/peers/bounds.py).
 stage_peers() {
   ensure_python_venv
   tests/peers/run.sh

@@ -2,9 +2,11 @@
 //! uncertainty-toolbox computed reference values on the engine's own data
 //! (`tests/peers/generate.py`, pinned by `tests/peers/requirements.txt`, regenerated and
 //! diffed by `tests/peers/run.sh`); this test recomputes every value with the engine and
-//! asserts a relative difference of at most 1e-9 (absolute where a value is 0) unless the
-//! fixture states a looser tolerance with its reason (finite-difference scores). Each
-//! fixture's worst difference is printed (`cargo test --test peers -- --nocapture`).
+//! holds each to the bound the fixture states beside it, with its reason, from the
+//! numerics of how the value is computed (`tests/peers/bounds.py`: rounding of sums and
+//! recursions, finite differences' steps); the same bounds judge a regenerated fixture
+//! against the committed one. Each fixture's worst difference is printed as a share of its
+//! bound (`cargo test --test peers -- --nocapture`).
 //!
 //! Every convention that differs between a peer and the engine is listed in the fixture's
 //! "conventions" and tested here by name. The fixtures' inputs are the engine's datasets
@@ -24,7 +26,6 @@ use datasets::engine::{
 use serde_json::Value;
 
 const LN_2PI: f64 = 1.837_877_066_409_345_5;
-const DEFAULT_TOLERANCE: f64 = 1e-9;
 
 // ------------------------------------------------------------------ reading fixtures
 
@@ -131,21 +132,82 @@ fn assert_fresh(name: &str, fx: &Value, generated: String) {
 
 // ------------------------------------------------------------------ comparing
 
-/// Relative difference, absolute where either value is 0.
-fn rel_diff(ours: f64, peer: f64) -> f64 {
-    if ours == peer {
-        0.0
-    } else if ours == 0.0 || peer == 0.0 {
-        (ours - peer).abs()
-    } else {
-        (ours - peer).abs() / ours.abs().max(peer.abs())
+/// The bound a fixture states for a value (tests/peers/bounds.py): two numbers agree when
+/// |a - b| <= max(rel * max(|a|, |b|), abs). The fixture says why beside it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Bound {
+    rel: f64,
+    abs: f64,
+}
+
+impl Bound {
+    /// An identity of our own numbers (not a peer's): a mean over at most 100 levels in two
+    /// orders, within 2 (100 + 16) U < 1e-13 relative.
+    const OWN_IDENTITY: Bound = Bound {
+        rel: 1e-13,
+        abs: 0.0,
+    };
+
+    fn allowed(self, a: f64, b: f64) -> f64 {
+        (self.rel * a.abs().max(b.abs())).max(self.abs)
+    }
+
+    /// The bound scaled by `k`: `k` values each within it, added.
+    fn times(self, k: f64) -> Bound {
+        Bound {
+            rel: self.rel * k,
+            abs: self.abs * k,
+        }
     }
 }
 
-/// One quantity of one fixture: its tolerance, the worst difference seen and where.
+/// Whether a reference path matches a bound's place pattern, `[*]` standing for any index.
+fn path_matches(pattern: &str, path: &str) -> bool {
+    let (p, q): (Vec<&str>, Vec<&str>) = (pattern.split('[').collect(), path.split('[').collect());
+    p.len() == q.len()
+        && p.iter().zip(&q).all(|(a, b)| match a.strip_prefix("*]") {
+            Some(rest) => b.split_once(']').is_some_and(|(index, tail)| {
+                !index.is_empty() && index.bytes().all(|c| c.is_ascii_digit()) && tail == rest
+            }),
+            None => a == b,
+        })
+}
+
+/// The one bound of `fx` whose places cover `path` (a reference value's path, or a derived
+/// comparison's `derived.` name).
+fn bound_at(fx: &Value, path: &str) -> Bound {
+    let table = fx["tolerance"].as_object().expect("a tolerance table");
+    let hits: Vec<(&String, &Value)> = table
+        .iter()
+        .filter(|(_, b)| {
+            b["at"]
+                .as_array()
+                .expect("a bound's places")
+                .iter()
+                .any(|a| path_matches(text(a), path))
+        })
+        .collect();
+    assert_eq!(
+        hits.len(),
+        1,
+        "{path}: {} bounds cover it in the fixture (regenerate with tests/peers/run.sh --update)",
+        hits.len()
+    );
+    let b = hits[0].1;
+    assert!(
+        !text(&b["why"]).is_empty(),
+        "bound {} states no reason",
+        hits[0].0
+    );
+    Bound {
+        rel: num(&b["rel"]),
+        abs: num(&b["abs"]),
+    }
+}
+
+/// One quantity of one fixture: the worst difference seen as a share of its bound, and where.
 struct Tally {
     what: String,
-    tolerance: f64,
     worst: f64,
     at: String,
     count: usize,
@@ -156,8 +218,6 @@ struct Tally {
 struct Report {
     fixture: &'static str,
     tallies: Vec<Tally>,
-    /// Comparisons that passed only by an absolute floor the fixture states.
-    floored: Vec<String>,
 }
 
 impl Report {
@@ -165,17 +225,15 @@ impl Report {
         Report {
             fixture,
             tallies: Vec::new(),
-            floored: Vec::new(),
         }
     }
 
-    fn tally(&mut self, what: &str, tolerance: f64) -> &mut Tally {
+    fn tally(&mut self, what: &str) -> &mut Tally {
         if let Some(i) = self.tallies.iter().position(|t| t.what == what) {
             return &mut self.tallies[i];
         }
         self.tallies.push(Tally {
             what: what.to_string(),
-            tolerance,
             worst: 0.0,
             at: String::from("-"),
             count: 0,
@@ -184,52 +242,30 @@ impl Report {
         self.tallies.last_mut().expect("just pushed")
     }
 
-    /// Records one comparison of `ours` against `peer`.
-    fn close(&mut self, what: &str, tolerance: f64, at: impl Fn() -> String, ours: f64, peer: f64) {
-        let t = self.tally(what, tolerance);
-        let d = rel_diff(ours, peer);
+    /// Records one comparison of `ours` against `peer` under `bound`.
+    fn close(&mut self, what: &str, bound: Bound, at: impl Fn() -> String, ours: f64, peer: f64) {
+        let t = self.tally(what);
+        let d = (ours - peer).abs();
+        let allowed = bound.allowed(ours, peer);
+        let share = if d == 0.0 { 0.0 } else { d / allowed };
         t.count += 1;
-        if d > t.worst || d.is_nan() {
-            t.worst = d;
+        if share > t.worst || share.is_nan() {
+            t.worst = share;
             t.at = at();
         }
-        if d > tolerance || d.is_nan() {
-            t.failures
-                .push(format!("{what} at {}: ours {ours:e}, peer {peer:e}", at()));
-        }
-    }
-
-    /// [`Report::close`] for a probability, which also passes within `floor` absolute;
-    /// the rows that need the floor are listed.
-    #[allow(clippy::too_many_arguments)]
-    fn close_probability(
-        &mut self,
-        what: &str,
-        tolerance: f64,
-        floor: f64,
-        at: impl Fn() -> String,
-        ours: f64,
-        peer: f64,
-    ) {
-        let d = rel_diff(ours, peer);
-        if d > tolerance && (ours - peer).abs() <= floor {
-            let t = self.tally(what, tolerance);
-            t.count += 1;
-            if d > t.worst {
-                t.worst = d;
-                t.at = at();
-            }
-            self.floored.push(format!(
-                "{what} at {}: ours {ours:e}, peer {peer:e}: relative {d:.2e}, absolute {:.1e} <= {floor:.1e}",
+        // NaN is never within a bound.
+        if d > allowed || d.is_nan() {
+            t.failures.push(format!(
+                "{what} at {}: ours {ours:e}, peer {peer:e}, difference {d:.2e} over its bound {allowed:.2e} \
+                 (rel {:.1e}, abs {:.1e})",
                 at(),
-                (ours - peer).abs()
+                bound.rel,
+                bound.abs
             ));
-        } else {
-            self.close(what, tolerance, at, ours, peer);
         }
     }
 
-    /// Records an exact comparison (indices, counts) as difference 0 or 1.
+    /// Records an exact comparison (indices, counts) as share 0 or infinity.
     fn exact<T: PartialEq + std::fmt::Debug>(
         &mut self,
         what: &str,
@@ -237,10 +273,10 @@ impl Report {
         ours: T,
         peer: T,
     ) {
-        let t = self.tally(what, 0.0);
+        let t = self.tally(what);
         t.count += 1;
         if ours != peer {
-            t.worst = 1.0;
+            t.worst = f64::INFINITY;
             t.at = at();
             t.failures
                 .push(format!("{what} at {}: ours {ours:?}, peer {peer:?}", at()));
@@ -254,27 +290,18 @@ impl Report {
 
     fn finish(self) {
         let mut failures = Vec::new();
-        // The headline is over the quantities held to the default 1e-9 (or tighter); a
-        // looser one (finite differences) is listed below with its own tolerance.
-        let worst = self
-            .tallies
-            .iter()
-            .filter(|t| t.tolerance > 0.0 && t.tolerance <= DEFAULT_TOLERANCE)
-            .map(|t| t.worst)
-            .fold(0.0, f64::max);
+        let worst = self.tallies.iter().map(|t| t.worst).fold(0.0, f64::max);
         println!(
-            "peers {}: worst relative difference {worst:.3e} (quantities held to 1e-9)",
+            "peers {}: the worst difference is {worst:.2e} of its bound (each value held to the bound its fixture \
+             states with the reason)",
             self.fixture
         );
         for t in &self.tallies {
             println!(
-                "  {:<44} worst {:<10.3e} tol {:<8.0e} n {:<6} at {}",
-                t.what, t.worst, t.tolerance, t.count, t.at
+                "  {:<48} worst {:<9.2e} of its bound  n {:<6} at {}",
+                t.what, t.worst, t.count, t.at
             );
             failures.extend(t.failures.iter().take(5).cloned());
-        }
-        for f in &self.floored {
-            println!("  within the absolute floor only: {f}");
         }
         assert!(
             failures.is_empty(),
@@ -284,10 +311,6 @@ impl Report {
             failures.join("\n")
         );
     }
-}
-
-fn tolerance(fx: &Value, key: &str) -> f64 {
-    fx["tolerance"][key].as_f64().unwrap_or(DEFAULT_TOLERANCE)
 }
 
 // ------------------------------------------------------------------ 1. statsmodels
@@ -306,21 +329,28 @@ fn statsmodels_loglike_and_score() {
     assert_fresh(name, &fx, datasets::peers_kf_json());
     assert_eq!(text(&fx["peer"]["name"]), "statsmodels");
     let mut report = Report::new(name);
-    for (case, reference) in fx["input"]["cases"]
+    for (ci, (case, reference)) in fx["input"]["cases"]
         .as_array()
         .expect("cases")
         .iter()
         .zip(fx["reference"]["cases"].as_array().expect("cases"))
+        .enumerate()
     {
         let log = traj(case);
         let case_name = text(&case["name"]);
-        for row in reference["rows"].as_array().expect("rows") {
+        for (ri, row) in reference["rows"]
+            .as_array()
+            .expect("rows")
+            .iter()
+            .enumerate()
+        {
+            let place = |key: &str| format!("cases[{ci}].rows[{ri}].{key}");
             let theta = nums(&row["theta"]);
             let kf = DiffKf1d::new(theta[0], theta[1]).expect("finite theta");
             let (loss, d_log_r, d_log_q) = kf.loss_and_grad_unchecked(&log, DkfLoss::Evidence);
             let at = || format!("{case_name} theta ({:.4}, {:.4})", theta[0], theta[1]);
             for key in ["loglike", "loglike_known_first_prediction"] {
-                report.close(key, tolerance(&fx, key), at, -loss, num(&row[key]));
+                report.close(key, bound_at(&fx, &place(key)), at, -loss, num(&row[key]));
             }
             for key in [
                 "score_complex_step",
@@ -329,9 +359,9 @@ fn statsmodels_loglike_and_score() {
                 "score_forward_difference",
             ] {
                 let score = nums(&row[key]);
-                let tol = tolerance(&fx, key);
-                report.close(key, tol, at, -d_log_r, score[0]);
-                report.close(key, tol, at, -d_log_q, score[1]);
+                let bound = |p: usize| bound_at(&fx, &format!("{}[{p}]", place(key)));
+                report.close(key, bound(0), at, -d_log_r, score[0]);
+                report.close(key, bound(1), at, -d_log_q, score[1]);
             }
         }
     }
@@ -351,11 +381,12 @@ fn filterpy_filter_and_likelihood_conventions() {
     assert_fresh(name, &fx, datasets::peers_kf_json());
     assert_eq!(text(&fx["peer"]["name"]), "filterpy");
     let mut report = Report::new(name);
-    for (case, reference) in fx["input"]["cases"]
+    for (ci, (case, reference)) in fx["input"]["cases"]
         .as_array()
         .expect("cases")
         .iter()
         .zip(fx["reference"]["cases"].as_array().expect("cases"))
+        .enumerate()
     {
         let log = traj(case);
         let case_name = text(&case["name"]);
@@ -375,7 +406,7 @@ fn filterpy_filter_and_likelihood_conventions() {
         let (mut class_sum, mut functional_sum) = (0.0, 0.0);
         for (t, step) in steps.iter().enumerate() {
             let at = || format!("{case_name} step {}", t + 1);
-            let tol = |key| tolerance(&fx, key);
+            let tol = |key| bound_at(&fx, &format!("cases[{ci}].{key}[{t}]"));
             report.close("mean", tol("mean"), at, step.mean, mean[t]);
             report.close("variance", tol("variance"), at, step.variance, variance[t]);
             report.close(
@@ -417,7 +448,10 @@ fn filterpy_filter_and_likelihood_conventions() {
         let at = || case_name.to_string();
         report.close(
             "sum of class log_likelihood = -loss",
-            DEFAULT_TOLERANCE,
+            bound_at(
+                &fx,
+                &format!("derived.cases[{ci}].class_log_likelihood_sum"),
+            ),
             at,
             -loss,
             class_sum,
@@ -446,30 +480,36 @@ fn scipy_integrated_beam_cdf() {
     assert_eq!(text(&fx["peer"]["name"]), "scipy");
     let mut report = Report::new(name);
     let mut worst_quad_error: f64 = 0.0;
-    for (m, reference) in fx["input"]["models"]
+    for (mi, (m, reference)) in fx["input"]["models"]
         .as_array()
         .expect("models")
         .iter()
         .zip(fx["reference"]["models"].as_array().expect("models"))
+        .enumerate()
     {
         let model = beam(m);
         let model_name = text(&m["name"]);
         assert_eq!(model_name, text(&reference["name"]));
-        for row in reference["rows"].as_array().expect("rows") {
+        for (ri, row) in reference["rows"]
+            .as_array()
+            .expect("rows")
+            .iter()
+            .enumerate()
+        {
+            let column = |c: usize| bound_at(&fx, &format!("models[{mi}].rows[{ri}][{c}]"));
             let r = nums(row);
             let (z_star, z, density, cdf, quad_error, atom) = (r[0], r[1], r[2], r[3], r[4], r[5]);
             let at = || format!("{model_name} z* = {z_star}, z = {z}");
             report.close(
                 "density: exp(beam_log_density) vs Python",
-                tolerance(&fx, "density"),
+                column(2),
                 at,
                 model.beam_log_density(z, z_star).exp(),
                 density,
             );
-            report.close_probability(
+            report.close(
                 "CDF: beam_cdf vs quad",
-                tolerance(&fx, "cdf"),
-                tolerance(&fx, "cdf_absolute_floor"),
+                column(3),
                 at,
                 model.beam_cdf(z, z_star),
                 cdf,
@@ -510,12 +550,14 @@ fn particles_ess_and_systematic_resampling() {
     let mut report = Report::new(name);
     let input = &fx["input"];
     let reference = &fx["reference"];
-    for (set, peer) in input["sets"]
+    for (si, (set, peer)) in input["sets"]
         .as_array()
         .expect("sets")
         .iter()
         .zip(reference["sets"].as_array().expect("sets"))
+        .enumerate()
     {
+        let place = |key: &str| bound_at(&fx, &format!("sets[{si}].{key}"));
         let set_name = text(&set["name"]);
         let at = || set_name.to_string();
         let log_w: Vec<f64> = set["log_w"]
@@ -525,16 +567,10 @@ fn particles_ess_and_systematic_resampling() {
             .map(num_or_neg_inf)
             .collect();
         let ess = ess_from_log_weights(&log_w).expect("valid log-weights");
-        report.close(
-            "ESS vs essl",
-            tolerance(&fx, "ess"),
-            at,
-            ess,
-            num(&peer["essl"]),
-        );
+        report.close("ESS vs essl", place("essl"), at, ess, num(&peer["essl"]));
         report.close(
             "ESS vs Weights.ESS = 1 / sum W^2",
-            tolerance(&fx, "ess"),
+            place("weights_ess"),
             at,
             ess,
             num(&peer["weights_ess"]),
@@ -559,7 +595,7 @@ fn particles_ess_and_systematic_resampling() {
             states(&lv),
             ints(&peer["systematic"]),
         );
-        for soft in peer["soft"].as_array().expect("soft") {
+        for (j, soft) in peer["soft"].as_array().expect("soft").iter().enumerate() {
             let lambda = num(&soft["lambda"]);
             let at = || format!("{set_name} lambda {lambda}");
             let mut out = cloud(&weights);
@@ -573,7 +609,7 @@ fn particles_ess_and_systematic_resampling() {
             );
             report.close(
                 "soft_resample transmission",
-                tolerance(&fx, "transmission"),
+                place(&format!("soft[{j}].transmission")),
                 at,
                 transmission,
                 num(&soft["transmission"]),
@@ -689,12 +725,14 @@ fn scores_pit_with_point_masses() {
     let eval = pairs(&input["eval"]);
     let seed = input["pit_seed"].as_u64().expect("seed");
     let n = eval.len() as f64;
-    for (m, peer) in input["models"]
+    for (mi, (m, peer)) in input["models"]
         .as_array()
         .expect("models")
         .iter()
         .zip(fx["reference"]["models"].as_array().expect("models"))
+        .enumerate()
     {
+        let place = |key: &str| bound_at(&fx, &format!("models[{mi}].{key}"));
         let model = beam(m);
         let model_name = text(&m["name"]);
         let (lower, upper, v_peer) = (nums(&peer["lower"]), nums(&peer["upper"]), nums(&peer["v"]));
@@ -708,14 +746,16 @@ fn scores_pit_with_point_masses() {
             let (lo, hi) = (score.cdf - score.atom, score.cdf);
             report.close(
                 "F(z^-) = cdf - atom",
-                tolerance(&fx, "bounds"),
+                place(&format!("lower[{i}]")),
                 at,
                 lo,
                 lower[i],
             );
-            report.close("F(z) = cdf", tolerance(&fx, "bounds"), at, hi, upper[i]);
+            let upper_bound = place(&format!("upper[{i}]"));
+            report.close("F(z) = cdf", upper_bound, at, hi, upper[i]);
             let v = randomized_pit(&model, z, z_star, &mut rng);
-            report.close("randomized PIT v", tolerance(&fx, "v"), at, v, v_peer[i]);
+            let v_bound = place(&format!("v[{i}]"));
+            report.close("randomized PIT v", v_bound, at, v, v_peer[i]);
             atoms += usize::from(score.atom > 0.0);
             for (k, (p, q)) in spread_masses(lo, hi, true)
                 .into_iter()
@@ -736,7 +776,7 @@ fn scores_pit_with_point_masses() {
             atoms,
             peer["atoms"].as_u64().expect("count") as usize,
         );
-        let tol = tolerance(&fx, "histograms");
+        let tol = |key: &str, k: usize| place(&format!("{key}[{k}]"));
         let r = calibrate(&model, &eval, &mut Rng::seed_from_u64(seed)).expect("valid set");
         let points_left = nums(&peer["points_hist_left_closed"]);
         let points_right = nums(&peer["points_hist_right_closed"]);
@@ -747,7 +787,7 @@ fn scores_pit_with_point_masses() {
             let at = || format!("{model_name} bin {k}");
             report.close(
                 "pit_histogram / n = hist(right=False) of v",
-                tol,
+                tol("points_hist_left_closed", k),
                 at,
                 r.pit_histogram[k] as f64 / n,
                 points_left[k],
@@ -755,21 +795,22 @@ fn scores_pit_with_point_masses() {
             coverage += points_right[k];
             report.close(
                 "coverage #{v <= b/B} / n = cumsum hist(right=True)",
-                tol,
+                // a sum of the peer's first k + 1 values, each within its bound
+                tol("points_hist_right_closed", k).times((k + 1) as f64),
                 at,
                 r.bins[k].count as f64 / n,
                 coverage,
             );
             report.close(
                 "spread histogram, left-closed",
-                tol,
+                tol("spread_hist_left_closed", k),
                 at,
                 spread_left[k],
                 spread_peer_left[k],
             );
             report.close(
                 "spread histogram, right-closed",
-                tol,
+                tol("spread_hist_right_closed", k),
                 at,
                 spread_right[k],
                 spread_peer_right[k],
@@ -782,17 +823,16 @@ fn scores_pit_with_point_masses() {
                 (r.pit_histogram[k] as f64 - expected).abs() <= bound,
             );
         }
-        let tol = tolerance(&fx, "moments");
         report.close(
             "spread expected value",
-            tol,
+            place("spread_expected_value"),
             at,
             mean_mid,
             num(&peer["spread_expected_value"]),
         );
         report.close(
             "spread variance",
-            tol,
+            place("spread_variance"),
             at,
             mean_sq - mean_mid * mean_mid,
             num(&peer["spread_variance"]),
@@ -830,7 +870,13 @@ fn uncertainty_toolbox_gaussian_calibration() {
     let r = calibrate(&model, &eval, &mut Rng::seed_from_u64(seed)).expect("valid set");
     let mut ours_on_their_grid = None;
     let mut their_quantile_16 = None;
-    for grid in fx["reference"]["grids"].as_array().expect("grids") {
+    for (gi, grid) in fx["reference"]["grids"]
+        .as_array()
+        .expect("grids")
+        .iter()
+        .enumerate()
+    {
+        let place = |key: &str| bound_at(&fx, &format!("grids[{gi}].{key}"));
         let bins = grid["num_bins"].as_u64().expect("bins");
         let prop_type = text(&grid["prop_type"]);
         let levels = nums(&grid["exp_proportions"]);
@@ -845,7 +891,7 @@ fn uncertainty_toolbox_gaussian_calibration() {
             let at = || format!("{prop_type}, {bins} levels, p[{k}] = {p}");
             report.close(
                 &format!("{prop_type} proportions"),
-                tolerance(&fx, "proportions"),
+                place(&format!("obs_proportions[{k}]")),
                 at,
                 ours,
                 peer,
@@ -854,10 +900,10 @@ fn uncertainty_toolbox_gaussian_calibration() {
             msce += (ours - p) * (ours - p) / levels.len() as f64;
         }
         let at = || format!("{prop_type}, {bins} levels");
-        report.close("MACE", tolerance(&fx, "mace"), at, mace, num(&grid["mace"]));
+        report.close("MACE", place("mace"), at, mace, num(&grid["mace"]));
         report.close(
             "RMSCE",
-            tolerance(&fx, "rmsce"),
+            place("rmsce"),
             at,
             msce.sqrt(),
             num(&grid["rmsce"]),
@@ -879,7 +925,7 @@ fn uncertainty_toolbox_gaussian_calibration() {
                 / levels.len() as f64;
             report.close(
                 "MACE unchanged by the reflection",
-                1e-12,
+                Bound::OWN_IDENTITY,
                 at,
                 mace_unreflected,
                 mace,
@@ -898,7 +944,7 @@ fn uncertainty_toolbox_gaussian_calibration() {
     let at = || String::from("1200 Gaussian forecasts");
     report.close(
         "mean_nll vs nll_gaussian",
-        tolerance(&fx, "nll"),
+        bound_at(&fx, "nll_gaussian"),
         at,
         r.mean_nll,
         num(&fx["reference"]["nll_gaussian"]),
@@ -906,7 +952,7 @@ fn uncertainty_toolbox_gaussian_calibration() {
     let unreflected = ours_on_their_grid.expect("a 16-level quantile grid");
     report.close(
         "ECE x 15/16 = MACE(linspace 16, our coverage)",
-        1e-12,
+        Bound::OWN_IDENTITY,
         at,
         r.ece * 15.0 / 16.0,
         unreflected,
