@@ -125,7 +125,10 @@ impl fmt::Display for Error {
             } => {
                 write!(
                     f,
-                    "{what} = {value} is out of range; it must lie in [{min}, {max}]"
+                    "{what} = {} is out of range; it must lie in [{}, {}]",
+                    Short(*value),
+                    Short(*min),
+                    Short(*max)
                 )
             }
             Error::Shape {
@@ -137,6 +140,22 @@ impl fmt::Display for Error {
             }
             Error::Invalid { what, why } => write!(f, "{what} is invalid: {why}"),
             Error::Context { context, source } => write!(f, "{context}: {source}"),
+        }
+    }
+}
+
+/// A number as a message prints it: the shortest digits that read back to it, in exponent
+/// form outside [1e-6, 1e15), so that a refused 1e308 is five characters, not 309.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Short(pub f64);
+
+impl fmt::Display for Short {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x.is_finite() && x != 0.0 && !(1e-6..1e15).contains(&x.abs()) {
+            write!(f, "{x:e}")
+        } else {
+            write!(f, "{x}")
         }
     }
 }
@@ -242,6 +261,31 @@ mod tests {
         let c = clip(&"x".repeat(10_000));
         assert!(c.starts_with(&"x".repeat(QUOTE_MAX_CHARS)), "{c}");
         assert!(c.ends_with("… (10000 characters)"), "{c}");
+    }
+
+    #[test]
+    fn numbers_in_messages_are_short_and_read_back() {
+        for (x, text) in [
+            (1e308, "1e308"),
+            (-1e-300, "-1e-300"),
+            (5e-324, "5e-324"),
+            (0.05, "0.05"),
+            (1500.0, "1500"),
+            (0.0, "0"),
+            (f64::NAN, "NaN"),
+            (f64::NEG_INFINITY, "-inf"),
+        ] {
+            let shown = alloc::format!("{}", Short(x));
+            assert_eq!(shown, text);
+            if x.is_finite() {
+                assert_eq!(shown.parse::<f64>().unwrap().to_bits(), x.to_bits());
+            }
+        }
+        let e = check_range("learning rate", 1e308, 0.001, 0.5).unwrap_err();
+        assert_eq!(
+            alloc::format!("{e}"),
+            "learning rate = 1e308 is out of range; it must lie in [0.001, 0.5]"
+        );
         // Multi-byte characters are cut on a character boundary.
         let c = clip(&"é".repeat(100));
         assert_eq!(c.chars().filter(|&ch| ch == 'é').count(), QUOTE_MAX_CHARS);

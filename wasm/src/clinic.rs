@@ -22,7 +22,7 @@ use inloop_lab::{
 };
 use serde::Serialize;
 
-use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
+use crate::error::{check_count, check_seed, Short, WidgetError, WidgetResult};
 use crate::map::MapRects;
 use crate::picture::{ClinicGeometry, ClinicPicture};
 
@@ -33,8 +33,10 @@ pub const SIGMA_HIT_RANGE: (f64, f64) = (0.01, 0.30);
 pub fn check_sigma_hit(sigma_hit: f64) -> WidgetResult<f64> {
     if !sigma_hit.is_finite() || sigma_hit < SIGMA_HIT_RANGE.0 || sigma_hit > SIGMA_HIT_RANGE.1 {
         return Err(WidgetError::new(format!(
-            "sigma_hit = {sigma_hit} m is out of range; the slider spans [{}, {}] m",
-            SIGMA_HIT_RANGE.0, SIGMA_HIT_RANGE.1
+            "sigma_hit = {} m is out of range; the slider spans [{}, {}] m",
+            Short(sigma_hit),
+            SIGMA_HIT_RANGE.0,
+            SIGMA_HIT_RANGE.1
         )));
     }
     Ok(sigma_hit)

@@ -14,6 +14,18 @@ impl WidgetError {
     pub fn new(message: impl Into<String>) -> WidgetError {
         WidgetError(message.into())
     }
+
+    /// The same refusal, prefixed with the configuration and its field as JavaScript
+    /// spells them, so a message names both the quantity and the key that carried it.
+    pub fn in_field(self, config: &str, field: &str) -> WidgetError {
+        WidgetError(format!("{config} field '{field}': {}", self.0))
+    }
+}
+
+/// Checks one field of a configuration object: `check`'s refusal, named by `config` and
+/// `field` as JavaScript spells them ([`WidgetError::in_field`]).
+pub fn in_field<T>(config: &str, field: &str, check: WidgetResult<T>) -> WidgetResult<T> {
+    check.map_err(|e| e.in_field(config, field))
 }
 
 impl fmt::Display for WidgetError {
@@ -33,14 +45,15 @@ impl From<inloop_core::Error> for WidgetError {
 /// Result of the widget layer.
 pub type WidgetResult<T> = Result<T, WidgetError>;
 
-pub use inloop_core::error::clip;
+pub use inloop_core::error::{clip, Short};
 
 /// Accepts a seed given as a JavaScript number: a whole number in [0, 2^53].
 pub fn check_seed(seed: f64) -> WidgetResult<u64> {
     const MAX_SAFE: f64 = 9_007_199_254_740_992.0;
     if !(0.0..=MAX_SAFE).contains(&seed) || seed.fract() != 0.0 {
         return Err(WidgetError::new(format!(
-            "seed = {seed} is invalid: it must be a whole number between 0 and 2^53"
+            "seed = {} is invalid: it must be a whole number between 0 and 2^53",
+            Short(seed)
         )));
     }
     Ok(seed as u64)
@@ -50,7 +63,8 @@ pub fn check_seed(seed: f64) -> WidgetResult<u64> {
 pub fn check_count(what: &str, value: f64, min: usize, max: usize) -> WidgetResult<usize> {
     if !(min as f64..=max as f64).contains(&value) || value.fract() != 0.0 {
         return Err(WidgetError::new(format!(
-            "{what} = {value} is invalid: it must be a whole number in [{min}, {max}]"
+            "{what} = {} is invalid: it must be a whole number in [{min}, {max}]",
+            Short(value)
         )));
     }
     Ok(value as usize)
@@ -72,5 +86,19 @@ mod tests {
         assert_eq!(check_count("epochs", 3.0, 1, 10), Ok(3));
         let e = check_count("epochs", 11.0, 1, 10).unwrap_err();
         assert!(e.0.contains("epochs = 11"), "{e}");
+        let e = check_seed(1e308).unwrap_err();
+        assert_eq!(
+            e.0,
+            "seed = 1e308 is invalid: it must be a whole number between 0 and 2^53"
+        );
+        let e = in_field(
+            "lab config",
+            "nParticles",
+            check_count("particles", 9.0, 10, 20),
+        );
+        assert_eq!(
+            e.unwrap_err().0,
+            "lab config field 'nParticles': particles = 9 is invalid: it must be a whole number in [10, 20]"
+        );
     }
 }

@@ -22,7 +22,7 @@ use wasm_bindgen::prelude::*;
 
 #[cfg(feature = "page")]
 use crate::draw;
-use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
+use crate::error::{check_count, check_seed, in_field, Short, WidgetError, WidgetResult};
 use crate::input::{Fields, Value};
 #[cfg(any(feature = "grade", feature = "page"))]
 use crate::js;
@@ -89,7 +89,7 @@ impl GradeOptions {
     pub fn config(&self) -> WidgetResult<GradeConfig> {
         let mut config = GradeConfig::default();
         if let Some(seed) = self.seed {
-            config.seed = check_seed(seed)?;
+            config.seed = in_field("grade options", "seed", check_seed(seed))?;
         }
         if let Some(text) = self
             .pit_seed
@@ -102,10 +102,15 @@ impl GradeOptions {
                     "PIT seed {:?} is not a whole number from 0 to 18446744073709551615",
                     crate::error::clip(text)
                 ))
+                .in_field("grade options", "pit_seed")
             })?);
         }
         if let Some(n) = self.em_iterations {
-            config.em_iterations = check_count("EM iterations", n, 0, 1000)?;
+            config.em_iterations = in_field(
+                "grade options",
+                "em_iterations",
+                check_count("EM iterations", n, 0, 1000),
+            )?;
         }
         if let Some(id) = &self.write {
             config.write = Some(GradeRow::from_id(id).ok_or_else(|| {
@@ -125,6 +130,9 @@ pub struct GradeVm {
     map: Option<GradeMap>,
     model: ModelChoice,
     reader: Option<LogReader>,
+    /// The log's size as its `begin` announced it, and the bytes pushed so far: the
+    /// announcement is a contract (no push past it, no finish short of it).
+    log_bytes: (u64, u64),
     readings: Option<Readings>,
 }
 
@@ -135,6 +143,7 @@ impl GradeVm {
             map: None,
             model: ModelChoice::nav2_defaults()?,
             reader: None,
+            log_bytes: (0, 0),
             readings: None,
         })
     }
@@ -206,7 +215,8 @@ impl GradeVm {
     /// Starts reading a scan log of `size` bytes (the map must be set).
     pub fn begin_scans(&mut self, name: &str, size: f64) -> WidgetResult<()> {
         let label = file_label(name);
-        check_file_size(label, FileKind::Log, checked_size(size)?)?;
+        let size = checked_size(size)?;
+        check_file_size(label, FileKind::Log, size)?;
         let map = self.map.take().ok_or_else(|| {
             WidgetError::new("a scan log needs its map: add the map's .yaml and .pgm")
         })?;
@@ -216,6 +226,7 @@ impl GradeVm {
             map,
             self.model.range_window(),
         )));
+        self.log_bytes = (size, 0);
         Ok(())
     }
 
@@ -228,18 +239,29 @@ impl GradeVm {
         max_range: Option<f64>,
     ) -> WidgetResult<()> {
         let label = file_label(name);
-        check_file_size(label, FileKind::Log, checked_size(size)?)?;
+        let size = checked_size(size)?;
+        check_file_size(label, FileKind::Log, size)?;
         self.readings = None;
         self.reader = Some(LogReader::Pairs(PairReader::new(
             label,
             max_range,
             self.model.range_window(),
         )));
+        self.log_bytes = (size, 0);
         Ok(())
     }
 
-    /// Feeds the next slice of the log.
+    /// Feeds the next slice of the log; a slice that would carry the log past the size its
+    /// `begin` announced is refused before any of it is read.
     pub fn push(&mut self, bytes: &[u8]) -> WidgetResult<ReadProgress> {
+        let (announced, received) = self.log_bytes;
+        let after = received.saturating_add(bytes.len() as u64);
+        if self.reader.is_some() && after > announced {
+            return Err(WidgetError::new(format!(
+                "the log was announced as {announced} bytes; a slice of {} bytes after {received} would bring it to {after}",
+                bytes.len()
+            )));
+        }
         let p = match self.reader.as_mut() {
             Some(LogReader::Scans(r)) => {
                 r.push(bytes)?;
@@ -251,14 +273,21 @@ impl GradeVm {
             }
             None => return Err(WidgetError::new("no log is being read")),
         };
+        self.log_bytes.1 = after;
         Ok(ReadProgress {
             bytes: p.bytes as f64,
             rows: p.rows as f64,
         })
     }
 
-    /// Ends the log.
+    /// Ends the log; refused while fewer bytes than announced have arrived.
     pub fn finish(&mut self) -> WidgetResult<()> {
+        let (announced, received) = self.log_bytes;
+        if self.reader.is_some() && received < announced {
+            return Err(WidgetError::new(format!(
+                "the log was announced as {announced} bytes but {received} have arrived; push the rest before finishing"
+            )));
+        }
         let readings = match self.reader.take() {
             Some(LogReader::Scans(r)) => r.finish()?,
             Some(LogReader::Pairs(r)) => r.finish()?,
@@ -294,7 +323,8 @@ fn checked_size(size: f64) -> WidgetResult<u64> {
         Ok(size as u64)
     } else {
         Err(WidgetError::new(format!(
-            "file size {size} is not a whole number of bytes"
+            "file size {} is not a whole number of bytes",
+            Short(size)
         )))
     }
 }
@@ -687,6 +717,43 @@ mod tests {
         assert_eq!(out.report_markdown, files.report_markdown);
         assert_eq!(out.amcl_yaml, files.amcl_yaml);
         assert_eq!(out.model_json, files.model_json);
+    }
+
+    /// The size a log's `begin` announced is a contract: a slice past it is refused before
+    /// it is read (the log then goes on from where it was), a finish short of it too.
+    #[test]
+    fn the_announced_log_size_is_held() {
+        let mut vm = GradeVm::new().unwrap();
+        vm.set_map(YAML, "apartment.yaml", PGM, "apartment.pgm")
+            .unwrap();
+        vm.set_model_file(AMCL, "amcl_hand_tuned.yaml").unwrap();
+        let (head, tail) = SCANS.as_bytes().split_at(SCANS.len() / 2);
+        vm.begin_scans("scans_clinic.csv", SCANS.len() as f64)
+            .unwrap();
+        let first = vm.push(head).unwrap();
+        let e = vm.push(SCANS.as_bytes()).unwrap_err();
+        assert!(
+            e.0.starts_with(&format!(
+                "the log was announced as {} bytes; a slice of {} bytes after {} would bring it to",
+                SCANS.len(),
+                SCANS.len(),
+                head.len()
+            )),
+            "{e}"
+        );
+        let e = vm.finish().unwrap_err();
+        assert!(
+            e.0.contains(&format!("but {} have arrived", head.len())),
+            "{e}"
+        );
+        let second = vm.push(tail).unwrap();
+        assert!(second.bytes > first.bytes);
+        vm.finish().unwrap();
+        vm.grade(&GradeConfig::default(), &mut |_| {}).unwrap();
+
+        vm.begin_pairs("p.csv", 10.0, Some(8.0)).unwrap();
+        let e = vm.push(&[b'0'; 67]).unwrap_err();
+        assert!(e.0.contains("announced as 10 bytes"), "{e}");
     }
 
     #[test]

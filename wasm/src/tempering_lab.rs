@@ -10,7 +10,7 @@ use std::collections::VecDeque;
 use inloop_lab::{LabPhase, StepReport, TemperingLab, TemperingLabConfig};
 use serde::Serialize;
 
-use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
+use crate::error::{check_count, check_seed, in_field, Short, WidgetError, WidgetResult};
 use crate::input::{Fields, Value};
 use crate::limits::max_lab_steps_per_call;
 use crate::map::MapRects;
@@ -28,8 +28,10 @@ pub const HISTORY_STEPS: usize = 300;
 pub fn check_kappa(kappa: f64) -> WidgetResult<f64> {
     if !kappa.is_finite() || kappa < KAPPA_RANGE.0 || kappa > KAPPA_RANGE.1 {
         return Err(WidgetError::new(format!(
-            "kappa = {kappa} is out of range; the slider spans [{}, {}]",
-            KAPPA_RANGE.0, KAPPA_RANGE.1
+            "kappa = {} is out of range; the slider spans [{}, {}]",
+            Short(kappa),
+            KAPPA_RANGE.0,
+            KAPPA_RANGE.1
         )));
     }
     Ok(kappa)
@@ -134,14 +136,18 @@ pub struct TemperingLabVm {
 impl TemperingLabVm {
     /// Builds the lab for `config` (map, likelihood table, free space, first cloud).
     pub fn new(config: TemperingLabPreset) -> WidgetResult<TemperingLabVm> {
-        let seed = check_seed(config.seed)?;
-        let n_particles = check_count(
-            "particles",
-            config.n_particles,
-            PARTICLES_RANGE.0,
-            PARTICLES_RANGE.1,
+        let seed = in_field("lab config", "seed", check_seed(config.seed))?;
+        let n_particles = in_field(
+            "lab config",
+            "nParticles",
+            check_count(
+                "particles",
+                config.n_particles,
+                PARTICLES_RANGE.0,
+                PARTICLES_RANGE.1,
+            ),
         )?;
-        let kappa = check_kappa(config.kappa)?;
+        let kappa = in_field("lab config", "kappa", check_kappa(config.kappa))?;
         let lab_config = TemperingLabConfig {
             n_particles,
             kappa,

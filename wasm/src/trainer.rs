@@ -9,7 +9,7 @@
 use inloop_core::{simulate_traj_1d, DiffKf1d, DkfLoss, FilterStep, Rng, TrajLog1d};
 use serde::Serialize;
 
-use crate::error::{check_count, check_seed, WidgetError, WidgetResult};
+use crate::error::{check_count, check_seed, in_field, Short, WidgetError, WidgetResult};
 use crate::input::{Fields, Value};
 use crate::limits::max_epochs_per_call;
 
@@ -105,18 +105,32 @@ pub const LR_RANGE: (f64, f64) = (0.001, 0.5);
 fn check_variance(what: &str, value: f64) -> WidgetResult<f64> {
     if !value.is_finite() || !(1e-4..=100.0).contains(&value) {
         return Err(WidgetError::new(format!(
-            "{what} = {value} is out of range; a variance here must lie in [0.0001, 100]"
+            "{what} = {} is out of range; a variance here must lie in [0.0001, 100]",
+            Short(value)
         )));
     }
     Ok(value)
+}
+
+/// Rejects `value` outside [min, max] (and NaN), naming it `what`.
+fn check_in(what: &str, value: f64, min: f64, max: f64) -> WidgetResult<()> {
+    if !value.is_finite() || !(min..=max).contains(&value) {
+        return Err(WidgetError::new(format!(
+            "{what} = {} is out of range; it must lie in [{min}, {max}]",
+            Short(value)
+        )));
+    }
+    Ok(())
 }
 
 /// Rejects a learning rate outside [`LR_RANGE`].
 pub fn check_lr(lr: f64) -> WidgetResult<f64> {
     if !lr.is_finite() || lr < LR_RANGE.0 || lr > LR_RANGE.1 {
         return Err(WidgetError::new(format!(
-            "learning rate = {lr} is out of range; it must lie in [{}, {}]",
-            LR_RANGE.0, LR_RANGE.1
+            "learning rate = {} is out of range; it must lie in [{}, {}]",
+            Short(lr),
+            LR_RANGE.0,
+            LR_RANGE.1
         )));
     }
     Ok(lr)
@@ -150,27 +164,22 @@ impl TrainerConfig {
         })
     }
 
-    /// Checks every field, naming the first one at fault.
+    /// Checks every field, naming the first one at fault: the quantity and the field as
+    /// JavaScript spells it.
     pub fn validate(&self) -> WidgetResult<()> {
-        check_seed(self.seed)?;
-        check_count("steps", self.steps, 10, 5000)?;
-        if !self.a.is_finite() || !(-1.2..=1.2).contains(&self.a) {
-            return Err(WidgetError::new(format!(
-                "a = {} is out of range; it must lie in [-1.2, 1.2]",
-                self.a
-            )));
-        }
-        if !self.b.is_finite() || self.b.abs() > 10.0 {
-            return Err(WidgetError::new(format!(
-                "b = {} is out of range; it must lie in [-10, 10]",
-                self.b
-            )));
-        }
-        check_variance("r_true", self.r_true)?;
-        check_variance("q_true", self.q_true)?;
-        check_variance("r0", self.r0)?;
-        check_variance("q0", self.q0)?;
-        check_lr(self.lr)?;
+        let field = |name: &str, check: WidgetResult<()>| in_field("trainer config", name, check);
+        field("seed", check_seed(self.seed).map(drop))?;
+        field(
+            "steps",
+            check_count("steps", self.steps, 10, 5000).map(drop),
+        )?;
+        field("a", check_in("a", self.a, -1.2, 1.2))?;
+        field("b", check_in("b", self.b, -10.0, 10.0))?;
+        field("rTrue", check_variance("r_true", self.r_true).map(drop))?;
+        field("qTrue", check_variance("q_true", self.q_true).map(drop))?;
+        field("r0", check_variance("r0", self.r0).map(drop))?;
+        field("q0", check_variance("q0", self.q0).map(drop))?;
+        field("lr", check_lr(self.lr).map(drop))?;
         Ok(())
     }
 }
@@ -507,6 +516,30 @@ mod tests {
         assert_eq!(
             TrainerConfig::from_value(Value::Undefined).unwrap(),
             TrainerConfig::default()
+        );
+    }
+
+    /// A refusal names the quantity and the field as JavaScript spells it, and prints the
+    /// refused number short.
+    #[test]
+    fn range_refusals_name_the_field_and_print_short_numbers() {
+        let refused = |lr: f64, r_true: f64| {
+            TrainerConfig {
+                lr,
+                r_true,
+                ..TrainerConfig::default()
+            }
+            .validate()
+            .unwrap_err()
+            .0
+        };
+        assert_eq!(
+            refused(f64::NAN, 0.08),
+            "trainer config field 'lr': learning rate = NaN is out of range; it must lie in [0.001, 0.5]"
+        );
+        assert_eq!(
+            refused(0.05, 1e308),
+            "trainer config field 'rTrue': r_true = 1e308 is out of range; a variance here must lie in [0.0001, 100]"
         );
     }
 

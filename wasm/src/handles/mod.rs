@@ -93,7 +93,8 @@ pub(crate) fn dpr_arg(value: &JsValue) -> WidgetResult<f64> {
         Ok(dpr)
     } else {
         Err(WidgetError::new(format!(
-            "devicePixelRatio = {dpr} is out of range; it must lie in [0.25, 8]"
+            "devicePixelRatio = {} is out of range; it must lie in [0.25, 8]",
+            crate::error::Short(dpr)
         )))
     }
 }
@@ -147,7 +148,8 @@ pub(crate) fn svg_args(
         let px = (css * dpr).round();
         if !(css.is_finite() && css > 0.0 && px >= 1.0 && px <= MAX_CANVAS_SIDE as f64) {
             return Err(WidgetError::new(format!(
-                "{what} = {css} is out of range: at devicePixelRatio {dpr} the SVG must be 1 to {MAX_CANVAS_SIDE} pixels a side"
+                "{what} = {} is out of range: at devicePixelRatio {dpr} the SVG must be 1 to {MAX_CANVAS_SIDE} pixels a side",
+                crate::error::Short(css)
             )));
         }
         Ok((css, px as u32))

@@ -239,7 +239,10 @@ fn work_and_messages_are_bounded() {
     trainer_free(t).unwrap();
 
     let e = refused(lab_new(obj(&[("nParticles", num(20_001.0))])));
-    assert!(e.contains("particles = 20001"), "{e}");
+    assert!(
+        e.contains("lab config field 'nParticles': particles = 20001"),
+        "{e}"
+    );
     let lab = num(lab_new(obj(&[("nParticles", num(20_000.0))])).unwrap());
     assert_eq!(
         lab_max_steps_per_call(lab.clone()).unwrap(),
