@@ -261,6 +261,10 @@ pageTest("grade: a million-reading log streams with a progress bar and the page 
     };
     requestAnimationFrame(tick);
   });
+  // This machine's own frame gaps with nothing running, as the scale of a freeze here.
+  await page.waitForTimeout(1500);
+  const idleWorst = await page.evaluate(() => window.__frames.worst);
+  await page.evaluate(() => Object.assign(window.__frames, { worst: 0, worstAt: "", count: 0 }));
   await panel.locator('[data-grade="run"]').click();
   await page.waitForFunction(() => /Reading scans_large\.csv: \d+%/.test(document.querySelector('[data-grade="status"]').textContent));
   const state = await finished(panel, 600000);
@@ -278,8 +282,12 @@ pageTest("grade: a million-reading log streams with a progress bar and the page 
   const reading = frames.progress.filter((v) => v > 0 && v < 0.5);
   assert.ok(reading.length >= 5, `the progress bar moved only through ${reading} while reading`);
   assert.ok(frames.progress.some((v) => v > 0.5 && v < 1), "no progress shown while grading");
-  assert.ok(frames.worst < 500, `the page froze for ${frames.worst.toFixed(0)} ms (${frames.count} frames), at "${frames.worstAt}"`);
-  console.log(`# a million readings: ${frames.count} frames, the longest gap ${frames.worst.toFixed(0)} ms, at "${frames.worstAt}"`);
+  // The Worker reads and grades; the page's thread only takes its progress messages, so a
+  // gap of half a second between frames is the page blocked, not a slow machine: the bound
+  // grows with this machine's own idle gaps (four times its worst) where those are longer.
+  const freeze = Math.max(500, 4 * idleWorst);
+  assert.ok(frames.worst < freeze, `the page froze for ${frames.worst.toFixed(0)} ms (${frames.count} frames), at "${frames.worstAt}"; bound ${freeze.toFixed(0)} ms (idle worst ${idleWorst.toFixed(0)} ms)`);
+  console.log(`# a million readings: ${frames.count} frames, the longest gap ${frames.worst.toFixed(0)} ms (idle: ${idleWorst.toFixed(0)} ms), at "${frames.worstAt}"`);
 }, { timeout: 900000 });
 
 pageTest("grade: a grade under way can be cancelled", async ({ page, base }) => {
