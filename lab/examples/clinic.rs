@@ -370,8 +370,9 @@ fn run() -> Result<(), String> {
     let args = parse_args()?;
     let config = ClinicConfig::book().with_seed(args.seed);
     if args.markdown {
-        let body = inloop_lab::register::clinic_block_body(&config, args.seeds)
+        let d = inloop_lab::clinic::Distributions::sequential(&config, args.seeds)
             .map_err(|e| e.to_string())?;
+        let body = inloop_lab::register::clinic_block_body(&d);
         println!("{body}");
         return Ok(());
     }

@@ -41,15 +41,19 @@ pub mod world;
 pub use baked::{baked_temperature, BakedMetadata, BakedSensor};
 pub use clinic::{
     claims, claims_over_seeds, clinic_report_json, default_sweep_sigmas, run_clinic, run_clinic_on,
-    Claim, ClaimStats, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, ClinicSensor, RowEval,
-    RowModel, BOOK_HAND_TUNED, BOOK_SEED, BOOK_TRUE_SENSOR,
+    Claim, ClaimKind, ClaimStats, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, ClinicSensor,
+    Distribution, Distributions, Outcome, RowEval, RowModel, BOOK_HAND_TUNED, BOOK_SEED,
+    BOOK_TRUE_SENSOR,
 };
 pub use json::JsonWriter;
 pub use mcl::{
     log_mean_exp, sample_motion_model_odometry, tempered_weights, MotionNoise, OdometryDelta,
     RecoveryMonitor,
 };
-pub use readme::{readme_blocks, splice, ReadmeBlock, README_COMMAND};
+pub use readme::{
+    readme_blocks, readme_blocks_from, readme_distributions, splice, ReadmeBlock,
+    BAKED_DISTRIBUTION_PATH, README_COMMAND,
+};
 pub use register::{register, register_json, Register};
 pub use sensor::{
     sample_readings, sample_scan_splits, sample_scans, sample_splits, PosedScan,

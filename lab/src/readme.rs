@@ -10,14 +10,21 @@ use core::fmt::Write;
 use inloop_core::Result;
 
 use crate::baked::BakedSensor;
-use crate::clinic::ClinicConfig;
+use crate::clinic::{ClinicConfig, Distributions, SeedRunner, DISTRIBUTION_SEEDS};
 use crate::register::clinic_block_body;
 
 /// The command that rewrites every generated block.
 pub const README_COMMAND: &str = "cargo run --release -p inloop-lab --example readme";
 
-/// Robustness seeds the README's clinic tables are summarized over.
-pub const README_SEEDS: usize = 20;
+/// Robustness seeds the README's clinic tables and verdicts are summarized over.
+pub const README_SEEDS: usize = DISTRIBUTION_SEEDS;
+
+/// Robustness seeds the page's Clinic runs itself, one at a time, for its spread tiles (the
+/// verdicts over [`README_SEEDS`] it shows are baked).
+pub const PAGE_SEEDS: usize = 20;
+
+/// Where the baked verdicts live, relative to the workspace root.
+pub const BAKED_DISTRIBUTION_PATH: &str = "lab/src/baked/distribution.rs";
 
 /// One generated block: its marker name and its text (without the markers).
 #[derive(Debug, Clone, PartialEq)]
@@ -50,19 +57,33 @@ pub fn end_marker(name: &str) -> String {
     format!("<!-- {name}:end -->")
 }
 
-/// Every generated block of the README: the clinic's tables and register (on the book
-/// seed and [`README_SEEDS`] more), and the trainer's test-split comparison.
+/// The clinic's distribution the README and the bake are generated from: the book
+/// configuration over seeds 1 to [`README_SEEDS`], the runs made by `runner`.
+pub fn readme_distributions(runner: SeedRunner) -> Result<Distributions> {
+    Distributions::compute(&ClinicConfig::book(), README_SEEDS, runner)
+}
+
+/// Every generated block of the README, computed one seed after another.
 pub fn readme_blocks() -> Result<Vec<ReadmeBlock>> {
-    Ok(alloc::vec![
+    Ok(readme_blocks_from(&Distributions::sequential(
+        &ClinicConfig::book(),
+        README_SEEDS,
+    )?))
+}
+
+/// Every generated block of the README: the clinic's tables and register (on the book
+/// seed, with verdicts over `d`'s seeds), and the trainer's test-split comparison.
+pub fn readme_blocks_from(d: &Distributions) -> Vec<ReadmeBlock> {
+    alloc::vec![
         ReadmeBlock {
             name: "clinic",
-            body: clinic_block_body(&ClinicConfig::book(), README_SEEDS)?,
+            body: clinic_block_body(d),
         },
         ReadmeBlock {
             name: "trainer",
             body: trainer_block_body(),
         },
-    ])
+    ]
 }
 
 /// The trainer's comparison on its test split, from the constants the bake wrote, with the

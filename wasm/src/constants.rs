@@ -5,7 +5,7 @@
 
 use inloop_core::N_BINS;
 use inloop_lab::clinic::WIDTH_RESOLUTION;
-use inloop_lab::readme::README_SEEDS;
+use inloop_lab::readme::PAGE_SEEDS;
 use inloop_lab::{ClinicConfig, TemperingLabConfig, BOOK_HAND_TUNED, BOOK_SEED};
 use serde::Serialize;
 
@@ -95,7 +95,7 @@ pub fn widget_constants() -> WidgetConstants {
             pit_dof: N_BINS - 1,
             clouds: book.clouds,
             particles_per_cloud: book.particles_per_cloud,
-            robustness_seeds: README_SEEDS,
+            robustness_seeds: PAGE_SEEDS,
         },
         tempering: TemperingConstants {
             kappa_range: KAPPA_RANGE,

@@ -1,8 +1,10 @@
 //! The two BeamNets the trainer baked into this crate as generated Rust source
 //! (`./build.sh weights` rewrites `clinic_sensor.rs` and `range_sensor.rs`), loaded through
-//! core's validating loader like any weights file.
+//! core's validating loader like any weights file; and the clinic claims' verdicts over
+//! their distribution seeds (`distribution.rs`, rewritten by the `readme` example).
 
 pub mod clinic_sensor;
+pub mod distribution;
 pub mod range_sensor;
 
 use inloop_core::weights::{load_weights, WeightsFile};

@@ -88,8 +88,14 @@ impl Figure {
 /// What the chapter says about a quantity: its figure and the relation ours must bear to it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Book {
-    /// "about X": within [`ABOUT_REL_TOL`] of X.
+    /// A figure the chapter states flatly ("is 0.107"): one computation must print as it;
+    /// over seeds it must lie inside our 95% interval (`verdict::judge`).
+    Stated(Figure),
+    /// "about X", said so by the chapter: within [`ABOUT_REL_TOL`] of X.
     About(Figure),
+    /// "about X" where 20% means nothing (a coverage, a quantity with a floor): within the
+    /// band `[lo, hi]` the claim names, with its reason in the claim's reading.
+    Band(Figure, f64, f64),
     /// "= X": the value prints as the figure (within half a unit of its last digit).
     Printed(Figure),
     /// "over X": strictly above X.
@@ -119,7 +125,9 @@ impl Book {
     /// The chapter's figure.
     pub fn figure(&self) -> Figure {
         match *self {
-            Book::About(f)
+            Book::Stated(f)
+            | Book::About(f)
+            | Book::Band(f, ..)
             | Book::Printed(f)
             | Book::Over(f)
             | Book::Above(f)
@@ -134,7 +142,11 @@ impl Book {
 
     /// The book column's text (also its `Display`).
     pub fn text(&self) -> String {
+        if let Book::Band(_, lo, hi) = self {
+            return alloc::format!("about {} (band [{lo}, {hi}])", self.figure().render());
+        }
         let (prefix, suffix) = match self {
+            Book::Stated(_) | Book::Band(..) => ("", ""),
             Book::About(_) => ("about ", ""),
             Book::NearerThan(..) => ("about ", ""),
             Book::Printed(_) => ("= ", ""),
@@ -148,19 +160,14 @@ impl Book {
         alloc::format!("{prefix}{}{suffix}", self.figure().render())
     }
 
-    /// The same relation judged at the figure's printed precision: "about X" becomes "prints
-    /// as X". The test of a figure the chapter derives from its own table.
-    pub fn as_printed(&self) -> Book {
-        match *self {
-            Book::About(f) => Book::Printed(f),
-            other => other,
-        }
-    }
-
-    /// Whether `value` bears the stated relation to the chapter's figure (never for a
-    /// non-finite `value`).
+    /// Whether one computation's `value` bears the stated relation to the chapter's figure
+    /// (never for a non-finite `value`): the rule for one draw, ours or the chapter's own
+    /// numbers alike. A flat figure must print as the book's (its rounding is all the
+    /// uncertainty one computation has).
     pub fn holds(&self, value: f64) -> bool {
         let holds = match self {
+            Book::Stated(f) => (value - f.value()).abs() <= f.half_unit(),
+            Book::Band(_, lo, hi) => value >= *lo && value <= *hi,
             Book::About(f) => {
                 let book = f.value();
                 (value - book).abs() <= ABOUT_REL_TOL * book.abs()
@@ -310,6 +317,13 @@ mod tests {
         assert!(!Book::Printed(Figure::new("1.41")).holds(1.416));
         // 20% either side of the figure, and never for a NaN of ours.
         assert!(Book::about("0.1").holds(0.119) && !Book::about("0.1").holds(0.121));
+        // A flat figure prints as the book's; a band is a band.
+        assert_eq!(Book::Stated(Figure::new("0.107")).text(), "0.107");
+        assert!(Book::Stated(Figure::new("0.107")).holds(0.10749));
+        assert!(!Book::Stated(Figure::new("0.107")).holds(0.1076));
+        let band = Book::Band(Figure::new("1"), 1.0, 1.5);
+        assert_eq!(band.text(), "about 1 (band [1, 1.5])");
+        assert!(band.holds(1.49) && !band.holds(1.51));
         assert!(Book::about("-0.5").holds(-0.41) && !Book::about("-0.5").holds(-0.39));
         assert!(!Book::Below(Figure::new("0")).holds(f64::NAN));
         assert!(Book::AtLeastUpTo(Figure::new("0"), 1e-12).holds(-1e-16));

@@ -12,6 +12,7 @@ use super::book::{book_row, Book, Column, Figure};
 use super::rows::ClinicRow;
 use super::run::ClinicResult;
 use super::scene::median;
+use super::verdict::ClaimKind;
 use inloop_core::N_BINS;
 
 /// Steps of EM's mean log-likelihood smaller than this in magnitude are floating-point
@@ -31,8 +32,11 @@ pub const WIDTH_RESOLUTION: f64 = 0.005;
 pub struct Claim {
     /// Stable identifier.
     pub id: &'static str,
-    /// The line of the chapter (`../shared/seed/`) the claim stands on.
+    /// The line of the chapter (`../shared/seed/`) the claim stands on (0: none, for a
+    /// claim of the project's own).
     pub line: u32,
+    /// Whether its verdict is the chapter's, the project's, or a definitional check.
+    pub kind: ClaimKind,
     /// The claim, in our words.
     pub text: &'static str,
     /// Which reading of the sentence this claim tests, when it admits more than one.
@@ -51,11 +55,11 @@ pub struct Claim {
 
 impl Claim {
     /// Whether the chapter's own numbers bear out its sentence (`None` if not applicable):
-    /// the claim's test at the figure's printed precision, since a figure the text derives
-    /// from its own table should print as the table gives it. A FAIL is an erratum of the
+    /// the same one-draw rule as ours ([`Book::holds`]; a flat figure the text derives from
+    /// its own table must print as the table gives it). A FAIL is an erratum of the
     /// chapter whatever our engine computes.
     pub fn book_itself_holds(&self) -> Option<bool> {
-        self.book_itself.map(|v| self.book.as_printed().holds(v))
+        self.book_itself.map(|v| self.book.holds(v))
     }
 }
 
@@ -63,6 +67,7 @@ impl Claim {
 pub(crate) struct ClaimSpec {
     id: &'static str,
     line: u32,
+    kind: ClaimKind,
     text: &'static str,
     reading: &'static str,
     book: Book,
@@ -78,9 +83,27 @@ impl ClaimSpec {
         ClaimSpec {
             id,
             line,
+            kind: ClaimKind::Chapter,
             text,
             reading: "",
             book,
+        }
+    }
+
+    /// The same claim as an echo, identity or constant: a test, not a verdict.
+    pub(crate) const fn definitional(self) -> ClaimSpec {
+        ClaimSpec {
+            kind: ClaimKind::Definitional,
+            ..self
+        }
+    }
+
+    /// The same claim as the project's own (no chapter line).
+    pub(crate) const fn project(self) -> ClaimSpec {
+        ClaimSpec {
+            kind: ClaimKind::Project,
+            line: 0,
+            ..self
         }
     }
 
@@ -97,6 +120,7 @@ impl ClaimSpec {
         Claim {
             id: self.id,
             line: self.line,
+            kind: self.kind,
             text: self.text,
             reading: self.reading,
             book: self.book,
@@ -244,7 +268,7 @@ fn opening_claims(r: &ClinicResult) -> Vec<Claim> {
             "hand_ece",
             27,
             "hand-tuned ECE at sigma_hit = 5 cm",
-            Book::about("0.107")
+            Book::Stated(Figure::new("0.107"))
         )
         .on(report.ece),
         ClaimSpec::new(
@@ -266,9 +290,9 @@ fn opening_claims(r: &ClinicResult) -> Vec<Claim> {
             "hand_half_interval_about",
             27,
             "coverage of the hand-tuned model's central 50% interval",
-            Book::About(thirty),
+            Book::Band(thirty, 0.25, 0.35),
         )
-        .reading("about 30% (within 20%)")
+        .reading("a 30% interval: a coverage within 5 points, as every coverage here (20% of a coverage is a 12-point band)")
         .on(r.hand_tuned_half_coverage),
         ClaimSpec::new(
             "hand_below_diagonal",
@@ -278,6 +302,14 @@ fn opening_claims(r: &ClinicResult) -> Vec<Claim> {
         )
         .reading("at every claimed level b/B")
         .on(above_diagonal),
+        ClaimSpec::new(
+            "hand_central_below",
+            27,
+            "the hand-tuned model's quoted intervals catch fewer readings than advertised: largest excess of central-interval coverage over nominal",
+            Book::Below(ZERO),
+        )
+        .reading("central intervals, at every level b/15")
+        .on(r.probes.hand_central_excess),
         ClaimSpec::new(
             "hand_detectable",
             27,
@@ -296,17 +328,17 @@ fn opening_claims(r: &ClinicResult) -> Vec<Claim> {
             "sweep_3cm_one_particle",
             31,
             "ESS of a 150-particle cloud at sigma_hit = 3 cm (particles)",
-            Book::about("1"),
+            Book::Band(Figure::new("1"), 1.0, 1.5),
         )
-        .reading("mean over the twelve clouds")
+        .reading("mean over the twelve clouds; nearer one particle than two, since ESS cannot fall below one (20% would be [1, 1.2])")
         .on(s3.map_or(f64::NAN, |p| p.ess_particles)),
         ClaimSpec::new(
             "sweep_3cm_one_particle_median",
             31,
             "ESS of a 150-particle cloud at sigma_hit = 3 cm (particles)",
-            Book::about("1"),
+            Book::Band(Figure::new("1"), 1.0, 1.5),
         )
-        .reading("median over the twelve clouds")
+        .reading("median over the twelve clouds; the same band")
         .on(s3.map_or(f64::NAN, |p| p.ess_particles_median)),
         ClaimSpec::new(
             "sweep_ess_collapses",
@@ -314,7 +346,19 @@ fn opening_claims(r: &ClinicResult) -> Vec<Claim> {
             "ESS at 1 cm relative to 11 cm",
             Book::Below(Figure::new("1")),
         )
+        .reading("at 1 cm, the slider's narrow end")
         .on(both(|a, b| a.ess_percent / b.ess_percent)),
+        ClaimSpec::new(
+            "sweep_ess_collapses_3cm",
+            31,
+            "ESS at 3 cm relative to 11 cm",
+            Book::Below(Figure::new("1")),
+        )
+        .reading("at the chapter's own 3 cm")
+        .on(match (s3, s11) {
+            (Some(a), Some(b)) => a.ess_percent / b.ess_percent,
+            _ => f64::NAN,
+        }),
         ClaimSpec::new(
             "sweep_error_rises",
             31,
@@ -344,7 +388,7 @@ fn em_claims(r: &ClinicResult) -> Vec<Claim> {
             "em_ll_start",
             39,
             "EM mean log-likelihood at the hand-tuned start (nats/beam)",
-            Book::About(LL_START),
+            Book::Stated(LL_START),
         )
         .reading("the level")
         .on(ll_start),
@@ -352,7 +396,7 @@ fn em_claims(r: &ClinicResult) -> Vec<Claim> {
             "em_ll_end",
             39,
             "EM mean log-likelihood after 40 iterations",
-            Book::About(LL_END),
+            Book::Stated(LL_END),
         )
         .reading("the level")
         .on(ll_end),
@@ -360,7 +404,7 @@ fn em_claims(r: &ClinicResult) -> Vec<Claim> {
             "em_ll_gain",
             39,
             "EM's gain in mean log-likelihood over the 40 iterations (nats/beam)",
-            Book::About(Figure::new("0.699").note("(-0.224 - -0.923)")),
+            Book::Stated(Figure::new("0.699").note("(-0.224 - -0.923)")),
         )
         .reading("the gain, which carries no unit convention")
         .on_both(ll_end - ll_start, Some(LL_END.value() - LL_START.value())),
@@ -375,7 +419,7 @@ fn em_claims(r: &ClinicResult) -> Vec<Claim> {
             "em_sigma_hit",
             39,
             "EM moves sigma_hit from 0.050 m to",
-            Book::About(Figure::new("0.112").unit("m")),
+            Book::Stated(Figure::new("0.112").unit("m")),
         )
         .on(fitted.sigma_hit()),
         ClaimSpec::new(
@@ -384,6 +428,7 @@ fn em_claims(r: &ClinicResult) -> Vec<Claim> {
             "EM's sigma_hit is essentially the truth: over the true 0.110 m",
             Book::about("1"),
         )
+        .reading("\"essentially\", read as about: within 20%")
         .on_both(
             fitted.sigma_hit() / true_sigma,
             Some(
@@ -391,8 +436,8 @@ fn em_claims(r: &ClinicResult) -> Vec<Claim> {
                     / ChapterTable.cell(ClinicRow::TrueSensor, Column::SigmaHit)
             ),
         ),
-        ClaimSpec::new("em_ece", 39, "EM ECE", Book::About(EM_ECE)).on(em_ece),
-        ClaimSpec::new("true_ece", 39, "true sensor ECE", Book::About(TRUE_ECE)).on(true_ece),
+        ClaimSpec::new("em_ece", 39, "EM ECE", Book::Stated(EM_ECE)).on(em_ece),
+        ClaimSpec::new("true_ece", 39, "true sensor ECE", Book::Stated(TRUE_ECE)).on(true_ece),
         ClaimSpec::new(
             "em_miscalibrated",
             39,
@@ -411,7 +456,7 @@ fn em_claims(r: &ClinicResult) -> Vec<Claim> {
             "em_z_rand",
             41,
             "EM inflates z_rand from 0.05 to",
-            Book::about("0.142"),
+            Book::Stated(Figure::new("0.142")),
         )
         .on(fitted.z_rand()),
     ]
@@ -451,7 +496,7 @@ fn instrument_claims(r: &ClinicResult) -> Vec<Claim> {
         .on((plain_last - expected) / sd),
         ClaimSpec::new(
             "randomized_pit_flat",
-            114,
+            110,
             "the true sensor's randomized PIT is flat: chi2 p-value (rejected below 0.05)",
             Book::AtLeast(Figure::new("0.05")),
         )
@@ -463,6 +508,13 @@ fn instrument_claims(r: &ClinicResult) -> Vec<Claim> {
             Book::Above(Figure::new("1")),
         )
         .on_both(nll_best_ece_ratio(r), Some(nll_best_ece_ratio(&ChapterTable))),
+        ClaimSpec::new(
+            "overconfident_widens_s",
+            186,
+            "an overconfident model widens s: the spread of the particles' log-likelihoods, hand-tuned over the true sensor's",
+            Book::Above(Figure::new("1")),
+        )
+        .on(p.log_likelihood_spread.0 / p.log_likelihood_spread.1),
         ClaimSpec::new(
             "temperature_keeps_order",
             200,
@@ -490,19 +542,38 @@ fn cell_claims(r: &ClinicResult) -> Vec<Claim> {
     for row in CHAPTER_ROWS {
         let Some(book) = book_row(row) else { continue };
         for column in Column::ALL {
+            let stated = Book::Stated(book.get(column));
+            // The two rows whose claimed width is an input of the setup echo it.
+            let echo = column == Column::SigmaHit
+                && matches!(row, ClinicRow::HandTuned | ClinicRow::TrueSensor);
             out.push(Claim {
                 id: cell_id(row, column),
                 line: book.line,
+                kind: if echo {
+                    ClaimKind::Definitional
+                } else {
+                    ClaimKind::Chapter
+                },
                 text: "table cell",
                 reading: "",
-                book: Book::About(book.get(column)),
+                book: stated,
                 ours: r.cell(row, column),
-                pass: Book::About(book.get(column)).holds(r.cell(row, column)),
+                pass: stated.holds(r.cell(row, column)),
                 book_itself: None,
             });
         }
     }
     out
+}
+
+/// The row and column of the table cell whose claim is `id` (none for other claims).
+pub(crate) fn cell_of(id: &str) -> Option<(ClinicRow, Column)> {
+    CHAPTER_ROWS.iter().find_map(|&row| {
+        Column::ALL
+            .iter()
+            .find(|&&column| cell_id(row, column) == id)
+            .map(|&column| (row, column))
+    })
 }
 
 /// The id of a table cell's claim: `cell_<row>_<column>`.
@@ -542,7 +613,7 @@ struct TableClaim {
 fn table_claims(r: &ClinicResult) -> Vec<Claim> {
     use ClinicRow::*;
     use Column::*;
-    let list: [TableClaim; 16] = [
+    let list: [TableClaim; 19] = [
         TableClaim {
             spec: ClaimSpec::new(
                 "em_best_nll",
@@ -599,7 +670,7 @@ fn table_claims(r: &ClinicResult) -> Vec<Claim> {
                 "nll_gap",
                 760,
                 "the calibrated model's NLL is worse than EM's by",
-                Book::About(Figure::new("0.09").unit("nats")),
+                Book::Stated(Figure::new("0.09").unit("nats")),
             ),
             value: |t| t.cell(TemperatureEce, Nll) - t.cell(Em, Nll),
         },
@@ -620,7 +691,7 @@ fn table_claims(r: &ClinicResult) -> Vec<Claim> {
                 "cal_ess_gain",
                 760,
                 "the calibrated model's ESS relative to EM's",
-                Book::About(Figure::new("1.60").note("(60% larger)")),
+                Book::Stated(Figure::new("1.60").note("(60% larger)")),
             ),
             value: |t| t.cell(TemperatureEce, EssPercent) / t.cell(Em, EssPercent),
         },
@@ -629,7 +700,7 @@ fn table_claims(r: &ClinicResult) -> Vec<Claim> {
                 "cal_error_gain",
                 760,
                 "the calibrated model's posterior error is lower than EM's by the fraction",
-                Book::about("0.05"),
+                Book::Stated(Figure::new("0.05")),
             ),
             value: |t| 1.0 - t.cell(TemperatureEce, PosteriorError) / t.cell(Em, PosteriorError),
         },
@@ -638,7 +709,7 @@ fn table_claims(r: &ClinicResult) -> Vec<Claim> {
                 "hand_ece_ratio",
                 762,
                 "the hand-tuned model's ECE over the fitted rows'",
-                Book::about("4.5"),
+                Book::Stated(Figure::new("4.5")),
             )
             .reading("\"anything fitted\": over the largest fitted ECE"),
             value: |t| t.cell(HandTuned, Ece) / max_over(t, &FITTED, None, Ece),
@@ -648,7 +719,7 @@ fn table_claims(r: &ClinicResult) -> Vec<Claim> {
                 "hand_ece_ratio_median",
                 762,
                 "the hand-tuned model's ECE over the fitted rows'",
-                Book::about("4.5"),
+                Book::Stated(Figure::new("4.5")),
             )
             .reading("over the median fitted ECE"),
             value: |t| {
@@ -661,9 +732,44 @@ fn table_claims(r: &ClinicResult) -> Vec<Claim> {
                 "hand_correction",
                 762,
                 "the hand-tuned update removes this fraction of the prior error",
-                Book::about("1/3"),
-            ),
+                Book::Stated(Figure::new("1/3")),
+            )
+            .reading("a third of the prior error"),
             value: |t| (t.prior_error() - t.cell(HandTuned, PosteriorError)) / t.prior_error(),
+        },
+        TableClaim {
+            spec: ClaimSpec::new(
+                "hand_correction_of_true",
+                762,
+                "the hand-tuned update removes this fraction of the correction it should have bought",
+                Book::Stated(Figure::new("1/3")),
+            )
+            .reading("a third of the true sensor's correction (prior minus its posterior error)"),
+            value: |t| {
+                (t.prior_error() - t.cell(HandTuned, PosteriorError))
+                    / (t.prior_error() - t.cell(TrueSensor, PosteriorError))
+            },
+        },
+        TableClaim {
+            spec: ClaimSpec::new(
+                "hand_worst_ess",
+                762,
+                "overconfidence is expensive: the hand-tuned row has the smallest ESS (margin, %)",
+                Book::Below(ZERO),
+            ),
+            value: |t| t.cell(HandTuned, EssPercent) - min_over(t, &CHAPTER_ROWS, Some(HandTuned), EssPercent),
+        },
+        TableClaim {
+            spec: ClaimSpec::new(
+                "hand_worst_error",
+                762,
+                "and the largest posterior error (margin, m)",
+                Book::Above(ZERO),
+            ),
+            value: |t| {
+                t.cell(HandTuned, PosteriorError)
+                    - max_over(t, &CHAPTER_ROWS, Some(HandTuned), PosteriorError)
+            },
         },
         TableClaim {
             spec: ClaimSpec::new(
@@ -716,8 +822,9 @@ fn table_claims(r: &ClinicResult) -> Vec<Claim> {
             "prior_error",
             762,
             "prior error of the clouds (m)",
-            Book::about("0.424"),
+            Book::Stated(Figure::new("0.424")),
         )
+        .definitional()
         .on(r.prior_error),
     );
     let evals = [r.temperature_nll.evaluations, r.temperature_ece.evaluations];
@@ -728,6 +835,7 @@ fn table_claims(r: &ClinicResult) -> Vec<Claim> {
             "objective evaluations per temperature fit",
             Book::about("50"),
         )
+        .definitional()
         .on((evals[0] + evals[1]) as f64 / 2.0),
     );
     out
@@ -804,28 +912,31 @@ pub fn learned_claims(r: &ClinicResult) -> Vec<Claim> {
         out.push(
             ClaimSpec::new(
                 beats_em,
-                764,
-                "the learned model's NLL is below EM's (margin): the family matters most",
+                0,
+                "the learned model's NLL is below EM's (margin)",
                 Book::Below(ZERO),
             )
+            .project()
             .on(r.cell(row, Column::Nll) - r.cell(Em, Column::Nll)),
         );
         out.push(
             ClaimSpec::new(
                 beats_constant,
-                764,
+                0,
                 "the learned model's NLL is below every constant-parameter row's (margin)",
                 Book::Below(ZERO),
             )
+            .project()
             .on(r.cell(row, Column::Nll) - best_constant),
         );
         out.push(
             ClaimSpec::new(
                 calibrated,
-                764,
+                0,
                 "the learned model's ECE minus the true sensor's",
                 Book::AtMost(Figure::new("0.01")),
             )
+            .project()
             .on(r.cell(row, Column::Ece) - r.cell(TrueSensor, Column::Ece)),
         );
     }

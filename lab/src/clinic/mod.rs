@@ -11,12 +11,14 @@
 mod book;
 mod claims;
 mod config;
+mod distribution;
 mod probes;
 mod report;
 mod rows;
 mod run;
 mod scene;
 mod seeds;
+mod verdict;
 
 pub use book::{book_row, Book, BookRow, Column, Figure, ABOUT_REL_TOL, BOOK_TABLE_LINE};
 pub(crate) use claims::ClaimSpec;
@@ -25,8 +27,11 @@ pub use claims::{
     WIDTH_RESOLUTION,
 };
 pub use config::{ClinicConfig, ClinicSensor, BOOK_HAND_TUNED, BOOK_SEED, BOOK_TRUE_SENSOR};
+pub use distribution::{baked_distribution, Distributions, SeedRunner, SensorDistribution};
 pub use probes::{Probes, DETECTION_BLOCKS, DETECTION_LEVEL, DETECTION_SHARE};
-pub use report::{clinic_report_json, markdown_claims, markdown_table};
+pub use report::{
+    cell_text, clinic_report_json, line_text, markdown_claims, markdown_table, verdict_text,
+};
 pub use rows::{ClinicRow, RowModel};
 pub use run::{
     run_clinic, run_clinic_on, ClinicResult, ClinicRowResult, LikelihoodFieldGrade, LF_Z_HIT,
@@ -38,6 +43,11 @@ pub use scene::{
     SweepPoint,
 };
 pub use seeds::{
-    claim_stats, claims_over_seeds, over_seeds, robustness_seeds, row_intervals, ClaimStats,
-    OverSeeds, RowStats, Spread, BOOTSTRAP_LEVEL, CELL_COLUMNS,
+    claim_stats, claim_stats_widened, claims_over_seeds, over_seeds, robustness_seeds,
+    row_intervals, seed_runs, ClaimStats, OverSeeds, RowStats, Spread, BOOTSTRAP_LEVEL,
+    CELL_COLUMNS,
+};
+pub use verdict::{
+    central_interval, judge, share_verdict, ClaimKind, Distribution, Outcome, Rule,
+    DISTRIBUTION_SEEDS, FAILS_SHARE, HOLDS_SHARE, INTERVAL_LEVEL,
 };

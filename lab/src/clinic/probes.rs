@@ -40,6 +40,12 @@ pub struct Probes {
     pub temperature_reorders: f64,
     /// Line 97: the hand-tuned model's held-out NLL in centimetres minus in metres.
     pub unit_shift: f64,
+    /// Line 27, central-interval reading: the largest excess of the hand-tuned model's
+    /// central-interval coverage over its nominal level, at the levels b/15, b = 1..14.
+    pub hand_central_excess: f64,
+    /// Line 186: the spread s of the per-particle scan log-likelihoods (the mean over the
+    /// clouds of their standard deviation) under the hand-tuned model and the true sensor.
+    pub log_likelihood_spread: (f64, f64),
 }
 
 /// A model graded without its atom: `beam_atom` is 0, so the PIT is the plain `F(z)`.
@@ -81,6 +87,11 @@ impl Probes {
                 / scene.evaluation.len() as f64,
             temperature_reorders: reorders(scene, &hand, &hand.scaled(ece_scale)),
             unit_shift: unit_shift(scene, &hand)?,
+            hand_central_excess: central_excess(scene, &hand)?,
+            log_likelihood_spread: (
+                log_likelihood_spread(scene, &hand),
+                log_likelihood_spread(scene, &config.true_sensor),
+            ),
         })
     }
 
@@ -137,6 +148,30 @@ fn reorders(scene: &ClinicScene, a: &BeamModel, b: &BeamModel) -> f64 {
         }
     }
     flipped as f64 / pairs.max(1) as f64
+}
+
+/// The largest excess of central-interval coverage over nominal at the levels b/B.
+fn central_excess(scene: &ClinicScene, model: &BeamModel) -> Result<f64> {
+    let mut worst = f64::NEG_INFINITY;
+    for b in 1..N_BINS {
+        let level = b as f64 / N_BINS as f64;
+        worst = worst.max(scene.central_coverage(model, level)? - level);
+    }
+    Ok(worst)
+}
+
+/// The mean over the clouds of the standard deviation of the particles' scan
+/// log-likelihoods under `model` (F3's s).
+fn log_likelihood_spread<M: ObservationModel>(scene: &ClinicScene, model: &M) -> f64 {
+    let mut total = 0.0;
+    for cloud in &scene.clouds {
+        let l = cloud.scene.log_likelihoods(model, &cloud.scan);
+        let n = l.len() as f64;
+        let mean = l.iter().sum::<f64>() / n;
+        let var = l.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0).max(1.0);
+        total += libm::sqrt(var);
+    }
+    total / scene.clouds.len().max(1) as f64
 }
 
 /// Line 97's test: the same model and readings in centimetres (every length times 100,

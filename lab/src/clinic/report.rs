@@ -2,12 +2,13 @@
 //! `inloop-clinic-v1`, documented in the README) and the README's generated Markdown.
 
 use alloc::string::String;
+use alloc::vec::Vec;
 
 use super::run::run_clinic_on;
 use super::{
-    book_row, claims, default_sweep_sigmas, over_seeds, row_intervals, Claim, ClaimStats,
-    ClinicConfig, ClinicResult, ClinicRow, ClinicScene, ClinicSensor, Column, OverSeeds, RowModel,
-    SweepPoint, CELL_COLUMNS,
+    baked_distribution, book_row, claims, default_sweep_sigmas, over_seeds, row_intervals, Claim,
+    ClaimKind, ClaimStats, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, ClinicSensor,
+    Column, Distribution, Outcome, OverSeeds, RowModel, Rule, SweepPoint, CELL_COLUMNS,
 };
 use crate::json::JsonWriter;
 use inloop_core::error::Result;
@@ -88,18 +89,47 @@ fn write_sweep_point(w: &mut JsonWriter, p: &SweepPoint) {
         .end_object();
 }
 
-fn write_claims(w: &mut JsonWriter, claims: &[Claim]) {
+/// A claim's verdict over the distribution seeds as JSON (`null` where there is none).
+pub(crate) fn write_distribution(w: &mut JsonWriter, d: Option<Distribution>) {
+    w.key("distribution");
+    let Some(d) = d else {
+        w.null();
+        return;
+    };
+    w.begin_object()
+        .field_integer("seeds", d.seeds as u64)
+        .field_integer("holds", d.holds as u64)
+        .field_string("verdict", d.verdict.id());
+    match d.rule {
+        Rule::Share => {
+            w.field_string("rule", "share");
+        }
+        Rule::Interval { lo, hi } => {
+            w.field_string("rule", "interval");
+            w.key("interval")
+                .begin_array()
+                .number(lo)
+                .number(hi)
+                .end_array();
+        }
+    }
+    w.end_object();
+}
+
+fn write_claims(w: &mut JsonWriter, sensor: &str, claims: &[Claim]) {
     w.key("claims").begin_array();
     for c in claims {
         w.begin_object()
             .field_string("id", c.id)
             .field_integer("line", c.line as u64)
+            .field_string("kind", c.kind.id())
             .field_string("text", c.text)
             .field_string("reading", c.reading)
             .field_string("book", &c.book.text())
             .field_number("book_value", c.book.figure().value())
             .field_number("ours", c.ours)
             .field_bool("pass", c.pass);
+        write_distribution(w, baked_distribution(sensor, c.id));
         w.key("book_itself");
         match (c.book_itself, c.book_itself_holds()) {
             (Some(value), Some(pass)) => {
@@ -208,7 +238,7 @@ impl ClinicResult {
         }
         w.end_array();
         w.end_object();
-        write_claims(w, &claims(self));
+        write_claims(w, self.config.true_sensor.id(), &claims(self));
         w.end_object();
     }
 
@@ -227,6 +257,7 @@ fn write_over_seeds(w: &mut JsonWriter, key: &str, o: &OverSeeds) {
     for s in &o.claims {
         w.begin_object()
             .field_string("id", s.id)
+            .field_string("kind", s.kind.id())
             .field_number("mean", s.spread.mean)
             .field_number("sd", s.spread.sd)
             .field_number("median", s.spread.median)
@@ -372,47 +403,105 @@ pub fn markdown_table(
     s
 }
 
+/// `text` safe inside a Markdown table cell (a `|` would end the cell).
+pub fn cell_text(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
+/// A claim's line in the chapter, or `-` for the project's own claims.
+pub fn line_text(line: u32) -> String {
+    if line == 0 {
+        String::from("-")
+    } else {
+        alloc::format!("{line}")
+    }
+}
+
+/// A distribution verdict as the README shows it: the outcome and the count it rests on.
+pub fn verdict_text(d: &Distribution, kind: ClaimKind) -> String {
+    let word = match d.verdict {
+        Outcome::Holds => "**holds**",
+        Outcome::Fails => "**fails**",
+        Outcome::Unsettled => "**unsettled**",
+    };
+    let body = match d.rule {
+        Rule::Share => alloc::format!("{word} on {}/{}", d.holds, d.seeds),
+        Rule::Interval { lo, hi } => alloc::format!(
+            "{word}: book {} [{}, {}] (as far out: {}/{})",
+            if d.verdict == Outcome::Holds {
+                "inside"
+            } else {
+                "outside"
+            },
+            crate::register::number(lo),
+            crate::register::number(hi),
+            d.holds,
+            d.seeds
+        ),
+    };
+    if kind == ClaimKind::Definitional {
+        alloc::format!("definitional (not counted): {body}")
+    } else {
+        body
+    }
+}
+
 /// The claims register as Markdown: each claim with its line in the chapter, the reading
-/// it tests, the chapter's figure, ours and the verdict on the report's seed, the same test
-/// on the chapter's own numbers, and the record over the seeds (mean ± sd, median, how
-/// often it holds).
+/// it tests, the chapter's figure, ours and its one-draw test on the report's seed, the
+/// verdict over the distribution seeds with its count, the same one-draw test on the
+/// chapter's own numbers, and our figure's spread over the seeds (mean ± sd, median).
+/// The project's own claims (no chapter line) get a table of their own.
 pub fn markdown_claims(seed: u64, book: &[Claim], stats: &[ClaimStats]) -> String {
     use core::fmt::Write;
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "| line | claim | book | ours (seed {seed}) | verdict | book against itself | over {} seeds |",
-        stats.first().map_or(0, |x| x.seeds)
-    );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
-    for (c, st) in book.iter().zip(stats) {
-        let reading = if c.reading.is_empty() {
-            String::new()
-        } else {
-            alloc::format!(" (reading: {})", c.reading)
-        };
-        let itself = match (c.book_itself, c.book_itself_holds()) {
-            (Some(v), Some(true)) => alloc::format!("{v:.4} PASS"),
-            (Some(v), Some(false)) => alloc::format!("{v:.4} **FAIL**"),
-            _ => String::from("-"),
-        };
+    let n = stats.first().map_or(0, |x| x.seeds);
+    for project in [false, true] {
+        let rows: Vec<(&Claim, &ClaimStats)> = book
+            .iter()
+            .zip(stats)
+            .filter(|(c, _)| (c.kind == ClaimKind::Project) == project)
+            .collect();
+        if rows.is_empty() {
+            continue;
+        }
+        if project {
+            let _ = writeln!(
+                s,
+                "\nThe project's own claims (the learned model; no sentence of the chapter):\n"
+            );
+        }
         let _ = writeln!(
             s,
-            "| {} | `{}` {}{} | {} | {:.4} | {} | {} | {:.4} ± {:.4}, median {:.4}, holds {}/{} |",
-            c.line,
-            c.id,
-            c.text,
-            reading,
-            c.book,
-            c.ours,
-            if c.pass { "PASS" } else { "**FAIL**" },
-            itself,
-            st.spread.mean,
-            st.spread.sd,
-            st.spread.median,
-            st.holds,
-            st.seeds
+            "| line | claim | book | ours, seed {seed} | one draw | verdict over seeds 1-{n} | book against itself | ours over seeds 1-{n}: mean ± sd (median) |"
         );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+        for (c, st) in rows {
+            let reading = if c.reading.is_empty() {
+                String::new()
+            } else {
+                alloc::format!(" (reading: {})", c.reading)
+            };
+            let itself = match (c.book_itself, c.book_itself_holds()) {
+                (Some(v), Some(true)) => alloc::format!("{v:.4} pass"),
+                (Some(v), Some(false)) => alloc::format!("{v:.4} **fail**"),
+                _ => String::from("-"),
+            };
+            let _ = writeln!(
+                s,
+                "| {} | `{}` {} | {} | {} | {} | {} | {} | {} ± {} ({}) |",
+                line_text(c.line),
+                c.id,
+                cell_text(&alloc::format!("{}{}", c.text, reading)),
+                cell_text(&c.book.text()),
+                crate::register::number(c.ours),
+                if c.pass { "pass" } else { "fail" },
+                verdict_text(&st.distribution, st.kind),
+                itself,
+                crate::register::number(st.spread.mean),
+                crate::register::number(st.spread.sd),
+                crate::register::number(st.spread.median),
+            );
+        }
     }
     s
 }

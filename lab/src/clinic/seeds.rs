@@ -4,13 +4,17 @@
 
 use alloc::vec::Vec;
 
-use super::claims::{claims, Claim};
+use super::book::Column;
+use super::claims::{cell_of, claims, Claim};
 use super::config::ClinicConfig;
 use super::rows::ClinicRow;
 use super::run::{run_clinic, ClinicResult};
 use super::scene::{median, ClinicScene};
+use super::verdict::{judge, ClaimKind, Distribution};
 use inloop_core::error::{Result, ResultExt};
-use inloop_core::{bootstrap_calibration, CalibrationIntervals, Rng, BOOTSTRAP_RESAMPLES};
+use inloop_core::{
+    bootstrap_calibration, CalibrationIntervals, Interval, Rng, BOOTSTRAP_RESAMPLES,
+};
 
 /// The bootstrap's level and its resampling stream's seed offset (chosen before any result).
 pub const BOOTSTRAP_LEVEL: f64 = 0.95;
@@ -50,6 +54,10 @@ impl Spread {
 pub struct ClaimStats {
     /// The claim's identifier.
     pub id: &'static str,
+    /// Its kind (a definitional check's record is not a verdict).
+    pub kind: ClaimKind,
+    /// Its verdict over the seeds, by the register's one rule (`verdict::judge`).
+    pub distribution: Distribution,
     /// Our figure's spread over the seeds.
     pub spread: Spread,
     /// Seeds on which the claim holds.
@@ -101,8 +109,30 @@ fn cells_of(r: &ClinicResult, row: ClinicRow) -> [f64; 6] {
     ]
 }
 
-/// Aggregates `claims` over several runs (one per seed).
+/// Aggregates `claims` over several runs (one per seed, in seed order), with no bootstrap
+/// interval to widen a table cell's.
 pub fn claim_stats(per_seed: &[Vec<Claim>]) -> Vec<ClaimStats> {
+    claim_stats_widened(per_seed, &[])
+}
+
+/// The book seed's bootstrap interval over beams for the table cell `id`, where there is one
+/// (the NLL and ECE columns).
+fn cell_bootstrap(id: &str, intervals: &[(ClinicRow, CalibrationIntervals)]) -> Option<Interval> {
+    let (row, column) = cell_of(id)?;
+    let (_, i) = intervals.iter().find(|(r, _)| *r == row)?;
+    match column {
+        Column::Nll => Some(i.mean_nll),
+        Column::Ece => Some(i.ece),
+        _ => None,
+    }
+}
+
+/// Aggregates `claims` over several runs (one per seed, in seed order); a table cell's
+/// interval is widened by the book seed's bootstrap interval from `intervals`.
+pub fn claim_stats_widened(
+    per_seed: &[Vec<Claim>],
+    intervals: &[(ClinicRow, CalibrationIntervals)],
+) -> Vec<ClaimStats> {
     let Some(first) = per_seed.first() else {
         return Vec::new();
     };
@@ -113,6 +143,8 @@ pub fn claim_stats(per_seed: &[Vec<Claim>]) -> Vec<ClaimStats> {
             let values: Vec<f64> = per_seed.iter().map(|cs| cs[i].ours).collect();
             ClaimStats {
                 id: c.id,
+                kind: c.kind,
+                distribution: judge(&c.book, &values, cell_bootstrap(c.id, intervals)),
                 spread: Spread::of(&values),
                 holds: per_seed.iter().filter(|cs| cs[i].pass).count(),
                 seeds: per_seed.len(),
@@ -126,14 +158,20 @@ pub fn robustness_seeds(n: usize) -> Vec<u64> {
     (1..=n as u64).collect()
 }
 
-/// Runs the clinic on the robustness seeds 1 to `n` and aggregates every claim and cell.
-pub fn over_seeds(config: &ClinicConfig, n: usize) -> Result<OverSeeds> {
-    let runs = robustness_seeds(n)
-        .into_iter()
-        .map(|seed| {
+/// The whole clinic run on each of `seeds`, in their order (a std caller may split the
+/// seeds among threads and concatenate the runs in order: the result is the same).
+pub fn seed_runs(config: &ClinicConfig, seeds: &[u64]) -> Result<Vec<ClinicResult>> {
+    seeds
+        .iter()
+        .map(|&seed| {
             run_clinic(&config.with_seed(seed)).context(|| alloc::format!("robustness seed {seed}"))
         })
-        .collect::<Result<Vec<_>>>()?;
+        .collect()
+}
+
+/// Runs the clinic on the robustness seeds 1 to `n` and aggregates every claim and cell.
+pub fn over_seeds(config: &ClinicConfig, n: usize) -> Result<OverSeeds> {
+    let runs = seed_runs(config, &robustness_seeds(n))?;
     Ok(OverSeeds::of_runs(&runs))
 }
 
@@ -141,6 +179,15 @@ impl OverSeeds {
     /// Every claim and cell aggregated over `runs`, one run per seed (what [`over_seeds`]
     /// computes; the widget runs the seeds one at a time to show its progress).
     pub fn of_runs(runs: &[ClinicResult]) -> OverSeeds {
+        OverSeeds::of_runs_widened(runs, &[])
+    }
+
+    /// [`OverSeeds::of_runs`], with each table cell's interval widened by the book seed's
+    /// bootstrap interval over beams (`intervals`, from [`row_intervals`]).
+    pub fn of_runs_widened(
+        runs: &[ClinicResult],
+        intervals: &[(ClinicRow, CalibrationIntervals)],
+    ) -> OverSeeds {
         let per_seed: Vec<Vec<Claim>> = runs.iter().map(claims).collect();
         let rows = ClinicRow::ALL
             .iter()
@@ -156,7 +203,7 @@ impl OverSeeds {
             .collect();
         OverSeeds {
             seeds: runs.len(),
-            claims: claim_stats(&per_seed),
+            claims: claim_stats_widened(&per_seed, intervals),
             rows,
         }
     }

@@ -373,6 +373,7 @@ pub fn engine_claims() -> Vec<Claim> {
             Book::Printed(Figure::new("4.605170").note("(ln 100)")),
         )
         .reading("a forecast with no atom")
+        .definitional()
         .on(gaussian_unit_shift()),
     );
     out.push(
@@ -382,7 +383,7 @@ pub fn engine_claims() -> Vec<Claim> {
             "Murphy's decomposition of the Brier score is exact for forecasts constant within bins (residual)",
             Book::AtMost(Figure::new("1e-12")),
         )
-        .on(murphy_residual()),
+        .definitional().on(murphy_residual()),
     );
     out.push(
         spec(
@@ -457,6 +458,7 @@ pub fn engine_claims() -> Vec<Claim> {
             Book::Exactly(ZERO),
         )
         .reading("for a Gaussian likelihood, as the chapter argues")
+        .definitional()
         .on(gaussian_reorders()),
     );
     out.extend(kalman_claims());
@@ -604,11 +606,38 @@ fn trainer_claims() -> Vec<Claim> {
                 "trainer_r",
                 742,
                 "evidence training lands on r =",
-                Book::about("0.0848"),
+                Book::Stated(Figure::new("0.0848")),
             )
             .on(r),
         );
-        out.push(spec("trainer_q", 742, "and on q =", Book::about("0.2497")).on(q));
+        out.push(
+            spec(
+                "trainer_q",
+                742,
+                "and on q =",
+                Book::Stated(Figure::new("0.2497")),
+            )
+            .on(q),
+        );
+        out.push(
+            spec(
+                "trainer_r_start",
+                742,
+                "the trainer starts with r this many times the true 0.08",
+                Book::Stated(Figure::new("5")),
+            )
+            .on(t.start.r() / 0.08),
+        );
+        out.push(
+            spec(
+                "trainer_q_start",
+                742,
+                "and with q this many times smaller than the true 0.25",
+                Book::Stated(Figure::new("12")),
+            )
+            .reading("the ratio, 0.25 / 0.02; \"twelve\" prints it only by rounding 12.5 down")
+            .on(0.25 / t.start.q()),
+        );
         out.push(
             spec(
                 "trainer_r_band",
@@ -641,8 +670,9 @@ fn trainer_claims() -> Vec<Claim> {
                 "trainer_band_95",
                 316,
                 "the trained band holds the truth",
-                Book::About(Figure::new("0.95").note("(95%)")),
+                Book::Band(Figure::new("0.95").note("(95%)"), 0.90, 1.0),
             )
+            .reading("a coverage within 5 points of 95%")
             .on(coverage),
         );
         out.push(
@@ -650,7 +680,7 @@ fn trainer_claims() -> Vec<Claim> {
                 "trainer_nees",
                 318,
                 "the trained filter's mean NEES",
-                Book::about("1"),
+                Book::Stated(Figure::new("1")),
             )
             .on(nees),
         );
@@ -661,6 +691,7 @@ fn trainer_claims() -> Vec<Claim> {
                 "descent on the evidence sets E[nu^2] = S: the trained filter's mean NIS",
                 Book::about("1"),
             )
+            .definitional()
             .on(mean_nis(&t.evidence, &t.log)),
         );
         out.push(
@@ -716,7 +747,7 @@ fn misspecified_claims() -> Vec<Claim> {
             "and stays honest: its mean NIS",
             Book::about("1"),
         )
-        .on(nis),
+        .definitional().on(nis),
     ]
 }
 
@@ -738,6 +769,7 @@ fn resampling_claims() -> Vec<Claim> {
             "at lambda = 1 no gradient survives a resample (transmission)",
             Book::Exactly(ZERO)
         )
+        .definitional()
         .on(endpoints(1.0)),
         spec(
             "lambda_zero_keeps",
@@ -745,6 +777,7 @@ fn resampling_claims() -> Vec<Claim> {
             "at lambda = 0 all of it does (transmission)",
             Book::Exactly(Figure::new("1"))
         )
+        .definitional()
         .on(endpoints(0.0)),
         spec(
             "transmission_chain",

@@ -382,7 +382,7 @@ pub fn exercise_claims() -> Result<Vec<Claim>> {
         .on(recovery(5.0)),
         spec(
             "recovery_costs",
-            794,
+            186,
             "overconfidence costs recovery (F3, Exercise 4): recovered share at kappa = 3 minus at 1",
             Book::Below(ZERO),
         )
@@ -393,7 +393,7 @@ pub fn exercise_claims() -> Result<Vec<Claim>> {
             "at lambda = 1 no gradient crosses the resampler (F6, Exercise 7): median magnitude of the part that does",
             Book::Exactly(ZERO),
         )
-        .on(crossed(1.0)),
+        .definitional().on(crossed(1.0)),
         spec(
             "ex7_gradient_falls",
             350,

@@ -7,13 +7,14 @@
 pub mod engine;
 pub mod exercises;
 pub mod hallway;
+pub mod sentences;
 
 use alloc::string::String;
 use alloc::vec::Vec;
 
 use crate::clinic::{
-    claims, markdown_claims, markdown_table, over_seeds, row_intervals, run_clinic_on, Book, Claim,
-    ClaimSpec, ClinicConfig, ClinicScene,
+    cell_text, claims, line_text, markdown_claims, markdown_table, Book, Claim, ClaimKind,
+    ClaimSpec, Distributions,
 };
 use crate::json::JsonWriter;
 use inloop_core::error::Result;
@@ -59,7 +60,7 @@ pub const UNTESTED: [Untested; 5] = [
         why: "the chapter's own port, not this engine",
     },
     Untested {
-        line: 776,
+        line: 371,
         text:
             "a diffusion policy keeps both ways around an obstacle where a regressed mean hits it",
         why: "the chapter gives it no widget or setup, and the engine has no policy",
@@ -78,7 +79,11 @@ pub struct Register {
 /// Measures every claim of the register that does not depend on a clinic seed.
 pub fn register() -> Result<Register> {
     Ok(Register {
-        engine: engine::engine_claims(),
+        engine: {
+            let mut engine = engine::engine_claims();
+            engine.extend(sentences::sentence_claims());
+            engine
+        },
         exercises: exercises::exercise_claims()?,
     })
 }
@@ -100,20 +105,25 @@ pub fn markdown_register(claims: &[Claim]) -> String {
             alloc::format!(" (reading: {})", c.reading)
         };
         let itself = match (c.book_itself, c.book_itself_holds()) {
-            (Some(v), Some(true)) => alloc::format!("{} PASS", number(v)),
-            (Some(v), Some(false)) => alloc::format!("{} **FAIL**", number(v)),
+            (Some(v), Some(true)) => alloc::format!("{} pass", number(v)),
+            (Some(v), Some(false)) => alloc::format!("{} **fail**", number(v)),
             _ => String::from("-"),
+        };
+        let verdict = match (c.kind, c.pass) {
+            (ClaimKind::Definitional, true) => "definitional (not counted): pass",
+            (ClaimKind::Definitional, false) => "definitional (not counted): **fail**",
+            (_, true) => "holds",
+            (_, false) => "**fails**",
         };
         let _ = writeln!(
             s,
-            "| {} | `{}` {}{} | {} | {} | {} | {} |",
-            c.line,
+            "| {} | `{}` {} | {} | {} | {} | {} |",
+            line_text(c.line),
             c.id,
-            c.text,
-            reading,
-            c.book,
+            cell_text(&alloc::format!("{}{}", c.text, reading)),
+            cell_text(&c.book.text()),
             number(c.ours),
-            if c.pass { "PASS" } else { "**FAIL**" },
+            verdict,
             itself
         );
     }
@@ -130,14 +140,20 @@ pub fn markdown_untested() -> String {
     );
     let _ = writeln!(s, "|---|---|---|");
     for u in UNTESTED {
-        let _ = writeln!(s, "| {} | {} | {} |", u.line, u.text, u.why);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} |",
+            u.line,
+            cell_text(u.text),
+            cell_text(u.why)
+        );
     }
     s
 }
 
 /// A figure for a table: four decimals, or four significant digits in e-notation where
 /// four decimals would hide it.
-fn number(v: f64) -> String {
+pub(crate) fn number(v: f64) -> String {
     if v != 0.0 && v.abs() < 1e-3 && v.is_finite() {
         alloc::format!("{v:.3e}")
     } else {
@@ -156,6 +172,7 @@ pub fn register_json(r: &Register) -> String {
             w.begin_object()
                 .field_string("id", c.id)
                 .field_integer("line", c.line as u64)
+                .field_string("kind", c.kind.id())
                 .field_string("text", c.text)
                 .field_string("reading", c.reading)
                 .field_string("book", &c.book.text())
@@ -179,47 +196,53 @@ pub fn register_json(r: &Register) -> String {
 }
 
 /// The README's clinic block: for the chapter's sensor and for the range-dependent
-/// LiDAR, the table and the clinic's claims on `config`'s seed and `extra_seeds`
-/// robustness seeds; then the rest of the register (the engine's claims, the exercises'
-/// and the untested sentences). `crate::readme` puts it between its markers.
-pub fn clinic_block_body(config: &ClinicConfig, extra_seeds: usize) -> Result<String> {
+/// LiDAR, the table and the clinic's claims on the book seed with their verdicts over the
+/// distribution seeds (`d`); then the rest of the register (the engine's claims, the
+/// exercises' and the untested sentences). `crate::readme` puts it between its markers.
+pub fn clinic_block_body(d: &Distributions) -> String {
     let mut s = String::new();
-    let range_config = ClinicConfig {
-        true_sensor: ClinicConfig::range_dependent().true_sensor,
-        ..config.clone()
-    };
-    for (title, cfg) in [
-        ("The chapter's sensor (book numbers in parentheses)", config),
-        ("The range-dependent LiDAR (`RangeDependentSensor::lidar()`; the chapter prints no numbers for it)", &range_config),
+    for (title, sd) in [
+        ("The chapter's sensor (book numbers in parentheses)", &d.book),
+        ("The range-dependent LiDAR (`RangeDependentSensor::lidar()`; the chapter prints no numbers for it)", &d.range_dependent),
     ] {
-        let scene = ClinicScene::build(cfg)?;
-        let run = run_clinic_on(&scene)?;
-        let seeds = over_seeds(cfg, extra_seeds)?;
-        let intervals = row_intervals(&scene, &run)?;
         s.push_str("\n\n**");
         s.push_str(title);
         s.push_str("**\n\n");
-        s.push_str(&markdown_table(&run, &seeds, &intervals));
+        s.push_str(&alloc::format!(
+            "Each cell: ours on seed {}, ± the standard deviation over seeds 1-{}, [the 95% bootstrap interval over the seed's {} held-out beams], (the chapter's figure).\n\n",
+            sd.config.seed,
+            sd.over.seeds,
+            sd.run.row(crate::clinic::ClinicRow::HandTuned).eval.report.n
+        ));
+        s.push_str(&markdown_table(&sd.run, &sd.over, &sd.intervals));
         s.push('\n');
-        s.push_str(&markdown_claims(cfg.seed, &claims(&run), &seeds.claims));
+        s.push_str(&markdown_claims(
+            sd.config.seed,
+            &claims(&sd.run),
+            &sd.over.claims,
+        ));
     }
-    let register = register()?;
-    for (title, claims) in [
-        (
-            "The instruments and the filters (fixed seeds; no clinic run)",
-            &register.engine,
-        ),
-        (
-            "The exercises (`cargo run --release --example exercises` prints their measurements)",
-            &register.exercises,
-        ),
-    ] {
-        s.push_str("\n\n**");
-        s.push_str(title);
-        s.push_str("**\n\n");
-        s.push_str(&markdown_register(claims));
+    match register() {
+        Ok(register) => {
+            for (title, claims) in [
+                (
+                    "The instruments and the filters (fixed seeds; no clinic run; deterministic, so a plain verdict)",
+                    &register.engine,
+                ),
+                (
+                    "The exercises (`cargo run --release --example exercises` prints their measurements)",
+                    &register.exercises,
+                ),
+            ] {
+                s.push_str("\n\n**");
+                s.push_str(title);
+                s.push_str("**\n\n");
+                s.push_str(&markdown_register(claims));
+            }
+        }
+        Err(e) => s.push_str(&alloc::format!("\n\nthe register failed: {e}\n")),
     }
     s.push_str("\n\n**Sentences the register does not test**\n\n");
     s.push_str(&markdown_untested());
-    Ok(s)
+    s
 }
