@@ -63,10 +63,17 @@ async function tableFigures(w) {
   );
 }
 
-/** The claims panel as [{ id, pass, ours, text }]. */
+/** The claims panel as [{ id, pass, ours, text, kind, verdict }]. */
 async function panelClaims(w) {
   return w.locator(".claims-list li").evaluateAll((items) =>
-    items.map((li) => ({ id: li.dataset.claim, pass: li.dataset.pass === "true", ours: Number(li.dataset.ours), text: li.textContent })),
+    items.map((li) => ({
+      id: li.dataset.claim,
+      pass: li.dataset.pass === "true",
+      ours: Number(li.dataset.ours),
+      text: li.textContent,
+      kind: li.dataset.kind,
+      verdict: li.dataset.verdict,
+    })),
   );
 }
 
@@ -134,10 +141,18 @@ pageTest("clinic claims panel, table and intervals equal the native example's JS
     const g = got[i];
     assert.equal(g.pass, c.pass, `claim ${c.id}: panel ${g.pass ? "PASS" : "FAIL"}, example ${c.pass ? "PASS" : "FAIL"}`);
     assert.ok(c.ours === null ? Number.isNaN(g.ours) : g.ours === c.ours, `claim ${c.id}: panel ${g.ours}, example ${c.ours}`);
-    assert.ok(g.text.includes(c.text) && g.text.includes(`line ${c.line}`) && g.text.includes(c.book), `claim ${c.id} text: ${g.text}`);
+    const where = c.line ? `line ${c.line}` : "the project's claim";
+    assert.ok(g.text.includes(c.text) && g.text.includes(where) && g.text.includes(c.book), `claim ${c.id} text: ${g.text}`);
+    // The verdict shown is the baked one over the distribution seeds, whatever the seed.
+    assert.equal(g.kind, c.kind, `claim ${c.id}: kind`);
+    assert.equal(g.verdict, c.distribution ? c.distribution.verdict : "", `claim ${c.id}: verdict`);
   }
-  const held = want.filter((c) => c.pass).length;
-  assert.match(await w.locator("details.claims summary").textContent(), new RegExp(`seed ${seed}: ${held} of ${want.length} hold`));
+  const counted = want.filter((c) => c.kind === "chapter" && c.distribution);
+  const tally = (v) => counted.filter((c) => c.distribution.verdict === v).length;
+  assert.match(
+    await w.locator("details.claims summary").textContent(),
+    new RegExp(`${tally("holds")} hold, ${tally("fails")} fail, ${tally("unsettled")} unsettled; seed ${seed} is one draw`),
+  );
   // The table's figures and their bootstrap intervals on this seed.
   const rows = json.book_run.rows;
   const boot = new Map(json.book_bootstrap.map((b) => [b.id, b.bootstrap]));

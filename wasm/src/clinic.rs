@@ -12,8 +12,8 @@
 use inloop_core::weights::{load_weights, WeightsFile};
 use inloop_core::{Interval, ScaleFamily, BOOTSTRAP_RESAMPLES};
 use inloop_lab::clinic::{
-    robustness_seeds, row_intervals, weighted_mean_position, OverSeeds, Spread, BOOTSTRAP_LEVEL,
-    CELL_COLUMNS,
+    baked_distribution, robustness_seeds, row_intervals, weighted_mean_position, Distribution,
+    OverSeeds, Rule, Spread, BOOTSTRAP_LEVEL, CELL_COLUMNS,
 };
 use inloop_lab::world::Se2;
 use inloop_lab::{
@@ -162,8 +162,40 @@ pub struct ClaimView {
     pub book: String,
     /// Our figure on this seed.
     pub ours: f64,
-    /// Whether the claim holds on this seed.
+    /// Whether this seed's one draw passes the claim's one-draw test (not a verdict).
     pub pass: bool,
+    /// `chapter`, `project` or `definitional` (the last two are not the chapter's verdicts).
+    pub kind: &'static str,
+    /// The verdict over the distribution seeds, baked by the `readme` example (the page
+    /// cannot run them all); `None` where the bake has none.
+    pub distribution: Option<DistributionView>,
+}
+
+/// A claim's verdict over the distribution seeds, as the claims panel shows it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DistributionView {
+    /// Seeds run.
+    pub seeds: usize,
+    /// The count the verdict rests on.
+    pub holds: usize,
+    /// `holds`, `fails` or `unsettled`.
+    pub verdict: &'static str,
+    /// Our 95% interval, for a flat figure judged by it.
+    pub interval: Option<Bounds>,
+}
+
+impl From<Distribution> for DistributionView {
+    fn from(d: Distribution) -> Self {
+        DistributionView {
+            seeds: d.seeds,
+            holds: d.holds,
+            verdict: d.verdict.id(),
+            interval: match d.rule {
+                Rule::Share => None,
+                Rule::Interval { lo, hi } => Some((lo, hi)),
+            },
+        }
+    }
 }
 
 /// A 95% bootstrap interval as `[lo, hi]`.
@@ -401,9 +433,13 @@ impl ClinicVm {
 
     /// Every claim of the register on this seed (after [`ClinicVm::compute_table`]).
     pub fn claims(&self) -> WidgetResult<Vec<ClaimView>> {
-        Ok(claims(self.result()?)
+        let result = self.result()?;
+        let sensor = result.config.true_sensor.id();
+        Ok(claims(result)
             .into_iter()
             .map(|c| ClaimView {
+                kind: c.kind.id(),
+                distribution: baked_distribution(sensor, c.id).map(DistributionView::from),
                 id: c.id,
                 line: c.line,
                 text: c.text,
@@ -733,6 +769,10 @@ mod tests {
             assert_eq!((g.id, g.line, g.pass), (w.id, w.line, w.pass));
             assert_eq!(g.ours.to_bits(), w.ours.to_bits(), "{}", g.id);
             assert_eq!(g.book, w.book.text());
+            // The panel's verdict is the bake's, the README's, not this seed's draw.
+            assert_eq!(g.kind, w.kind.id());
+            let baked = baked_distribution(result.config.true_sensor.id(), w.id);
+            assert_eq!(g.distribution, baked.map(DistributionView::from), "{}", g.id);
         }
         let intervals = vm.intervals().unwrap();
         let lab = row_intervals(&vm.scene, &result).unwrap();

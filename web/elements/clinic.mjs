@@ -565,26 +565,43 @@ export class InloopClinic extends InloopWidget {
     this.#optimaBox.replaceChildren(caption, el("div", { class: "pair optima-pair" }, entries.map(panel)));
   }
 
-  /** The claims panel: every claim of the register on this seed, PASS or FAIL with ours. */
+  /**
+   * The claims panel: every claim's verdict over the distribution seeds (baked natively;
+   * the page cannot run them all) with its count, beside this seed's one draw.
+   */
   #fillClaims(claims) {
     if (!claims) {
-      this.#claimsSummary.textContent = "The chapter's claims on this seed (after the table)";
+      this.#claimsSummary.textContent = "The chapter's claims (after the table)";
       this.#claimsList.replaceChildren();
       return;
     }
-    const held = claims.filter((c) => c.pass).length;
-    this.#claimsSummary.textContent = `The chapter's claims on seed ${this.#seed}: ${held} of ${claims.length} hold`;
+    const counted = claims.filter((c) => c.kind === "chapter" && c.distribution);
+    const tally = (v) => counted.filter((c) => c.distribution.verdict === v).length;
+    const seeds = counted.length ? counted[0].distribution.seeds : 0;
+    this.#claimsSummary.textContent =
+      `The chapter's claims over seeds 1-${seeds}: ${tally("holds")} hold, ${tally("fails")} fail, ` +
+      `${tally("unsettled")} unsettled; seed ${this.#seed} is one draw`;
+    const verdictOf = (c) => {
+      const d = c.distribution;
+      if (!d) return el("span", { class: `verdict ${c.pass ? "pass" : "fail"}`, text: c.pass ? "HOLDS" : "FAILS" });
+      const count = d.interval
+        ? `book ${d.verdict === "holds" ? "inside" : "outside"} [${figure(d.interval[0])}, ${figure(d.interval[1])}]`
+        : `${d.holds}/${d.seeds} seeds`;
+      return el("span", { class: `verdict ${d.verdict === "holds" ? "pass" : d.verdict === "fails" ? "fail" : "unsettled"}`, text: `${d.verdict.toUpperCase()} (${count})` });
+    };
     this.#claimsList.replaceChildren(
       ...claims.map((c) =>
-        el("li", { "data-claim": c.id, "data-pass": String(c.pass), "data-ours": String(c.ours) }, [
-          el("span", { class: `verdict ${c.pass ? "pass" : "fail"}`, text: c.pass ? "PASS" : "FAIL" }),
+        el("li", { "data-claim": c.id, "data-pass": String(c.pass), "data-ours": String(c.ours), "data-kind": c.kind, "data-verdict": c.distribution ? c.distribution.verdict : "" }, [
+          verdictOf(c),
+          c.kind === "chapter" ? "" : ` ${c.kind}`,
           " ",
           el("span", { class: "claim-text", text: c.reading ? `${c.text} (reading: ${c.reading})` : c.text }),
           el("span", { class: "claim-figures" }, [
-            `line ${c.line} · `,
+            c.line ? `line ${c.line} · ` : "the project's claim · ",
             el("code", { text: c.id }),
-            ` · book ${c.book} · ours `,
+            ` · book ${c.book} · one draw (seed ${this.#seed}): `,
             el("strong", { text: figure(c.ours) }),
+            c.pass ? " passes" : " fails",
           ]),
         ]),
       ),
