@@ -158,8 +158,9 @@ fn print_table(r: &ClinicResult) {
 fn print_claims(r: &ClinicResult, seeds: usize) -> Result<(), String> {
     let book = claims(r);
     println!(
-        "\nClaims report (PASS/FAIL on seed {}; 'about' means within 20%):\n",
-        r.config.seed
+        "\nClaims report (PASS/FAIL: seed {}'s one draw; the verdict is over seeds 1-{} (baked), by clinic::judge):\n",
+        r.config.seed,
+        inloop_lab::clinic::DISTRIBUTION_SEEDS
     );
     let stats = claims_over_seeds(&r.config, seeds).map_err(|e| e.to_string())?;
     let (mut pass, mut fail) = (0, 0);
@@ -189,8 +190,11 @@ fn print_claims(r: &ClinicResult, seeds: usize) -> Result<(), String> {
         } else {
             format!(" [reading: {}]", c.reading)
         };
+        let verdict = inloop_lab::clinic::baked_distribution(r.config.true_sensor.id(), c.id)
+            .map(|d| inloop_lab::clinic::verdict_text(&d, c.kind))
+            .unwrap_or_default();
         println!(
-            "{} line {:>3} {:<30} {}{}\n          book {:<28} ours {:>10.4}   {}   {}",
+            "{} line {:>3} {:<30} {}{}\n          book {:<28} ours {:>10.4}   {}   {}\n          verdict ({}): {}",
             if c.pass { "PASS" } else { "FAIL" },
             c.line,
             c.id,
@@ -199,7 +203,9 @@ fn print_claims(r: &ClinicResult, seeds: usize) -> Result<(), String> {
             c.book,
             c.ours,
             itself,
-            across
+            across,
+            c.kind.id(),
+            verdict
         );
     }
     println!(

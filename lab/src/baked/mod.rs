@@ -4,6 +4,8 @@
 //! their distribution seeds (`distribution.rs`, rewritten by the `readme` example).
 
 pub mod clinic_sensor;
+// Generated as one line per claim (the `readme` example compares it byte for byte).
+#[rustfmt::skip]
 pub mod distribution;
 pub mod range_sensor;
 

@@ -37,7 +37,7 @@ pub struct Untested {
 }
 
 /// The chapter's sentences the register does not test.
-pub const UNTESTED: [Untested; 5] = [
+pub const UNTESTED: [Untested; 8] = [
     Untested {
         line: 23,
         text: "the robot loses itself inside twenty seconds, committing to a pose 30 cm wrong",
@@ -53,6 +53,21 @@ pub const UNTESTED: [Untested; 5] = [
         text:
             "K correlated beams counted as independent multiply every log-odds by about K / K_eff",
         why: "Chapter 10's result; this chapter only cites it",
+    },
+    Untested {
+        line: 200,
+        text: "with one parameter a temperature cannot overfit a validation set of any reasonable size",
+        why: "it names no size or gap to measure; the clinic's fits on 800 validation beams are judged on held-out beams in the table",
+    },
+    Untested {
+        line: 271,
+        text: "with two parameters forward mode is cheaper than backpropagation through time and gives bit-identical gradients",
+        why: "the engine implements forward mode only (DiffKf1d, checked against central differences); there is no reverse mode to time or compare bits with",
+    },
+    Untested {
+        line: 567,
+        text: "DiffKf1d is about forty lines with no dependencies",
+        why: "a property of the chapter's listing, not of a computation",
     },
     Untested {
         line: 742,
