@@ -772,7 +772,12 @@ mod tests {
             // The panel's verdict is the bake's, the README's, not this seed's draw.
             assert_eq!(g.kind, w.kind.id());
             let baked = baked_distribution(result.config.true_sensor.id(), w.id);
-            assert_eq!(g.distribution, baked.map(DistributionView::from), "{}", g.id);
+            assert_eq!(
+                g.distribution,
+                baked.map(DistributionView::from),
+                "{}",
+                g.id
+            );
         }
         let intervals = vm.intervals().unwrap();
         let lab = row_intervals(&vm.scene, &result).unwrap();
