@@ -18,6 +18,7 @@ mod rows;
 mod run;
 mod scene;
 mod seeds;
+mod table_claims;
 mod verdict;
 
 pub use book::{book_row, Book, BookRow, Column, Figure, ABOUT_REL_TOL, BOOK_TABLE_LINE};

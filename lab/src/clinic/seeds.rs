@@ -5,11 +5,12 @@
 use alloc::vec::Vec;
 
 use super::book::Column;
-use super::claims::{cell_of, claims, Claim};
+use super::claims::{claims, Claim};
 use super::config::ClinicConfig;
 use super::rows::ClinicRow;
 use super::run::{run_clinic, ClinicResult};
 use super::scene::{median, ClinicScene};
+use super::table_claims::cell_of;
 use super::verdict::{judge, ClaimKind, Distribution};
 use inloop_core::error::{Result, ResultExt};
 use inloop_core::{
