@@ -23,6 +23,7 @@ pub mod data;
 pub mod error;
 pub mod input;
 pub mod model;
+pub mod nav2;
 pub mod report;
 pub mod run;
 pub mod simulated;

@@ -69,14 +69,40 @@ pub fn split_counts(n: usize) -> Option<[usize; 3]> {
 /// shuffle seeded with `seed`. Errors if a part would be empty.
 pub fn split_readings(readings: &Readings, seed: u64) -> GradeResult<Split> {
     let file = readings.source.file();
-    let n = readings.scans.len();
-    let tagged = readings.scans.iter().any(|s| s.tag.is_some());
+    let file_tags: Vec<Option<SplitTag>> = readings.scans.iter().map(|s| s.tag).collect();
+    let (tags, source) = scan_parts(file, &file_tags, seed)?;
+    let mut split = Split {
+        fit: Vec::new(),
+        validation: Vec::new(),
+        held_out: Vec::new(),
+        scans: [0; 3],
+        source,
+    };
+    for (span, tag) in readings.scans.iter().zip(&tags) {
+        let pairs = &readings.pairs[span.start..span.start + span.len];
+        let (part, count) = match tag {
+            SplitTag::Fit => (&mut split.fit, &mut split.scans[0]),
+            SplitTag::Validation => (&mut split.validation, &mut split.scans[1]),
+            SplitTag::HeldOut => (&mut split.held_out, &mut split.scans[2]),
+        };
+        part.extend_from_slice(pairs);
+        *count += 1;
+    }
+    Ok(split)
+}
+
+/// The part of each of `n = file_tags.len()` scans (those with graded readings, in file
+/// order): the file's `split` column if any scan has one (untagged scans go to fit),
+/// else a shuffle seeded with `seed`. Errors if a part would be empty.
+pub fn scan_parts(
+    file: &str,
+    file_tags: &[Option<SplitTag>],
+    seed: u64,
+) -> GradeResult<(Vec<SplitTag>, SplitSource)> {
+    let n = file_tags.len();
+    let tagged = file_tags.iter().any(|t| t.is_some());
     let (tags, source) = if tagged {
-        let tags: Vec<SplitTag> = readings
-            .scans
-            .iter()
-            .map(|s| s.tag.unwrap_or(SplitTag::Fit))
-            .collect();
+        let tags: Vec<SplitTag> = file_tags.iter().map(|t| t.unwrap_or(SplitTag::Fit)).collect();
         for tag in SplitTag::ALL {
             if !tags.contains(&tag) {
                 return Err(RobotFileError::new(
@@ -126,24 +152,7 @@ pub fn split_readings(readings: &Readings, seed: u64) -> GradeResult<Split> {
         }
         (tags, SplitSource::Seeded(seed))
     };
-    let mut split = Split {
-        fit: Vec::new(),
-        validation: Vec::new(),
-        held_out: Vec::new(),
-        scans: [0; 3],
-        source,
-    };
-    for (span, tag) in readings.scans.iter().zip(&tags) {
-        let pairs = &readings.pairs[span.start..span.start + span.len];
-        let (part, count) = match tag {
-            SplitTag::Fit => (&mut split.fit, &mut split.scans[0]),
-            SplitTag::Validation => (&mut split.validation, &mut split.scans[1]),
-            SplitTag::HeldOut => (&mut split.held_out, &mut split.scans[2]),
-        };
-        part.extend_from_slice(pairs);
-        *count += 1;
-    }
-    Ok(split)
+    Ok((tags, source))
 }
 
 #[cfg(test)]

@@ -72,6 +72,9 @@ pub struct AmclParams {
     pub laser_max_range: f64,
     /// `laser_min_range` (m); ≤ 0 means "use the scan's range_min".
     pub laser_min_range: f64,
+    /// `laser_likelihood_max_dist` (m): the likelihood field's distance cap (nav2 reads a
+    /// negative value as 2.0).
+    pub laser_likelihood_max_dist: f64,
     /// `max_beams`: how many beams of each scan AMCL uses (evenly spaced).
     pub max_beams: i64,
 }
@@ -79,7 +82,7 @@ pub struct AmclParams {
 impl AmclParams {
     /// nav2's defaults (`AmclNode::initParameters`): likelihood_field, z_hit 0.5, z_short
     /// 0.05, z_max 0.05, z_rand 0.5, sigma_hit 0.2, lambda_short 0.1, laser_max_range 100.0,
-    /// laser_min_range −1.0, max_beams 60.
+    /// laser_min_range −1.0, laser_likelihood_max_dist 2.0, max_beams 60.
     pub const NAV2_DEFAULTS: AmclParams = AmclParams {
         laser_model_type: LaserModel::LikelihoodField,
         z_hit: 0.5,
@@ -90,6 +93,7 @@ impl AmclParams {
         lambda_short: 0.1,
         laser_max_range: 100.0,
         laser_min_range: -1.0,
+        laser_likelihood_max_dist: 2.0,
         max_beams: 60,
     };
 
@@ -124,6 +128,7 @@ impl AmclParams {
             AmclKey::LambdaShort => self.lambda_short,
             AmclKey::LaserMaxRange => self.laser_max_range,
             AmclKey::LaserMinRange => self.laser_min_range,
+            AmclKey::LaserLikelihoodMaxDist => self.laser_likelihood_max_dist,
             AmclKey::LaserModelType | AmclKey::MaxBeams => return None,
         })
     }
@@ -138,6 +143,7 @@ impl AmclParams {
             AmclKey::LambdaShort => &mut self.lambda_short,
             AmclKey::LaserMaxRange => &mut self.laser_max_range,
             AmclKey::LaserMinRange => &mut self.laser_min_range,
+            AmclKey::LaserLikelihoodMaxDist => &mut self.laser_likelihood_max_dist,
             AmclKey::LaserModelType | AmclKey::MaxBeams => return None,
         })
     }
@@ -170,13 +176,15 @@ pub enum AmclKey {
     LaserMaxRange,
     /// `laser_min_range`.
     LaserMinRange,
+    /// `laser_likelihood_max_dist`.
+    LaserLikelihoodMaxDist,
     /// `max_beams`.
     MaxBeams,
 }
 
 impl AmclKey {
     /// Every key, in writing order.
-    pub const ALL: [AmclKey; 10] = [
+    pub const ALL: [AmclKey; 11] = [
         AmclKey::LaserModelType,
         AmclKey::ZHit,
         AmclKey::ZShort,
@@ -186,6 +194,7 @@ impl AmclKey {
         AmclKey::LambdaShort,
         AmclKey::LaserMaxRange,
         AmclKey::LaserMinRange,
+        AmclKey::LaserLikelihoodMaxDist,
         AmclKey::MaxBeams,
     ];
 
@@ -201,6 +210,7 @@ impl AmclKey {
             AmclKey::LambdaShort => "lambda_short",
             AmclKey::LaserMaxRange => "laser_max_range",
             AmclKey::LaserMinRange => "laser_min_range",
+            AmclKey::LaserLikelihoodMaxDist => "laser_likelihood_max_dist",
             AmclKey::MaxBeams => "max_beams",
         }
     }
@@ -212,7 +222,7 @@ impl AmclKey {
 
 /// Other parameters nav2's AMCL declares (`initParameters`) or nav2 nodes accept, so a
 /// near-miss spelling of ours is only flagged when it is none of these.
-const OTHER_AMCL_PARAMS: [&str; 39] = [
+const OTHER_AMCL_PARAMS: [&str; 38] = [
     "alpha1",
     "alpha2",
     "alpha3",
@@ -224,7 +234,6 @@ const OTHER_AMCL_PARAMS: [&str; 39] = [
     "beam_skip_threshold",
     "do_beamskip",
     "global_frame_id",
-    "laser_likelihood_max_dist",
     "set_initial_pose",
     "initial_pose",
     "max_particles",
@@ -735,6 +744,8 @@ pub struct AmclUpdate {
     pub laser_max_range: Option<f64>,
     /// New `laser_min_range`.
     pub laser_min_range: Option<f64>,
+    /// New `laser_likelihood_max_dist`.
+    pub laser_likelihood_max_dist: Option<f64>,
     /// New `max_beams`.
     pub max_beams: Option<i64>,
 }
@@ -752,6 +763,7 @@ impl AmclUpdate {
             lambda_short: Some(p.lambda_short),
             laser_max_range: Some(p.laser_max_range),
             laser_min_range: Some(p.laser_min_range),
+            laser_likelihood_max_dist: Some(p.laser_likelihood_max_dist),
             max_beams: Some(p.max_beams),
         }
     }
@@ -783,6 +795,7 @@ impl AmclUpdate {
             AmclKey::LambdaShort => self.lambda_short,
             AmclKey::LaserMaxRange => self.laser_max_range,
             AmclKey::LaserMinRange => self.laser_min_range,
+            AmclKey::LaserLikelihoodMaxDist => self.laser_likelihood_max_dist,
             AmclKey::LaserModelType | AmclKey::MaxBeams => None,
         }
     }
@@ -1184,6 +1197,7 @@ mod tests {
             lambda_short: Some(12.5),
             laser_max_range: Some(-1.0),
             laser_min_range: Some(0.3),
+            laser_likelihood_max_dist: Some(1.5),
             max_beams: Some(180),
         }
     }

@@ -401,6 +401,7 @@ fn random_update(rng: &mut Rng) -> AmclUpdate {
         lambda_short: pick(&[0.1, 3.0]),
         laser_max_range: pick(&[-1.0, 100.0, 12.5]),
         laser_min_range: pick(&[-1.0, 0.1]),
+        laser_likelihood_max_dist: None,
         max_beams: None,
     };
     if rng.below(2) == 0 {
