@@ -8,12 +8,19 @@
 //! fits it (EM, two temperatures), grades every fit, prints the Markdown report and writes
 //! `report.json`, `report.md`, `amcl_calibrated.yaml` and `model.json` into `--out`
 //! (default `grade-out`). Progress goes to stderr. The same functions run in the page.
+//!
+//! `--score nav2` (the default for an AMCL file, or no model, on a scan log) grades the
+//! function nav2's AMCL evaluates instead (its cells, `map_calc_range`, `occ_dist`,
+//! reading rules and `pz`, normalized along the beam), fits it keeping the model type,
+//! and writes `report.md`, `report.json`, `amcl_calibrated.yaml` and `readings.csv`;
+//! `--score chapter10` is Chapter 10's density on the exact traversal, as before.
 
 use std::fs::File;
 use std::io::{IsTerminal, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use inloop_lab::grade::nav2::{chapter10_given, nav2_grade_files, params_of, Nav2ScanReader};
 use inloop_lab::grade::{
     check_file_size, file_label, grade, BeamParams, FileKind, GradeConfig, GradeFiles, GradeMap,
     GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
@@ -23,7 +30,7 @@ use inloop_lab::robot::map::{parse_map_yaml, resolve_image_path};
 const USAGE: &str = "usage: grade (--map MAP.yaml --scans SCANS.csv | --pairs PAIRS.csv [--max-range R])\n\
     \x20            [--model AMCL.yaml|MODEL.json | --sigma-hit S | --beam z_hit,z_short,z_max,z_rand,sigma_hit,lambda_short]\n\
     \x20            [--out DIR] [--seed N] [--pit-seed N] [--em-iterations N]\n\
-    \x20            [--write given|em|temperature_nll|temperature_ece] [--quiet]";
+    \x20            [--write given|em|temperature_nll|temperature_ece] [--score nav2|chapter10] [--quiet]";
 
 /// Bytes read from a log between progress updates.
 const CHUNK: usize = 1 << 20;
@@ -39,7 +46,15 @@ struct Args {
     beam: Option<BeamParams>,
     out: Option<String>,
     config: GradeConfig,
+    score: Option<Score>,
     quiet: bool,
+}
+
+/// Which function a grade scores.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Score {
+    Nav2,
+    Chapter10,
 }
 
 fn number<T: std::str::FromStr>(flag: &str, v: &str) -> Result<T, String> {
@@ -94,6 +109,14 @@ fn parse_args() -> Result<Args, String> {
                     )
                 })?);
             }
+            "--score" => {
+                let v = value()?;
+                a.score = Some(match v.as_str() {
+                    "nav2" => Score::Nav2,
+                    "chapter10" => Score::Chapter10,
+                    _ => return Err(format!("--score takes nav2 or chapter10, not '{v}'")),
+                });
+            }
             "--quiet" => a.quiet = true,
             "-h" | "--help" => return Err(USAGE.to_string()),
             other => return Err(format!("unknown argument '{other}'\n{USAGE}")),
@@ -112,6 +135,13 @@ fn parse_args() -> Result<Args, String> {
             return Err(format!("--pairs carry their own z*: drop --map\n{USAGE}"))
         }
         _ => return Err(format!("give --scans (with --map) or --pairs\n{USAGE}")),
+    }
+    if a.score == Some(Score::Nav2)
+        && (a.pairs.is_some() || a.sigma_hit.is_some() || a.beam.is_some())
+    {
+        return Err(format!(
+            "--score nav2 grades an AMCL file (--model) on a scan log with its map (--scans, --map); pairs, --sigma-hit and --beam are graded by --score chapter10\n{USAGE}"
+        ));
     }
     Ok(a)
 }
@@ -269,6 +299,56 @@ fn write_outputs(dir: &Path, files: &GradeFiles) -> Result<Vec<PathBuf>, String>
     Ok(written)
 }
 
+/// The nav2 grade: the scan log read as nav2's AMCL receives it, graded, fitted, written.
+fn run_nav2(a: &Args, choice: &ModelChoice, progress: &mut Progress) -> Result<(), String> {
+    let (Some(map_path), Some(scans)) = (&a.map, &a.scans) else {
+        return Err(USAGE.to_string());
+    };
+    // Chapter 10's given row, for the side-by-side line (a first pass over the log).
+    let readings = load_readings(a, choice, progress)?;
+    let chapter10 = chapter10_given(&readings, choice, &a.config).map_err(|e| e.to_string())?;
+    drop(readings);
+    let yaml = read_text(map_path)?;
+    let meta = parse_map_yaml(&yaml, file_label(map_path)).map_err(|e| e.to_string())?;
+    let pgm_path = resolve_image_path(map_path, &meta.image);
+    let pgm = read_file(&pgm_path, FileKind::Pgm)?;
+    let map = GradeMap::load(&yaml, file_label(map_path), &pgm, file_label(&pgm_path))
+        .map_err(|e| e.to_string())?;
+    let params = params_of(choice);
+    let mut reader = Nav2ScanReader::new(file_label(scans), map.nav2, &params);
+    progress.last_tenth = 0;
+    stream(scans, progress, |bytes| {
+        reader.push(bytes).map_err(|e| e.to_string())?;
+        Ok(reader.progress().rows)
+    })?;
+    let data = reader.finish().map_err(|e| e.to_string())?;
+    if !a.quiet {
+        eprintln!(
+            "grading under nav2's {} score ({:.1} s)",
+            data.model_type.as_str(),
+            progress.start.elapsed().as_secs_f64()
+        );
+    }
+    let (_, files) =
+        nav2_grade_files(&data, choice, &a.config, Some(&chapter10)).map_err(|e| e.to_string())?;
+    print!("{}", files.report_markdown);
+    let out = PathBuf::from(a.out.as_deref().unwrap_or("grade-out"));
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    for (name, text) in [
+        ("report.json", &files.report_json),
+        ("report.md", &files.report_markdown),
+        ("amcl_calibrated.yaml", &files.amcl_yaml),
+        ("readings.csv", &files.readings_csv),
+    ] {
+        let path = out.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        if !a.quiet {
+            eprintln!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
+
 fn run() -> Result<(), String> {
     let a = parse_args()?;
     let mut progress = Progress {
@@ -278,6 +358,19 @@ fn run() -> Result<(), String> {
         start: std::time::Instant::now(),
     };
     let choice = model_choice(&a)?;
+    let amcl_like =
+        a.sigma_hit.is_none() && a.beam.is_none() && matches!(choice, ModelChoice::Amcl { .. });
+    let score = a.score.unwrap_or(if amcl_like && a.scans.is_some() {
+        Score::Nav2
+    } else {
+        Score::Chapter10
+    });
+    if score == Score::Nav2 {
+        if !amcl_like {
+            return Err("--score nav2 grades an AMCL parameter file; this model is graded by --score chapter10".to_string());
+        }
+        return run_nav2(&a, &choice, &mut progress);
+    }
     let readings = load_readings(&a, &choice, &mut progress)?;
     let g = grade(&readings, &choice, &a.config, &mut |step| {
         progress.step(step)

@@ -317,9 +317,16 @@ impl ModelChoice {
             ),
             ModelChoice::Amcl { file, parsed, .. } => {
                 let a: &AmclParams = &parsed.params;
-                if !parsed.defaulted.is_empty() {
-                    let taken: Vec<String> = parsed
-                        .defaulted
+                // Chapter 10's densities do not read the likelihood field's distance
+                // cap (only the nav2 score does), so its default is not news here.
+                let defaulted: Vec<AmclKey> = parsed
+                    .defaulted
+                    .iter()
+                    .copied()
+                    .filter(|&k| k != AmclKey::LaserLikelihoodMaxDist)
+                    .collect();
+                if !defaulted.is_empty() {
+                    let taken: Vec<String> = defaulted
                         .iter()
                         .map(|&k| match (k, AmclParams::NAV2_DEFAULTS.float(k)) {
                             (_, Some(v)) => format!("{} = {v}", k.name()),

@@ -102,7 +102,10 @@ pub fn scan_parts(
     let n = file_tags.len();
     let tagged = file_tags.iter().any(|t| t.is_some());
     let (tags, source) = if tagged {
-        let tags: Vec<SplitTag> = file_tags.iter().map(|t| t.unwrap_or(SplitTag::Fit)).collect();
+        let tags: Vec<SplitTag> = file_tags
+            .iter()
+            .map(|t| t.unwrap_or(SplitTag::Fit))
+            .collect();
         for tag in SplitTag::ALL {
             if !tags.contains(&tag) {
                 return Err(RobotFileError::new(

@@ -1012,7 +1012,14 @@ mod tests {
         let f = parse_amcl_params(NAV2_STYLE, "nav2_params.yaml").unwrap();
         assert_eq!(f.layout, ParamsLayout::Node("amcl".to_string()));
         assert_eq!(f.params.laser_model_type, LaserModel::LikelihoodField);
-        assert_eq!(f.defaulted, [AmclKey::SigmaHit, AmclKey::LambdaShort]);
+        assert_eq!(
+            f.defaulted,
+            [
+                AmclKey::SigmaHit,
+                AmclKey::LambdaShort,
+                AmclKey::LaserLikelihoodMaxDist
+            ]
+        );
         assert_eq!(f.line_of(AmclKey::ZHit), Some(12));
         assert!(f.warnings.is_empty(), "{:?}", f.warnings);
         assert!(same_bits(&f.params, &AmclParams::NAV2_DEFAULTS));
@@ -1049,7 +1056,7 @@ mod tests {
             .iter()
             .any(|w| w.message.contains("did you mean 'z_hit'") && w.line == Some(4)));
         let f = parse_amcl_params("", "p.yaml").unwrap();
-        assert_eq!(f.defaulted.len(), 10);
+        assert_eq!(f.defaulted.len(), AmclKey::ALL.len());
     }
 
     #[test]

@@ -142,12 +142,17 @@ impl BeamProfile {
         range_max: f64,
     ) -> BeamProfile {
         let mut levels: Vec<(f64, f64)> = Vec::new();
-        trace_segments(map, occ, origin, heading, range_max, |d, _, len| {
-            match levels.last_mut() {
+        trace_segments(
+            map,
+            occ,
+            origin,
+            heading,
+            range_max,
+            |d, _, len| match levels.last_mut() {
                 Some(last) if last.0 == d => last.1 += len,
                 _ => levels.push((d, len)),
-            }
-        });
+            },
+        );
         levels.sort_by(|p, q| p.0.total_cmp(&q.0));
         let mut merged: Vec<(f64, f64)> = Vec::with_capacity(levels.len());
         for (d, len) in levels {

@@ -123,7 +123,8 @@ pub fn logged_value(r: &Reading) -> f64 {
         Reading::NoReturn => f64::INFINITY,
         Reading::TooClose => f64::NEG_INFINITY,
         Reading::Invalid(InvalidReason::NotANumber) => f64::NAN,
-        Reading::Invalid(InvalidReason::BelowMin(z)) | Reading::Invalid(InvalidReason::AboveMax(z)) => z,
+        Reading::Invalid(InvalidReason::BelowMin(z))
+        | Reading::Invalid(InvalidReason::AboveMax(z)) => z,
     }
 }
 

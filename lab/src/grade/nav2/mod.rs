@@ -16,7 +16,9 @@ pub mod beam;
 pub mod cells;
 pub mod combine;
 pub mod cspace;
+pub mod downstream;
 pub mod field;
+pub mod files;
 pub mod fit;
 pub mod heap;
 pub mod laser;
@@ -27,12 +29,15 @@ pub mod run;
 pub mod score;
 
 #[cfg(test)]
+mod grade_tests;
+#[cfg(test)]
 mod tests;
 
 pub use beam::{Nav2Beam, Nav2Score};
 pub use cells::Nav2Map;
 pub use cspace::{update_cspace, OccDist};
 pub use field::{BeamProfile, Nav2Field};
+pub use files::{chapter10_given, nav2_grade_files, params_of, Nav2Files};
 pub use laser::{Handling, LaserSetup};
 pub use range::{calc_range, map_calc_range, RangeHit, Stop};
 pub use reading::{Nav2Reading, Nav2Readings, Nav2ScanReader, Nav2Tally};

@@ -62,9 +62,19 @@ pub fn readings_csv(data: &Nav2Readings, g: &Nav2Grade) -> String {
     let mut rng_w = Rng::seed_from_u64(g.pit_seed);
     for r in &data.readings {
         let scan = data.scan_of(r);
-        let mut cols = [String::new(), String::new(), String::new(), String::new(), String::new(), String::new()];
+        let mut cols = [
+            String::new(),
+            String::new(),
+            String::new(),
+            String::new(),
+            String::new(),
+            String::new(),
+        ];
         if r.handling == Handling::Scored {
-            for (k, (m, rng)) in [(&given, &mut rng_g), (&written, &mut rng_w)].into_iter().enumerate() {
+            for (k, (m, rng)) in [(&given, &mut rng_g), (&written, &mut rng_w)]
+                .into_iter()
+                .enumerate()
+            {
                 let s = m.score(data, r);
                 let u = rng.next_f64();
                 let pit = (s.cdf - s.atom + u * s.atom).clamp(0.0, 1.0);
@@ -98,12 +108,12 @@ pub fn readings_csv(data: &Nav2Readings, g: &Nav2Grade) -> String {
     out
 }
 
-fn md_row(out: &mut String, label: &str, r: &CalibrationReport, v_nll: f64) {
+fn md_row(out: &mut String, label: &str, r: &CalibrationReport, v_nll: Option<f64>) {
+    let v = v_nll.map_or(String::from("-"), |v| alloc::format!("{v:.3}"));
     let _ = writeln!(
         out,
-        "| {label} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |",
+        "| {label} | {:.3} | {v} | {:.3} | {:.3} | {:.3} |",
         r.mean_nll,
-        v_nll,
         r.ece,
         r.max_calibration_error,
         r.pit_p_value()
@@ -127,7 +137,13 @@ pub fn nav2_markdown(
     );
     out.push_str("| set aside | readings | why |\n|---|---|---|\n");
     for (i, h) in Handling::SET_ASIDE.iter().enumerate() {
-        let _ = writeln!(out, "| {} | {} | {} |", h.id(), t.set_aside[i], h.describe());
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} |",
+            h.id(),
+            t.set_aside[i],
+            h.describe()
+        );
     }
     let _ = writeln!(
         out,
@@ -136,10 +152,20 @@ pub fn nav2_markdown(
     );
     out.push_str("| row | held-out NLL | validation NLL | ECE | max CE | PIT p |\n|---|---|---|---|---|---|\n");
     for r in &g.rows {
-        md_row(&mut out, r.row.label_nav2(), &r.report, r.validation_nll);
+        md_row(
+            &mut out,
+            r.row.label_nav2(),
+            &r.report,
+            Some(r.validation_nll),
+        );
     }
     if let Some(c) = chapter10 {
-        md_row(&mut out, "Chapter 10's density of the same file, exact traversal (--score chapter10)", c, f64::NAN);
+        md_row(
+            &mut out,
+            "Chapter 10's density of the same file, exact traversal (--score chapter10)",
+            c,
+            None,
+        );
     }
     out.push('\n');
     for r in &g.rows {
@@ -158,8 +184,33 @@ pub fn nav2_markdown(
             g.raised.join(", ")
         );
     }
-    let _ = writeln!(out, "\nWritten: {} ({}).\n", g.written.id(), describe(g.written_model()));
-    let notes: Vec<&Warning> = data.warnings.iter().chain(&g.warnings).chain(extra).collect();
+    let _ = writeln!(
+        out,
+        "\nWritten: {} ({}).\n",
+        g.written.id(),
+        describe(g.written_model())
+    );
+    let d = &g.downstream;
+    let _ = writeln!(
+        out,
+        "## Downstream: {} clouds of {} particles about the held-out poses (the clinic's displaced clouds, offset 0.42 m; prior error {:.3} m)\n",
+        d.clouds, d.particles, d.prior_error
+    );
+    out.push_str("| model | ESS, nav2's 1 + sum pz^3 | error (m), nav2's | ESS, product of densities | error (m), product |\n|---|---|---|---|---|\n");
+    for (name, t) in ["given", "written"].iter().zip(&d.tiles) {
+        let _ = writeln!(
+            out,
+            "| {name} | {:.1} | {:.3} | {:.1} | {:.3} |",
+            t[0].ess, t[0].error, t[1].ess, t[1].error
+        );
+    }
+    out.push('\n');
+    let notes: Vec<&Warning> = data
+        .warnings
+        .iter()
+        .chain(&g.warnings)
+        .chain(extra)
+        .collect();
     if !notes.is_empty() {
         out.push_str("## Notes\n\n");
         for w in notes {
@@ -246,6 +297,20 @@ pub fn nav2_json(data: &Nav2Readings, g: &Nav2Grade, extra: &[Warning]) -> Strin
         w.end_object();
     }
     w.end_array();
+    let d = &g.downstream;
+    w.key("downstream").begin_object();
+    w.field_integer("clouds", d.clouds as u64)
+        .field_integer("particles", d.particles as u64)
+        .field_number("prior_error", d.prior_error);
+    for (name, t) in ["given", "written"].iter().zip(&d.tiles) {
+        w.key(name).begin_object();
+        w.field_number("ess_nav2", t[0].ess)
+            .field_number("error_nav2", t[0].error)
+            .field_number("ess_product", t[1].ess)
+            .field_number("error_product", t[1].error);
+        w.end_object();
+    }
+    w.end_object();
     w.field_numbers("temperatures", &g.temperatures)
         .field_string("written", g.written.id());
     w.key("raised_from_zero").begin_array();

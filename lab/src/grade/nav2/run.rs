@@ -7,13 +7,14 @@ use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
 
-use super::beam::Nav2Score;
-use super::fit::{fit_beam, fit_field, mean_nll};
-use super::reading::Nav2Readings;
-use super::score::Nav2Model;
 use super::super::error::GradeResult;
 use super::super::run::{GradeConfig, GradeRow};
 use super::super::split::{scan_parts, SplitSource};
+use super::beam::Nav2Score;
+use super::downstream::{downstream, Downstream};
+use super::fit::{fit_beam, fit_field, mean_nll};
+use super::reading::Nav2Readings;
+use super::score::Nav2Model;
 use crate::robot::amcl::AmclParams;
 use crate::robot::scans::SplitTag;
 use crate::robot::Warning;
@@ -60,6 +61,8 @@ pub struct Nav2Grade {
     pub written: Nav2Row,
     /// Notes on the grade (wide residuals, a sigma below one cell).
     pub warnings: Vec<Warning>,
+    /// The displaced-cloud test of the given and the written model, in that order.
+    pub downstream: Downstream,
 }
 
 impl Nav2Grade {
@@ -212,8 +215,18 @@ pub fn grade_nav2(
         rows,
         written,
         warnings: Vec::new(),
+        downstream: Downstream {
+            clouds: 0,
+            particles: 0,
+            prior_error: 0.0,
+            tiles: Vec::new(),
+        },
     };
     g.warnings = grade_notes(data, &g);
+    let held: Vec<usize> = (0..data.scans.len())
+        .filter(|&s| g.parts[s] == Some(SplitTag::HeldOut))
+        .collect();
+    g.downstream = downstream(data, &held, &[given, *g.written_model()], config.seed);
     Ok(g)
 }
 
@@ -278,7 +291,8 @@ fn grade_notes(data: &Nav2Readings, g: &Nav2Grade) -> Vec<Warning> {
     let cell = data.map.scale;
     for r in &g.rows {
         let s = r.model.sigma_hit();
-        if s < cell {
+        // Compared as float32, the precision the map's resolution has.
+        if (s as f32) < (cell as f32) {
             out.push(Warning::new(
                 file,
                 None,
@@ -298,14 +312,23 @@ fn grade_notes(data: &Nav2Readings, g: &Nav2Grade) -> Vec<Warning> {
 /// The calibrated file's `laser_max_range`/`laser_min_range`: the values the grade used,
 /// when the file's disagree with the scans (a cap above the scans' `range_max`, a floor
 /// below their `range_min`), with a warning each; `None` where they agree.
-pub fn range_keys(data: &Nav2Readings, params: &AmclParams) -> (Option<f64>, Option<f64>, Vec<Warning>) {
+pub fn range_keys(
+    data: &Nav2Readings,
+    params: &AmclParams,
+) -> (Option<f64>, Option<f64>, Vec<Warning>) {
     let mut notes = Vec::new();
     let Some(first) = data.scans.first() else {
         return (None, None, notes);
     };
-    let same_max = data.scans.iter().all(|s| s.logged_range_max == first.logged_range_max);
+    let same_max = data
+        .scans
+        .iter()
+        .all(|s| s.logged_range_max == first.logged_range_max);
     let mut max = None;
-    if same_max && params.laser_max_range > 0.0 && params.laser_max_range as f32 > first.logged_range_max as f32 {
+    if same_max
+        && params.laser_max_range > 0.0
+        && params.laser_max_range as f32 > first.logged_range_max as f32
+    {
         max = Some(first.logged_range_max);
         notes.push(Warning::new(
             &data.file,

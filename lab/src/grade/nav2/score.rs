@@ -110,7 +110,8 @@ impl Nav2Model {
                 atom: 0.0,
             },
         };
-        if !(s.log_density >= LOG_DENSITY_FLOOR) {
+        // NaN or below the floor: the floor.
+        if s.log_density.is_nan() || s.log_density < LOG_DENSITY_FLOOR {
             s.log_density = LOG_DENSITY_FLOOR;
         }
         s

@@ -204,11 +204,7 @@ fn occ_dist_is_the_distance_to_the_source_that_reached_a_cell_first() {
     // Obstacles at (0, 0) and (4, 2) on a 5 × 3 map. Every cell's occ_dist is the
     // distance to some obstacle, so never below the exact transform, and equal to it
     // at the obstacles and their four neighbours.
-    let m = map_with(
-        5,
-        3,
-        &[(0, 0, Cell::Occupied), (4, 2, Cell::Occupied)],
-    );
+    let m = map_with(5, 3, &[(0, 0, Cell::Occupied), (4, 2, Cell::Occupied)]);
     let occ = update_cspace(&m, 2.0);
     let obstacles = [(0i64, 0i64), (4, 2)];
     for j in 0..3i64 {
@@ -219,7 +215,8 @@ fn occ_dist_is_the_distance_to_the_source_that_reached_a_cell_first() {
                 .fold(f64::INFINITY, f64::min);
             let d = f64::from(occ.dist[m.index(i, j)]);
             let is_some_source = obstacles.iter().any(|&(a, b)| {
-                let e = (libm::sqrt(((i - a) * (i - a) + (j - b) * (j - b)) as f64) * m.scale) as f32;
+                let e =
+                    (libm::sqrt(((i - a) * (i - a) + (j - b) * (j - b)) as f64) * m.scale) as f32;
                 f64::from(e) == d
             });
             assert!(is_some_source, "({i}, {j}): {d}");
@@ -230,6 +227,9 @@ fn occ_dist_is_the_distance_to_the_source_that_reached_a_cell_first() {
     assert_eq!(occ.dist[m.index(3, 2)], m.scale as f32);
 }
 
+/// One degree, a SICK scanner's bearing step.
+const ONE_DEGREE: f64 = core::f64::consts::PI / 180.0;
+
 fn scan(readings: Vec<Reading>, range_min: f64, range_max: f64) -> Scan {
     Scan {
         line: 2,
@@ -238,8 +238,8 @@ fn scan(readings: Vec<Reading>, range_min: f64, range_max: f64) -> Scan {
             y: 0.0,
             theta: 0.0,
         },
-        angle_min: -1.5707963267948966,
-        angle_increment: 0.017453292519943295,
+        angle_min: -core::f64::consts::FRAC_PI_2,
+        angle_increment: ONE_DEGREE,
         range_min,
         range_max,
         split: None,
@@ -271,12 +271,18 @@ fn readings_are_received_as_nav2_receives_them() {
     assert!(setup.uses(LaserModel::LikelihoodField, 0) && setup.uses(LaserModel::Beam, 3));
     assert!(!setup.uses(LaserModel::Beam, 4));
     // Bearings: the float32 angle_min, the increment as the float32 sum minus it.
-    let a0 = -1.5707963267948966f32;
-    let inc = f64::from(a0 + 0.017453292519943295f32) - f64::from(a0);
+    let a0 = -core::f64::consts::FRAC_PI_2 as f32;
+    let inc = f64::from(a0 + ONE_DEGREE as f32) - f64::from(a0);
     assert!((setup.bearing(0) - f64::from(a0)).abs() < 1e-15);
     assert!((setup.bearing(10) - (f64::from(a0) + 10.0 * inc)).abs() < 1e-12);
     // A cap below the scan's maximum is the maximum.
-    let capped = LaserSetup::new(&sc, &AmclParams { laser_max_range: 8.0, ..p });
+    let capped = LaserSetup::new(
+        &sc,
+        &AmclParams {
+            laser_max_range: 8.0,
+            ..p
+        },
+    );
     assert_eq!(capped.range_max, 8.0);
     // Fewer beams than max_beams: the likelihood field steps by 1, the beam model by 0.
     let short = LaserSetup::new(&scan(vec![Reading::Range(1.0); 30], 0.1, 8.0), &p);
@@ -332,7 +338,11 @@ fn field_pz_matches_the_formula() {
         z_rand: 0.5,
         sigma_hit: 0.2,
     };
-    assert!(close(f.pz(0.1, 81.83), 0.5 * libm::exp(-0.125) + 0.5 / 81.83, 1e-9));
+    assert!(close(
+        f.pz(0.1, 81.83),
+        0.5 * libm::exp(-0.125) + 0.5 / 81.83,
+        1e-9
+    ));
     assert!(close(f.pz(2.0, 8.0), 0.5 * libm::exp(-50.0) + 0.0625, 1e-9));
 }
 
@@ -349,7 +359,7 @@ fn the_normalized_beam_density_integrates_to_one() {
     for &(z_star, r) in &[(2.0f64, 8.0f64), (0.1, 8.0), (7.9, 8.0), (8.05, 8.0)] {
         // Midpoint rule over [0, R + 3] (the hit Gaussian runs past R), piece by piece
         // between the density's steps (z*, R/2 for the CDF, R), plus the atom.
-        let mut edges = vec![0.0, z_star, 0.5 * r, r, r + 3.0];
+        let mut edges = [0.0, z_star, 0.5 * r, r, r + 3.0];
         edges.sort_by(f64::total_cmp);
         let mut total = 0.0;
         let mut below_half = 0.0;
@@ -367,7 +377,11 @@ fn the_normalized_beam_density_integrates_to_one() {
         }
         let atom = m.score(r, z_star, r).atom;
         assert!(close(atom, 0.05 / m.mass(z_star), 1e-12));
-        assert!((total + atom - 1.0).abs() < 1e-9, "z* {z_star}: {}", total + atom);
+        assert!(
+            (total + atom - 1.0).abs() < 1e-9,
+            "z* {z_star}: {}",
+            total + atom
+        );
         // The closed-form CDF agrees with the sum.
         let cdf = m.score(0.5 * r, z_star, r).cdf;
         assert!((cdf - below_half).abs() < 1e-9, "{cdf} vs {below_half}");
@@ -420,7 +434,11 @@ fn the_normalized_field_density_integrates_to_one_along_a_beam() {
             }
             // The density is nav2's pz over the profile's mass.
             if k % 50_000 == 0 {
-                assert!(close(libm::exp(s.log_density), f.pz(d, r) / profile.mass(&f), 1e-12));
+                assert!(close(
+                    libm::exp(s.log_density),
+                    f.pz(d, r) / profile.mass(&f),
+                    1e-12
+                ));
             }
         }
         assert!((total - 1.0).abs() < 1e-4, "heading {heading}: {total}");
