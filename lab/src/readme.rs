@@ -62,6 +62,16 @@ pub fn readme_blocks() -> Result<Vec<ReadmeBlock>> {
             name: "trainer",
             body: trainer_block_body(),
         },
+        ReadmeBlock {
+            name: "nav2",
+            body: crate::grade::nav2::readme::nav2_block_body().map_err(|e| match e {
+                crate::grade::GradeError::Compute(c) => c,
+                crate::grade::GradeError::File(f) => inloop_core::Error::Invalid {
+                    what: "the simulated robot's files",
+                    why: alloc::string::ToString::to_string(&f),
+                },
+            })?,
+        },
     ])
 }
 

@@ -24,6 +24,7 @@ pub mod heap;
 pub mod laser;
 pub mod range;
 pub mod reading;
+pub mod readme;
 pub mod report;
 pub mod run;
 pub mod score;

@@ -169,7 +169,7 @@ pub fn nav2_markdown(
     }
     out.push('\n');
     for r in &g.rows {
-        let _ = writeln!(out, "- {}: {}", r.row.id(), describe(&r.model));
+        let _ = writeln!(out, "- {}: {}", r.row.id_nav2(), describe(&r.model));
     }
     let _ = writeln!(
         out,
@@ -187,7 +187,7 @@ pub fn nav2_markdown(
     let _ = writeln!(
         out,
         "\nWritten: {} ({}).\n",
-        g.written.id(),
+        g.written.id_nav2(),
         describe(g.written_model())
     );
     let d = &g.downstream;
@@ -286,7 +286,7 @@ pub fn nav2_json(data: &Nav2Readings, g: &Nav2Grade, extra: &[Warning]) -> Strin
     w.end_object();
     w.key("rows").begin_array();
     for r in &g.rows {
-        w.begin_object().field_string("row", r.row.id());
+        w.begin_object().field_string("row", r.row.id_nav2());
         w.key("model").begin_object();
         json_model(&mut w, &r.model);
         w.end_object();
@@ -312,7 +312,7 @@ pub fn nav2_json(data: &Nav2Readings, g: &Nav2Grade, extra: &[Warning]) -> Strin
     }
     w.end_object();
     w.field_numbers("temperatures", &g.temperatures)
-        .field_string("written", g.written.id());
+        .field_string("written", g.written.id_nav2());
     w.key("raised_from_zero").begin_array();
     for n in &g.raised {
         w.string(n);

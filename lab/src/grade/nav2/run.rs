@@ -231,6 +231,15 @@ pub fn grade_nav2(
 }
 
 impl GradeRow {
+    /// The row's identifier in a nav2 grade (`fit` for nav2's fit, which takes EM's
+    /// place; `--write em` still names it).
+    pub fn id_nav2(self) -> &'static str {
+        match self {
+            GradeRow::Em => "fit",
+            r => r.id(),
+        }
+    }
+
     /// The row's label in a nav2 grade.
     pub fn label_nav2(self) -> &'static str {
         match self {
@@ -299,7 +308,7 @@ fn grade_notes(data: &Nav2Readings, g: &Nav2Grade) -> Vec<Warning> {
                 None,
                 format!(
                     "row '{}': sigma_hit {} m is below one map cell ({} m): the map cannot support a width that fine",
-                    r.row.id(),
+                    r.row.id_nav2(),
                     num(s),
                     num(cell)
                 ),
