@@ -423,11 +423,12 @@ stage_determinism() {
 }
 
 # The native grades of tests/data (the files the browser test drops): the clinic sensor's
-# scan log into $WORK/grade-native, the LiDAR's pair file into $WORK/grade-native-pairs.
+# scan log into $WORK/grade-native (Chapter 10's score, which the page's tiles grade), the
+# LiDAR's pair file into $WORK/grade-native-pairs.
 grade_native() {
   cargo run --release -p inloop-lab --example grade -- --quiet --out "$WORK/grade-native" \
     --map tests/data/apartment.yaml --scans tests/data/scans_clinic.csv \
-    --model tests/data/amcl_hand_tuned.yaml >/dev/null
+    --model tests/data/amcl_hand_tuned.yaml --score chapter10 >/dev/null
   cargo run --release -p inloop-lab --example grade -- --quiet --out "$WORK/grade-native-pairs" \
     --pairs tests/data/pairs_lidar.csv --model tests/data/amcl_hand_tuned.yaml >/dev/null
 }

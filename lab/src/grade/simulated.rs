@@ -207,8 +207,9 @@ pub fn test_data_files() -> Result<Vec<(String, Vec<u8>)>> {
          per pose, from the chapter's sensor and from the range-dependent LiDAR, with a `split`\n  \
          column holding the clinic's own train / validation / evaluation sets.\n\
          - `pairs_lidar.csv`: the LiDAR's readings as `z_star, z` pairs.\n\n\
-         Grading them with the clinic's PIT seed reproduces the clinic's rows (hand-tuned, EM,\n\
-         both temperatures) bit for bit:\n\n",
+         Graded under Chapter 10's score (`--score chapter10`) with the clinic's PIT seed, they\n\
+         reproduce the clinic's rows (hand-tuned, EM, both temperatures) bit for bit (without\n\
+         `--score`, an AMCL file is graded under nav2's own score):\n\n",
     );
     for (stem, config) in clinics() {
         let name = format!("scans_{stem}.csv");
@@ -216,7 +217,7 @@ pub fn test_data_files() -> Result<Vec<(String, Vec<u8>)>> {
         let _ = writeln!(
             readme,
             "    cargo run --release -p inloop-lab --example grade -- --map tests/data/{MAP_YAML} \\\n        \
-             --scans tests/data/{name} --model tests/data/{AMCL_YAML} --pit-seed {}",
+             --scans tests/data/{name} --model tests/data/{AMCL_YAML} --score chapter10 --pit-seed {}",
             clinic_pit_seed(&config)?
         );
     }

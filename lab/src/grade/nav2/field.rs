@@ -141,6 +141,8 @@ impl BeamProfile {
         heading: f64,
         range_max: f64,
     ) -> BeamProfile {
+        // Kept sorted as it grows: a ray meets few distinct distances, and a binary
+        // search's insertion is all the sorting it needs.
         let mut levels: Vec<(f64, f64)> = Vec::new();
         trace_segments(
             map,
@@ -148,20 +150,12 @@ impl BeamProfile {
             origin,
             heading,
             range_max,
-            |d, _, len| match levels.last_mut() {
-                Some(last) if last.0 == d => last.1 += len,
-                _ => levels.push((d, len)),
+            |d, _, len| match levels.binary_search_by(|p| p.0.total_cmp(&d)) {
+                Ok(k) => levels[k].1 += len,
+                Err(k) => levels.insert(k, (d, len)),
             },
         );
-        levels.sort_by(|p, q| p.0.total_cmp(&q.0));
-        let mut merged: Vec<(f64, f64)> = Vec::with_capacity(levels.len());
-        for (d, len) in levels {
-            match merged.last_mut() {
-                Some(last) if last.0 == d => last.1 += len,
-                _ => merged.push((d, len)),
-            }
-        }
-        BeamProfile { levels: merged }
+        BeamProfile { levels }
     }
 
     /// `Σ len exp(−d² / 2σ²)` over the profile (the hit term's integral along the beam).

@@ -11,6 +11,7 @@ use super::reading::Nav2Readings;
 use super::run::{describe, num, Nav2Grade};
 use super::score::Nav2Model;
 use crate::json::JsonWriter;
+use crate::robot::scans::SplitTag;
 use crate::robot::Warning;
 use inloop_core::{CalibrationReport, Rng};
 
@@ -20,8 +21,8 @@ pub const NAV2_REPORT_SCHEMA: &str = "inloop-grade-nav2-v1";
 /// The columns of `readings.csv`.
 pub const READINGS_COLUMNS: &str = "scan,line,beam,part,handling,used_by_nav2,logged,z,z_star,stop,occ_dist,pz_given,density_given,pit_given,pz_written,density_written,pit_written";
 
-fn part_name(g: &Nav2Grade, scan: usize) -> &'static str {
-    g.parts
+fn part_name(parts: &[Option<SplitTag>], scan: usize) -> &'static str {
+    parts
         .get(scan)
         .copied()
         .flatten()
@@ -53,13 +54,24 @@ fn cell(x: f64) -> String {
 /// scored columns empty.
 pub fn readings_csv(data: &Nav2Readings, g: &Nav2Grade) -> String {
     let given = g.row(crate::grade::run::GradeRow::Given).model;
-    let written = *g.written_model();
+    readings_csv_of(data, &given, Some(g.written_model()), &g.parts, g.pit_seed)
+}
+
+/// [`readings_csv`] of `given` and, when there is one, `written` (its columns are left
+/// empty without), each scan's part from `parts`, PIT draws from `pit_seed`.
+pub fn readings_csv_of(
+    data: &Nav2Readings,
+    given: &Nav2Model,
+    written: Option<&Nav2Model>,
+    parts: &[Option<SplitTag>],
+    pit_seed: u64,
+) -> String {
     let mut out = String::new();
     out.push_str("# readings as nav2's AMCL receives and scores them (inloop grade, nav2 score)\n");
     out.push_str(READINGS_COLUMNS);
     out.push('\n');
-    let mut rng_g = Rng::seed_from_u64(g.pit_seed);
-    let mut rng_w = Rng::seed_from_u64(g.pit_seed);
+    let mut rng_g = Rng::seed_from_u64(pit_seed);
+    let mut rng_w = Rng::seed_from_u64(pit_seed);
     for r in &data.readings {
         let scan = data.scan_of(r);
         let mut cols = [
@@ -71,10 +83,11 @@ pub fn readings_csv(data: &Nav2Readings, g: &Nav2Grade) -> String {
             String::new(),
         ];
         if r.handling == Handling::Scored {
-            for (k, (m, rng)) in [(&given, &mut rng_g), (&written, &mut rng_w)]
+            for (k, (m, rng)) in [(Some(given), &mut rng_g), (written, &mut rng_w)]
                 .into_iter()
                 .enumerate()
             {
+                let Some(m) = m else { continue };
                 let s = m.score(data, r);
                 let u = rng.next_f64();
                 let pit = (s.cdf - s.atom + u * s.atom).clamp(0.0, 1.0);
@@ -89,7 +102,7 @@ pub fn readings_csv(data: &Nav2Readings, g: &Nav2Grade) -> String {
             r.scan,
             scan.line,
             r.beam,
-            part_name(g, r.scan as usize),
+            part_name(parts, r.scan as usize),
             r.handling.id(),
             u8::from(r.used),
             num(r.logged),

@@ -134,13 +134,12 @@ fn temperature(model: &Nav2Model, data: &Nav2Readings, idx: &[usize], ece: bool,
     libm::exp(g.x)
 }
 
-/// Grades the AMCL file's model `params` on `data` (see the module docs).
-pub fn grade_nav2(
+/// Each scan's part: the scans with at least one graded reading dealt by the file's
+/// `split` column or by `seed` ([`scan_parts`]); the others sit out (`None`).
+pub fn split_parts(
     data: &Nav2Readings,
-    params: &AmclParams,
-    config: &GradeConfig,
-) -> GradeResult<Nav2Grade> {
-    // Scans with at least one graded reading are dealt; the others sit out.
+    seed: u64,
+) -> GradeResult<(Vec<Option<SplitTag>>, SplitSource)> {
     let graded_scans: Vec<usize> = (0..data.scans.len())
         .filter(|&s| {
             let sc = &data.scans[s];
@@ -150,12 +149,25 @@ pub fn grade_nav2(
         })
         .collect();
     let tags: Vec<Option<SplitTag>> = graded_scans.iter().map(|&s| data.scans[s].tag).collect();
-    let (dealt, source) = scan_parts(&data.file, &tags, config.seed)?;
+    let (dealt, source) = scan_parts(&data.file, &tags, seed)?;
     let mut parts = alloc::vec![None; data.scans.len()];
-    let mut idx: [Vec<usize>; 3] = [Vec::new(), Vec::new(), Vec::new()];
-    let mut scans = [0usize; 3];
     for (&s, &tag) in graded_scans.iter().zip(&dealt) {
         parts[s] = Some(tag);
+    }
+    Ok((parts, source))
+}
+
+/// Grades the AMCL file's model `params` on `data` (see the module docs).
+pub fn grade_nav2(
+    data: &Nav2Readings,
+    params: &AmclParams,
+    config: &GradeConfig,
+) -> GradeResult<Nav2Grade> {
+    let (parts, source) = split_parts(data, config.seed)?;
+    let mut idx: [Vec<usize>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+    let mut scans = [0usize; 3];
+    for (s, tag) in parts.iter().enumerate() {
+        let Some(tag) = *tag else { continue };
         let k = part_index(tag);
         scans[k] += 1;
         let sc = &data.scans[s];
@@ -351,7 +363,29 @@ pub fn range_keys(
             ),
         ));
     }
-    let min = None;
+    let same_min = data
+        .scans
+        .iter()
+        .all(|s| s.setup.range_min == first.setup.range_min);
+    let mut min = None;
+    // A positive floor below the scans' own range_min has no effect: nav2 used theirs.
+    if same_min
+        && params.laser_min_range > 0.0
+        && f64::from(params.laser_min_range as f32) < first.setup.range_min
+    {
+        min = Some(first.setup.range_min);
+        notes.push(Warning::new(
+            &data.file,
+            None,
+            None,
+            format!(
+                "laser_min_range {} is below the scans' range_min {}: nav2 (and this grade) used {}; the written file says so",
+                num(params.laser_min_range),
+                num(first.setup.range_min),
+                num(first.setup.range_min)
+            ),
+        ));
+    }
     (max, min, notes)
 }
 

@@ -422,23 +422,21 @@ fn the_normalized_field_density_integrates_to_one_along_a_beam() {
         let mut total = 0.0;
         let mut below = 0.0;
         let z_mid = 1.7;
+        // nav2's pz at nav2's own endpoint cell of each z, over the profile's mass.
+        let mass = profile.mass(&f);
         for k in 0..n {
             let z = (k as f64 + 0.5) * h;
             let (i, j) = endpoint_cell(&m, origin.0, origin.1, heading, z);
             let d = occ.at(&m, i, j);
-            let s = field_score(&f, &m, &occ, origin, heading, r, z, d);
-            let p = libm::exp(s.log_density) * h;
+            let p = f.pz(d, r) / mass * h;
             total += p;
             if z < z_mid {
                 below += p;
             }
-            // The density is nav2's pz over the profile's mass.
-            if k % 50_000 == 0 {
-                assert!(close(
-                    libm::exp(s.log_density),
-                    f.pz(d, r) / profile.mass(&f),
-                    1e-12
-                ));
+            // The score's density is that same value.
+            if k % 20_000 == 0 {
+                let s = field_score(&f, &m, &occ, origin, heading, r, z, d);
+                assert!(close(libm::exp(s.log_density), f.pz(d, r) / mass, 1e-12));
             }
         }
         assert!((total - 1.0).abs() < 1e-4, "heading {heading}: {total}");
