@@ -20,7 +20,9 @@ use std::io::{IsTerminal, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use inloop_lab::grade::nav2::{chapter10_given, nav2_grade_files, params_of, Nav2ScanReader};
+use inloop_lab::grade::nav2::{
+    chapter10_given, nav2_grade_files, params_of, Nav2Map, Nav2ScanReader,
+};
 use inloop_lab::grade::{
     check_file_size, file_label, grade, BeamParams, FileKind, GradeConfig, GradeFiles, GradeMap,
     GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
@@ -315,7 +317,10 @@ fn run_nav2(a: &Args, choice: &ModelChoice, progress: &mut Progress) -> Result<(
     let map = GradeMap::load(&yaml, file_label(map_path), &pgm, file_label(&pgm_path))
         .map_err(|e| e.to_string())?;
     let params = params_of(choice);
-    let mut reader = Nav2ScanReader::new(file_label(scans), map.nav2, &params);
+    drop(map);
+    let nav2_map = Nav2Map::load(&yaml, file_label(map_path), &pgm, file_label(&pgm_path))
+        .map_err(|e| e.to_string())?;
+    let mut reader = Nav2ScanReader::new(file_label(scans), nav2_map, &params);
     progress.last_tenth = 0;
     stream(scans, progress, |bytes| {
         reader.push(bytes).map_err(|e| e.to_string())?;

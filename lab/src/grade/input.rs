@@ -20,7 +20,6 @@ pub use crate::robot::scans::{MAX_BEAMS_PER_SCAN, MAX_SCAN_ROWS, MAX_TOTAL_READI
 pub use crate::robot::yaml::MAX_YAML_BYTES;
 
 use super::error::GradeResult;
-use super::nav2::Nav2Map;
 use crate::robot::map::{build_map, parse_map_yaml, OccupancyRule};
 use crate::robot::{parse_pgm, ErrorKind, Field, RobotFileError, Warning};
 use crate::world::OccGrid;
@@ -89,9 +88,6 @@ pub struct GradeMap {
     pub pgm_file: String,
     /// Notes from reading the YAML (ignored keys).
     pub warnings: Vec<Warning>,
-    /// The same map as nav2's AMCL holds it (its cells, unknown kept apart, and its
-    /// half-cell-shifted origin), for the nav2 score.
-    pub nav2: Nav2Map,
 }
 
 impl GradeMap {
@@ -123,7 +119,6 @@ impl GradeMap {
         }
         let pgm = parse_pgm(pgm_bytes, pgm_file)?;
         let map = build_map(&meta, &pgm, OccupancyRule::Nav2Jazzy);
-        let nav2 = Nav2Map::from_ros(&map);
         let grid = map.occupancy_grid().map_err(|e| {
             RobotFileError::new(
                 ErrorKind::Value,
@@ -139,7 +134,6 @@ impl GradeMap {
             yaml_file: yaml_file.to_string(),
             pgm_file: pgm_file.to_string(),
             warnings: meta.warnings,
-            nav2,
         })
     }
 

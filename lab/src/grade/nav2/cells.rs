@@ -128,3 +128,26 @@ fn grid_coord(v: f64, origin: f64, scale: f64, size: i64) -> i64 {
     // `as` saturates and sends NaN to 0; no finite pose reaches either.
     f as i64
 }
+
+impl Nav2Map {
+    /// AMCL's map of a map_server map given as its YAML's text and image's bytes, read
+    /// with nav2 jazzy's occupancy rule: the same checks as [`GradeMap::load`] (which
+    /// the caller has passed), then the cells as `convertMap` holds them.
+    ///
+    /// [`GradeMap::load`]: crate::grade::GradeMap::load
+    pub fn load(
+        yaml_text: &str,
+        yaml_file: &str,
+        pgm_bytes: &[u8],
+        pgm_file: &str,
+    ) -> Result<Nav2Map, crate::robot::RobotFileError> {
+        let (map, _) = crate::robot::map::load_map(
+            yaml_text,
+            yaml_file,
+            pgm_bytes,
+            pgm_file,
+            crate::robot::map::OccupancyRule::Nav2Jazzy,
+        )?;
+        Ok(Nav2Map::from_ros(&map))
+    }
+}

@@ -14,15 +14,14 @@ use crate::grade::run::{GradeConfig, GradeRow};
 use crate::grade::simulated::{
     apartment_map, clinic_scan_csv, clinics, hand_tuned_amcl_yaml, AMCL_YAML, MAP_PGM, MAP_YAML,
 };
-use crate::grade::GradeMap;
 use crate::robot::amcl::LaserModel;
 
 fn nav2_readings(choice: &ModelChoice) -> Nav2Readings {
     let (yaml, pgm) = apartment_map();
-    let map = GradeMap::load(&yaml, MAP_YAML, &pgm, MAP_PGM).unwrap();
     let csv = clinic_scan_csv(&clinics()[0].1).unwrap();
     let params = super::files::params_of(choice);
-    let mut reader = Nav2ScanReader::new("scans.csv", map.nav2, &params);
+    let nav2 = super::cells::Nav2Map::load(&yaml, MAP_YAML, &pgm, MAP_PGM).unwrap();
+    let mut reader = Nav2ScanReader::new("scans.csv", nav2, &params);
     for piece in csv.as_bytes().chunks(65_536) {
         reader.push(piece).unwrap();
     }

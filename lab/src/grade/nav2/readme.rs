@@ -60,6 +60,7 @@ fn z_star_shifts(data: &Nav2Readings, map: &GradeMap) -> Vec<f64> {
 pub fn nav2_block_body() -> GradeResult<String> {
     let (yaml, pgm) = apartment_map();
     let map = GradeMap::load(&yaml, MAP_YAML, &pgm, MAP_PGM)?;
+    let nav2_map = super::cells::Nav2Map::load(&yaml, MAP_YAML, &pgm, MAP_PGM)?;
     let (stem, clinic) = &clinics()[1];
     let csv = clinic_scan_csv(clinic)?;
     let file = format!("scans_{stem}.csv");
@@ -93,7 +94,7 @@ pub fn nav2_block_body() -> GradeResult<String> {
             c10.pit_p_value()
         );
         let params = params_of(&choice);
-        let mut nav2 = Nav2ScanReader::new(&file, map.nav2.clone(), &params);
+        let mut nav2 = Nav2ScanReader::new(&file, nav2_map.clone(), &params);
         nav2.push(csv.as_bytes())?;
         let data = nav2.finish()?;
         let (g, _) = nav2_grade_files(&data, &choice, &config, None)?;
