@@ -54,7 +54,7 @@ fn run() -> Result<(), String> {
     );
     let mut new = old.clone();
     let mut stale = Vec::new();
-    for block in readme_blocks_from(&d) {
+    for block in readme_blocks_from(&d).map_err(|e| e.to_string())? {
         let next = splice(&new, &block).map_err(|e| format!("{file}: {e}"))?;
         if next != new {
             stale.push(block.name);

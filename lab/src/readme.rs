@@ -65,16 +65,17 @@ pub fn readme_distributions(runner: SeedRunner) -> Result<Distributions> {
 
 /// Every generated block of the README, computed one seed after another.
 pub fn readme_blocks() -> Result<Vec<ReadmeBlock>> {
-    Ok(readme_blocks_from(&Distributions::sequential(
+    readme_blocks_from(&Distributions::sequential(
         &ClinicConfig::book(),
         README_SEEDS,
-    )?))
+    )?)
 }
 
 /// Every generated block of the README: the clinic's tables and register (on the book
-/// seed, with verdicts over `d`'s seeds), and the trainer's test-split comparison.
-pub fn readme_blocks_from(d: &Distributions) -> Vec<ReadmeBlock> {
-    alloc::vec![
+/// seed, with verdicts over `d`'s seeds), the trainer's test-split comparison, and what
+/// nav2's scores give on the simulated robot's files.
+pub fn readme_blocks_from(d: &Distributions) -> Result<Vec<ReadmeBlock>> {
+    Ok(alloc::vec![
         ReadmeBlock {
             name: "clinic",
             body: clinic_block_body(d),
@@ -83,7 +84,17 @@ pub fn readme_blocks_from(d: &Distributions) -> Vec<ReadmeBlock> {
             name: "trainer",
             body: trainer_block_body(),
         },
-    ]
+        ReadmeBlock {
+            name: "nav2",
+            body: crate::grade::nav2::readme::nav2_block_body().map_err(|e| match e {
+                crate::grade::GradeError::Compute(c) => c,
+                crate::grade::GradeError::File(f) => inloop_core::Error::Invalid {
+                    what: "the simulated robot's files",
+                    why: alloc::string::ToString::to_string(&f),
+                },
+            })?,
+        },
+    ])
 }
 
 /// The trainer's comparison on its test split, from the constants the bake wrote, with the

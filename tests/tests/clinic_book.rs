@@ -239,7 +239,7 @@ fn verdicts_over_the_seeds_are_exactly_the_documented_errata() {
 fn the_readme_and_the_bake_show_what_the_engine_computes() {
     let d = distributions();
     let readme = include_str!("../../README.md");
-    for block in readme_blocks_from(d) {
+    for block in readme_blocks_from(d).expect("the README's blocks compute") {
         assert!(
             readme.contains(&block.marked()),
             "README.md's generated block `{}` is stale: rewrite it with\n  {README_COMMAND}",
