@@ -2,7 +2,7 @@
 // entry point (inloop.mjs) registers the elements.
 
 import { loadPageWasm } from "../lib/wasm.mjs";
-import { clearNamespace, malformedParts, quote, readKey, saveNamespace } from "../lib/hash.mjs";
+import { clearNamespace, malformedParts, quote, readHash, readKey, saveNamespace } from "../lib/hash.mjs";
 import { el, nextId, setAttr, setText } from "../lib/dom.mjs";
 import { downloadBlob, toCsv } from "../lib/export.mjs";
 import { nextFrame } from "../lib/slice.mjs";
@@ -57,6 +57,22 @@ function watchPixelRatio(onChange) {
   return () => query?.removeEventListener("change", changed);
 }
 
+/**
+ * The notebook hosts' own theme signal, where the host sets no --inloop-theme: JupyterLab's
+ * body[data-jp-theme-light], marimo's body class (dark-theme / light-theme) or its
+ * body[data-theme]. Null when the page gives none.
+ */
+function notebookTheme() {
+  const body = document.body;
+  if (!body) return null;
+  const jp = body.dataset.jpThemeLight;
+  if (jp === "true" || jp === "false") return jp === "true" ? "light" : "dark";
+  if (body.classList.contains("dark-theme")) return "dark";
+  if (body.classList.contains("light-theme")) return "light";
+  const t = body.dataset.theme;
+  return t === "dark" || t === "light" ? t : null;
+}
+
 /** A widget starts (and the wasm is fetched) once it comes this close to the viewport. */
 const START_MARGIN = "300px 0px";
 
@@ -69,7 +85,7 @@ function watchHostTheme(widget) {
   themeObserver = new MutationObserver(() => {
     for (const w of themed) w.themeChanged();
   });
-  const opts = { attributes: true, attributeFilter: ["class", "style", "data-theme"] };
+  const opts = { attributes: true, attributeFilter: ["class", "style", "data-theme", "data-jp-theme-light"] };
   themeObserver.observe(document.documentElement, opts);
   if (document.body) themeObserver.observe(document.body, opts);
 }
@@ -184,8 +200,10 @@ export function reflectAttributes(cls) {
  * reader's colour scheme), `ns` (the hash prefix; a second widget of a kind on a page
  * gets its own, "clinic-2"), `hash="off"` (no URL-hash state, for notebooks), and the
  * author's own children (an image and its caption) shown until the widget starts.
- * Every attribute has a property (`reflectAttributes`); changing a preset attribute
- * after the start resets the widget to the new presets.
+ * Every attribute has a property (`reflectAttributes`); setting a preset attribute
+ * after the start (even to the value it held) resets the widget to its presets, where
+ * the settings the reader chose since (the hash, or in memory with `hash="off"`) still
+ * come first, except the one the attribute sets.
  *
  * Public state: `this.wasm` (the wasm module, read-only, set before `setup()`),
  * `this.handle` (the widget's wasm object, set by `setup()`), `this.playing`; and
@@ -207,6 +225,12 @@ export class InloopWidget extends HTMLElement {
   static attributes = {};
   /** A subclass's panel names, in order (what `panels` may name). */
   static panelNames = [];
+  /**
+   * The keys of a widget's state (its hash keys) that a preset attribute sets, where they
+   * are not the attribute's own name (the Clinic's `sigma-hit` sets `sigma`): a host that
+   * sets that attribute replaces the reader's choice of those keys and of no other.
+   */
+  static presetKeys = {};
 
   static get observedAttributes() {
     return [...Object.keys(InloopWidget.baseAttributes), ...Object.keys(this.attributes)];
@@ -216,6 +240,12 @@ export class InloopWidget extends HTMLElement {
   #autoNs = null;
   #fallback = null;
   #lastState = null;
+  /**
+   * The reader's choices (what `saveState` stored) when the widget keeps no hash: its
+   * presets read them first, as they read the hash, so a choice outlives a host's change
+   * of another attribute.
+   */
+  #chosen = new Map();
   #forcePaint = false;
   #started = false;
   #playing = false;
@@ -306,6 +336,14 @@ export class InloopWidget extends HTMLElement {
     if (this.#built) return;
     this.#built = true;
     this.classList.add("inloop-widget");
+    // JupyterLab's command-mode shortcuts (Lumino) skip a key whose target, or an ancestor
+    // below the first one marked data-lm-suppress-shortcuts, matches no binding's selector;
+    // one binding's selector is ":focus" (ArrowRight), so the mark goes on each control as
+    // it takes focus (a slider has it from the start): it keeps its arrow keys, Enter, Space.
+    this.setAttribute("data-lm-suppress-shortcuts", "");
+    this.addEventListener("focusin", (e) => {
+      if (e.target instanceof Element && !e.target.hasAttribute("data-lm-suppress-shortcuts")) e.target.setAttribute("data-lm-suppress-shortcuts", "");
+    });
     this.#claimNs();
     this.#keepFallback();
     this.#resolveTheme();
@@ -369,9 +407,12 @@ export class InloopWidget extends HTMLElement {
 
   // ---------------------------------------------------------------- presets and the hash
 
-  /** Preset value: the URL hash first, then the attribute, then the default. */
+  /**
+   * Preset value: the reader's choice first (the URL hash, or with `hash="off"` what the
+   * widget stored in memory), then the attribute, then the default.
+   */
   preset(key, fallback) {
-    const fromHash = this.#usesHash ? readKey(this.ns, key) : undefined;
+    const fromHash = this.#usesHash ? readKey(this.ns, key) : this.#chosen.get(key);
     if (fromHash !== undefined) return fromHash;
     const attr = this.getAttribute(key);
     if (attr !== null) return attr;
@@ -400,6 +441,7 @@ export class InloopWidget extends HTMLElement {
 
   /** Stores this widget's settings in the hash (other widgets' keys are kept). */
   saveState(entries) {
+    this.#chosen = new Map(Object.entries(entries).map(([k, v]) => [k, String(v)]));
     if (this.#usesHash) saveNamespace(this.ns, entries);
     this.clearNote("hash");
     this.emitChange();
@@ -407,8 +449,41 @@ export class InloopWidget extends HTMLElement {
 
   /** Removes this widget's settings from the hash. */
   clearState() {
+    this.#chosen.clear();
     if (this.#usesHash) clearNamespace(this.ns);
     this.clearNote("hash");
+  }
+
+  /** The state keys the preset attribute `name` sets (see `presetKeys`). */
+  #keysOf(name) {
+    return this.constructor.presetKeys[name] ?? [name];
+  }
+
+  /** Forgets the reader's choice of `keys` (in the hash or in memory); the other choices stay. */
+  #forget(keys) {
+    for (const k of keys) this.#chosen.delete(k);
+    if (!this.#usesHash) return;
+    const mine = new Map();
+    for (const [k, v] of readHash()) if (k.startsWith(`${this.ns}.`)) mine.set(k.slice(this.ns.length + 1), v);
+    if (!keys.some((k) => mine.has(k))) return;
+    for (const k of keys) mine.delete(k);
+    saveNamespace(this.ns, Object.fromEntries(mine));
+  }
+
+  /**
+   * Whether the widget already shows `value` for the preset attribute `name`: every one of
+   * its state keys present and equal to it (as numbers when both are), and at least one.
+   */
+  #shows(name, value) {
+    let state;
+    try {
+      state = this.state;
+    } catch {
+      return false;
+    }
+    const keys = this.#keysOf(name).filter((k) => k in state);
+    const same = (a, b) => String(a) === String(b) || (a !== null && b !== null && String(b).trim() !== "" && Number(a) === Number(b));
+    return keys.length > 0 && keys.every((k) => same(state[k], value));
   }
 
   // ---------------------------------------------------------------- hosts
@@ -456,12 +531,15 @@ export class InloopWidget extends HTMLElement {
     }
   }
 
-  /** The theme: the `theme` attribute, else the host's --inloop-theme, else the reader's scheme. */
+  /**
+   * The theme: the `theme` attribute, else the host's --inloop-theme, else a notebook's
+   * theme (JupyterLab's, marimo's: notebookTheme), else the reader's scheme.
+   */
   #resolveTheme() {
     const attr = (this.getAttribute("theme") || "").trim();
     const host = getComputedStyle(this).getPropertyValue("--inloop-theme").trim();
     const pick = (v) => (v === "dark" || v === "light" ? v : null);
-    const theme = pick(attr) ?? pick(host) ?? (mediaQueries().darkScheme.matches ? "dark" : "light");
+    const theme = pick(attr) ?? pick(host) ?? notebookTheme() ?? (mediaQueries().darkScheme.matches ? "dark" : "light");
     const changed = this.dataset.theme !== theme;
     this.dataset.theme = theme;
     return changed;
@@ -499,15 +577,23 @@ export class InloopWidget extends HTMLElement {
     if (!first) this.dispatchEvent(new CustomEvent("change", { detail: state }));
   }
 
+  /**
+   * A host set an attribute. A preset set after the start applies, even when the attribute
+   * already held that value (a notebook's Python setting a trait back to its first value
+   * after the reader moved the slider) unless the widget shows it already; it replaces the
+   * reader's choice of that setting only: the widget goes back to its presets
+   * (`resetToPresets`), where the other settings the reader chose still come first.
+   */
   attributeChangedCallback(name, old, value) {
-    if (old === value || !this.#built) return;
+    if (!this.#built) return;
+    const preset = !(name in InloopWidget.baseAttributes);
+    if (old === value && !(preset && value !== null && this.dataset.ready && !this.#shows(name, value))) return;
     if (name === "panels") return void this.guard(() => this.#applyPanels());
     if (name === "theme") return void this.themeChanged();
     if (name === "ns" || name === "hash" || name === "paused" || !this.dataset.ready) return;
-    // A new preset: the widget goes back to its presets, as its Reset button does.
     this.guard(() => {
+      this.#forget(this.#keysOf(name));
       this.pause();
-      this.clearState();
       return this.resetToPresets();
     });
   }
@@ -613,7 +699,7 @@ export class InloopWidget extends HTMLElement {
    */
   slider({ key, label, min, max, step, value, format }) {
     const id = nextId(`${this.ns}-${key}`);
-    const input = el("input", { type: "range", id, min, max, step, value, name: key, disabled: min === undefined });
+    const input = el("input", { type: "range", id, min, max, step, value, name: key, disabled: min === undefined, "data-lm-suppress-shortcuts": "" });
     const output = el("output", { for: id });
     const track = el("div", { class: "track" }, [input]);
     const wrap = el("div", { class: "control slider" }, [el("label", { for: id, text: label }), track, output]);

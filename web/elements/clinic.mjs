@@ -30,6 +30,8 @@ function figure(v) {
 export class InloopClinic extends InloopWidget {
   static ns = "clinic";
   static attributes = { "sigma-hit": "number", seed: "number", row: "string" };
+  /** The width set from outside replaces the reader's width and the row shown over it. */
+  static presetKeys = { "sigma-hit": ["sigma", "row"] };
   /** "ess" is the chapter's two right-hand tiles with the clouds after the update. */
   static panelNames = [
     "controls", "rows", "weights", "export", "tiles", "ess", "reliability", "pit", "before", "after",

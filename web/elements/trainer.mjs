@@ -239,7 +239,7 @@ export class InloopTrainer extends InloopWidget {
   resetToPresets() {
     this.clearError();
     this.#configureSlider();
-    this.#cheatBox.checked = this.getAttribute("cheat") === "true";
+    this.#cheatBox.checked = this.preset("cheat", "false") === "true";
     this.setup();
     this.refresh();
   }
