@@ -18,16 +18,13 @@ import { InloopWidget } from "./elements/base.mjs";
 import { InloopTrainer } from "./elements/trainer.mjs";
 import { InloopTempering } from "./elements/tempering.mjs";
 import { InloopClinic } from "./elements/clinic.mjs";
+import { stylesheet } from "./lib/assets.mjs";
 
 /** Links widgets.css from beside this module unless the page has it (its --inloop-css on :root). */
 function linkStyles() {
   const has = getComputedStyle(document.documentElement).getPropertyValue("--inloop-css").trim() !== "";
   if (has || document.querySelector("link[data-inloop-css]")) return;
-  const link = document.createElement("link");
-  link.rel = "stylesheet";
-  link.href = new URL("./widgets.css", import.meta.url).href;
-  link.dataset.inloopCss = "";
-  document.head.append(link);
+  document.head.append(stylesheet());
 }
 linkStyles();
 

@@ -11,6 +11,7 @@
 
 import { el, fmt, nextId } from "../lib/dom.mjs";
 import { withCssomStyles } from "../lib/csp.mjs";
+import { workerUrl } from "../lib/assets.mjs";
 
 const ROWS = ["given", "em", "temperature_nll", "temperature_ece"];
 const BEAM_FIELDS = [
@@ -262,7 +263,7 @@ export class ClinicGrade {
     const log = f.scans
       ? { kind: "scans", file: f.scans, maxRange: null }
       : { kind: "pairs", file: f.pairs, maxRange: this.#els.maxRange.value === "" ? null : Number(this.#els.maxRange.value) };
-    const worker = new Worker(new URL("../lib/grade-worker.mjs", import.meta.url), { type: "module" });
+    const worker = new Worker(workerUrl("lib/grade-worker.mjs"), { type: "module" });
     this.#worker = worker;
     this.node.dataset.state = "reading";
     this.#els.progress.value = 0;

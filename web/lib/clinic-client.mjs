@@ -4,6 +4,8 @@
 // result (or rejects with its error message); progress messages for that call go to
 // `onProgress`. The worker answers in the order it was asked, one operation at a time.
 
+import { workerUrl } from "./assets.mjs";
+
 /** One Clinic worker, instantiated from an already compiled pkg-clinic module. */
 export class ClinicWorker {
   #worker;
@@ -12,7 +14,7 @@ export class ClinicWorker {
   #ready;
 
   constructor(compiledModule) {
-    this.#worker = new Worker(new URL("./clinic-worker.mjs", import.meta.url), { type: "module" });
+    this.#worker = new Worker(workerUrl("lib/clinic-worker.mjs"), { type: "module" });
     this.#worker.onmessage = ({ data }) => {
       const call = this.#pending.get(data.id);
       if (!call) return;

@@ -15,6 +15,7 @@
 
 import init, * as gradeModule from "../pkg-grade/inloop_wasm.js";
 import { wrapGrade } from "./handles.mjs";
+import { wasmResponse } from "./assets.mjs";
 
 const { Grader } = wrapGrade(gradeModule);
 
@@ -28,7 +29,7 @@ function message(e) {
 }
 
 async function run({ map, pgm, model, log, options }) {
-  ready ??= init();
+  ready ??= wasmResponse("pkg-grade/inloop_wasm_bg.wasm").then((module_or_path) => init({ module_or_path }));
   await ready;
   // Every file's size against its limit before a byte of it is read.
   if (map) Grader.checkSize(map.name, "yaml", map.size);

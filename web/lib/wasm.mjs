@@ -11,6 +11,7 @@
 import initPage, * as pageModule from "../pkg/inloop_wasm.js";
 import initClinic, * as clinicModule from "../pkg-clinic/inloop_wasm.js";
 import { wrapClinic, wrapPage } from "./handles.mjs";
+import { wasmResponse } from "./assets.mjs";
 
 /**
  * `start()` run once and its promise shared, unless it fails: a failed load (the network
@@ -27,22 +28,9 @@ function shared(start) {
   };
 }
 
-/** The response for a module's `.wasm` file, or an error that names the file and why. */
-async function fetchWasm(relative) {
-  const url = new URL(relative, import.meta.url);
-  let response;
-  try {
-    response = await fetch(url);
-  } catch (e) {
-    throw new Error(`could not load ${url.pathname}: ${e.message}`);
-  }
-  if (!response.ok) throw new Error(`could not load ${url.pathname}: HTTP ${response.status}`);
-  return response;
-}
-
 /** The page's module (FilterTrainer, TemperingLab, ClinicView, drawGradeRow, drawSeed, widgetConstants), initialised once. */
 export const loadPageWasm = shared(async () => {
-  await initPage({ module_or_path: await fetchWasm("../pkg/inloop_wasm_bg.wasm") });
+  await initPage({ module_or_path: await wasmResponse("pkg/inloop_wasm_bg.wasm") });
   return wrapPage(pageModule);
 });
 
@@ -50,7 +38,7 @@ export const loadPageWasm = shared(async () => {
  * The Clinic's module compiled once (not instantiated on this thread): the Clinic's
  * workers instantiate it without a second download.
  */
-export const compileClinicWasm = shared(async () => WebAssembly.compileStreaming(await fetchWasm("../pkg-clinic/inloop_wasm_bg.wasm")));
+export const compileClinicWasm = shared(async () => WebAssembly.compileStreaming(await wasmResponse("pkg-clinic/inloop_wasm_bg.wasm")));
 
 /**
  * The Clinic's module instantiated on this thread too, for the timing page, which times
