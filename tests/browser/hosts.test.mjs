@@ -374,7 +374,7 @@ pageTest("anywidget: presets as model traits, state written back with save_chang
   assert.deepEqual(await shownPanels(t), ["ess", "map", "tiles", "transport"]);
   // Started: its first state, the seed filled in from the module's default, is on the model.
   const initial = await page.evaluate(() => window.hosts.tempering.model.get("state"));
-  assert.equal(initial.kappa, "1.00");
+  assert.equal(initial.kappa, 1, "state's kappa is a number, as the Python trait's type");
   assert.equal(typeof initial.seed, "number");
   await setRange(t.locator('input[type="range"]'), Math.log10(0.4));
   await frames(page);
@@ -383,7 +383,7 @@ pageTest("anywidget: presets as model traits, state written back with save_chang
     return { kappa: m.get("kappa"), state: m.get("state"), saved: m.saved };
   });
   assert.equal(written.kappa, 0.4);
-  assert.equal(written.state.kappa, "0.40");
+  assert.equal(written.state.kappa, 0.4);
   assert.ok(written.saved.length >= 1 && written.saved.at(-1).kappa === 0.4, `saved: ${JSON.stringify(written.saved)}`);
   assert.equal(await page.evaluate(() => location.hash), "", "the widget wrote the page's hash");
   // The kernel sets a trait: the widget takes it as its new preset.
@@ -407,6 +407,52 @@ pageTest("anywidget: presets as model traits, state written back with save_chang
   await page.evaluate(() => window.hosts.tempering.cleanup());
   assert.equal(await page.locator("#tempering inloop-tempering").count(), 0);
   await page.evaluate(() => window.hosts.tempering.model.fromKernel("kappa", 1));
+});
+
+pageTest("anywidget sync: a choice made in the page outlives another trait's change; a trait set back to its start applies; two views agree; one message per change", async ({ page, base }) => {
+  await page.goto(base + "anywidget/index.html");
+  await page.waitForSelector('body[data-hosted="true"]');
+  const t = await openWidget(page, "#tempering inloop-tempering");
+  // A second view of the same model, as a notebook's display(t) makes.
+  await page.evaluate(async () => {
+    const el = document.createElement("div");
+    el.id = "tempering-2";
+    document.querySelector("#tempering").after(el);
+    const { default: widget } = await import("../inloop/anywidget/tempering.mjs");
+    window.hosts.second = await widget.render({ model: window.hosts.tempering.model, el });
+  });
+  const t2 = await openWidget(page, "#tempering-2 inloop-tempering");
+  const kappas = () => page.evaluate(() => [...document.querySelectorAll("inloop-tempering .control.slider output")].map((o) => o.textContent));
+  const saved = () => page.evaluate(() => window.hosts.tempering.model.saved.length);
+  // One move in the page: one message with kappa, and the second view follows.
+  const before = await saved();
+  await setRange(t.locator('input[type="range"]'), Math.log10(2.29));
+  await frames(page);
+  const moved = await page.evaluate((n) => window.hosts.tempering.model.saved.slice(n), before);
+  assert.deepEqual(moved.filter((m) => "kappa" in m).map((m) => m.kappa), [2.29], `messages: ${JSON.stringify(moved)}`);
+  assert.deepEqual(await kappas(), ["2.29", "2.29"]);
+  // The kernel sets the seed: the kappa chosen in the page stays, in both views, and is not written back.
+  const mark = await saved();
+  await page.evaluate(() => window.hosts.tempering.model.fromKernel("seed", 7));
+  await frames(page);
+  assert.deepEqual(await kappas(), ["2.29", "2.29"], "the kernel's seed undid the reader's kappa");
+  assert.equal(await t.locator("output.seed").getAttribute("data-seed"), "7");
+  assert.equal(await t2.locator("output.seed").getAttribute("data-seed"), "7");
+  const after = await page.evaluate((n) => window.hosts.tempering.model.saved.slice(n), mark);
+  assert.ok(after.every((m) => !("kappa" in m) && !("seed" in m)), `written back after the kernel's seed: ${JSON.stringify(after)}`);
+  assert.equal(await page.evaluate(() => window.hosts.tempering.model.get("kappa")), 2.29);
+  // The kernel sets kappa back to 1, the attribute's value since the start: it applies.
+  assert.equal(await t.getAttribute("kappa"), "1");
+  await page.evaluate(() => window.hosts.tempering.model.fromKernel("kappa", 1));
+  await frames(page);
+  assert.deepEqual(await kappas(), ["1.00", "1.00"], "kappa set back to its starting value was ignored");
+  // A move in the second view: the first follows, and neither goes back to 2.29 or seed 7's default.
+  await setRange(t2.locator('input[type="range"]'), Math.log10(0.5));
+  await frames(page);
+  assert.deepEqual(await kappas(), ["0.50", "0.50"]);
+  assert.equal(await t.locator("output.seed").getAttribute("data-seed"), "7");
+  assert.equal(await page.evaluate(() => window.hosts.tempering.model.get("kappa")), 0.5);
+  await page.evaluate(() => window.hosts.second());
 });
 
 // ------------------------------------------------------------------ audit and keyboard
