@@ -4,7 +4,8 @@
 #   ./build.sh serve [--port N]   install what is missing, build the wasm, serve web/ on 127.0.0.1
 #   ./build.sh serve --hosts      the same for the hosts' site: the plain pages, the mdBook
 #                                 book and the anywidget host (tests/hosts) built as the tests see them
-#   ./build.sh build              install what is missing and build the wasm into web/pkg
+#   ./build.sh build              install what is missing, build the wasm into web/pkg and the
+#                                 notebook bundle and Python wheel (python/: pip install ./python)
 #   ./build.sh weights [ARGS...]  run the native trainer (inloop-train) with ARGS
 #   ./build.sh bench [--quick]    time the engine natively, as wasm32 under Node and in Chromium,
 #                                 and the peers (PyPI, in a venv) on the same work; one table,
@@ -214,6 +215,25 @@ build_package() {
   cp npm/package.json npm/README.md npm/index.d.ts npm/anywidget.d.ts "$pkg/"
 }
 
+# The notebook bundle (build_web first): tools/notebook/bundle.mjs builds the three widgets
+# into one ES module with the wasm and the workers' code inside, for anywidget hosts, and
+# writes it into the Python package's source (python/inloop_widgets/static/widgets.mjs,
+# ignored by git: a build output, never committed).
+build_notebook_bundle() {
+  ensure_node
+  (cd tools/notebook && npm ci --no-audit --no-fund --loglevel=error) </dev/null
+  node tools/notebook/bundle.mjs web python/inloop_widgets/static/widgets.mjs </dev/null
+}
+
+# The Python package's wheel (python/, hatchling pinned in its pyproject.toml) into
+# $WORK/wheel, with the notebook bundle inside (build_notebook_bundle first).
+build_wheel() {
+  ensure_python_venv
+  rm -rf "$WORK/wheel"
+  python3 -m pip wheel --quiet --no-deps --wheel-dir "$WORK/wheel" ./python </dev/null
+  ls -l "$WORK"/wheel/inloop_widgets-*.whl >&2
+}
+
 build_node_pkg() {
   ensure_rust_tools
   WASM_FEATURES=report-json,grade wasm_pack_release --target nodejs --out-dir "$WORK/pkg-node"
@@ -223,6 +243,8 @@ build_node_pkg() {
 
 cmd_build() {
   build_web
+  build_notebook_bundle
+  build_wheel
 }
 
 cmd_serve() {
@@ -339,6 +361,7 @@ STAGE_LIST=(
   "determinism:stage_determinism"
   "fuzz:stage_fuzz"
   "browser:stage_browser"
+  "notebook:stage_notebook"
 )
 STAGES=()
 RESULTS=()
@@ -457,6 +480,25 @@ stage_browser() {
   # node --test over tests/browser/*.test.mjs (package.json's "test" script).
   CHROMIUM="$CHROMIUM" CLINIC_JSON="$WORK/clinic-native.json" GRADE_NATIVE="$WORK/grade-native" \
     GRADE_LARGE="$WORK/scans_large.csv" HOSTS_ROOT="$WORK/hosts" PACKAGE_DIR="$WORK/npm-pkg" npm test --silent </dev/null
+}
+
+# The widgets in real notebook hosts (tests/notebook): a venv under $CARGO_TARGET_DIR with
+# the pinned JupyterLab, anywidget and marimo (tests/notebook/requirements.txt) and the
+# wheel built here; JupyterLab and marimo served on 127.0.0.1, driven by Playwright.
+stage_notebook() {
+  ensure_node
+  ensure_chromium
+  ensure_python_venv
+  build_web
+  build_notebook_bundle
+  build_wheel
+  local venv="$CARGO_TARGET_DIR/notebook-venv"
+  [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r tests/notebook/requirements.txt </dev/null
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps "$WORK"/wheel/inloop_widgets-*.whl </dev/null
+  cd tests/notebook
+  npm ci --no-audit --no-fund --loglevel=error </dev/null
+  CHROMIUM="$CHROMIUM" NOTEBOOK_VENV="$venv" npm test --silent </dev/null
 }
 
 ONLY=""
