@@ -40,10 +40,14 @@ class Model {
     this.#dirty = {};
   }
   send() {}
-  /** What a kernel does: set a trait and tell the front end. */
+  /** What a kernel does: set a trait and tell the front end (nothing to send back: not dirty). */
   fromKernel(name, value) {
-    this.set(name, value);
-    this.#dirty = {};
+    const old = this.#attrs[name];
+    this.#attrs[name] = value;
+    if (JSON.stringify(old) !== JSON.stringify(value)) {
+      this.#emit(`change:${name}`, value);
+      this.#emit("change", value);
+    }
   }
   #emit(name, value) {
     for (const cb of this.#listeners.get(name) ?? []) cb(value);
