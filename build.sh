@@ -186,6 +186,8 @@ copy_widget_files() {
   rm -rf "$dest"
   mkdir -p "$dest"
   cp -r web/inloop.mjs web/widgets.css web/elements web/lib web/anywidget web/pkg web/pkg-clinic web/pkg-grade "$dest/"
+  # The notebook bundle's stand-in for lib/assets.mjs exists only at bundling time.
+  rm -f "$dest/lib/assets-inline.mjs"
 }
 
 # The hosts' site, $WORK/hosts (build_web first): the widgets' files as inloop/, the plain
