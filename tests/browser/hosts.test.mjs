@@ -453,6 +453,22 @@ pageTest("anywidget sync: a choice made in the page outlives another trait's cha
   assert.equal(await t.locator("output.seed").getAttribute("data-seed"), "7");
   assert.equal(await page.evaluate(() => window.hosts.tempering.model.get("kappa")), 0.5);
   await page.evaluate(() => window.hosts.second());
+  // A notebook's theme signal, where the host sets no --inloop-theme: JupyterLab's, then marimo's.
+  const theme = () => t.getAttribute("data-theme");
+  assert.equal(await theme(), "light");
+  await page.evaluate(() => (document.body.dataset.jpThemeLight = "false"));
+  await frames(page);
+  assert.equal(await theme(), "dark", "body[data-jp-theme-light=false] (JupyterLab Dark) not followed");
+  await page.evaluate(() => delete document.body.dataset.jpThemeLight);
+  await frames(page);
+  assert.equal(await theme(), "light");
+  await page.evaluate(() => document.body.classList.add("dark", "dark-theme"));
+  await frames(page);
+  assert.equal(await theme(), "dark", "marimo's body.dark-theme not followed");
+  // Every control carries JupyterLab's shortcut mark once focused, the slider from the start.
+  assert.equal(await t.locator('input[type="range"]').getAttribute("data-lm-suppress-shortcuts"), "");
+  await t.locator('[data-action="step"]').focus();
+  assert.equal(await t.locator('[data-action="step"]').getAttribute("data-lm-suppress-shortcuts"), "");
 });
 
 // ------------------------------------------------------------------ audit and keyboard
