@@ -9,15 +9,18 @@ import { after, before, test } from "node:test";
 import assert from "node:assert/strict";
 import { mkdtemp, mkdir, writeFile } from "node:fs/promises";
 import { tmpdir } from "node:os";
-import { join } from "node:path";
+import { dirname, join, resolve } from "node:path";
+import { fileURLToPath } from "node:url";
 import { freePort, launch, shotDir, startServer, stopServer, until, watchErrors } from "./host.mjs";
+
+const data = resolve(dirname(fileURLToPath(import.meta.url)), "../data");
 
 /** The notebook: the import, then three lines per widget (a second view of the lab last). */
 const CELLS = [
   "from inloop_widgets import Clinic, FilterTrainer, TemperingLab",
   "t = TemperingLab(kappa=1.0, particles=500)\nt",
   "r = FilterTrainer()\nr",
-  'c = Clinic(panels="controls,rows,tiles,reliability")\nc',
+  'c = Clinic(panels="controls,rows,tiles,reliability,grade")\nc',
   "display(t)  # a second view of the same lab",
 ];
 
@@ -56,7 +59,8 @@ before(async () => {
     await writeFile(join(folder, name), JSON.stringify(value));
   }
   const port = await freePort();
-  base = `http://127.0.0.1:${port}/`;
+  // Under a JupyterHub-like prefix: the bundle assumes no path.
+  base = `http://127.0.0.1:${port}/user/inloop/`;
   const env = {
     JUPYTER_CONFIG_DIR: join(dir, "config"),
     JUPYTER_RUNTIME_DIR: join(dir, "runtime"),
@@ -66,7 +70,7 @@ before(async () => {
   };
   const args = [
     "lab", "--no-browser", "--ip=127.0.0.1", `--port=${port}`, `--IdentityProvider.token=${token}`,
-    `--ServerApp.root_dir=${root}`, "--expose-app-in-browser", "--ServerApp.port_retries=0",
+    `--ServerApp.root_dir=${root}`, "--ServerApp.base_url=/user/inloop/", "--expose-app-in-browser", "--ServerApp.port_retries=0",
     // A CI machine runs as root.
     ...(process.getuid?.() === 0 ? ["--allow-root"] : []),
   ];
@@ -272,6 +276,24 @@ test("JupyterLab: pip-installed, a notebook of three lines per widget shows all 
     await until(page, "the clinic at 8.0 cm", () => document.querySelector("inloop-clinic .control.slider output")?.textContent === "8.0 cm");
     await pythonHas("c.state['sigma']", "0.08");
     assert.equal(await c.getAttribute("data-error"), null);
+  });
+
+  await t.test("the Clinic's grade runs in its worker, started from the bundle's blob: URL", async () => {
+    const panel = page.locator('inloop-clinic [data-grade="panel"]');
+    await panel.scrollIntoViewIfNeeded();
+    const before = await panel.getAttribute("data-files");
+    const files = ["apartment.yaml", "apartment.pgm", "scans_clinic.csv", "amcl_hand_tuned.yaml"].map((f) => join(data, f));
+    await panel.locator('[data-grade="files"]').setInputFiles(files);
+    await until(page, "the grade panel took the files", (b) => document.querySelector('[data-grade="panel"]').dataset.files !== b, before);
+    await panel.locator('[data-grade="run"]:not([disabled])').click();
+    await page.waitForSelector('[data-grade="panel"][data-state="done"], [data-grade="panel"][data-state="error"]', { timeout: 180000 });
+    const status = await panel.locator('[data-grade="status"]').textContent();
+    assert.equal(await panel.getAttribute("data-state"), "done", `the grade ended: ${status}`);
+    // Its numbers are held to the native grade on the chapter's page (tests/browser/grade.test.mjs);
+    // here every tile is filled in by the worker.
+    const tiles = await panel.locator("[data-grade-tile]").allTextContents();
+    assert.ok(tiles.length >= 6 && tiles.every((x) => /\d/.test(x)), `tiles: ${tiles.join(" | ")}`);
+    await panel.screenshot({ path: join(shotDir, "jupyter-grade.png") });
   });
 
   await t.test("the widgets follow JupyterLab's theme and switch with it", async () => {
