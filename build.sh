@@ -229,10 +229,13 @@ build_notebook_bundle() {
 
 # The Python package's wheel (python/, hatchling pinned in its pyproject.toml) into
 # $WORK/wheel, with the notebook bundle inside (build_notebook_bundle first).
+# pip runs from a venv of its own (a system python3 may have no pip module).
 build_wheel() {
   ensure_python_venv
+  local venv="$WORK/wheel-venv"
+  [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
   rm -rf "$WORK/wheel"
-  python3 -m pip wheel --quiet --no-deps --wheel-dir "$WORK/wheel" ./python </dev/null
+  "$venv/bin/python" -m pip wheel --quiet --disable-pip-version-check --no-deps --wheel-dir "$WORK/wheel" ./python </dev/null
   ls -l "$WORK"/wheel/inloop_widgets-*.whl >&2
 }
 
