@@ -471,6 +471,30 @@ pageTest("anywidget sync: a choice made in the page outlives another trait's cha
   assert.equal(await t.locator('[data-action="step"]').getAttribute("data-lm-suppress-shortcuts"), "");
 });
 
+pageTest("anywidget notebook module: a widget it cannot start shows why and a Retry in the output; Retry then renders it", async ({ page, base }) => {
+  await page.goto(base + "anywidget/index.html");
+  await page.waitForSelector('body[data-hosted="true"]');
+  // The notebook bundle's entry, here over the page's files (the bundle swaps lib/assets.mjs only).
+  await page.evaluate(async () => {
+    const el = document.createElement("div");
+    el.id = "notebook";
+    document.body.append(el);
+    const model = window.hosts.tempering.model.constructor;
+    const m = new model({ _element: "inloop-nothing", kappa: 0.5, panels: "tiles" });
+    const { default: widget } = await import("../inloop/anywidget/notebook.mjs");
+    window.hosts.notebook = { model: m, cleanup: await widget.render({ model: m, el }) };
+  });
+  const box = page.locator("#notebook .inloop-load-error");
+  assert.match(await box.textContent(), /could not start: the _element trait is "inloop-nothing", not one of inloop-clinic, inloop-tempering, inloop-trainer/);
+  await page.evaluate(() => window.hosts.notebook.model.fromKernel("_element", "inloop-tempering"));
+  await box.locator('[data-action="retry"]').click();
+  const w = await openWidget(page, "#notebook inloop-tempering");
+  assert.equal(await page.locator("#notebook .inloop-load-error").count(), 0);
+  assert.equal(await w.locator(".control.slider output").textContent(), "0.50");
+  await page.evaluate(() => window.hosts.notebook.cleanup());
+  assert.equal(await page.locator("#notebook inloop-tempering").count(), 0, "the cleanup after a Retry removed nothing");
+});
+
 // ------------------------------------------------------------------ audit and keyboard
 
 pageTest("axe-core: the chapter page has no violations", async ({ page }) => {
