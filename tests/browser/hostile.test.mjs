@@ -270,7 +270,7 @@ async function addWidget(page, tag, attrs) {
   return w;
 }
 
-pageTest("trainer: epochs-per-frame=200000 is clamped with a note and its Step is sliced (no long task)", async ({ page, base }) => {
+pageTest("trainer: epochs-per-frame=200000 is clamped with a note and its Step is sliced", async ({ page, base }) => {
   await page.goto(base + "index.html");
   const w = await addWidget(page, "inloop-trainer", { "epochs-per-frame": "200000", ns: "big" });
   const note = await w.locator(':scope > .widget-note [data-note="epochs-per-frame"]').textContent();
@@ -355,7 +355,7 @@ pageTest("a map of many dots: its image of squares is, pixel for pixel, the path
   assert.equal(r.differ, 0, "the image of squares and the path of squares disagree");
 });
 
-pageTest("Tempering Lab at its most particles: Steps and Play are sliced (no long task)", async ({ page, base }) => {
+pageTest("Tempering Lab at its most particles: Steps and Play are sliced", async ({ page, base }) => {
   await page.goto(base + "index.html");
   const max = await page.evaluate(async () => {
     const { loadPageWasm } = await import("./lib/wasm.mjs");
