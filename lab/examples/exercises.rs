@@ -103,9 +103,17 @@ fn run() -> Result<(), String> {
             }
             4 => {
                 let r = exercise_4().map_err(e)?;
-                println!("  six kidnap cycles, seed 25:  kappa  recovered  tracking median (m)");
-                for (kappa, recovered, median) in r.runs {
-                    println!("                               {kappa:>5.2}  {recovered:>9.3}  {median:>10.4}");
+                println!("  six kidnap cycles, seed 25:  beams  kappa  recovered  tracking median (m)  mean ESS  injected/step");
+                for run in r.runs {
+                    println!(
+                        "                               {:>5}  {:>5.2}  {:>9.3}  {:>19.4}  {:>8.2}  {:>13.1}",
+                        run.beams,
+                        run.kappa,
+                        run.recovered,
+                        run.tracking_median_error,
+                        run.ess_particles,
+                        run.injected_per_step
+                    );
                 }
             }
             5 => {

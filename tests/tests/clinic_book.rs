@@ -59,12 +59,14 @@ const UNSETTLED: &[&str] = &[
     "hand_worst_error",
     "ex5_optima_differ",
     "ex6_bulge_max",
+    "ex6_bulge_max_relative",
 ];
 
 /// The rest of the register's failing claims (instruments, filters, exercises, sentences:
 /// deterministic, on fixed seeds).
 const REGISTER_FAILS: &[&str] = &[
     "overcount_covariance",
+    "overcount_residuals_consistent",
     "lemma_kappa_2",
     "identifiable_few_hundred",
     "trainer_r",
@@ -72,6 +74,9 @@ const REGISTER_FAILS: &[&str] = &[
     "odometry_alphas",
     "five_equations",
     "recovery_impossible",
+    "recovery_ess_lab",
+    "recovery_ess_premise",
+    "recovery_impossible_premise",
 ];
 
 /// Claims whose book figure fails against the chapter's own numbers, by the same rule.

@@ -93,6 +93,7 @@ pub const BOOK: &[(&str, Distribution)] = &[
     ("ex6_lf_miscalibrated", Distribution { seeds: 100, holds: 100, verdict: Outcome::Holds, rule: Rule::Share }),
     ("ex6_bulge_short", Distribution { seeds: 100, holds: 100, verdict: Outcome::Holds, rule: Rule::Share }),
     ("ex6_bulge_max", Distribution { seeds: 100, holds: 13, verdict: Outcome::Unsettled, rule: Rule::Share }),
+    ("ex6_bulge_max_relative", Distribution { seeds: 100, holds: 44, verdict: Outcome::Unsettled, rule: Rule::Share }),
     ("learned_beats_em", Distribution { seeds: 100, holds: 100, verdict: Outcome::Holds, rule: Rule::Share }),
     ("learned_beats_constant", Distribution { seeds: 100, holds: 100, verdict: Outcome::Holds, rule: Rule::Share }),
     ("learned_calibrated", Distribution { seeds: 100, holds: 100, verdict: Outcome::Holds, rule: Rule::Share }),

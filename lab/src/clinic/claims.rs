@@ -492,8 +492,38 @@ fn exercise_claims(r: &ClinicResult) -> Vec<Claim> {
             "its PIT bulges at 1 (max-range beams): last bin's excess (standard deviations)",
             Book::Above(Figure::new("3")),
         )
+        .reading("against the uniform histogram's count per bin")
         .on(excess(N_BINS - 1)),
+        ClaimSpec::new(
+            "ex6_bulge_max_relative",
+            802,
+            "its PIT bulges at 1 (max-range beams): last bin's excess over the median of the middle bins (standard deviations)",
+            Book::Above(Figure::new("3")),
+        )
+        .reading("against the histogram's own level away from its ends, which the bulge at 0 lowers for every bin alike")
+        .on(relative_excess(&lf.pit_histogram, N_BINS - 1)),
     ]
+}
+
+/// Bin `bin`'s excess over the median count of the bins strictly between the first and
+/// the last, in Poisson standard deviations of that median.
+fn relative_excess(histogram: &[usize], bin: usize) -> f64 {
+    let n = histogram.len();
+    if n < 3 {
+        return f64::NAN;
+    }
+    let mut middle: Vec<usize> = histogram[1..n - 1].to_vec();
+    middle.sort_unstable();
+    let m = middle.len();
+    let median = if m % 2 == 1 {
+        middle[m / 2] as f64
+    } else {
+        0.5 * (middle[m / 2 - 1] + middle[m / 2]) as f64
+    };
+    if median <= 0.0 {
+        return f64::NAN;
+    }
+    (histogram[bin] as f64 - median) / libm::sqrt(median)
 }
 
 /// The learned model's claims: the chapter's closing point (line 764: the largest

@@ -169,6 +169,66 @@ fn overcount(power: f64) -> f64 {
     libm::pow(honest / claimed, power)
 }
 
+/// Line 174, F3 Step 2, in a filter that runs: a 1-D random walk (process variance
+/// [`OVERCOUNT_Q`]) seen by ten identical beams (one noise draw of variance [`OVERCOUNT_R`],
+/// repeated), filtered in steady state once honestly (the ten as one reading) and once
+/// counting them as independent (`R / 10`). Closed forms, no draws.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Overcounted {
+    /// RMS post-fit residual `z - x_post`, overcounting over honest.
+    residual_ratio: f64,
+    /// Claimed posterior standard deviation, overcounting over honest.
+    sd_ratio: f64,
+    /// The overcounting filter's mean post-fit residual squared over the variance it
+    /// claims for that residual (`R / 10 - P`): 1 for a consistent filter.
+    residual_consistency: f64,
+    /// The overcounting filter's NEES against the truth (1 for a consistent filter).
+    nees: f64,
+}
+
+/// Process variance of line 174's filter (chosen before any result: a slow state).
+const OVERCOUNT_Q: f64 = 0.01;
+/// Variance of one beam's reading noise in line 174's filter.
+const OVERCOUNT_R: f64 = 1.0;
+
+/// A scalar Kalman filter's steady state for a random walk: `(claimed prior variance,
+/// gain)` under the measurement variance `r_claimed`.
+fn steady_state(q: f64, r_claimed: f64) -> (f64, f64) {
+    // P_prior solves P = P r / (P + r) + q: P^2 - q P - q r = 0.
+    let prior = 0.5 * (q + libm::sqrt(q * q + 4.0 * q * r_claimed));
+    (prior, prior / (prior + r_claimed))
+}
+
+fn overcounted() -> Overcounted {
+    let (q, r) = (OVERCOUNT_Q, OVERCOUNT_R);
+    // (RMS post-fit residual, claimed posterior variance, residual consistency, NEES).
+    let run = |r_claimed: f64| {
+        let (prior, k) = steady_state(q, r_claimed);
+        let posterior = (1.0 - k) * prior;
+        // True error recursion e+ = (1 - K)(e + w) - K v with the real noise r.
+        let true_posterior =
+            ((1.0 - k) * (1.0 - k) * q + k * k * r) / (1.0 - (1.0 - k) * (1.0 - k));
+        let true_prior = true_posterior + q;
+        // Post-fit residual z - x_post = (1 - K) (innovation).
+        let residual_var = (1.0 - k) * (1.0 - k) * (true_prior + r);
+        let claimed_residual_var = r_claimed - posterior;
+        (
+            libm::sqrt(residual_var),
+            posterior,
+            residual_var / claimed_residual_var,
+            true_posterior / posterior,
+        )
+    };
+    let honest = run(r);
+    let counted = run(r / 10.0);
+    Overcounted {
+        residual_ratio: counted.0 / honest.0,
+        sd_ratio: libm::sqrt(counted.1 / honest.1),
+        residual_consistency: counted.2,
+        nees: counted.3,
+    }
+}
+
 /// Line 200: the share of particle pairs a temperature reorders under a Gaussian likelihood.
 fn gaussian_reorders() -> f64 {
     let mut rng = Rng::seed_from_u64(200);
@@ -327,12 +387,13 @@ fn misspecified() -> (f64, f64) {
     )
 }
 
-/// Line 350, F6: the mean over 400 runs of the product of `steps` soft resamples'
-/// transmissions at `lambda`, on clouds of 500 particles with lognormal weights.
+/// Line 350, F6: over 400 runs of `steps` soft resamples at `lambda` (clouds of 500
+/// particles with lognormal weights), the distance of the mean product of transmissions
+/// from `(1 - lambda)^steps`, in standard errors of that mean.
 fn chained_transmission(lambda: f64, steps: usize) -> f64 {
     let mut rng = Rng::seed_from_u64(350);
     let runs = 400;
-    let mut total = 0.0;
+    let (mut total, mut total2) = (0.0, 0.0);
     for _ in 0..runs {
         let mut product = 1.0;
         let mut cloud: Vec<Particle<usize>> = (0..500)
@@ -352,8 +413,17 @@ fn chained_transmission(lambda: f64, steps: usize) -> f64 {
             }
         }
         total += product;
+        total2 += product * product;
     }
-    total / runs as f64
+    let n = runs as f64;
+    let mean = total / n;
+    let se = libm::sqrt(((total2 - n * mean * mean) / (n - 1.0)).max(0.0) / n);
+    let target = libm::pow(1.0 - lambda, steps as f64);
+    if se > 0.0 {
+        (mean - target).abs() / se
+    } else {
+        f64::INFINITY
+    }
 }
 
 /// Every engine claim of the register.
@@ -404,6 +474,45 @@ pub fn engine_claims() -> Vec<Claim> {
         )
         .reading("the covariance, as the sentence says")
         .on(overcount(1.0)),
+    );
+    let o = overcounted();
+    out.push(
+        spec(
+            "overcount_residuals_shrink",
+            174,
+            "ten identical beams counted as independent: the residuals shrink with the covariance (RMS post-fit residual, counted over honest)",
+            Book::Below(Figure::new("1")),
+        )
+        .reading("both shrink: this ratio and `overcount_sd_shrinks` below one")
+        .on(o.residual_ratio),
+    );
+    out.push(
+        spec(
+            "overcount_sd_shrinks",
+            174,
+            "ten identical beams counted as independent: claimed posterior standard deviation, counted over honest, in a running filter",
+            Book::Below(Figure::new("1")),
+        )
+        .on(o.sd_ratio),
+    );
+    out.push(
+        spec(
+            "overcount_residuals_consistent",
+            174,
+            "nothing in the filter's own output reveals the overcount: its post-fit residuals against the variance it claims for them",
+            Book::Printed(Figure::new("1.000")),
+        )
+        .reading("normalized by the filter's own claimed variance, which equals its NIS")
+        .on(o.residual_consistency),
+    );
+    out.push(
+        spec(
+            "overcount_nees_reveals",
+            174,
+            "NEES against the truth reveals the overcount (Chapter 11): mean NEES of the overcounting filter",
+            Book::Above(Figure::new("1")),
+        )
+        .on(o.nees),
     );
     let s = 2.0;
     out.push(
@@ -782,9 +891,61 @@ fn resampling_claims() -> Vec<Claim> {
         spec(
             "transmission_chain",
             350,
-            "five resamples at lambda = 0.5 transmit (1 - lambda)^5: the mean product over runs",
-            Book::About(Figure::new("0.03125").note("(0.5^5)")),
+            "five resamples at lambda = 0.5 transmit (1 - lambda)^5 = 0.03125: the mean product's distance from it (standard errors)",
+            Book::AtMost(Figure::new(super::sentences::STANDARD_ERRORS)),
         )
+        .reading("a flat figure, so judged against the Monte Carlo mean's standard error")
         .on(chained_transmission(0.5, 5)),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Line 174's closed forms against the filter run step by step on simulated readings:
+    /// 200 000 steps, ten identical beams, the honest and the overcounting filter side by
+    /// side. The ratios of mean squares have a sampling error of a few percent at this
+    /// length (the errors are autocorrelated over about 1 / K steps), so 5% is the bound.
+    #[test]
+    fn the_overcount_closed_forms_match_a_running_filter() {
+        let (q, r) = (OVERCOUNT_Q, OVERCOUNT_R);
+        let mut rng = Rng::seed_from_u64(174);
+        let steps = 200_000;
+        // (estimate, variance, sum residual^2, sum error^2 / variance, sum residual^2 / claimed).
+        let mut filters = [(0.0, 1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0, 0.0)];
+        let mut x = 0.0;
+        for _ in 0..steps {
+            x += rng.gaussian(0.0, libm::sqrt(q));
+            let z = x + rng.gaussian(0.0, libm::sqrt(r));
+            for (f, r_claimed) in filters.iter_mut().zip([r, r / 10.0]) {
+                let prior = f.1 + q;
+                let k = prior / (prior + r_claimed);
+                f.0 += k * (z - f.0);
+                f.1 = (1.0 - k) * prior;
+                let residual = z - f.0;
+                f.2 += residual * residual;
+                f.3 += (x - f.0) * (x - f.0) / f.1;
+                f.4 += residual * residual / (r_claimed - f.1);
+            }
+        }
+        let n = steps as f64;
+        let [honest, counted] = filters;
+        let o = overcounted();
+        let near = |ran: f64, closed: f64| (ran / closed - 1.0).abs() < 0.05;
+        let ran_ratio = libm::sqrt(counted.2 / honest.2);
+        assert!(near(ran_ratio, o.residual_ratio), "{ran_ratio} vs {o:?}");
+        assert!(near(libm::sqrt(counted.1 / honest.1), o.sd_ratio), "{o:?}");
+        assert!(near(counted.3 / n, o.nees), "{} vs {o:?}", counted.3 / n);
+        assert!(
+            near(counted.4 / n, o.residual_consistency),
+            "{} vs {o:?}",
+            counted.4 / n
+        );
+        // The honest filter is consistent by both measures.
+        assert!(
+            near(honest.3 / n, 1.0) && near(honest.4 / n, 1.0),
+            "{honest:?}"
+        );
+    }
 }

@@ -209,31 +209,79 @@ pub fn exercise_3() -> Result<Exercise3> {
 }
 
 /// Exercise 4 and F3 Step 5, measured: kidnap recovery and tracking error over six kidnap
-/// cycles (seed 25, the Tempering Lab's defaults) at each kappa.
+/// cycles (seed 25, the Tempering Lab's defaults) at each kappa, and one run with
+/// [`PREMISE_BEAMS`] beams a scan at kappa = 5, where line 186's premise (ESS near one)
+/// is meant to be reached.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Exercise4 {
-    /// `(kappa, recovered share, tracking median error m)`.
-    pub runs: Vec<(f64, f64, f64)>,
+    /// The runs, the default 16-beam ones first.
+    pub runs: Vec<Exercise4Run>,
 }
 
-/// Runs Exercise 4 at kappa = 0.5, 1, 3 and 5.
+/// One run of Exercise 4.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exercise4Run {
+    /// Beams per scan.
+    pub beams: usize,
+    /// The tempering exponent.
+    pub kappa: f64,
+    /// Share of the six kidnaps recovered from.
+    pub recovered: f64,
+    /// Median estimate error while tracking, metres.
+    pub tracking_median_error: f64,
+    /// Mean ESS over all steps, in particles.
+    pub ess_particles: f64,
+    /// Random particles injected per step, on average.
+    pub injected_per_step: f64,
+}
+
+/// Beams per scan of Exercise 4's premise run: four times the lab's 16, which doubles the
+/// spread `s` and puts F3's `exp(-kappa^2 s^2)` at kappa = 5 far below one particle
+/// (chosen before the run).
+pub const PREMISE_BEAMS: usize = 64;
+
+/// Runs Exercise 4 at kappa = 0.5, 1, 3 and 5, then the premise run.
 pub fn exercise_4() -> Result<Exercise4> {
     let base = TemperingLabConfig::default();
     let steps = base.kidnap_every * 6 + base.recovery_window;
     let mut runs = Vec::new();
-    for kappa in [0.5, 1.0, 3.0, 5.0] {
+    let plan = [
+        (base.n_beams, 0.5),
+        (base.n_beams, 1.0),
+        (base.n_beams, 3.0),
+        (base.n_beams, 5.0),
+        (PREMISE_BEAMS, 5.0),
+    ];
+    for (beams, kappa) in plan {
         let mut lab = TemperingLab::new(
             TemperingLabConfig {
                 kappa,
+                n_beams: beams,
                 ..base.clone()
             },
             25,
         )?;
         lab.run(steps);
         let s = lab.summary();
-        runs.push((kappa, s.recovery_percent / 100.0, s.tracking_median_error));
+        runs.push(Exercise4Run {
+            beams,
+            kappa,
+            recovered: s.recovery_percent / 100.0,
+            tracking_median_error: s.tracking_median_error,
+            ess_particles: s.mean_ess_fraction * base.n_particles as f64,
+            injected_per_step: s.injected_total as f64 / s.steps.max(1) as f64,
+        });
     }
     Ok(Exercise4 { runs })
+}
+
+impl Exercise4 {
+    /// The run with `beams` beams at `kappa`.
+    pub fn run(&self, beams: usize, kappa: f64) -> Option<&Exercise4Run> {
+        self.runs
+            .iter()
+            .find(|r| r.beams == beams && r.kappa == kappa)
+    }
 }
 
 /// Exercise 7, measured for each lambda of {0, 0.25, 0.5, 0.75, 1}: the mean gradient
@@ -317,12 +365,9 @@ pub fn exercise_claims() -> Result<Vec<Claim>> {
     let e2 = exercise_2()?;
     let e4 = exercise_4()?;
     let e7 = exercise_7()?;
-    let recovery = |kappa: f64| {
-        e4.runs
-            .iter()
-            .find(|r| r.0 == kappa)
-            .map_or(f64::NAN, |r| r.1)
-    };
+    let lab_beams = TemperingLabConfig::default().n_beams;
+    let recovery = |kappa: f64| e4.run(lab_beams, kappa).map_or(f64::NAN, |r| r.recovered);
+    let premise = e4.run(PREMISE_BEAMS, 5.0);
     let crossed = |lambda: f64| {
         e7.sweep
             .iter()
@@ -379,7 +424,32 @@ pub fn exercise_claims() -> Result<Vec<Claim>> {
             "with ESS near one, kidnap recovery becomes impossible: recovered share at kappa = 5",
             Book::Exactly(ZERO),
         )
+        .reading("in the Tempering Lab as it is (16 beams; `recovery_ess_lab` says whether ESS nears one)")
         .on(recovery(5.0)),
+        spec(
+            "recovery_ess_lab",
+            186,
+            "the premise, ESS approaching one: mean ESS in particles at kappa = 5, 16 beams",
+            Book::Below(Figure::new("2")),
+        )
+        .reading("approaching one read as below two particles")
+        .on(e4.run(lab_beams, 5.0).map_or(f64::NAN, |r| r.ess_particles)),
+        spec(
+            "recovery_ess_premise",
+            186,
+            "the premise, ESS approaching one: mean ESS in particles at kappa = 5, 64 beams",
+            Book::Below(Figure::new("2")),
+        )
+        .reading("approaching one read as below two particles")
+        .on(premise.map_or(f64::NAN, |r| r.ess_particles)),
+        spec(
+            "recovery_impossible_premise",
+            186,
+            "with ESS near one, kidnap recovery becomes impossible: recovered share at kappa = 5, 64 beams",
+            Book::Exactly(ZERO),
+        )
+        .reading("where the premise is reached (64 beams), random-particle injection still on")
+        .on(premise.map_or(f64::NAN, |r| r.recovered)),
         spec(
             "recovery_costs",
             186,
