@@ -265,6 +265,14 @@ fn json_report(w: &mut JsonWriter, r: &CalibrationReport) {
         w.integer(c as u64);
     }
     w.end_array();
+    w.key("reliability").begin_array();
+    for b in &r.bins {
+        w.begin_array()
+            .number(b.nominal)
+            .number(b.empirical)
+            .end_array();
+    }
+    w.end_array();
 }
 
 /// The report as JSON (schema [`NAV2_REPORT_SCHEMA`]).
@@ -299,7 +307,9 @@ pub fn nav2_json(data: &Nav2Readings, g: &Nav2Grade, extra: &[Warning]) -> Strin
     w.end_object();
     w.key("rows").begin_array();
     for r in &g.rows {
-        w.begin_object().field_string("row", r.row.id_nav2());
+        w.begin_object()
+            .field_string("row", r.row.id_nav2())
+            .field_string("label", r.row.label_nav2());
         w.key("model").begin_object();
         json_model(&mut w, &r.model);
         w.end_object();
