@@ -166,7 +166,9 @@ build_web() {
   INLOOP_WASM_LAB_OPT_LEVEL="${INLOOP_WASM_LAB_OPT_LEVEL:-z}" WASM_FEATURES=grade \
     wasm_pack_release --target web --out-dir ../web/pkg-grade
   rm -f web/pkg-grade/.gitignore web/pkg-grade/package.json web/pkg-grade/README.md
-  wasm_size web/pkg-grade/inloop_wasm_bg.wasm
+  # Its own budget (README, "What nav2 computes"): fetched by the grade's Worker only, when a
+  # grade starts, never while the page loads.
+  wasm_size web/pkg-grade/inloop_wasm_bg.wasm "target <= 180 KB: the grade's Worker only"
 }
 
 # mdBook, pinned, for the book host (tests/hosts/book); installed once, without its
@@ -437,7 +439,8 @@ stage_determinism() {
     diff <(tr ',' '\n' <"$WORK/clinic-native.json") <(tr ',' '\n' <"$WORK/clinic-wasm.json") | head -40 >&2 || true
     return 1
   fi
-  # The grade of tests/data: the example's four files against the same grade run as wasm32.
+  # The grade of tests/data: the example's files against the same grade run as wasm32, under
+  # Chapter 10's score and under nav2's.
   grade_native
   node tests/browser/grade_node.cjs "$WORK/pkg-node" tests/data "$WORK/grade-wasm"
   local f
@@ -448,16 +451,26 @@ stage_determinism() {
       return 1
     fi
   done
-  echo "native and wasm32 grade files identical ($(wc -c <"$WORK/grade-native/report.json") bytes of report.json)"
+  for f in report.json report.md amcl_calibrated.yaml readings.csv; do
+    if ! cmp -s "$WORK/grade-native-nav2/$f" "$WORK/grade-wasm-nav2/$f"; then
+      echo "native and wasm32 grade under nav2's score differ in $f:" >&2
+      diff "$WORK/grade-native-nav2/$f" "$WORK/grade-wasm-nav2/$f" | head -20 >&2 || true
+      return 1
+    fi
+  done
+  echo "native and wasm32 grade files identical ($(wc -c <"$WORK/grade-native/report.json") bytes of report.json; under nav2's score $(wc -c <"$WORK/grade-native-nav2/readings.csv") bytes of readings.csv)"
 }
 
 # The native grades of tests/data (the files the browser test drops): the clinic sensor's
-# scan log into $WORK/grade-native (Chapter 10's score, which the page's tiles grade), the
-# LiDAR's pair file into $WORK/grade-native-pairs.
+# scan log into $WORK/grade-native (Chapter 10's score) and $WORK/grade-native-nav2 (nav2's,
+# the page's default for an AMCL file), the LiDAR's pair file into $WORK/grade-native-pairs.
 grade_native() {
   cargo run --release -p inloop-lab --example grade -- --quiet --out "$WORK/grade-native" \
     --map tests/data/apartment.yaml --scans tests/data/scans_clinic.csv \
     --model tests/data/amcl_hand_tuned.yaml --score chapter10 >/dev/null
+  cargo run --release -p inloop-lab --example grade -- --quiet --out "$WORK/grade-native-nav2" \
+    --map tests/data/apartment.yaml --scans tests/data/scans_clinic.csv \
+    --model tests/data/amcl_hand_tuned.yaml --score nav2 >/dev/null
   cargo run --release -p inloop-lab --example grade -- --quiet --out "$WORK/grade-native-pairs" \
     --pairs tests/data/pairs_lidar.csv --model tests/data/amcl_hand_tuned.yaml >/dev/null
 }

@@ -1,8 +1,8 @@
 // The Clinic's "grade your own sensor" panel: the test data's files dropped on it are
 // graded in the page (nothing uploaded), the tiles show the native report's numbers, and
-// the four files offered for download are byte for byte the `grade` example's
-// (GRADE_NATIVE: its --out directory for tests/data's scan log; the pair file's beside it
-// with a -pairs suffix). Each kind of malformed file is refused with its file, line and
+// the files offered for download are byte for byte the `grade` example's
+// (GRADE_NATIVE: its --out directory for tests/data's scan log under Chapter 10's score;
+// under nav2's beside it with a -nav2 suffix, the pair file's with -pairs). Each kind of malformed file is refused with its file, line and
 // field; a million-reading log streams with a progress bar and the page keeps running
 // (GRADE_LARGE: `grade_data --large 125000`'s scans_large.csv).
 
@@ -19,6 +19,13 @@ const LARGE = process.env.GRADE_LARGE;
 const OUTPUTS = [
   ["amcl", "amcl_calibrated.yaml"],
   ["model", "model.json"],
+  ["json", "report.json"],
+  ["md", "report.md"],
+];
+/** What a grade under nav2's score writes: no model file, the per-reading CSV instead. */
+const NAV2_OUTPUTS = [
+  ["amcl", "amcl_calibrated.yaml"],
+  ["readings", "readings.csv"],
   ["json", "report.json"],
   ["md", "report.md"],
 ];
@@ -88,8 +95,10 @@ async function expectTiles(panel, row, what) {
 }
 
 /** Every download equals the native file of the same name, byte for byte. */
-async function expectDownloads(page, panel, dir) {
-  for (const [key, name] of OUTPUTS) {
+async function expectDownloads(page, panel, dir, outputs = OUTPUTS) {
+  const offered = await panel.locator("[data-grade-download]").evaluateAll((n) => n.map((b) => b.dataset.gradeDownload).sort());
+  assert.deepEqual(offered, outputs.map(([key]) => key).sort(), "the files offered for download");
+  for (const [key, name] of outputs) {
     const [download] = await Promise.all([
       page.waitForEvent("download"),
       panel.locator(`[data-grade-download="${key}"]`).click(),
@@ -101,7 +110,7 @@ async function expectDownloads(page, panel, dir) {
   }
 }
 
-pageTest("grade: dropped map, scan log and AMCL file give the native report byte for byte", async ({ page, base }) => {
+pageTest("grade: dropped map, scan log and AMCL file give the native report byte for byte (Chapter 10's score)", async ({ page, base }) => {
   assert.ok(NATIVE, "set GRADE_NATIVE to the grade example's --out directory");
   const native = JSON.parse(await readFile(join(NATIVE, "report.json"), "utf8"));
   const panel = await openPanel(page, base);
@@ -110,7 +119,9 @@ pageTest("grade: dropped map, scan log and AMCL file give the native report byte
   ));
   const roles = await panel.locator('[data-grade="file-list"] li').evaluateAll((n) => n.map((x) => x.dataset.role).sort());
   assert.deepEqual(roles, ["map", "model", "pgm", "scans"]);
+  await panel.locator('[data-grade="score"]').selectOption("chapter10");
   assert.equal(await runGrade(panel), "done", await panel.locator('[data-grade="error"]').textContent());
+  assert.equal(await panel.getAttribute("data-score"), "chapter10");
   // The written row is shown first; every row button shows its row.
   const written = native.rows.find((r) => r.id === native.written);
   await expectTiles(panel, written, `written row ${native.written}`);
@@ -132,6 +143,34 @@ pageTest("grade: dropped map, scan log and AMCL file give the native report byte
   assert.equal(await runGrade(panel), "done", await panel.locator('[data-grade="error"]').textContent());
   await panel.locator('button[data-grade-row="given"]').click();
   await expectTiles(panel, written, "the written model, loaded back from model.json");
+});
+
+pageTest("grade: an AMCL file on a scan log is graded under nav2's own score by default, its files the command line's byte for byte", async ({ page, base }) => {
+  assert.ok(NATIVE, "set GRADE_NATIVE to the grade example's --out directory");
+  const dir = `${NATIVE}-nav2`;
+  const native = JSON.parse(await readFile(join(dir, "report.json"), "utf8"));
+  const panel = await openPanel(page, base);
+  await drop(page, panel, await Promise.all(
+    ["apartment.yaml", "apartment.pgm", "scans_clinic.csv", "amcl_hand_tuned.yaml"].map(dataFile),
+  ));
+  assert.equal(await runGrade(panel), "done", await panel.locator('[data-grade="error"]').textContent());
+  assert.equal(await panel.getAttribute("data-score"), "nav2");
+  assert.match(await panel.locator('[data-grade="status"]').textContent(), new RegExp(`under nav2's ${native.laser_model_type} score`));
+  // nav2's rows carry their held-out report apart; the tiles show the same numbers.
+  const view = (row) => ({ ...row.held_out, claimed_sigma_hit: row.model.sigma_hit, validation_nll: row.validation_nll });
+  await expectTiles(panel, view(native.rows.find((r) => r.row === native.written)), `nav2, written row ${native.written}`);
+  for (const row of native.rows) {
+    await panel.locator(`button[data-grade-row="${row.row}"]`).click();
+    await expectTiles(panel, view(row), `nav2 row ${row.row}`);
+  }
+  const canvases = panel.locator("canvas");
+  for (let i = 0; i < 2; i++) await assertPainted(canvases.nth(i), `nav2 grade canvas ${i}`);
+  const downstream = await panel.locator('[data-grade="downstream"]').textContent();
+  assert.match(downstream, /1 \+ Σ pz³/);
+  assert.ok(downstream.includes(`ESS ${native.downstream.given.ess_nav2.toFixed(2)}`), downstream);
+  await expectDownloads(page, panel, dir, NAV2_OUTPUTS);
+  await panel.locator(`button[data-grade-row="${native.written}"]`).click();
+  await panel.screenshot({ path: join(shotDir, "clinic-grade-nav2.png") });
 });
 
 pageTest("grade: a pair file chosen with the file input gives the native report byte for byte", async ({ page, base }) => {
@@ -244,6 +283,8 @@ pageTest("grade: a million-reading log streams with a progress bar and the page 
     LARGE,
   ]);
   await filesTaken(panel, before);
+  // Chapter 10's score: one pass over the log, whose streaming is what this test times.
+  await panel.locator('[data-grade="score"]').selectOption("chapter10");
   // The page's own frames, timed from inside, while the Worker reads and grades.
   await page.evaluate(() => {
     window.__frames = { last: performance.now(), worst: 0, worstAt: "", count: 0, progress: [] };

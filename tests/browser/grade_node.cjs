@@ -4,8 +4,10 @@
 //
 // <pkg-dir> is a `wasm-pack build --target nodejs` of inloop-wasm with the `grade`
 // feature. Grades <data-dir>'s apartment map, scans_clinic.csv and amcl_hand_tuned.yaml
-// with the page's Grader (the log pushed in 1 MiB slices, as the page's Worker does) and
-// writes report.json, report.md, amcl_calibrated.yaml and model.json into <out-dir>, for
+// with the page's Grader (the log pushed in 1 MiB slices, as the page's Worker does) under
+// Chapter 10's score, writing report.json, report.md, amcl_calibrated.yaml and model.json
+// into <out-dir>, and under nav2's (the log's second pass, as nav2 reads it), writing
+// report.json, report.md, amcl_calibrated.yaml and readings.csv into <out-dir>-nav2, for
 // build.sh to compare byte for byte with the `grade` example's.
 "use strict";
 const fs = require("node:fs");
@@ -27,19 +29,26 @@ const SLICE = 1 << 20;
     g.setMap(read("apartment.yaml").toString("utf8"), "apartment.yaml", read("apartment.pgm"), "apartment.pgm");
     g.setModelFile(read("amcl_hand_tuned.yaml").toString("utf8"), "amcl_hand_tuned.yaml");
     const scans = read("scans_clinic.csv");
+    const pass = () => {
+      for (let at = 0; at < scans.length; at += SLICE) g.push(scans.subarray(at, at + SLICE));
+      g.finish();
+    };
     g.beginScans("scans_clinic.csv", scans.length);
-    for (let at = 0; at < scans.length; at += SLICE) g.push(scans.subarray(at, at + SLICE));
-    g.finish();
-    const out = g.grade({}, () => {});
-    fs.mkdirSync(outDir, { recursive: true });
-    for (const [name, key] of [
+    pass();
+    const write = (dir, out, files) => {
+      fs.mkdirSync(dir, { recursive: true });
+      for (const [name, key] of files) fs.writeFileSync(path.join(dir, name), out[key]);
+    };
+    const common = [
       ["report.json", "report_json"],
       ["report.md", "report_markdown"],
       ["amcl_calibrated.yaml", "amcl_yaml"],
-      ["model.json", "model_json"],
-    ]) {
-      fs.writeFileSync(path.join(outDir, name), out[key]);
-    }
+    ];
+    write(outDir, g.grade({ score: "chapter10" }, () => {}), [...common, ["model.json", "model_json"]]);
+    if (g.score({}) !== "nav2") throw new Error("an AMCL file on a scan log is not graded under nav2's score by default");
+    g.beginNav2Scans("scans_clinic.csv", scans.length);
+    pass();
+    write(`${outDir}-nav2`, g.grade({}, () => {}), [...common, ["readings.csv", "readings_csv"]]);
   } catch (e) {
     console.error(`grade failed: ${e && e.message ? e.message : e}`);
     process.exit(1);

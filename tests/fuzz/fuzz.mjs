@@ -298,9 +298,11 @@ const specs = {
       "typed beam model", "z_hit", "z_short", "z_max", "z_rand", "sigma_hit", "lambda_short")],
     graderBeginScans: [handleOf("Grader"), arg(() => "s.csv", "log name", "s.csv"), arg(() => 100, "log size", "bytes")],
     graderBeginPairs: [handleOf("Grader"), arg(() => "pairs.csv", "log name", "pairs.csv"), arg(() => smallPairs.length, "log size", "bytes"), arg(() => 8, "max_range")],
+    graderScore: [handleOf("Grader"), arg(() => ({ score: pick(["nav2", "chapter10"]) }), "grade options", "score")],
+    graderBeginNav2Scans: [handleOf("Grader"), arg(() => "s.csv", "log name", "s.csv"), arg(() => 100, "log size", "bytes")],
     graderPush: [handleOf("Grader"), arg(() => smallPairs, "log slice", "pairs.csv")],
     graderFinish: [handleOf("Grader")],
-    graderGrade: Object.assign([handleOf("Grader"), arg(() => ({ em_iterations: 2 }), "grade options", "seed", "pit_seed", "em_iterations", "write"), arg(() => () => {}, "progress")], slow),
+    graderGrade: Object.assign([handleOf("Grader"), arg(() => ({ em_iterations: 2 }), "grade options", "seed", "pit_seed", "em_iterations", "write", "score"), arg(() => () => {}, "progress")], slow),
   },
 };
 const common = { widgetConstants: [], drawSeed: [], bookSeed: [], limits: [], liveHandles: [] };

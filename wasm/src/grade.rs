@@ -5,13 +5,17 @@
 //! Two halves, so the Worker's module carries no drawing and every module keeps its size
 //! budget:
 //! - [`GradeVm`], the state machine the Worker drives (map, model, the log pushed in
-//!   slices, then the grade), exported as the `Grader` class only in the build with the
+//!   slices, then the grade under Chapter 10's score or nav2's, as the command line's
+//!   `--score`; nav2's reads the log a second time, as nav2 receives it), exported as the `Grader` class only in the build with the
 //!   `grade` feature (`web/pkg-grade`, loaded by the Worker when a grade starts), so the
 //!   page's own module stays within its size budget;
 //! - `drawGradeRow`, on the page's thread: one graded row's reliability diagram and PIT
 //!   histogram, drawn from the numbers of the report the Worker sent back ([`GradeRowView`]).
 //!   It is in the page's module (feature `page`), where all the drawing is.
 
+use inloop_lab::grade::nav2::{
+    chapter10_given, nav2_grade_files, params_of, Nav2Map, Nav2Readings, Nav2ScanReader,
+};
 use inloop_lab::grade::{
     check_file_size, file_label, grade, BeamParams, FileKind, GradeConfig, GradeFiles, GradeMap,
     GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
@@ -47,6 +51,38 @@ impl From<inloop_lab::robot::RobotFileError> for WidgetError {
 enum LogReader {
     Scans(ScanReader<GradeMap>),
     Pairs(PairReader),
+    /// The scan log's second pass, read as nav2's AMCL receives it.
+    Nav2(Nav2ScanReader),
+}
+
+/// Which function of the readings a grade scores: the command line's `--score`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Score {
+    /// nav2 AMCL's own beam or likelihood-field score, normalized along the beam (the
+    /// default for an AMCL file, or nav2's defaults, on a scan log).
+    Nav2,
+    /// Chapter 10's proper densities on the exact traversal.
+    Chapter10,
+}
+
+impl Score {
+    /// The name the page and the command line use.
+    pub fn id(self) -> &'static str {
+        match self {
+            Score::Nav2 => "nav2",
+            Score::Chapter10 => "chapter10",
+        }
+    }
+}
+
+/// The map's two files as they arrived, kept for nav2's own cells (its grid is built from
+/// the same bytes by nav2's rules, not from Chapter 10's).
+#[derive(Debug, Clone)]
+struct MapFiles {
+    yaml: String,
+    yaml_name: String,
+    pgm: Vec<u8>,
+    pgm_name: String,
 }
 
 /// How far a log has been read.
@@ -58,17 +94,22 @@ pub struct ReadProgress {
     pub rows: f64,
 }
 
-/// The four files a grade writes, for download.
+/// The files a grade writes, for download: the command line's, byte for byte.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GradeOutput {
-    /// The JSON report (`inloop-grade-v1`), which the page also reads its tiles from.
+    /// The score graded under (`nav2` or `chapter10`).
+    pub score: &'static str,
+    /// The JSON report (`inloop-grade-v1`, or `inloop-grade-nav2-v1` under nav2's score),
+    /// which the page also reads its tiles from.
     pub report_json: String,
     /// The Markdown report.
     pub report_markdown: String,
     /// The calibrated nav2 AMCL file.
     pub amcl_yaml: String,
-    /// The written model as a model file (`inloop-beam-model-v1`).
-    pub model_json: String,
+    /// The written model as a model file (`inloop-beam-model-v1`; Chapter 10's score only).
+    pub model_json: Option<String>,
+    /// Every reading as graded (`readings.csv`; nav2's score only).
+    pub readings_csv: Option<String>,
 }
 
 /// A grade's options as the page sends them.
@@ -82,6 +123,8 @@ pub struct GradeOptions {
     pub em_iterations: Option<f64>,
     /// The row to write back (`given`, `em`, `temperature_nll`, `temperature_ece`).
     pub write: Option<String>,
+    /// The score: `nav2` or `chapter10` (default: as the command line chooses).
+    pub score: Option<String>,
 }
 
 impl GradeOptions {
@@ -122,18 +165,37 @@ impl GradeOptions {
         }
         Ok(config)
     }
+
+    /// The score asked for, if any.
+    pub fn score(&self) -> WidgetResult<Option<Score>> {
+        match self.score.as_deref() {
+            None => Ok(None),
+            Some("nav2") => Ok(Some(Score::Nav2)),
+            Some("chapter10") => Ok(Some(Score::Chapter10)),
+            Some(other) => Err(WidgetError::new(format!(
+                "the score must be nav2 or chapter10 (got {:?})",
+                crate::error::clip(other)
+            ))
+            .in_field("grade options", "score")),
+        }
+    }
 }
 
 /// The grade's state: a map (for scans), a model, a log read in slices, its readings.
 #[derive(Debug)]
 pub struct GradeVm {
     map: Option<GradeMap>,
+    map_files: Option<MapFiles>,
     model: ModelChoice,
     reader: Option<LogReader>,
     /// The log's size as its `begin` announced it, and the bytes pushed so far: the
     /// announcement is a contract (no push past it, no finish short of it).
     log_bytes: (u64, u64),
     readings: Option<Readings>,
+    /// Whether `readings` came from a scan log (nav2's score needs one).
+    from_scans: bool,
+    /// The scan log as nav2 reads it (the second pass).
+    nav2: Option<Nav2Readings>,
 }
 
 impl GradeVm {
@@ -141,10 +203,13 @@ impl GradeVm {
     pub fn new() -> WidgetResult<GradeVm> {
         Ok(GradeVm {
             map: None,
+            map_files: None,
             model: ModelChoice::nav2_defaults()?,
             reader: None,
             log_bytes: (0, 0),
             readings: None,
+            from_scans: false,
+            nav2: None,
         })
     }
 
@@ -183,6 +248,12 @@ impl GradeVm {
             pgm,
             file_label(pgm_name),
         )?);
+        self.map_files = Some(MapFiles {
+            yaml: yaml.into(),
+            yaml_name: yaml_name.into(),
+            pgm: pgm.to_vec(),
+            pgm_name: pgm_name.into(),
+        });
         Ok(())
     }
 
@@ -203,7 +274,7 @@ impl GradeVm {
     }
 
     fn set_model(&mut self, model: ModelChoice) -> WidgetResult<()> {
-        if self.reader.is_some() || self.readings.is_some() {
+        if self.reader.is_some() || self.readings.is_some() || self.nav2.is_some() {
             return Err(WidgetError::new(
                 "choose the model before the log is read (an AMCL file's range limits apply while reading)",
             ));
@@ -221,6 +292,8 @@ impl GradeVm {
             WidgetError::new("a scan log needs its map: add the map's .yaml and .pgm")
         })?;
         self.readings = None;
+        self.nav2 = None;
+        self.from_scans = true;
         self.reader = Some(LogReader::Scans(ScanReader::new(
             label,
             map,
@@ -242,10 +315,59 @@ impl GradeVm {
         let size = checked_size(size)?;
         check_file_size(label, FileKind::Log, size)?;
         self.readings = None;
+        self.nav2 = None;
+        self.from_scans = false;
         self.reader = Some(LogReader::Pairs(PairReader::new(
             label,
             max_range,
             self.model.range_window(),
+        )));
+        self.log_bytes = (size, 0);
+        Ok(())
+    }
+
+    /// The score a grade with `asked` uses: as asked, else nav2's for an AMCL file (or
+    /// nav2's defaults) on a scan log and Chapter 10's otherwise, as on the command line.
+    /// Known once the log's first pass has finished.
+    pub fn score(&self, asked: Option<Score>) -> WidgetResult<Score> {
+        if self.readings.is_none() {
+            return Err(WidgetError::new(
+                "read a scan log (with its map) or a pair file first",
+            ));
+        }
+        let nav2_able = self.from_scans && matches!(self.model, ModelChoice::Amcl { .. });
+        match asked {
+            Some(Score::Nav2) if !nav2_able => Err(WidgetError::new(
+                "nav2's score grades an AMCL file (or nav2's defaults) on a scan log with its map; this model or log is graded by Chapter 10's score",
+            )
+            .in_field("grade options", "score")),
+            Some(score) => Ok(score),
+            None if nav2_able => Ok(Score::Nav2),
+            None => Ok(Score::Chapter10),
+        }
+    }
+
+    /// Starts the scan log's second pass, read as nav2's AMCL receives it (its cells, its
+    /// reading rules, the AMCL file's limits), after the first pass has finished.
+    pub fn begin_nav2_scans(&mut self, name: &str, size: f64) -> WidgetResult<()> {
+        self.score(Some(Score::Nav2))?;
+        let label = file_label(name);
+        let size = checked_size(size)?;
+        check_file_size(label, FileKind::Log, size)?;
+        let files = self.map_files.as_ref().ok_or_else(|| {
+            WidgetError::new("a scan log needs its map: add the map's .yaml and .pgm")
+        })?;
+        let map = Nav2Map::load(
+            &files.yaml,
+            file_label(&files.yaml_name),
+            &files.pgm,
+            file_label(&files.pgm_name),
+        )?;
+        self.nav2 = None;
+        self.reader = Some(LogReader::Nav2(Nav2ScanReader::new(
+            label,
+            map,
+            &params_of(&self.model),
         )));
         self.log_bytes = (size, 0);
         Ok(())
@@ -271,6 +393,10 @@ impl GradeVm {
                 r.push(bytes)?;
                 r.progress()
             }
+            Some(LogReader::Nav2(r)) => {
+                r.push(bytes)?;
+                r.progress()
+            }
             None => return Err(WidgetError::new("no log is being read")),
         };
         self.log_bytes.1 = after;
@@ -291,28 +417,54 @@ impl GradeVm {
         let readings = match self.reader.take() {
             Some(LogReader::Scans(r)) => r.finish()?,
             Some(LogReader::Pairs(r)) => r.finish()?,
+            Some(LogReader::Nav2(r)) => {
+                self.nav2 = Some(r.finish()?);
+                return Ok(());
+            }
             None => return Err(WidgetError::new("no log is being read")),
         };
         self.readings = Some(readings);
         Ok(())
     }
 
-    /// Grades the model on the readings; `progress` hears each step as it starts.
+    /// Grades the model on the readings under `score` (see [`GradeVm::score`]); `progress`
+    /// hears each of Chapter 10's steps as it starts.
     pub fn grade(
         &self,
         config: &GradeConfig,
+        score: Option<Score>,
         progress: &mut dyn FnMut(GradeStep),
     ) -> WidgetResult<GradeOutput> {
+        let score = self.score(score)?;
         let readings = self.readings.as_ref().ok_or_else(|| {
             WidgetError::new("read a scan log (with its map) or a pair file first")
         })?;
+        if score == Score::Nav2 {
+            let data = self.nav2.as_ref().filter(|_| self.reader.is_none()).ok_or_else(|| {
+                WidgetError::new(
+                    "nav2's score reads the scan log a second time, as nav2 receives it: begin, push and finish its nav2 pass first",
+                )
+            })?;
+            let chapter10 = chapter10_given(readings, &self.model, config)?;
+            let (_, files) = nav2_grade_files(data, &self.model, config, Some(&chapter10))?;
+            return Ok(GradeOutput {
+                score: score.id(),
+                report_json: files.report_json,
+                report_markdown: files.report_markdown,
+                amcl_yaml: files.amcl_yaml,
+                model_json: None,
+                readings_csv: Some(files.readings_csv),
+            });
+        }
         let g = grade(readings, &self.model, config, progress)?;
         let files = GradeFiles::new(readings, &self.model, &g)?;
         Ok(GradeOutput {
+            score: score.id(),
             report_json: files.report_json,
             report_markdown: files.report_markdown,
             amcl_yaml: files.amcl_yaml,
-            model_json: files.model_json,
+            model_json: Some(files.model_json),
+            readings_csv: None,
         })
     }
 }
@@ -459,7 +611,7 @@ pub fn draw_grade_row(
 
 impl GradeOptions {
     /// The fields of the options object, as the page spells them.
-    pub const FIELDS: [&'static str; 4] = ["seed", "pit_seed", "em_iterations", "write"];
+    pub const FIELDS: [&'static str; 5] = ["seed", "pit_seed", "em_iterations", "write", "score"];
 
     /// The options from JavaScript's object (every field optional; unknown fields and wrong
     /// types refused).
@@ -470,6 +622,7 @@ impl GradeOptions {
             pit_seed: f.string("pit_seed")?,
             em_iterations: f.number("em_iterations")?,
             write: f.string("write")?,
+            score: f.string("score")?,
         })
     }
 }
@@ -625,6 +778,28 @@ pub fn grader_begin_pairs(
     })?)
 }
 
+/// The score a grade with `options` uses (`"nav2"` or `"chapter10"`), once the log's first
+/// pass has finished: `"nav2"` asks for the nav2 pass before the grade.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderScore)]
+pub fn grader_score(h: JsValue, options: JsValue) -> Result<String, JsError> {
+    let options = GradeOptions::from_value(js::config("grade options", &options)?)?;
+    let asked = options.score()?;
+    let score = crate::handles::with(&GRADERS, &h, |vm| vm.score(asked))?;
+    Ok(score.id().into())
+}
+
+/// Starts the scan log's nav2 pass (the same file again, `size` bytes), after its first.
+#[cfg(feature = "grade")]
+#[wasm_bindgen(js_name = graderBeginNav2Scans)]
+pub fn grader_begin_nav2_scans(h: JsValue, name: JsValue, size: JsValue) -> Result<(), JsError> {
+    let name = name_arg("log name", &name)?;
+    let size = js::number("log size", &size)?;
+    Ok(crate::handles::with(&GRADERS, &h, |vm| {
+        vm.begin_nav2_scans(&name, size)
+    })?)
+}
+
 /// Feeds a slice of the log (a Uint8Array); returns `{bytes, rows}` read so far.
 #[cfg(feature = "grade")]
 #[wasm_bindgen(js_name = graderPush)]
@@ -643,12 +818,14 @@ pub fn grader_finish(h: JsValue) -> Result<(), JsError> {
 
 /// Grades; `progress(step, steps, text)` is called as each step starts (an exception it
 /// throws is caught and ignored; a call back into this grader meanwhile is refused as
-/// busy). Returns `{report_json, report_markdown, amcl_yaml, model_json}`.
+/// busy). Returns `{score, report_json, report_markdown, amcl_yaml, model_json,
+/// readings_csv}` (the last two as the score writes them, else undefined).
 #[cfg(feature = "grade")]
 #[wasm_bindgen(js_name = graderGrade)]
 pub fn grader_grade(h: JsValue, options: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
     let options = GradeOptions::from_value(js::config("grade options", &options)?)?;
     let config = options.config()?;
+    let score = options.score()?;
     let progress = if progress.is_undefined() {
         None
     } else {
@@ -666,7 +843,7 @@ pub fn grader_grade(h: JsValue, options: JsValue, progress: JsValue) -> Result<J
                 );
             }
         };
-        vm.grade(&config, &mut report)
+        vm.grade(&config, score, &mut report)
     })?;
     crate::handles::to_js(&out)
 }
@@ -702,7 +879,9 @@ mod tests {
         vm.finish().unwrap();
         let mut steps = Vec::new();
         let out = vm
-            .grade(&GradeConfig::default(), &mut |s| steps.push(s))
+            .grade(&GradeConfig::default(), Some(Score::Chapter10), &mut |s| {
+                steps.push(s)
+            })
             .unwrap();
         assert_eq!(steps, GradeStep::ALL);
 
@@ -716,7 +895,108 @@ mod tests {
         assert_eq!(out.report_json, files.report_json);
         assert_eq!(out.report_markdown, files.report_markdown);
         assert_eq!(out.amcl_yaml, files.amcl_yaml);
-        assert_eq!(out.model_json, files.model_json);
+        assert_eq!(out.model_json, Some(files.model_json));
+        assert_eq!((out.score, out.readings_csv), ("chapter10", None));
+    }
+
+    /// nav2's score in the page: the same AMCL file on the same log is nav2's by default,
+    /// the log's second pass reads it as nav2 receives it, and the four files are the
+    /// command line's `--score nav2` files, byte for byte.
+    #[test]
+    fn the_page_nav2_grade_writes_the_labs_bytes() {
+        let mut vm = GradeVm::new().unwrap();
+        vm.set_map(YAML, "maps/apartment.yaml", PGM, "apartment.pgm")
+            .unwrap();
+        vm.set_model_file(AMCL, "amcl_hand_tuned.yaml").unwrap();
+        let e = vm.score(None).unwrap_err();
+        assert!(e.0.contains("first"), "{e}");
+        vm.begin_scans("scans_clinic.csv", SCANS.len() as f64)
+            .unwrap();
+        for slice in SCANS.as_bytes().chunks(40_000) {
+            vm.push(slice).unwrap();
+        }
+        vm.finish().unwrap();
+        assert_eq!(vm.score(None).unwrap(), Score::Nav2);
+        assert_eq!(vm.score(Some(Score::Chapter10)).unwrap(), Score::Chapter10);
+        let e = vm
+            .grade(&GradeConfig::default(), None, &mut |_| {})
+            .unwrap_err();
+        assert!(e.0.contains("second time"), "{e}");
+        vm.begin_nav2_scans("scans_clinic.csv", SCANS.len() as f64)
+            .unwrap();
+        for slice in SCANS.as_bytes().chunks(40_000) {
+            vm.push(slice).unwrap();
+        }
+        let e = vm
+            .grade(&GradeConfig::default(), None, &mut |_| {})
+            .unwrap_err();
+        assert!(e.0.contains("second time"), "{e}");
+        vm.finish().unwrap();
+        let out = vm
+            .grade(&GradeConfig::default(), None, &mut |_| {})
+            .unwrap();
+
+        let choice = ModelChoice::from_file(AMCL, "amcl_hand_tuned.yaml").unwrap();
+        let map = GradeMap::load(YAML, "apartment.yaml", PGM, "apartment.pgm").unwrap();
+        let mut reader = ScanReader::new("scans_clinic.csv", &map, choice.range_window());
+        reader.push(SCANS.as_bytes()).unwrap();
+        let readings = reader.finish().unwrap();
+        let config = GradeConfig::default();
+        let chapter10 = chapter10_given(&readings, &choice, &config).unwrap();
+        let nav2_map = Nav2Map::load(YAML, "apartment.yaml", PGM, "apartment.pgm").unwrap();
+        let mut reader = Nav2ScanReader::new("scans_clinic.csv", nav2_map, &params_of(&choice));
+        reader.push(SCANS.as_bytes()).unwrap();
+        let data = reader.finish().unwrap();
+        let (_, files) = nav2_grade_files(&data, &choice, &config, Some(&chapter10)).unwrap();
+        assert_eq!(out.score, "nav2");
+        assert_eq!(out.report_json, files.report_json);
+        assert_eq!(out.report_markdown, files.report_markdown);
+        assert_eq!(out.amcl_yaml, files.amcl_yaml);
+        assert_eq!(out.readings_csv, Some(files.readings_csv));
+        assert_eq!(out.model_json, None);
+        assert!(out.report_json.contains("inloop-grade-nav2-v1"));
+    }
+
+    /// nav2's score is refused where the command line refuses it: a model that is not an
+    /// AMCL file, or a pair file; an unknown score names its field.
+    #[test]
+    fn the_nav2_score_needs_an_amcl_model_and_a_scan_log() {
+        let mut vm = GradeVm::new().unwrap();
+        vm.set_map(YAML, "apartment.yaml", PGM, "apartment.pgm")
+            .unwrap();
+        vm.set_hand_tuned(0.05).unwrap();
+        vm.begin_scans("scans_clinic.csv", SCANS.len() as f64)
+            .unwrap();
+        vm.push(SCANS.as_bytes()).unwrap();
+        vm.finish().unwrap();
+        assert_eq!(vm.score(None).unwrap(), Score::Chapter10);
+        let e = vm.score(Some(Score::Nav2)).unwrap_err();
+        assert!(e.0.contains("nav2's score grades an AMCL file"), "{e}");
+        assert!(e.0.contains("score"), "{e}");
+        let e = vm
+            .begin_nav2_scans("scans_clinic.csv", SCANS.len() as f64)
+            .unwrap_err();
+        assert!(e.0.contains("AMCL file"), "{e}");
+
+        let mut vm = GradeVm::new().unwrap();
+        vm.set_model_file(AMCL, "amcl_hand_tuned.yaml").unwrap();
+        let pairs = "z_star,z\n1.0,1.01\n2.0,1.98\n";
+        vm.begin_pairs("p.csv", pairs.len() as f64, Some(8.0))
+            .unwrap();
+        vm.push(pairs.as_bytes()).unwrap();
+        vm.finish().unwrap();
+        assert_eq!(vm.score(None).unwrap(), Score::Chapter10);
+        assert!(vm.score(Some(Score::Nav2)).is_err());
+
+        let options = GradeOptions {
+            score: Some("amcl".into()),
+            ..GradeOptions::default()
+        };
+        let e = options.score().unwrap_err();
+        assert!(
+            e.0.contains("nav2 or chapter10") && e.0.contains("score"),
+            "{e}"
+        );
     }
 
     /// The size a log's `begin` announced is a contract: a slice past it is refused before
@@ -749,7 +1029,8 @@ mod tests {
         let second = vm.push(tail).unwrap();
         assert!(second.bytes > first.bytes);
         vm.finish().unwrap();
-        vm.grade(&GradeConfig::default(), &mut |_| {}).unwrap();
+        vm.grade(&GradeConfig::default(), Some(Score::Chapter10), &mut |_| {})
+            .unwrap();
 
         vm.begin_pairs("p.csv", 10.0, Some(8.0)).unwrap();
         let e = vm.push(&[b'0'; 67]).unwrap_err();
@@ -773,7 +1054,9 @@ mod tests {
             e.0.starts_with("apartment.yaml line 3: 'resolution'"),
             "{e}"
         );
-        let e = vm.grade(&GradeConfig::default(), &mut |_| {}).unwrap_err();
+        let e = vm
+            .grade(&GradeConfig::default(), None, &mut |_| {})
+            .unwrap_err();
         assert!(e.0.contains("first"), "{e}");
         vm.set_map(YAML, "apartment.yaml", PGM, "apartment.pgm")
             .unwrap();

@@ -7,13 +7,13 @@
 // parameter file (.yaml) or a model file (.json). A Worker (lib/grade-worker.mjs) reads
 // and grades them, so the page never freezes; nothing is uploaded. The results are the
 // report's own numbers: the tiles, the table and the two charts are read from the JSON
-// report the Worker returns, and the four output files are offered for download.
+// report the Worker returns (Chapter 10's or nav2's, whichever score graded it), and the
+// output files are offered for download.
 
 import { el, fmt, nextId } from "../lib/dom.mjs";
 import { withCssomStyles } from "../lib/csp.mjs";
 import { workerUrl } from "../lib/assets.mjs";
 
-const ROWS = ["given", "em", "temperature_nll", "temperature_ece"];
 const BEAM_FIELDS = [
   ["z_hit", 0.92],
   ["z_short", 0],
@@ -25,9 +25,28 @@ const BEAM_FIELDS = [
 const DOWNLOADS = [
   ["amcl", "calibrated AMCL file", "amcl_calibrated.yaml", "amcl_yaml", "application/yaml"],
   ["model", "model file (JSON)", "model.json", "model_json", "application/json"],
+  ["readings", "readings (CSV)", "readings.csv", "readings_csv", "text/csv"],
   ["json", "report (JSON)", "report.json", "report_json", "application/json"],
   ["md", "report (Markdown)", "report.md", "report_markdown", "text/markdown"],
 ];
+
+/** The nav2 report's schema tag (`lab/src/grade/nav2/report.rs`). */
+const NAV2_SCHEMA = "inloop-grade-nav2-v1";
+
+/**
+ * A nav2 report's rows in the shape the panel reads Chapter 10's in (the same numbers,
+ * renamed: nav2's rows carry their held-out report in `held_out`).
+ */
+function nav2Rows(r) {
+  return r.rows.map((x) => ({
+    id: x.row,
+    label: x.label,
+    model: x.model,
+    claimed_sigma_hit: x.model.sigma_hit,
+    validation_nll: x.validation_nll,
+    ...x.held_out,
+  }));
+}
 
 /** The role of a file, from its name and first bytes: map, pgm, scans, pairs, model. */
 async function classify(file) {
@@ -109,6 +128,11 @@ export class ClinicGrade {
       el("option", { value: "typed", text: "a beam model typed in" }),
     ]);
     e.kind.addEventListener("change", () => this.#showModelFields());
+    e.score = el("select", { "data-grade": "score" }, [
+      el("option", { value: "", text: "as the command line chooses (nav2's for an AMCL file on a scan log)" }),
+      el("option", { value: "nav2", text: "nav2 AMCL's own beam or likelihood-field score" }),
+      el("option", { value: "chapter10", text: "Chapter 10's densities" }),
+    ]);
     e.sigma = el("input", { type: "number", min: 0.01, max: 0.3, step: 0.005, value: 0.05, "data-grade": "sigma" });
     e.beam = BEAM_FIELDS.map(([key, v]) => [key, el("input", { type: "number", step: "any", value: v, "data-grade": `beam-${key}` })]);
     e.sigmaField = field("σ_hit (m)", e.sigma);
@@ -128,10 +152,11 @@ export class ClinicGrade {
     e.results = el("div", { class: "grade-results", "data-grade": "results", hidden: true });
     this.node = el("section", { class: "clinic-grade", "data-grade": "panel", "data-state": "idle", "data-files": "0", "aria-label": "grade your own sensor" }, [
       el("h3", { text: "Grade your own sensor" }),
-      el("p", { class: "caption", text: "The same instrument on your robot's map and log: the model as given, EM's fit from it, the NLL and ECE temperatures, each graded on held-out scans, and a calibrated AMCL file back." }),
+      el("p", { class: "caption", text: "The same instrument on your robot's map and log: the model as given, its fit (in nav2 AMCL's own terms under nav2's score, by EM under Chapter 10's), the NLL and ECE temperatures, each graded on held-out scans, and a calibrated AMCL file back." }),
       e.drop,
       e.list,
       el("div", { class: "controls" }, [field("model", e.kind), e.sigmaField, e.beamFields]),
+      el("div", { class: "controls" }, [field("score", e.score)]),
       el("div", { class: "controls" }, [field("max range (m, pair files)", e.maxRange), field("seed", e.seed), field("PIT seed", e.pitSeed), e.run, e.cancel, e.clear]),
       e.progress,
       e.status,
@@ -252,6 +277,7 @@ export class ClinicGrade {
     const options = { seed: Number(this.#els.seed.value) };
     const pit = this.#els.pitSeed.value.trim();
     if (pit) options.pit_seed = pit;
+    if (this.#els.score.value) options.score = this.#els.score.value;
     return options;
   }
 
@@ -278,7 +304,8 @@ export class ClinicGrade {
       if (data.type === "read") {
         const share = data.total ? data.bytes / data.total : 1;
         this.#els.progress.value = 0.5 * share;
-        this.#els.status.textContent = `Reading ${log.file.name}: ${Math.round(100 * share)}% (${(data.bytes / 1e6).toFixed(1)} of ${(data.total / 1e6).toFixed(1)} MB, ${data.rows} rows)`;
+        const pass = data.pass === 2 ? ", second pass, as nav2's AMCL reads it" : "";
+        this.#els.status.textContent = `Reading ${log.file.name}${pass}: ${Math.round(100 * share)}% (${(data.bytes / 1e6).toFixed(1)} of ${(data.total / 1e6).toFixed(1)} MB, ${data.rows} rows)`;
       } else if (data.type === "step") {
         this.node.dataset.state = "grading";
         this.#els.progress.value = 0.5 + (0.5 * data.step) / data.steps;
@@ -300,15 +327,49 @@ export class ClinicGrade {
 
   async #show(result) {
     this.#result = result;
-    this.#report = JSON.parse(result.report_json);
+    const report = JSON.parse(result.report_json);
+    const nav2 = report.schema === NAV2_SCHEMA;
+    this.#report = nav2 ? { ...report, rows: nav2Rows(report) } : report;
     this.#shown = this.#report.written;
     this.#els.progress.value = 1;
     this.#buildResults();
     this.node.dataset.state = "done";
+    this.node.dataset.score = result.score;
     const r = this.#report;
-    this.#els.status.textContent =
-      `Graded ${r.readings.graded} readings (${r.readings.set_aside} set aside) on ${r.split.held_out.scans} held-out scans; ` +
-      `written back: ${r.rows.find((x) => x.id === r.written).label}.`;
+    const written = r.rows.find((x) => x.id === r.written).label;
+    this.#els.status.textContent = nav2
+      ? `Graded ${r.tally.scored} of ${r.tally.readings} readings under nav2's ${r.laser_model_type} score ` +
+        `(${r.tally.readings - r.tally.scored} set aside as nav2 does) on ${r.split.held_out_scans} held-out scans; written back: ${written}.`
+      : `Graded ${r.readings.graded} readings (${r.readings.set_aside} set aside) on ${r.split.held_out.scans} held-out scans; ` +
+        `written back: ${written}.`;
+  }
+
+  /** The notes under the table: how each row was fitted, and the split. */
+  #notes() {
+    const r = this.#report;
+    if (r.schema === NAV2_SCHEMA) {
+      const d = r.downstream;
+      const tile = (t) => `ESS ${fmt(t.ess_nav2, 2)}, error ${fmt(t.error_nav2, 3)} m (a product of the normalized densities: ESS ${fmt(t.ess_product, 2)}, error ${fmt(t.error_product, 3)} m)`;
+      const raised = r.raised_from_zero.length
+        ? ` Started from a small positive weight instead of the file's 0: ${r.raised_from_zero.join(", ")}.`
+        : "";
+      return [
+        ["downstream", `What nav2 does with it: one update of ${d.clouds} clouds of ${d.particles} particles around held-out poses (prior error ${fmt(d.prior_error, 3)} m), combined as nav2 does (1 + Σ pz³): the model as given ${tile(d.given)}; the written one ${tile(d.written)}.`],
+        ["fit", `Fitted by maximum likelihood of nav2's normalized per-beam density, model type kept (${r.laser_model_type}).${raised}`],
+        ["temperatures", `Temperatures on validation (a σ_hit scale): s = ${fmt(r.temperatures[0], 4)} by NLL, s = ${fmt(r.temperatures[1], 4)} by ECE.`],
+        ["split", `Split: fit ${r.split.fit_scans} scans, validation ${r.split.validation_scans}, held out ${r.split.held_out_scans}; PIT seed ${r.pit_seed}.`],
+      ];
+    }
+    const em = r.em;
+    const ll = em.mean_log_likelihood;
+    const trap = em.zero_weight_trap.length
+      ? `Zero-weight trap: ${em.zero_weight_trap.join(", ")} started at exactly 0 and stayed there; EM cannot bring back a component with no weight.`
+      : "No component started at zero weight.";
+    return [
+      ["em", `EM: mean log-likelihood ${fmt(ll[0], 4)} → ${fmt(ll[ll.length - 1], 4)} nats per beam over ${r.em_iterations} iterations. ${trap}`],
+      ["temperatures", `Temperatures on validation: s = ${fmt(r.temperature.nll.scale, 4)} by NLL, s = ${fmt(r.temperature.ece.scale, 4)} by ECE.`],
+      ["split", `Split (${r.split.source === "file" ? "the file's split column" : `seed ${r.seed}`}): fit ${r.split.fit.scans} scans, validation ${r.split.validation.scans}, held out ${r.split.held_out.scans}; PIT seed ${r.pit_seed}.`],
+    ];
   }
 
   #buildResults() {
@@ -334,10 +395,9 @@ export class ClinicGrade {
       p: tile("p-value", "p"),
       val: tile("validation NLL", "validation"),
     };
-    e.rowButtons = ROWS.map((id) => {
-      const row = r.rows.find((x) => x.id === id);
-      const b = el("button", { type: "button", "data-grade-row": id, "aria-pressed": "false", text: row.label });
-      b.addEventListener("click", () => this.#guard(() => this.#select(id)));
+    e.rowButtons = r.rows.map((row) => {
+      const b = el("button", { type: "button", "data-grade-row": row.id, "aria-pressed": "false", text: row.label });
+      b.addEventListener("click", () => this.#guard(() => this.#select(row.id)));
       return b;
     });
     const head = ["model", "laser model", "σ_hit", "held-out NLL", "ECE", "PIT χ²", "validation NLL"];
@@ -355,20 +415,12 @@ export class ClinicGrade {
         ]),
       )),
     ]);
-    const em = r.em;
-    const ll = em.mean_log_likelihood;
-    const trap = em.zero_weight_trap.length
-      ? `Zero-weight trap: ${em.zero_weight_trap.join(", ")} started at exactly 0 and stayed there; EM cannot bring back a component with no weight.`
-      : "No component started at zero weight.";
-    const notes = el("ul", { class: "grade-notes", "data-grade": "notes" }, [
-      el("li", { "data-grade": "em", text: `EM: mean log-likelihood ${fmt(ll[0], 4)} → ${fmt(ll[ll.length - 1], 4)} nats per beam over ${r.em_iterations} iterations. ${trap}` }),
-      el("li", { "data-grade": "temperatures", text: `Temperatures on validation: s = ${fmt(r.temperature.nll.scale, 4)} by NLL, s = ${fmt(r.temperature.ece.scale, 4)} by ECE.` }),
-      el("li", { "data-grade": "split", text: `Split (${r.split.source === "file" ? "the file's split column" : `seed ${r.seed}`}): fit ${r.split.fit.scans} scans, validation ${r.split.validation.scans}, held out ${r.split.held_out.scans}; PIT seed ${r.pit_seed}.` }),
-    ]);
+    const notes = el("ul", { class: "grade-notes", "data-grade": "notes" },
+      this.#notes().map(([key, text]) => el("li", { "data-grade": key, text })));
     const warnings = el("ul", { class: "grade-warnings", "data-grade": "warnings" },
       r.warnings.map((w) => el("li", { text: w })));
     const downloads = el("div", { class: "controls", role: "group", "aria-label": "download the grade's files" },
-      DOWNLOADS.map(([key, label, name, field, type]) => {
+      DOWNLOADS.filter(([, , , field]) => typeof this.#result[field] === "string").map(([key, label, name, field, type]) => {
         const b = el("button", { type: "button", "data-grade-download": key, text: `download the ${label}` });
         b.addEventListener("click", () => download(this.#result[field], name, type));
         return b;

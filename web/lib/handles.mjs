@@ -177,6 +177,10 @@ export function wrapGrade(m) {
     setBeam(params) { m.graderSetBeam(this.handle, params); }
     beginScans(name, size) { m.graderBeginScans(this.handle, name, size); }
     beginPairs(name, size, maxRange) { m.graderBeginPairs(this.handle, name, size, maxRange); }
+    /** The score a grade with `options` uses ("nav2" or "chapter10"), after the first pass. */
+    score(options) { return m.graderScore(this.handle, options); }
+    /** Starts the scan log's second pass, read as nav2's AMCL receives it. */
+    beginNav2Scans(name, size) { m.graderBeginNav2Scans(this.handle, name, size); }
     push(bytes) { return m.graderPush(this.handle, exact(Uint8Array, bytes)); }
     finish() { m.graderFinish(this.handle); }
     grade(options, progress) { return m.graderGrade(this.handle, options, progress); }
