@@ -24,6 +24,7 @@
 
 use std::collections::BTreeMap;
 use std::io::{BufRead, Read};
+use std::path::Path;
 
 use crate::csv::ScanRow;
 use crate::error::{LogError, LogResult, Place};
@@ -146,7 +147,27 @@ impl Params {
     }
 }
 
-/// Reads the log from `input` (already un-gzipped), handing each scan to `sink` as it is
+/// Opens a log for [`read_carmen`], un-gzipping it when it starts with gzip's magic bytes
+/// (`.log.gz`, `.clf.gz`, or a gzipped file under any name).
+pub fn open_log(path: &Path) -> LogResult<Box<dyn BufRead>> {
+    let label = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let file = std::fs::File::open(path).map_err(|e| LogError::file(&label, e.to_string()))?;
+    let mut reader = std::io::BufReader::new(file);
+    let head = reader
+        .fill_buf()
+        .map_err(|e| LogError::file(&label, e.to_string()))?;
+    if head.starts_with(&[0x1f, 0x8b]) {
+        let gz = flate2::bufread::MultiGzDecoder::new(reader);
+        Ok(Box::new(std::io::BufReader::new(gz)))
+    } else {
+        Ok(Box::new(reader))
+    }
+}
+
+/// Reads the log from `input` (already un-gzipped: [`open_log`]), handing each scan to `sink` as it is
 /// read.
 pub fn read_carmen(
     file: &str,

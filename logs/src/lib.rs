@@ -25,7 +25,7 @@ pub mod recording;
 pub mod tf;
 
 pub use bag::{open_bag, Bag, BagMessage, Storage};
-pub use carmen::{read_carmen, CarmenOptions, CarmenSummary, Laser, PoseOf};
+pub use carmen::{open_log, read_carmen, CarmenOptions, CarmenSummary, Laser, PoseOf};
 pub use csv::{ScanRow, HEADER};
 pub use error::{LogError, LogResult, Place};
 pub use map::{map_files, MapFiles};

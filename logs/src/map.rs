@@ -1,6 +1,9 @@
 //! A bag's `nav_msgs/msg/OccupancyGrid` as the map_server files a grade reads: the YAML
 //! and the PGM nav2's map_saver writes in its default `trinary` mode (occupied at 65 or
 //! more, free at 25 or less, else unknown; the image's first row is the grid's top row).
+//! The resolution, a `float32` in the message, is written as the shortest decimal that
+//! reads back as that `float32` (`0.05`, not `0.05000000074505806`): the value the map's
+//! own YAML most likely said, and the one map_server would publish again.
 
 use crate::error::{LogError, LogResult};
 use crate::msgs::OccupancyGrid;
@@ -56,7 +59,7 @@ pub fn map_files(grid: &OccupancyGrid, stem: &str, file: &str) -> LogResult<MapF
     let pgm_name = format!("{stem}.pgm");
     let yaml = format!(
         "image: {pgm_name}\nmode: trinary\nresolution: {:?}\norigin: [{:?}, {:?}, {:?}]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n",
-        f64::from(grid.resolution),
+        grid.resolution,
         o.translation[0],
         o.translation[1],
         yaw(o.rotation)

@@ -1,0 +1,206 @@
+//! One recording of the simulated robot, written by an independent tool
+//! (`tools/rosbags/make_recording.py`, the Python `rosbags` package) as a ROS 2 bag in MCAP
+//! and in SQLite3 storage, as a CARMEN log and as the grade's scan CSV (`tests/recording/`):
+//! every input reaches the grade through the same scan reader and gives the same readings
+//! and the same grade bytes, under Chapter 10's score and under nav2's.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use inloop_lab::grade::nav2::{nav2_grade_files, params_of, Nav2Map, Nav2ScanReader};
+use inloop_lab::grade::{grade, GradeConfig, GradeFiles, GradeMap, ModelChoice, ScanReader};
+use inloop_logs::{
+    convert_bag, find_map, map_files, open_bag, open_log, read_carmen, BagOptions, CarmenOptions,
+    LogError, ScanRow, HEADER,
+};
+
+/// The label every input is graded under, so the reports may be compared byte for byte
+/// (a report names its source; that name is the one difference the inputs are allowed).
+const LABEL: &str = "recording";
+
+fn dir() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/recording"))
+}
+
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data")).join(name)
+}
+
+/// An input of the recording, as the scan CSV's bytes reach the reader.
+enum Input {
+    Csv(PathBuf),
+    Bag(PathBuf, BagOptions),
+    Carmen(PathBuf),
+}
+
+/// Streams `input` as scan-CSV bytes into `push`.
+fn feed(input: &Input, push: &mut dyn FnMut(&[u8]) -> Result<(), String>) -> Result<(), String> {
+    let mut line = String::new();
+    let mut row = |r: &ScanRow, push: &mut dyn FnMut(&[u8]) -> Result<(), String>| {
+        line.clear();
+        r.write_csv(&mut line);
+        push(line.as_bytes()).map_err(|e| LogError::file(LABEL, e))
+    };
+    match input {
+        Input::Csv(p) => push(&std::fs::read(p).unwrap()),
+        Input::Bag(p, options) => {
+            push(HEADER.as_bytes())?;
+            let bag = open_bag(p).map_err(|e| e.to_string())?;
+            let s = convert_bag(&bag, options, &mut |r| row(r, push), &mut |_| {})
+                .map_err(|e| e.to_string())?;
+            assert_eq!((s.scans, s.written, s.set_aside), (300, 300, 0), "{s:?}");
+            Ok(())
+        }
+        Input::Carmen(p) => {
+            push(HEADER.as_bytes())?;
+            let log = open_log(p).map_err(|e| e.to_string())?;
+            let s = read_carmen(LABEL, log, &CarmenOptions::default(), |r| row(&r, push))
+                .map_err(|e| e.to_string())?;
+            assert_eq!(s.scans, 300);
+            assert_eq!(s.skipped.get("ODOM"), Some(&300));
+            Ok(())
+        }
+    }
+}
+
+fn inputs() -> Vec<(String, Input)> {
+    let d = dir();
+    let gz = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rec.clf.gz");
+    let mut enc = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    enc.write_all(&std::fs::read(d.join("rec.clf")).unwrap())
+        .unwrap();
+    std::fs::write(&gz, enc.finish().unwrap()).unwrap();
+    let pose_topic = BagOptions {
+        pose_topic: Some("/amcl_pose".to_string()),
+        ..BagOptions::default()
+    };
+    vec![
+        ("csv".to_string(), Input::Csv(d.join("scans.csv"))),
+        (
+            "mcap, tf".to_string(),
+            Input::Bag(d.join("rec_mcap"), BagOptions::default()),
+        ),
+        (
+            "sqlite3, tf".to_string(),
+            Input::Bag(d.join("rec_sqlite3"), BagOptions::default()),
+        ),
+        (
+            "mcap file, /amcl_pose".to_string(),
+            Input::Bag(d.join("rec_mcap/rec_mcap.mcap"), pose_topic.clone()),
+        ),
+        (
+            "sqlite3 file, /amcl_pose".to_string(),
+            Input::Bag(d.join("rec_sqlite3/rec_sqlite3.db3"), pose_topic),
+        ),
+        ("carmen".to_string(), Input::Carmen(d.join("rec.clf"))),
+        ("carmen, gzip".to_string(), Input::Carmen(gz)),
+    ]
+}
+
+fn map() -> (String, Vec<u8>) {
+    (
+        std::fs::read_to_string(data("apartment.yaml")).unwrap(),
+        std::fs::read(data("apartment.pgm")).unwrap(),
+    )
+}
+
+fn choice() -> ModelChoice {
+    let amcl = std::fs::read_to_string(data("amcl_hand_tuned.yaml")).unwrap();
+    ModelChoice::from_file(&amcl, "amcl_hand_tuned.yaml").unwrap()
+}
+
+#[test]
+fn every_input_of_one_recording_gives_the_same_chapter10_grade_bytes() {
+    let (yaml, pgm) = map();
+    let map = GradeMap::load(&yaml, "apartment.yaml", &pgm, "apartment.pgm").unwrap();
+    let choice = choice();
+    let config = GradeConfig::default();
+    let mut first: Option<(String, GradeFiles)> = None;
+    for (name, input) in inputs() {
+        let mut reader = ScanReader::new(LABEL, &map, choice.range_window());
+        feed(&input, &mut |b| reader.push(b).map_err(|e| e.to_string())).unwrap();
+        let readings = reader.finish().unwrap();
+        assert_eq!(readings.scans.len(), 300, "{name}");
+        assert!(
+            readings.tally.no_returns > 0,
+            "{name}: the no-return readings are graded"
+        );
+        let g = grade(&readings, &choice, &config, &mut |_| {}).unwrap();
+        let files = GradeFiles::new(&readings, &choice, &g).unwrap();
+        match &first {
+            None => first = Some((name, files)),
+            Some((first_name, f)) => {
+                assert!(
+                    f.report_json == files.report_json,
+                    "{name}'s report.json differs from {first_name}'s"
+                );
+                assert!(
+                    f.report_markdown == files.report_markdown,
+                    "{name}'s report.md differs"
+                );
+                assert!(
+                    f.amcl_yaml == files.amcl_yaml,
+                    "{name}'s amcl_calibrated.yaml differs"
+                );
+                assert!(
+                    f.model_json == files.model_json,
+                    "{name}'s model.json differs"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn every_input_of_one_recording_gives_the_same_nav2_grade_bytes() {
+    let (yaml, pgm) = map();
+    let choice = choice();
+    let params = params_of(&choice);
+    let config = GradeConfig::default();
+    let mut first: Option<(String, String, String)> = None;
+    for (name, input) in inputs() {
+        let nav2_map = Nav2Map::load(&yaml, "apartment.yaml", &pgm, "apartment.pgm").unwrap();
+        let mut reader = Nav2ScanReader::new(LABEL, nav2_map, &params);
+        feed(&input, &mut |b| reader.push(b).map_err(|e| e.to_string())).unwrap();
+        let data = reader.finish().unwrap();
+        let (_, files) = nav2_grade_files(&data, &choice, &config, None).unwrap();
+        let got = (files.report_json, files.amcl_yaml, files.readings_csv);
+        match &first {
+            None => first = Some(got),
+            Some(f) => assert!(f == &got, "{name}'s nav2 grade differs from the CSV's"),
+        }
+    }
+}
+
+#[test]
+fn the_bags_map_is_the_recordings_map() {
+    let (yaml, pgm) = map();
+    let given = GradeMap::load(&yaml, "apartment.yaml", &pgm, "apartment.pgm").unwrap();
+    for bag in ["rec_mcap", "rec_sqlite3"] {
+        let bag = open_bag(&dir().join(bag)).unwrap();
+        let (grid, index) = find_map(&bag, &BagOptions::default()).unwrap().unwrap();
+        assert_eq!(index, 1);
+        let files = map_files(&grid, "map", &bag.label).unwrap();
+        let pgm = files.pgm.clone();
+        let from_bag =
+            GradeMap::load(&files.yaml, &files.yaml_name, &pgm, &files.pgm_name).unwrap();
+        assert!(
+            from_bag.grid == given.grid,
+            "{}: the map from /map differs",
+            bag.label
+        );
+        assert_eq!(from_bag.origin, given.origin);
+    }
+}
+
+#[test]
+fn the_independent_bag_cut_short_is_refused_at_its_byte() {
+    let bytes = std::fs::read(dir().join("rec_mcap/rec_mcap.mcap")).unwrap();
+    let cut = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cut_rec.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
+    let bag = open_bag(&cut).unwrap();
+    let e = convert_bag(&bag, &BagOptions::default(), &mut |_| Ok(()), &mut |_| {}).unwrap_err();
+    let text = e.to_string();
+    assert!(text.starts_with("cut_rec.mcap at byte "), "{text}");
+    assert!(text.contains("the MCAP reader stopped"), "{text}");
+}
