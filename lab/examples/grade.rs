@@ -14,6 +14,13 @@
 //! reading rules and `pz`, normalized along the beam), fits it keeping the model type,
 //! and writes `report.md`, `report.json`, `amcl_calibrated.yaml` and `readings.csv`;
 //! `--score chapter10` is Chapter 10's density on the exact traversal, as before.
+//!
+//! A robot's own recording in place of the scan CSV (read by `inloop-logs`, native only:
+//! the page does not read bags): `--bag DIR|FILE` (a ROS 2 bag, MCAP or SQLite3; poses
+//! from `/tf` or `--pose-topic`, the map from `/map` without `--map`) or `--carmen LOG`
+//! (a corrected CARMEN log, gzip or not, with `--map`). Each recording is turned into the
+//! scan CSV's rows and read by the same reader as `--scans`, so the grade is the same
+//! function of the same readings; the report says where the poses came from.
 
 use std::fs::File;
 use std::io::{IsTerminal, Read, Write};
@@ -28,8 +35,16 @@ use inloop_lab::grade::{
     GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
 };
 use inloop_lab::robot::map::{parse_map_yaml, resolve_image_path};
+use inloop_lab::robot::Warning;
+use inloop_logs::recording::CIRCULARITY;
+use inloop_logs::{
+    convert_bag, find_map, map_files, open_bag, open_log, read_carmen, BagOptions, CarmenOptions,
+    Laser, LogError, PoseOf, HEADER,
+};
 
-const USAGE: &str = "usage: grade (--map MAP.yaml --scans SCANS.csv | --pairs PAIRS.csv [--max-range R])\n\
+const USAGE: &str = "usage: grade (--map MAP.yaml --scans SCANS.csv | --pairs PAIRS.csv [--max-range R]\n\
+    \x20             | --bag DIR|FILE [--map MAP.yaml] [--scan-topic T] [--pose-topic T] [--tf-tolerance S] [--map-frame F] [--map-topic T]\n\
+    \x20             | --carmen LOG --map MAP.yaml [--max-range R] [--carmen-pose laser|robot] [--carmen-laser front|rear])\n\
     \x20            [--model AMCL.yaml|MODEL.json | --sigma-hit S | --beam z_hit,z_short,z_max,z_rand,sigma_hit,lambda_short]\n\
     \x20            [--out DIR] [--seed N] [--pit-seed N] [--em-iterations N]\n\
     \x20            [--write given|em|temperature_nll|temperature_ece] [--score nav2|chapter10] [--quiet]";
@@ -50,6 +65,10 @@ struct Args {
     config: GradeConfig,
     score: Option<Score>,
     quiet: bool,
+    bag: Option<String>,
+    carmen: Option<String>,
+    bag_options: BagOptions,
+    carmen_options: CarmenOptions,
 }
 
 /// Which function a grade scores.
@@ -120,6 +139,31 @@ fn parse_args() -> Result<Args, String> {
                 });
             }
             "--quiet" => a.quiet = true,
+            "--bag" => a.bag = Some(value()?),
+            "--carmen" => a.carmen = Some(value()?),
+            "--scan-topic" => a.bag_options.scan_topic = Some(value()?),
+            "--pose-topic" => a.bag_options.pose_topic = Some(value()?),
+            "--map-frame" => a.bag_options.map_frame = value()?,
+            "--map-topic" => a.bag_options.map_topic = value()?,
+            "--tf-tolerance" => {
+                a.bag_options.tf_tolerance = number("--tf-tolerance", &value()?)?;
+            }
+            "--carmen-pose" => {
+                let v = value()?;
+                a.carmen_options.pose_of = match v.as_str() {
+                    "laser" => PoseOf::Laser,
+                    "robot" => PoseOf::Robot,
+                    _ => return Err(format!("--carmen-pose takes laser or robot, not '{v}'")),
+                };
+            }
+            "--carmen-laser" => {
+                let v = value()?;
+                a.carmen_options.laser = match v.as_str() {
+                    "front" => Laser::Front,
+                    "rear" => Laser::Rear,
+                    _ => return Err(format!("--carmen-laser takes front or rear, not '{v}'")),
+                };
+            }
             "-h" | "--help" => return Err(USAGE.to_string()),
             other => return Err(format!("unknown argument '{other}'\n{USAGE}")),
         }
@@ -130,13 +174,38 @@ fn parse_args() -> Result<Args, String> {
             "name one model: --model, --sigma-hit or --beam\n{USAGE}"
         ));
     }
+    let logs = [
+        a.scans.is_some(),
+        a.pairs.is_some(),
+        a.bag.is_some(),
+        a.carmen.is_some(),
+    ];
+    if logs.iter().filter(|&&l| l).count() > 1 {
+        return Err(format!(
+            "name one log: --scans, --pairs, --bag or --carmen\n{USAGE}"
+        ));
+    }
+    if a.carmen.is_some() {
+        a.carmen_options.max_range = a.max_range;
+        if a.map.is_none() {
+            return Err(format!(
+                "--carmen needs --map (a map built from the log itself is not done yet)\n{USAGE}"
+            ));
+        }
+    }
     match (&a.scans, &a.pairs, &a.map) {
+        _ if a.bag.is_some() || a.carmen.is_some() => {}
         (Some(_), None, Some(_)) | (None, Some(_), None) => {}
         (Some(_), None, None) => return Err(format!("--scans needs --map\n{USAGE}")),
         (None, Some(_), Some(_)) => {
             return Err(format!("--pairs carry their own z*: drop --map\n{USAGE}"))
         }
         _ => return Err(format!("give --scans (with --map) or --pairs\n{USAGE}")),
+    }
+    if a.bag.is_none() && (a.bag_options != BagOptions::default()) {
+        return Err(format!(
+            "--scan-topic, --pose-topic, --tf-tolerance, --map-frame and --map-topic go with --bag\n{USAGE}"
+        ));
     }
     if a.score == Some(Score::Nav2)
         && (a.pairs.is_some() || a.sigma_hit.is_some() || a.beam.is_some())
@@ -253,21 +322,171 @@ fn load_readings(
         })?;
         return reader.finish().map_err(|e| e.to_string());
     }
-    let (Some(map_path), Some(scans)) = (&a.map, &a.scans) else {
-        return Err(USAGE.to_string());
-    };
-    let yaml = read_text(map_path)?;
-    let meta = parse_map_yaml(&yaml, file_label(map_path)).map_err(|e| e.to_string())?;
-    let pgm_path = resolve_image_path(map_path, &meta.image);
-    let pgm = read_file(&pgm_path, FileKind::Pgm)?;
-    let map = GradeMap::load(&yaml, file_label(map_path), &pgm, file_label(&pgm_path))
-        .map_err(|e| e.to_string())?;
-    let mut reader = ScanReader::new(file_label(scans), &map, window);
-    stream(scans, progress, |bytes| {
+    let map_files = load_map(a)?;
+    let map = GradeMap::load(
+        &map_files.yaml,
+        &map_files.yaml_label,
+        &map_files.pgm,
+        &map_files.pgm_label,
+    )
+    .map_err(|e| e.to_string())?;
+    let label = a.log_label();
+    let mut reader = ScanReader::new(&label, &map, window);
+    let provenance = feed_scans(a, progress, &mut |bytes| {
         reader.push(bytes).map_err(|e| e.to_string())?;
         Ok(reader.progress().rows)
     })?;
-    reader.finish().map_err(|e| e.to_string())
+    let mut readings = reader.finish().map_err(|e| e.to_string())?;
+    if let Some(p) = provenance {
+        readings.warnings.push(Warning::new(&label, None, None, p));
+    }
+    Ok(readings)
+}
+
+/// A map as the grade reads it: the YAML's text and the image's bytes, with their labels.
+struct MapBytes {
+    yaml: String,
+    yaml_label: String,
+    pgm: Vec<u8>,
+    pgm_label: String,
+}
+
+/// The map: `--map`'s files, or the bag's `/map` (written beside the reports).
+fn load_map(a: &Args) -> Result<MapBytes, String> {
+    if let Some(map_path) = &a.map {
+        let yaml = read_text(map_path)?;
+        let meta = parse_map_yaml(&yaml, file_label(map_path)).map_err(|e| e.to_string())?;
+        let pgm_path = resolve_image_path(map_path, &meta.image);
+        let pgm = read_file(&pgm_path, FileKind::Pgm)?;
+        return Ok(MapBytes {
+            yaml,
+            yaml_label: file_label(map_path).to_string(),
+            pgm,
+            pgm_label: file_label(&pgm_path).to_string(),
+        });
+    }
+    let Some(bag_path) = &a.bag else {
+        return Err(USAGE.to_string());
+    };
+    let bag = open_bag(Path::new(bag_path)).map_err(|e| e.to_string())?;
+    let Some((grid, index)) = find_map(&bag, &a.bag_options).map_err(|e| e.to_string())? else {
+        return Err(format!(
+            "{}: no nav_msgs/msg/OccupancyGrid on {}: give the map with --map",
+            bag.label, a.bag_options.map_topic
+        ));
+    };
+    let files = map_files(&grid, "map", &bag.label).map_err(|e| e.to_string())?;
+    let out = PathBuf::from(a.out.as_deref().unwrap_or("grade-out"));
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    for (name, bytes) in [
+        (&files.yaml_name, files.yaml.as_bytes()),
+        (&files.pgm_name, &files.pgm[..]),
+    ] {
+        let path = out.join(name);
+        std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    if !a.quiet {
+        eprintln!(
+            "the map: {} x {} cells at {} m from message {index} on {} of {}, written as {}",
+            grid.width,
+            grid.height,
+            grid.resolution,
+            a.bag_options.map_topic,
+            bag.label,
+            out.join(&files.yaml_name).display()
+        );
+    }
+    Ok(MapBytes {
+        yaml: files.yaml,
+        yaml_label: files.yaml_name,
+        pgm: files.pgm,
+        pgm_label: files.pgm_name,
+    })
+}
+
+impl Args {
+    /// The label of the scan log: the CSV's, the bag's or the CARMEN log's.
+    fn log_label(&self) -> String {
+        let path = [&self.scans, &self.bag, &self.carmen]
+            .into_iter()
+            .flatten()
+            .next()
+            .map_or("", |p| p.trim_end_matches(['/', '\\']));
+        file_label(path).to_string()
+    }
+}
+
+/// Feeds the scan log to `push` as scan-CSV bytes: the CSV as it is, a bag's or a
+/// CARMEN log's scans as the rows `inloop-logs` writes. Returns the provenance line a
+/// recording adds to the report.
+fn feed_scans(
+    a: &Args,
+    progress: &mut Progress,
+    push: &mut dyn FnMut(&[u8]) -> Result<usize, String>,
+) -> Result<Option<String>, String> {
+    if let Some(scans) = &a.scans {
+        stream(scans, progress, |b| push(b))?;
+        return Ok(None);
+    }
+    let label = a.log_label();
+    let mut line = String::new();
+    let mut rows = 0usize;
+    let mut row = |r: &inloop_logs::ScanRow,
+                   push: &mut dyn FnMut(&[u8]) -> Result<usize, String>| {
+        line.clear();
+        r.write_csv(&mut line);
+        rows = push(line.as_bytes()).map_err(|e| LogError::file(&label, e))?;
+        Ok(())
+    };
+    push(HEADER.as_bytes())?;
+    if let Some(path) = &a.bag {
+        let bag = open_bag(Path::new(path)).map_err(|e| e.to_string())?;
+        let quiet = progress.quiet;
+        let s = convert_bag(&bag, &a.bag_options, &mut |r| row(r, push), &mut |p| {
+            if p.messages % 1000 == 0 || p.done == p.total {
+                progress.reading(&bag.label, p.done, p.total, p.messages as usize);
+            }
+        })
+        .map_err(|e| e.to_string())?;
+        if progress.tty && !quiet {
+            eprintln!();
+        }
+        if !quiet {
+            eprintln!(
+                "{}: {} messages, {} scans on {}, {} graded, {} set aside without a transform",
+                s.bag, s.messages, s.scans, s.scan_topic, s.written, s.set_aside
+            );
+        }
+        return Ok(Some(s.provenance()));
+    }
+    let Some(path) = &a.carmen else {
+        return Err(USAGE.to_string());
+    };
+    let log = open_log(Path::new(path)).map_err(|e| e.to_string())?;
+    let s = read_carmen(&label, log, &a.carmen_options, |r| row(&r, push))
+        .map_err(|e| e.to_string())?;
+    if !progress.quiet {
+        eprintln!("{label}: {} lines, {} scans", s.lines, s.scans);
+    }
+    let poses = match (a.carmen_options.pose_of, s.kind.as_deref()) {
+        (_, Some(k)) if k.starts_with("ROBOTLASER") => format!("the {k} lines' laser poses"),
+        (PoseOf::Laser, Some(k)) => {
+            format!("the {k} lines' x y theta, taken as the laser's (a corrected log)")
+        }
+        (PoseOf::Robot, Some(k)) => {
+            format!("the {k} lines' robot poses with the log's laser offset")
+        }
+        (_, None) => "nowhere".to_string(),
+    };
+    let params = if s.params_used.is_empty() {
+        String::new()
+    } else {
+        format!(" (PARAM {})", s.params_used.join(", "))
+    };
+    Ok(Some(format!(
+        "readings from the CARMEN log {label} ({} scans); poses from {poses}{params}. {CIRCULARITY}",
+        s.scans
+    )))
 }
 
 fn model_choice(a: &Args) -> Result<ModelChoice, String> {
@@ -303,30 +522,25 @@ fn write_outputs(dir: &Path, files: &GradeFiles) -> Result<Vec<PathBuf>, String>
 
 /// The nav2 grade: the scan log read as nav2's AMCL receives it, graded, fitted, written.
 fn run_nav2(a: &Args, choice: &ModelChoice, progress: &mut Progress) -> Result<(), String> {
-    let (Some(map_path), Some(scans)) = (&a.map, &a.scans) else {
-        return Err(USAGE.to_string());
-    };
     // Chapter 10's given row, for the side-by-side line (a first pass over the log).
     let readings = load_readings(a, choice, progress)?;
     let chapter10 = chapter10_given(&readings, choice, &a.config).map_err(|e| e.to_string())?;
     drop(readings);
-    let yaml = read_text(map_path)?;
-    let meta = parse_map_yaml(&yaml, file_label(map_path)).map_err(|e| e.to_string())?;
-    let pgm_path = resolve_image_path(map_path, &meta.image);
-    let pgm = read_file(&pgm_path, FileKind::Pgm)?;
-    let map = GradeMap::load(&yaml, file_label(map_path), &pgm, file_label(&pgm_path))
-        .map_err(|e| e.to_string())?;
+    let map = load_map(a)?;
     let params = params_of(choice);
-    drop(map);
-    let nav2_map = Nav2Map::load(&yaml, file_label(map_path), &pgm, file_label(&pgm_path))
+    let nav2_map = Nav2Map::load(&map.yaml, &map.yaml_label, &map.pgm, &map.pgm_label)
         .map_err(|e| e.to_string())?;
-    let mut reader = Nav2ScanReader::new(file_label(scans), nav2_map, &params);
+    let label = a.log_label();
+    let mut reader = Nav2ScanReader::new(&label, nav2_map, &params);
     progress.last_tenth = 0;
-    stream(scans, progress, |bytes| {
+    let provenance = feed_scans(a, progress, &mut |bytes| {
         reader.push(bytes).map_err(|e| e.to_string())?;
         Ok(reader.progress().rows)
     })?;
-    let data = reader.finish().map_err(|e| e.to_string())?;
+    let mut data = reader.finish().map_err(|e| e.to_string())?;
+    if let Some(p) = provenance {
+        data.warnings.push(Warning::new(&label, None, None, p));
+    }
     if !a.quiet {
         eprintln!(
             "grading under nav2's {} score ({:.1} s)",
@@ -365,7 +579,8 @@ fn run() -> Result<(), String> {
     let choice = model_choice(&a)?;
     let amcl_like =
         a.sigma_hit.is_none() && a.beam.is_none() && matches!(choice, ModelChoice::Amcl { .. });
-    let score = a.score.unwrap_or(if amcl_like && a.scans.is_some() {
+    let scan_log = a.scans.is_some() || a.bag.is_some() || a.carmen.is_some();
+    let score = a.score.unwrap_or(if amcl_like && scan_log {
         Score::Nav2
     } else {
         Score::Chapter10
