@@ -13,6 +13,7 @@
 //! Native only (files, SQLite, zstd): the page does not read bags; the `grade` example does.
 
 #![forbid(unsafe_code)]
+#![deny(missing_docs)]
 
 pub mod bag;
 pub mod carmen;
