@@ -1,6 +1,9 @@
 //! A bag's `nav_msgs/msg/OccupancyGrid` as the map_server files a grade reads: the YAML
 //! and the PGM nav2's map_saver writes in its default `trinary` mode (occupied at 65 or
 //! more, free at 25 or less, else unknown; the image's first row is the grid's top row).
+//! Pixels are 0 (occupied), 254 (free) and 205 (unknown), with map_server's classic
+//! thresholds `occupied_thresh: 0.65`, `free_thresh: 0.196`, under which 205 reads back as
+//! unknown (with map_saver's 0.25 it would read back as free).
 //! The resolution, a `float32` in the message, is written as the shortest decimal that
 //! reads back as that `float32` (`0.05`, not `0.05000000074505806`): the value the map's
 //! own YAML most likely said, and the one map_server would publish again.
@@ -43,10 +46,32 @@ pub fn map_files(grid: &OccupancyGrid, stem: &str, file: &str) -> LogResult<MapF
             format!("the map's resolution {} is not positive", grid.resolution),
         ));
     }
-    let (w, h) = (grid.width as usize, grid.height as usize);
-    let mut pgm = format!("P5\n# from the bag's OccupancyGrid\n{w} {h}\n255\n").into_bytes();
+    let o = &grid.origin;
+    Ok(write_map(
+        grid.width,
+        grid.height,
+        &grid.data,
+        grid.resolution,
+        [o.translation[0], o.translation[1], yaw(o.rotation)],
+        stem,
+    ))
+}
+
+/// The map_saver files of a `width × height` grid of occupancy values (`-1` unknown, else
+/// 0..=100, row 0 at the bottom) at `resolution`, its corner at `origin` `(x, y, yaw)`.
+/// The resolution is written in `f32`'s shortest form.
+pub fn write_map(
+    width: u32,
+    height: u32,
+    data: &[i8],
+    resolution: f32,
+    origin: [f64; 3],
+    stem: &str,
+) -> MapFiles {
+    let (w, h) = (width as usize, height as usize);
+    let mut pgm = format!("P5\n{w} {h}\n255\n").into_bytes();
     for row in (0..h).rev() {
-        for &v in &grid.data[row * w..(row + 1) * w] {
+        for &v in &data[row * w..(row + 1) * w] {
             pgm.push(match v {
                 v if v < 0 => 205,
                 v if v >= 65 => 0,
@@ -55,21 +80,17 @@ pub fn map_files(grid: &OccupancyGrid, stem: &str, file: &str) -> LogResult<MapF
             });
         }
     }
-    let o = &grid.origin;
     let pgm_name = format!("{stem}.pgm");
     let yaml = format!(
-        "image: {pgm_name}\nmode: trinary\nresolution: {:?}\norigin: [{:?}, {:?}, {:?}]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n",
-        grid.resolution,
-        o.translation[0],
-        o.translation[1],
-        yaw(o.rotation)
+        "image: {pgm_name}\nmode: trinary\nresolution: {:?}\norigin: [{:?}, {:?}, {:?}]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+        resolution, origin[0], origin[1], origin[2]
     );
-    Ok(MapFiles {
+    MapFiles {
         yaml_name: format!("{stem}.yaml"),
         yaml,
         pgm_name,
         pgm,
-    })
+    }
 }
 
 #[cfg(test)]
