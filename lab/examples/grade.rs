@@ -38,13 +38,15 @@ use inloop_lab::robot::map::{parse_map_yaml, resolve_image_path};
 use inloop_lab::robot::Warning;
 use inloop_logs::recording::CIRCULARITY;
 use inloop_logs::{
-    convert_bag, find_map, map_files, open_bag, open_log, read_carmen, BagOptions, CarmenOptions,
-    Laser, LogError, PoseOf, HEADER,
+    convert_bag, find_map, map_files, map_from_log, open_bag, open_log, read_carmen, BagOptions,
+    CarmenOptions, CarmenSummary, Laser, LogError, LogMap, LogResult, MapRule, MapSplit, PoseOf,
+    ScanRow, HEADER,
 };
 
 const USAGE: &str = "usage: grade (--map MAP.yaml --scans SCANS.csv | --pairs PAIRS.csv [--max-range R]\n\
     \x20             | --bag DIR|FILE [--map MAP.yaml] [--scan-topic T] [--pose-topic T] [--tf-tolerance S] [--map-frame F] [--map-topic T]\n\
-    \x20             | --carmen LOG --map MAP.yaml [--max-range R] [--carmen-pose laser|robot] [--carmen-laser front|rear])\n\
+    \x20             | --carmen LOG [--map MAP.yaml | --map-split time:F|interleave:N --map-resolution M --map-occupied R]\n\
+    \x20                          [--max-range R] [--carmen-pose laser|robot] [--carmen-laser front|rear])\n\
     \x20            [--model AMCL.yaml|MODEL.json | --sigma-hit S | --beam z_hit,z_short,z_max,z_rand,sigma_hit,lambda_short]\n\
     \x20            [--out DIR] [--seed N] [--pit-seed N] [--em-iterations N]\n\
     \x20            [--write given|em|temperature_nll|temperature_ece] [--score nav2|chapter10] [--quiet]";
@@ -69,6 +71,7 @@ struct Args {
     carmen: Option<String>,
     bag_options: BagOptions,
     carmen_options: CarmenOptions,
+    map_rule: MapRule,
 }
 
 /// Which function a grade scores.
@@ -148,6 +151,26 @@ fn parse_args() -> Result<Args, String> {
             "--tf-tolerance" => {
                 a.bag_options.tf_tolerance = number("--tf-tolerance", &value()?)?;
             }
+            "--map-resolution" => {
+                a.map_rule.resolution = number("--map-resolution", &value()?)?;
+            }
+            "--map-occupied" => a.map_rule.occupied_ratio = number("--map-occupied", &value()?)?,
+            "--map-split" => {
+                let v = value()?;
+                a.map_rule.split = match v.split_once(':') {
+                    Some(("time", f)) => MapSplit::Time {
+                        fraction: number("--map-split time:", f)?,
+                    },
+                    Some(("interleave", n)) => MapSplit::Interleave {
+                        block: number("--map-split interleave:", n)?,
+                    },
+                    _ => {
+                        return Err(format!(
+                            "--map-split takes time:F (the first fraction F of the log maps) or interleave:N (blocks of N scans alternate), not '{v}'"
+                        ))
+                    }
+                };
+            }
             "--carmen-pose" => {
                 let v = value()?;
                 a.carmen_options.pose_of = match v.as_str() {
@@ -187,11 +210,11 @@ fn parse_args() -> Result<Args, String> {
     }
     if a.carmen.is_some() {
         a.carmen_options.max_range = a.max_range;
-        if a.map.is_none() {
-            return Err(format!(
-                "--carmen needs --map (a map built from the log itself is not done yet)\n{USAGE}"
-            ));
-        }
+    }
+    if a.map_rule != MapRule::default() && (a.carmen.is_none() || a.map.is_some()) {
+        return Err(format!(
+            "--map-split, --map-resolution and --map-occupied build a map from a CARMEN log: --carmen without --map\n{USAGE}"
+        ));
     }
     match (&a.scans, &a.pairs, &a.map) {
         _ if a.bag.is_some() || a.carmen.is_some() => {}
@@ -322,7 +345,7 @@ fn load_readings(
         })?;
         return reader.finish().map_err(|e| e.to_string());
     }
-    let map_files = load_map(a)?;
+    let (map_files, mut log_map) = load_map(a, progress)?;
     let map = GradeMap::load(
         &map_files.yaml,
         &map_files.yaml_label,
@@ -332,7 +355,7 @@ fn load_readings(
     .map_err(|e| e.to_string())?;
     let label = a.log_label();
     let mut reader = ScanReader::new(&label, &map, window);
-    let provenance = feed_scans(a, progress, &mut |bytes| {
+    let provenance = feed_scans(a, log_map.as_mut(), progress, &mut |bytes| {
         reader.push(bytes).map_err(|e| e.to_string())?;
         Ok(reader.progress().rows)
     })?;
@@ -351,8 +374,72 @@ struct MapBytes {
     pgm_label: String,
 }
 
-/// The map: `--map`'s files, or the bag's `/map` (written beside the reports).
-fn load_map(a: &Args) -> Result<MapBytes, String> {
+/// One pass over the CARMEN log, each scan to `sink`.
+fn carmen_pass(
+    a: &Args,
+    sink: impl FnMut(ScanRow) -> LogResult<()>,
+) -> Result<CarmenSummary, String> {
+    let Some(path) = &a.carmen else {
+        return Err(USAGE.to_string());
+    };
+    let log = open_log(Path::new(path)).map_err(|e| e.to_string())?;
+    read_carmen(&a.log_label(), log, &a.carmen_options, sink).map_err(|e| e.to_string())
+}
+
+/// Writes a map's files into `--out`.
+fn write_map_files(a: &Args, files: &inloop_logs::MapFiles) -> Result<PathBuf, String> {
+    let out = PathBuf::from(a.out.as_deref().unwrap_or("grade-out"));
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    for (name, bytes) in [
+        (&files.yaml_name, files.yaml.as_bytes()),
+        (&files.pgm_name, &files.pgm[..]),
+    ] {
+        let path = out.join(name);
+        std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(out.join(&files.yaml_name))
+}
+
+/// The map built from the CARMEN log's mapping part (two passes: the survey, the counts).
+fn carmen_map(a: &Args, progress: &Progress) -> Result<(MapBytes, LogMap), String> {
+    let label = a.log_label();
+    let log_map = map_from_log(&label, a.map_rule, "map", &mut |sink| {
+        carmen_pass(a, |r| sink(&r))
+            .map(|_| ())
+            .map_err(|e| LogError::file(&label, e))
+    })
+    .map_err(|e| e.to_string())?;
+    let path = write_map_files(a, &log_map.files)?;
+    if !progress.quiet {
+        eprintln!(
+            "{label}: the map built from {} of {} scans, written as {}",
+            log_map.mapping_scans,
+            log_map.survey.scans,
+            path.display()
+        );
+    }
+    let f = &log_map.files;
+    let map = MapBytes {
+        yaml: f.yaml.clone(),
+        yaml_label: f.yaml_name.clone(),
+        pgm: f.pgm.clone(),
+        pgm_label: f.pgm_name.clone(),
+    };
+    Ok((map, log_map))
+}
+
+/// The map: `--map`'s files, the bag's `/map`, or one built from the CARMEN log (the
+/// last two written beside the reports).
+fn load_map(a: &Args, progress: &Progress) -> Result<(MapBytes, Option<LogMap>), String> {
+    if a.map.is_none() && a.carmen.is_some() {
+        let (map, log_map) = carmen_map(a, progress)?;
+        return Ok((map, Some(log_map)));
+    }
+    Ok((load_given_map(a)?, None))
+}
+
+/// `--map`'s files, or the bag's `/map`.
+fn load_given_map(a: &Args) -> Result<MapBytes, String> {
     if let Some(map_path) = &a.map {
         let yaml = read_text(map_path)?;
         let meta = parse_map_yaml(&yaml, file_label(map_path)).map_err(|e| e.to_string())?;
@@ -376,15 +463,7 @@ fn load_map(a: &Args) -> Result<MapBytes, String> {
         ));
     };
     let files = map_files(&grid, "map", &bag.label).map_err(|e| e.to_string())?;
-    let out = PathBuf::from(a.out.as_deref().unwrap_or("grade-out"));
-    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    for (name, bytes) in [
-        (&files.yaml_name, files.yaml.as_bytes()),
-        (&files.pgm_name, &files.pgm[..]),
-    ] {
-        let path = out.join(name);
-        std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
-    }
+    let path = write_map_files(a, &files)?;
     if !a.quiet {
         eprintln!(
             "the map: {} x {} cells at {} m from message {index} on {} of {}, written as {}",
@@ -393,7 +472,7 @@ fn load_map(a: &Args) -> Result<MapBytes, String> {
             grid.resolution,
             a.bag_options.map_topic,
             bag.label,
-            out.join(&files.yaml_name).display()
+            path.display()
         );
     }
     Ok(MapBytes {
@@ -421,6 +500,7 @@ impl Args {
 /// recording adds to the report.
 fn feed_scans(
     a: &Args,
+    mut log_map: Option<&mut LogMap>,
     progress: &mut Progress,
     push: &mut dyn FnMut(&[u8]) -> Result<usize, String>,
 ) -> Result<Option<String>, String> {
@@ -459,12 +539,14 @@ fn feed_scans(
         }
         return Ok(Some(s.provenance()));
     }
-    let Some(path) = &a.carmen else {
-        return Err(USAGE.to_string());
-    };
-    let log = open_log(Path::new(path)).map_err(|e| e.to_string())?;
-    let s = read_carmen(&label, log, &a.carmen_options, |r| row(&r, push))
-        .map_err(|e| e.to_string())?;
+    let s = carmen_pass(a, |r| {
+        if let Some(m) = log_map.as_deref_mut() {
+            if !m.graded(&r) {
+                return Ok(());
+            }
+        }
+        row(&r, push)
+    })?;
     if !progress.quiet {
         eprintln!("{label}: {} lines, {} scans", s.lines, s.scans);
     }
@@ -483,8 +565,12 @@ fn feed_scans(
     } else {
         format!(" (PARAM {})", s.params_used.join(", "))
     };
+    let mapped = match log_map {
+        Some(m) => format!("; {}", m.describe()),
+        None => String::new(),
+    };
     Ok(Some(format!(
-        "readings from the CARMEN log {label} ({} scans); poses from {poses}{params}. {CIRCULARITY}",
+        "readings from the CARMEN log {label} ({} scans); poses from {poses}{params}{mapped}. {CIRCULARITY}",
         s.scans
     )))
 }
@@ -526,14 +612,14 @@ fn run_nav2(a: &Args, choice: &ModelChoice, progress: &mut Progress) -> Result<(
     let readings = load_readings(a, choice, progress)?;
     let chapter10 = chapter10_given(&readings, choice, &a.config).map_err(|e| e.to_string())?;
     drop(readings);
-    let map = load_map(a)?;
+    let (map, mut log_map) = load_map(a, progress)?;
     let params = params_of(choice);
     let nav2_map = Nav2Map::load(&map.yaml, &map.yaml_label, &map.pgm, &map.pgm_label)
         .map_err(|e| e.to_string())?;
     let label = a.log_label();
     let mut reader = Nav2ScanReader::new(&label, nav2_map, &params);
     progress.last_tenth = 0;
-    let provenance = feed_scans(a, progress, &mut |bytes| {
+    let provenance = feed_scans(a, log_map.as_mut(), progress, &mut |bytes| {
         reader.push(bytes).map_err(|e| e.to_string())?;
         Ok(reader.progress().rows)
     })?;

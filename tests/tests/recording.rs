@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use inloop_lab::grade::nav2::{nav2_grade_files, params_of, Nav2Map, Nav2ScanReader};
 use inloop_lab::grade::{grade, GradeConfig, GradeFiles, GradeMap, ModelChoice, ScanReader};
 use inloop_logs::{
-    convert_bag, find_map, map_files, open_bag, open_log, read_carmen, BagOptions, CarmenOptions,
-    LogError, ScanRow, HEADER,
+    convert_bag, find_map, map_files, map_from_log, open_bag, open_log, read_carmen, BagOptions,
+    CarmenOptions, LogError, MapRule, ScanRow, HEADER,
 };
 
 /// The label every input is graded under, so the reports may be compared byte for byte
@@ -203,4 +203,111 @@ fn the_independent_bag_cut_short_is_refused_at_its_byte() {
     let text = e.to_string();
     assert!(text.starts_with("cut_rec.mcap at byte "), "{text}");
     assert!(text.contains("the MCAP reader stopped"), "{text}");
+}
+
+/// One pass over the fixture's CARMEN log; `alter` may change each scan before the sink.
+fn carmen_pass(
+    alter: &mut dyn FnMut(&mut ScanRow),
+    sink: &mut dyn FnMut(&ScanRow) -> inloop_logs::LogResult<()>,
+) -> inloop_logs::LogResult<()> {
+    let log = open_log(&dir().join("rec.clf"))?;
+    read_carmen(LABEL, log, &CarmenOptions::default(), |mut r| {
+        alter(&mut r);
+        sink(&r)
+    })
+    .map(|_| ())
+}
+
+#[test]
+fn a_map_built_from_the_log_uses_none_of_the_graded_scans() {
+    let rule = MapRule::default();
+    let built = map_from_log(LABEL, rule, "map", &mut |sink| {
+        carmen_pass(&mut |_| {}, sink)
+    })
+    .unwrap();
+    assert_eq!((built.mapping_scans, built.survey.scans), (150, 300));
+    // The graded half's ranges halved in the counting pass: the same map, byte for byte.
+    let split_at = built.survey.span.0 + 0.5 * (built.survey.span.1 - built.survey.span.0);
+    let mut passes = 0;
+    let altered = map_from_log(LABEL, rule, "map", &mut |sink| {
+        passes += 1;
+        let counting = passes == 2;
+        carmen_pass(
+            &mut |r| {
+                if counting && r.stamp >= split_at {
+                    r.ranges.iter_mut().for_each(|z| *z *= 0.5);
+                }
+            },
+            sink,
+        )
+    })
+    .unwrap();
+    assert!(
+        altered.files == built.files,
+        "a graded scan changed the map"
+    );
+    // The mapping half's ranges halved: a different map (the test can fail).
+    let mut passes = 0;
+    let moved = map_from_log(LABEL, rule, "map", &mut |sink| {
+        passes += 1;
+        let counting = passes == 2;
+        carmen_pass(
+            &mut |r| {
+                if counting && r.stamp < split_at {
+                    r.ranges.iter_mut().for_each(|z| *z *= 0.5);
+                }
+            },
+            sink,
+        )
+    })
+    .unwrap();
+    assert!(moved.files.pgm != built.files.pgm);
+    // Graded on it: only the graded half reaches the reader, and the report says how
+    // close the two halves lie.
+    let mut log_map = built;
+    let f = log_map.files.clone();
+    let map = GradeMap::load(&f.yaml, &f.yaml_name, &f.pgm, &f.pgm_name).unwrap();
+    let choice = choice();
+    let mut reader = ScanReader::new(LABEL, &map, choice.range_window());
+    reader.push(HEADER.as_bytes()).unwrap();
+    let mut line = String::new();
+    carmen_pass(&mut |_| {}, &mut |r| {
+        if log_map.graded(r) {
+            line.clear();
+            r.write_csv(&mut line);
+            reader
+                .push(line.as_bytes())
+                .map_err(|e| LogError::file(LABEL, e.to_string()))?;
+        }
+        Ok(())
+    })
+    .unwrap();
+    let readings = reader.finish().unwrap();
+    let graded = readings.scans.len() as u64 + readings.tally.scans_in_obstacle;
+    assert_eq!(graded, 150);
+    let text = log_map.describe();
+    assert!(text.contains("built from 150 of the log's 300 scans (the first 50% of its time span, 100.000 to 114.950 s)"), "{text}");
+    assert!(
+        text.contains("of 150 graded scans lie within 0.5 m"),
+        "{text}"
+    );
+    grade(&readings, &choice, &GradeConfig::default(), &mut |_| {}).unwrap();
+}
+
+#[test]
+fn unknown_cells_of_a_bags_map_stay_unknown() {
+    use inloop_lab::robot::{load_map, Cell, OccupancyRule};
+    let files = inloop_logs::write_map(2, 2, &[-1, 0, 100, 50], 0.05, [0.0, 0.0, 0.0], "m");
+    let (map, _) = load_map(
+        &files.yaml,
+        "m.yaml",
+        &files.pgm,
+        "m.pgm",
+        OccupancyRule::Nav2Jazzy,
+    )
+    .unwrap();
+    assert_eq!(
+        map.cells,
+        vec![Cell::Unknown, Cell::Free, Cell::Occupied, Cell::Unknown]
+    );
 }
