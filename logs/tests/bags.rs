@@ -347,3 +347,96 @@ fn malformed_bags_are_refused_by_place() {
     let e = read(&p, &BagOptions::default()).unwrap_err();
     assert!(e.starts_with("junk.db3: "), "{e}");
 }
+
+/// A splitmix64 step: the mutations' seeded randomness.
+fn next(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// `bytes` with a few bytes overwritten, or cut short.
+fn mutate(bytes: &[u8], state: &mut u64) -> Vec<u8> {
+    let mut b = bytes.to_vec();
+    if next(state) % 4 == 0 {
+        b.truncate((next(state) % bytes.len() as u64) as usize);
+        return b;
+    }
+    for _ in 0..1 + next(state) % 8 {
+        let i = (next(state) % b.len() as u64) as usize;
+        b[i] = next(state) as u8;
+    }
+    b
+}
+
+#[test]
+fn mutated_bags_and_logs_are_refused_or_read_never_panic() {
+    let d = dir("mutated");
+    let messages = recording(f64::INFINITY);
+    let mcap = d.join("seed.mcap");
+    write_mcap(&mcap, &messages, Chunks::Plain, 1 << 20).unwrap();
+    let db3 = d.join("seed.db3");
+    write_db3(&db3, &messages).unwrap();
+    let mut state = 20;
+    let mut refused = 0;
+    for (seed, name) in [(&mcap, "m.mcap"), (&db3, "m.db3")] {
+        let bytes = std::fs::read(seed).unwrap();
+        for _ in 0..150 {
+            let p = d.join(name);
+            std::fs::write(&p, mutate(&bytes, &mut state)).unwrap();
+            if let Err(e) = read(&p, &BagOptions::default()) {
+                assert!(e.starts_with(name), "{e}");
+                refused += 1;
+            }
+        }
+    }
+    assert!(
+        refused > 50,
+        "only {refused} of 300 mutated bags were refused"
+    );
+    let text = "PARAM robot_front_laser_max 8\nROBOTLASER1 0 -1.5 3.0 1.0 8.0 0.01 0 4 1.0 8.0 9.5 0.0 0 0.5 0.5 0.1 0 0 0 0 0 0 0 0 7.5 h 7.6\n".repeat(20);
+    for _ in 0..300 {
+        let bytes = mutate(text.as_bytes(), &mut state);
+        let r = inloop_logs::read_carmen(
+            "m.log",
+            &bytes[..],
+            &inloop_logs::CarmenOptions::default(),
+            |_| Ok(()),
+        );
+        if let Err(e) = r {
+            assert!(e.to_string().starts_with("m.log"), "{e}");
+        }
+    }
+}
+
+#[test]
+fn a_record_longer_than_its_chunk_is_refused() {
+    // The first chunk's CRC zeroed (0 means "not computed", so nothing checks it) and its
+    // first record's length made longer than the chunk: mcap 0.26 overflows on this.
+    let d = dir("long_record");
+    let p = d.join("seed.mcap");
+    write_mcap(&p, &recording(f64::INFINITY), Chunks::Plain, 1 << 20).unwrap();
+    let mut b = std::fs::read(&p).unwrap();
+    let u64_at = |b: &[u8], i: usize| u64::from_le_bytes(b[i..i + 8].try_into().unwrap());
+    let mut pos = 8;
+    while b[pos] != 0x06 {
+        pos += 9 + u64_at(&b, pos + 1) as usize;
+    }
+    let crc_at = pos + 9 + 24;
+    b[crc_at..crc_at + 4].fill(0);
+    let records = crc_at + 4 + 4 + 8;
+    let longer = u64_at(&b, records - 8) + 1000;
+    b[records + 1..records + 9].copy_from_slice(&longer.to_le_bytes());
+    let cut = d.join("long.mcap");
+    std::fs::write(&cut, &b).unwrap();
+    let e = read(&cut, &BagOptions::default()).unwrap_err();
+    assert!(e.starts_with("long.mcap at byte "), "{e}");
+    if cfg!(debug_assertions) {
+        assert!(
+            e.contains("the MCAP reader failed on malformed records"),
+            "{e}"
+        );
+    }
+}

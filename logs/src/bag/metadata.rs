@@ -24,6 +24,19 @@ pub fn parse_metadata(text: &str) -> LogResult<(Storage, Vec<String>)> {
                 in_files = None;
             }
         }
+        if let Some(v) = t.strip_prefix("compression_mode:") {
+            let mode = unquote(v.trim());
+            if !mode.is_empty() && !mode.eq_ignore_ascii_case("none") {
+                return Err(LogError::new(
+                    FILE,
+                    Place::Line(i + 1),
+                    Some("compression_mode"),
+                    format!(
+                        "the bag is {mode}-compressed by rosbag2 (not read here): convert it with `ros2 bag convert` to an uncompressed bag (MCAP's own lz4 or zstd chunks are read)"
+                    ),
+                ));
+            }
+        }
         if let Some(v) = t.strip_prefix("storage_identifier:") {
             storage = Some(match unquote(v.trim()) {
                 "mcap" => Storage::Mcap,
@@ -78,6 +91,15 @@ mod tests {
         let (s, f) = parse_metadata(text).unwrap();
         assert_eq!(s, Storage::Mcap);
         assert_eq!(f, vec!["rec_0.mcap", "rec_1.mcap"]);
+        let e =
+            parse_metadata("  compression_format: zstd\n  compression_mode: FILE\n").unwrap_err();
+        assert!(
+            e.to_string().starts_with(
+                "metadata.yaml line 2, field 'compression_mode': the bag is FILE-compressed"
+            ),
+            "{e}"
+        );
+        assert!(parse_metadata("  compression_mode: \"\"\n  storage_identifier: sqlite3\n  relative_file_paths:\n  - a.db3\n").is_ok());
         let e = parse_metadata("storage_identifier: rosbag_v2\n").unwrap_err();
         assert_eq!(e.to_string(), "metadata.yaml line 1, field 'storage_identifier': 'rosbag_v2' is neither mcap nor sqlite3");
     }
