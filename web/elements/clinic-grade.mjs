@@ -29,10 +29,15 @@ const DOWNLOADS = [
   ["md", "report (Markdown)", "report.md", "report_markdown", "text/markdown"],
 ];
 
-/** The role of a file, from its name and first bytes: map, pgm, scans, pairs, model. */
+/** What the page says to a dropped ROS 2 bag or CARMEN log: the command that reads them. */
+const RECORDING_COMMAND = "cargo run --release -p inloop-lab --example grade -- --bag DIR (or --carmen LOG) --model amcl.yaml";
+
+/** The role of a file, from its name and first bytes: map, pgm, scans, pairs, model, recording. */
 async function classify(file) {
   const name = file.name.toLowerCase();
   const head = await file.slice(0, 8192).text();
+  // A robot's own recording is read by the command (inloop-logs is native only).
+  if (/\.(mcap|db3|log|clf|gz)$/.test(name) || /rosbag2_bagfile_information/.test(head)) return "recording";
   if (name.endsWith(".pgm") || /^P[25]\s/.test(head)) return "pgm";
   if (name.endsWith(".json")) return "model";
   if (name.endsWith(".csv") || name.endsWith(".txt")) {
@@ -84,7 +89,7 @@ export class ClinicGrade {
     e.input = el("input", { type: "file", multiple: true, accept: ".yaml,.yml,.pgm,.csv,.txt,.json", "data-grade": "files" });
     e.input.addEventListener("change", () => this.#guard(() => this.#add([...e.input.files])));
     e.drop = el("div", { class: "grade-drop", "data-grade": "drop" }, [
-      el("p", { text: "Drop your robot's files here: a map (.yaml and .pgm) with a scan log (.csv), or a pair file (.csv), and optionally an nav2 AMCL parameter file (.yaml) or a model file (.json). They are read in this page only; nothing is uploaded." }),
+      el("p", { text: "Drop your robot's files here: a map (.yaml and .pgm) with a scan log (.csv), or a pair file (.csv), and optionally an nav2 AMCL parameter file (.yaml) or a model file (.json). They are read in this page only; nothing is uploaded. A ROS 2 bag or a CARMEN log is graded by the command (--bag, --carmen), not here." }),
       el("label", {}, ["or choose them: ", e.input]),
     ]);
     e.drop.addEventListener("dragover", (ev) => {
@@ -187,6 +192,7 @@ export class ClinicGrade {
     this.#clearError();
     for (const file of files) {
       const role = await classify(file);
+      if (role === "recording") throw new Error(`${file.name}: ROS 2 bags and CARMEN logs are not read in the page; grade them with the command: ${RECORDING_COMMAND}`);
       if (role === "unknown") throw new Error(`${file.name}: not a file a grade reads (.yaml, .pgm, .csv or .json)`);
       // One log per grade: a scan log replaces a pair file and the other way round.
       if (role === "scans") delete this.#files.pairs;
