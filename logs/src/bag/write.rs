@@ -2,6 +2,7 @@
 //! (the `mcap` crate's writer; rosbag2's SQLite3 tables through `rusqlite`). The
 //! independent check is the committed fixture written by the Python `rosbags` package.
 
+use std::borrow::Borrow;
 use std::collections::BTreeMap;
 use std::io::BufWriter;
 use std::path::Path;
@@ -36,10 +37,11 @@ fn io(path: &Path, e: impl std::fmt::Display) -> LogError {
     LogError::file(&path.display().to_string(), e.to_string())
 }
 
-/// Writes `messages` as a ROS 2 MCAP file with chunks of `chunk_size` bytes.
-pub fn write_mcap(
+/// Writes `messages` (a slice, or an iterator generating them) as a ROS 2 MCAP file with
+/// chunks of `chunk_size` bytes.
+pub fn write_mcap<M: Borrow<OwnedMessage>>(
     path: &Path,
-    messages: &[OwnedMessage],
+    messages: impl IntoIterator<Item = M>,
     chunks: Chunks,
     chunk_size: u64,
 ) -> LogResult<()> {
@@ -56,7 +58,8 @@ pub fn write_mcap(
         .create(BufWriter::new(file))
         .map_err(|e| io(path, e))?;
     let mut channels: BTreeMap<String, u16> = BTreeMap::new();
-    for (seq, m) in messages.iter().enumerate() {
+    for (seq, m) in messages.into_iter().enumerate() {
+        let m = m.borrow();
         let id = match channels.get(&m.topic) {
             Some(&id) => id,
             None => {
@@ -86,7 +89,10 @@ pub fn write_mcap(
 }
 
 /// Writes `messages` as a rosbag2 SQLite3 file (the `topics` and `messages` tables).
-pub fn write_db3(path: &Path, messages: &[OwnedMessage]) -> LogResult<()> {
+pub fn write_db3<M: Borrow<OwnedMessage>>(
+    path: &Path,
+    messages: impl IntoIterator<Item = M>,
+) -> LogResult<()> {
     let _ = std::fs::remove_file(path);
     let c = rusqlite::Connection::open(path).map_err(|e| io(path, e))?;
     c.execute_batch(
@@ -102,6 +108,7 @@ pub fn write_db3(path: &Path, messages: &[OwnedMessage]) -> LogResult<()> {
     c.execute_batch("BEGIN").map_err(|e| io(path, e))?;
     let mut topics: BTreeMap<String, i64> = BTreeMap::new();
     for m in messages {
+        let m = m.borrow();
         let id = match topics.get(&m.topic) {
             Some(&id) => id,
             None => {
