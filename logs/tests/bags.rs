@@ -227,7 +227,7 @@ fn tf_poses_are_interpolated_at_each_stamp_in_every_storage() {
 fn poses_from_a_pose_topic_are_composed_with_the_static_mount() {
     let d = dir("pose_topic");
     let p = d.join("rec.mcap");
-    write_mcap(&p, &recording(f64::INFINITY), Chunks::Zstd, 4096).unwrap();
+    write_mcap(&p, recording(f64::INFINITY), Chunks::Zstd, 4096).unwrap();
     let options = BagOptions {
         pose_topic: Some("/amcl_pose".to_string()),
         ..BagOptions::default()
@@ -258,7 +258,7 @@ fn scans_past_the_transforms_are_set_aside_and_counted() {
     let d = dir("set_aside");
     let p = d.join("rec.db3");
     // /tf stops at 2.0 s: scans after 2.1 s have no transform within 0.1 s.
-    write_db3(&p, &recording(2.0)).unwrap();
+    write_db3(&p, recording(2.0)).unwrap();
     let (rows, s) = read(&p, &BagOptions::default()).unwrap();
     assert_eq!(rows.len() as u64 + s.set_aside, 20);
     assert!(s.set_aside >= 9, "{s:?}");
@@ -274,7 +274,7 @@ fn scans_past_the_transforms_are_set_aside_and_counted() {
 fn the_map_comes_from_the_map_topic() {
     let d = dir("map");
     let p = d.join("rec.mcap");
-    write_mcap(&p, &recording(f64::INFINITY), Chunks::Lz4, 4096).unwrap();
+    write_mcap(&p, recording(f64::INFINITY), Chunks::Lz4, 4096).unwrap();
     let bag = open_bag(&p).unwrap();
     let (grid, index) = find_map(&bag, &BagOptions::default()).unwrap().unwrap();
     assert_eq!((grid.width, grid.height, index), (4, 3, 1));
@@ -417,7 +417,7 @@ fn a_record_longer_than_its_chunk_is_refused() {
     // first record's length made longer than the chunk: mcap 0.26 overflows on this.
     let d = dir("long_record");
     let p = d.join("seed.mcap");
-    write_mcap(&p, &recording(f64::INFINITY), Chunks::Plain, 1 << 20).unwrap();
+    write_mcap(&p, recording(f64::INFINITY), Chunks::Plain, 1 << 20).unwrap();
     let mut b = std::fs::read(&p).unwrap();
     let u64_at = |b: &[u8], i: usize| u64::from_le_bytes(b[i..i + 8].try_into().unwrap());
     let mut pos = 8;
