@@ -539,7 +539,14 @@ fn feed_scans(
         }
         return Ok(Some(s.provenance()));
     }
+    let mut scans = 0usize;
+    let (quiet, tty) = (progress.quiet, progress.tty);
     let s = carmen_pass(a, |r| {
+        scans += 1;
+        if !quiet && tty && scans % 5000 == 0 {
+            eprint!("\rreading {label}: {scans} scans");
+            let _ = std::io::stderr().flush();
+        }
         if let Some(m) = log_map.as_deref_mut() {
             if !m.graded(&r) {
                 return Ok(());
@@ -547,7 +554,10 @@ fn feed_scans(
         }
         row(&r, push)
     })?;
-    if !progress.quiet {
+    if !quiet {
+        if tty {
+            eprint!("\r\x1b[K");
+        }
         eprintln!("{label}: {} lines, {} scans", s.lines, s.scans);
     }
     let poses = match (a.carmen_options.pose_of, s.kind.as_deref()) {

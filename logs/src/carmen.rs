@@ -16,6 +16,10 @@
 //!   turn_axis [timestamp host logger_timestamp]` (`ROBOTLASER2` the rear one): the
 //!   geometry as the line states it, the pose the line's laser pose.
 //!
+//! A line's stamp is its `ipc_timestamp` (`timestamp` for `ROBOTLASER`); an old line
+//! without one is stamped with its line number, which keeps the log's order. `RAWLASER`
+//! lines carry no pose and are skipped, counted.
+//!
 //! No-return codes: a reading at or above the maximum range (a SICK's "no echo" value)
 //! is written as `+inf` (REP 117's no return, graded as a max-range reading), and a
 //! reading at or below 0 as `nan` (erroneous, set aside and counted).
