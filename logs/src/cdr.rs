@@ -265,6 +265,20 @@ mod tests {
     }
 
     #[test]
+    fn big_endian_messages_are_read_too() {
+        let mut bytes = vec![0, 0, 0, 0];
+        bytes.extend_from_slice(&7u32.to_be_bytes());
+        bytes.extend_from_slice(&[0; 4]); // padding to 8
+        bytes.extend_from_slice(&2.5f64.to_be_bytes());
+        bytes.extend_from_slice(&3u32.to_be_bytes());
+        bytes.extend_from_slice(b"ab\0");
+        let mut r = CdrReader::new(&bytes).unwrap();
+        assert_eq!(r.u32("a").unwrap(), 7);
+        assert_eq!(r.f64("b").unwrap(), 2.5);
+        assert_eq!(r.string("c").unwrap(), "ab");
+    }
+
+    #[test]
     fn a_length_past_the_end_is_refused_before_allocating() {
         let mut w = CdrWriter::new();
         w.u32(u32::MAX);

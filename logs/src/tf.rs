@@ -132,6 +132,11 @@ pub struct TfBuffer {
     newest: Option<f64>,
 }
 
+/// A frame's name as tf2 keys it: without a leading `/` (ROS 1's `/base_laser`).
+fn bare(frame: &str) -> &str {
+    frame.strip_prefix('/').unwrap_or(frame)
+}
+
 /// The most links a chain may have before it is called a cycle.
 const MAX_CHAIN: usize = 64;
 
@@ -161,6 +166,7 @@ impl TfBuffer {
         fixed: bool,
         topic: &str,
     ) -> Result<(), String> {
+        let (parent, child) = (bare(parent), bare(child));
         let link = self.links.entry(child.to_string()).or_insert_with(|| Link {
             parent: parent.to_string(),
             fixed: None,
@@ -199,12 +205,14 @@ impl TfBuffer {
 
     /// The parent of `frame`, if it has one.
     pub fn parent(&self, frame: &str) -> Option<&str> {
-        self.links.get(frame).map(|l| l.parent.as_str())
+        self.links.get(bare(frame)).map(|l| l.parent.as_str())
     }
 
     /// Is `frame`'s link to its parent static?
     pub fn is_static(&self, frame: &str) -> bool {
-        self.links.get(frame).is_some_and(|l| l.fixed.is_some())
+        self.links
+            .get(bare(frame))
+            .is_some_and(|l| l.fixed.is_some())
     }
 
     fn link_at(&self, child: &str, link: &Link, t: f64, tol: f64) -> Result<Transform, String> {
@@ -249,6 +257,7 @@ impl TfBuffer {
     /// The frames from `source` up to (not including) `target`, each with its link, or why
     /// there is no such chain.
     pub fn chain(&self, target: &str, source: &str) -> Result<Vec<String>, String> {
+        let (target, source) = (bare(target), bare(source));
         let mut frames = Vec::new();
         let mut frame = source.to_string();
         while frame != target {
@@ -365,6 +374,8 @@ mod tests {
             "no transform from map to base_scan at t = 12.300 s: /tf has map -> odom from 12.100 s up to 12.100 s (none within 0.100 s)"
         );
         assert!(tf.lookup("map", "base_scan", 12.15, 0.1).is_ok());
+        // A ROS 1 style leading slash names the same frame.
+        assert!(tf.lookup("/map", "/base_scan", 12.15, 0.1).is_ok());
         let e = tf.lookup("map", "laser", 1.0, 0.1).unwrap_err();
         assert!(
             e.contains("the chain laser ends at laser, which has no parent"),
