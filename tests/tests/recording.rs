@@ -74,8 +74,20 @@ fn inputs() -> Vec<(String, Input)> {
         pose_topic: Some("/amcl_pose".to_string()),
         ..BagOptions::default()
     };
+    let pose_stamped = BagOptions {
+        pose_topic: Some("/pose".to_string()),
+        ..BagOptions::default()
+    };
     vec![
         ("csv".to_string(), Input::Csv(d.join("scans.csv"))),
+        (
+            "mcap, /pose (PoseStamped)".to_string(),
+            Input::Bag(d.join("rec_mcap"), pose_stamped.clone()),
+        ),
+        (
+            "sqlite3, /pose (PoseStamped)".to_string(),
+            Input::Bag(d.join("rec_sqlite3"), pose_stamped),
+        ),
         (
             "mcap, tf".to_string(),
             Input::Bag(d.join("rec_mcap"), BagOptions::default()),

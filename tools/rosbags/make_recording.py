@@ -14,8 +14,8 @@ beam geometry and the ranges are rounded to float32 once, here, and every output
 those values; a reading at the sensor's maximum (the simulator's "no return") is REP 117's
 +inf in the bag and the CSV, and the maximum-range code in the CARMEN log, as a SICK
 records it. Poses: /tf carries map -> odom (identity) and odom -> base_link (the logged
-pose) at each scan's stamp, /tf_static base_link -> base_scan (identity), and /amcl_pose
-the same pose as a PoseWithCovarianceStamped. The CSV's theta is the yaw of the
+pose) at each scan's stamp, /tf_static base_link -> base_scan (identity), /amcl_pose
+the same pose as a PoseWithCovarianceStamped and /pose as a PoseStamped. The CSV's theta is the yaw of the
 quaternion the bag holds, atan2(2(wz + xy), 1 - 2(y^2 + z^2)), so all four hold one pose.
 """
 import csv
@@ -126,6 +126,8 @@ def write_bag(path, storage, rows, ts):
         c_tf = w.add_connection("/tf", TFMessage.__msgtype__, typestore=ts)
         c_pose = w.add_connection("/amcl_pose", PoseWCS.__msgtype__, typestore=ts)
         c_scan = w.add_connection("/scan", LaserScan.__msgtype__, typestore=ts)
+        PoseStamped = ts.types["geometry_msgs/msg/PoseStamped"]
+        c_pose_stamped = w.add_connection("/pose", PoseStamped.__msgtype__, typestore=ts)
         t_ns = T0 * 1_000_000_000 - 1_000_000
         static = TFMessage(transforms=[tf("base_link", "base_scan", T0, 0, 0.0, 0.0, 0.0, 1.0)])
         w.write(c_static, t_ns, ts.serialize_cdr(static, TFMessage.__msgtype__))
@@ -168,6 +170,8 @@ def write_bag(path, storage, rows, ts):
                 ),
             )
             w.write(c_pose, t_ns, ts.serialize_cdr(pose, PoseWCS.__msgtype__))
+            stamped = PoseStamped(header=pose.header, pose=pose.pose.pose)
+            w.write(c_pose_stamped, t_ns, ts.serialize_cdr(stamped, PoseStamped.__msgtype__))
             n = len(r["ranges"])
             ranges = np.array([math.inf if v >= r["range_max"] else v for v in r["ranges"]], dtype=np.float32)
             scan = LaserScan(

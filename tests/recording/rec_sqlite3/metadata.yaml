@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 29906000000
-    message_count: 902
+    message_count: 1202
     path: rec_sqlite3.db3
     starting_time:
       nanoseconds_since_epoch: 99999000000
-  message_count: 902
+  message_count: 1202
   relative_file_paths:
   - rec_sqlite3.db3
   ros_distro: rosbags
@@ -59,4 +59,12 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/LaserScan
       type_description_hash: 
         RIHS01_64c191398013af96509d518dac71d5164f9382553fce5c1f8cca5be7924bd828
+  - message_count: 300
+    topic_metadata:
+      name: /pose
+      offered_qos_profiles: ''
+      serialization_format: cdr
+      type: geometry_msgs/msg/PoseStamped
+      type_description_hash: 
+        RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8
   version: 8
