@@ -44,7 +44,7 @@ use inloop_logs::{
 };
 
 const USAGE: &str = "usage: grade (--map MAP.yaml --scans SCANS.csv | --pairs PAIRS.csv [--max-range R]\n\
-    \x20             | --bag DIR|FILE [--map MAP.yaml] [--scan-topic T] [--pose-topic T] [--tf-tolerance S] [--map-frame F] [--map-topic T]\n\
+    \x20             | --bag DIR|FILE [--map MAP.yaml | --map-from-scans] [--scan-topic T] [--pose-topic T] [--tf-tolerance S] [--map-frame F] [--map-topic T]\n\
     \x20             | --carmen LOG [--map MAP.yaml | --map-split time:F|interleave:N --map-resolution M --map-occupied R]\n\
     \x20                          [--max-range R] [--carmen-pose laser|robot] [--carmen-laser front|rear])\n\
     \x20            [--model AMCL.yaml|MODEL.json | --sigma-hit S | --beam z_hit,z_short,z_max,z_rand,sigma_hit,lambda_short]\n\
@@ -72,6 +72,7 @@ struct Args {
     bag_options: BagOptions,
     carmen_options: CarmenOptions,
     map_rule: MapRule,
+    map_from_scans: bool,
 }
 
 /// Which function a grade scores.
@@ -151,6 +152,7 @@ fn parse_args() -> Result<Args, String> {
             "--tf-tolerance" => {
                 a.bag_options.tf_tolerance = number("--tf-tolerance", &value()?)?;
             }
+            "--map-from-scans" => a.map_from_scans = true,
             "--map-resolution" => {
                 a.map_rule.resolution = number("--map-resolution", &value()?)?;
             }
@@ -211,9 +213,12 @@ fn parse_args() -> Result<Args, String> {
     if a.carmen.is_some() {
         a.carmen_options.max_range = a.max_range;
     }
-    if a.map_rule != MapRule::default() && (a.carmen.is_none() || a.map.is_some()) {
+    if a.map_rule != MapRule::default() {
+        a.map_from_scans = true;
+    }
+    if a.map_from_scans && (a.map.is_some() || (a.carmen.is_none() && a.bag.is_none())) {
         return Err(format!(
-            "--map-split, --map-resolution and --map-occupied build a map from a CARMEN log: --carmen without --map\n{USAGE}"
+            "--map-from-scans, --map-split, --map-resolution and --map-occupied build a map from a recording's own scans: --carmen or --bag, without --map\n{USAGE}"
         ));
     }
     match (&a.scans, &a.pairs, &a.map) {
@@ -400,10 +405,22 @@ fn write_map_files(a: &Args, files: &inloop_logs::MapFiles) -> Result<PathBuf, S
     Ok(out.join(&files.yaml_name))
 }
 
-/// The map built from the CARMEN log's mapping part (two passes: the survey, the counts).
-fn carmen_map(a: &Args, progress: &Progress) -> Result<(MapBytes, LogMap), String> {
+/// One pass over the bag's scans (with their poses), each to `sink`.
+fn bag_pass(a: &Args, sink: &mut dyn FnMut(&ScanRow) -> LogResult<()>) -> LogResult<()> {
+    let Some(path) = &a.bag else {
+        return Err(LogError::file("", USAGE));
+    };
+    let bag = open_bag(Path::new(path))?;
+    convert_bag(&bag, &a.bag_options, sink, &mut |_| {}).map(|_| ())
+}
+
+/// The map built from the recording's mapping part (two passes: the survey, the counts).
+fn scans_map(a: &Args, progress: &Progress) -> Result<(MapBytes, LogMap), String> {
     let label = a.log_label();
     let log_map = map_from_log(&label, a.map_rule, "map", &mut |sink| {
+        if a.bag.is_some() {
+            return bag_pass(a, sink);
+        }
         carmen_pass(a, |r| sink(&r))
             .map(|_| ())
             .map_err(|e| LogError::file(&label, e))
@@ -431,8 +448,8 @@ fn carmen_map(a: &Args, progress: &Progress) -> Result<(MapBytes, LogMap), Strin
 /// The map: `--map`'s files, the bag's `/map`, or one built from the CARMEN log (the
 /// last two written beside the reports).
 fn load_map(a: &Args, progress: &Progress) -> Result<(MapBytes, Option<LogMap>), String> {
-    if a.map.is_none() && a.carmen.is_some() {
-        let (map, log_map) = carmen_map(a, progress)?;
+    if a.map.is_none() && (a.carmen.is_some() || a.map_from_scans) {
+        let (map, log_map) = scans_map(a, progress)?;
         return Ok((map, Some(log_map)));
     }
     Ok((load_given_map(a)?, None))
@@ -458,7 +475,7 @@ fn load_given_map(a: &Args) -> Result<MapBytes, String> {
     let bag = open_bag(Path::new(bag_path)).map_err(|e| e.to_string())?;
     let Some((grid, index)) = find_map(&bag, &a.bag_options).map_err(|e| e.to_string())? else {
         return Err(format!(
-            "{}: no nav_msgs/msg/OccupancyGrid on {}: give the map with --map",
+            "{}: no nav_msgs/msg/OccupancyGrid on {}: give the map with --map, or build one from the bag's own scans with --map-from-scans",
             bag.label, a.bag_options.map_topic
         ));
     };
@@ -522,7 +539,15 @@ fn feed_scans(
     if let Some(path) = &a.bag {
         let bag = open_bag(Path::new(path)).map_err(|e| e.to_string())?;
         let quiet = progress.quiet;
-        let s = convert_bag(&bag, &a.bag_options, &mut |r| row(r, push), &mut |p| {
+        let mut take = |r: &ScanRow| {
+            if let Some(m) = log_map.as_deref_mut() {
+                if !m.graded(r) {
+                    return Ok(());
+                }
+            }
+            row(r, push)
+        };
+        let s = convert_bag(&bag, &a.bag_options, &mut take, &mut |p| {
             if p.messages % 1000 == 0 || p.done == p.total {
                 progress.reading(&bag.label, p.done, p.total, p.messages as usize);
             }
@@ -533,11 +558,15 @@ fn feed_scans(
         }
         if !quiet {
             eprintln!(
-                "{}: {} messages, {} scans on {}, {} graded, {} set aside without a transform",
+                "{}: {} messages, {} scans on {}, {} with a pose, {} set aside without a transform",
                 s.bag, s.messages, s.scans, s.scan_topic, s.written, s.set_aside
             );
         }
-        return Ok(Some(s.provenance()));
+        let mapped = match log_map {
+            Some(m) => format!("; {}", m.describe()),
+            None => String::new(),
+        };
+        return Ok(Some(format!("{}{mapped}. {CIRCULARITY}", s.source())));
     }
     let mut scans = 0usize;
     let (quiet, tty) = (progress.quiet, progress.tty);

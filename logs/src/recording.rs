@@ -100,6 +100,11 @@ impl BagSummary {
     /// One sentence for the report: where the readings and poses came from, and what the
     /// chapter says of poses estimated from the same scans.
     pub fn provenance(&self) -> String {
+        format!("{}. {CIRCULARITY}", self.source())
+    }
+
+    /// Where the readings and poses came from (the provenance without the caution).
+    pub fn source(&self) -> String {
         let poses = match &self.pose_source {
             Some(PoseSource::Tf { chain }) => format!("the TF chain {chain} (/tf, /tf_static)"),
             Some(PoseSource::Topic {
@@ -120,8 +125,8 @@ impl BagSummary {
             String::new()
         };
         format!(
-            "readings from the {} bag {} ({} of {} scans on {}){aside}; poses from {poses}. {}",
-            self.storage, self.bag, self.written, self.scans, self.scan_topic, CIRCULARITY
+            "readings from the {} bag {} ({} of {} scans on {}){aside}; poses from {poses}",
+            self.storage, self.bag, self.written, self.scans, self.scan_topic
         )
     }
 }

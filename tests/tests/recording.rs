@@ -323,3 +323,28 @@ fn unknown_cells_of_a_bags_map_stay_unknown() {
         vec![Cell::Unknown, Cell::Free, Cell::Occupied, Cell::Unknown]
     );
 }
+
+#[test]
+fn a_map_built_from_the_bags_scans_is_the_one_built_from_the_carmen_log() {
+    let rule = MapRule {
+        split: inloop_logs::MapSplit::Interleave { block: 20 },
+        ..MapRule::default()
+    };
+    let from_log = map_from_log(LABEL, rule, "map", &mut |sink| {
+        carmen_pass(&mut |_| {}, sink)
+    })
+    .unwrap();
+    for bag in ["rec_mcap", "rec_sqlite3"] {
+        let bag = open_bag(&dir().join(bag)).unwrap();
+        let from_bag = map_from_log(LABEL, rule, "map", &mut |sink| {
+            convert_bag(&bag, &BagOptions::default(), sink, &mut |_| {}).map(|_| ())
+        })
+        .unwrap();
+        assert!(
+            from_bag.files == from_log.files,
+            "{}: another map",
+            bag.label
+        );
+        assert_eq!(from_bag.mapping_scans, 160);
+    }
+}
