@@ -15,7 +15,7 @@
 //!   ends within a long maximum range).
 //! - **The grid**: `resolution` m cells (default 0.05) over every pose and endpoint of the
 //!   whole log plus a 1 m margin (so every graded pose lies inside), at most
-//!   [`MAX_GRID_CELLS`](crate::map::MAX_GRID_CELLS).
+//!   [`MAX_GRID_CELLS`] cells.
 //!
 //! Three passes over the log, none holding it: the extent and the time span, the counts
 //! from the mapping scans, then (by the caller) the graded scans to the grade.
