@@ -337,6 +337,7 @@ fn old_laser(
     }
     Ok(ScanRow {
         stamp,
+        origin: Place::Line(line.number),
         pose,
         angle_min: -std::f64::consts::FRAC_PI_2,
         angle_increment: step_deg.to_radians(),
@@ -391,6 +392,7 @@ fn robot_laser(line: &mut Line<'_>, options: &CarmenOptions) -> LogResult<ScanRo
     }
     Ok(ScanRow {
         stamp,
+        origin: Place::Line(line.number),
         pose: [x, y, theta],
         angle_min: start,
         angle_increment: step,

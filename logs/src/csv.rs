@@ -7,6 +7,8 @@
 
 use std::fmt::Write;
 
+use crate::error::{LogError, Place};
+
 /// The CSV header this module writes: the laser's pose, the beam geometry, the ranges.
 pub const HEADER: &str = "x,y,theta,angle_min,angle_increment,range_min,range_max,ranges\n";
 
@@ -15,6 +17,9 @@ pub const HEADER: &str = "x,y,theta,angle_min,angle_increment,range_min,range_ma
 pub struct ScanRow {
     /// The scan's stamp (s), for ordering and messages; not written.
     pub stamp: f64,
+    /// Where in the recording the scan came from (a CARMEN line, a bag message), so a
+    /// fault the grade finds in the row is reported there; not written.
+    pub origin: Place,
     /// The laser's pose in the map frame: x (m), y (m), theta (rad).
     pub pose: [f64; 3],
     /// Beam 0's bearing relative to the laser (rad).
@@ -44,6 +49,12 @@ fn number(out: &mut String, x: f64) {
 }
 
 impl ScanRow {
+    /// A fault found in this row downstream (by the grade's reader), reported at the row's
+    /// origin in the recording: `rec.clf line 74, field 'x': ...`.
+    pub fn fault(&self, file: &str, field: Option<&str>, message: impl Into<String>) -> LogError {
+        LogError::new(file, self.origin.clone(), field, message)
+    }
+
     /// Appends the row's CSV line (with its `\n`) to `out`.
     pub fn write_csv(&self, out: &mut String) {
         let fixed = [
@@ -73,6 +84,7 @@ mod tests {
     fn rows_round_trip_through_text() {
         let row = ScanRow {
             stamp: 0.0,
+            origin: Place::File,
             pose: [0.1 + 0.2, -1e-7, 3.0],
             angle_min: -0.5,
             angle_increment: f64::from(std::f32::consts::FRAC_PI_4),

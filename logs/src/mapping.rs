@@ -526,6 +526,7 @@ mod tests {
     fn row(stamp: f64, x: f64, ranges: Vec<f64>) -> ScanRow {
         ScanRow {
             stamp,
+            origin: crate::error::Place::File,
             pose: [x, 0.0, 0.0],
             angle_min: 0.0,
             angle_increment: std::f64::consts::FRAC_PI_2,

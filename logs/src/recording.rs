@@ -400,6 +400,11 @@ impl Converter<'_> {
                 self.summary.written += 1;
                 sink(&ScanRow {
                     stamp: t,
+                    origin: Place::Message {
+                        index: p.index,
+                        topic: p.topic.clone(),
+                        stamp: Some(t),
+                    },
                     pose: [pose.translation[0], pose.translation[1], yaw(pose.rotation)],
                     angle_min: f64::from(s.angle_min),
                     angle_increment: f64::from(s.angle_increment),

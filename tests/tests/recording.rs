@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use inloop_lab::grade::nav2::{nav2_grade_files, params_of, Nav2Map, Nav2ScanReader};
 use inloop_lab::grade::{grade, GradeConfig, GradeFiles, GradeMap, ModelChoice, ScanReader};
+use inloop_lab::robot::RobotFileError;
 use inloop_logs::{
     convert_bag, find_map, map_files, map_from_log, open_bag, open_log, read_carmen, BagOptions,
     CarmenOptions, LogError, MapRule, ScanRow, HEADER,
@@ -33,18 +34,23 @@ enum Input {
     Carmen(PathBuf),
 }
 
-/// Streams `input` as scan-CSV bytes into `push`.
-fn feed(input: &Input, push: &mut dyn FnMut(&[u8]) -> Result<(), String>) -> Result<(), String> {
+/// Streams `input` as scan-CSV bytes into `push`; a fault the reader finds in a row is
+/// reported at the row's origin (the CARMEN line, the bag message).
+fn feed(
+    input: &Input,
+    push: &mut dyn FnMut(&[u8]) -> Result<(), RobotFileError>,
+) -> Result<(), String> {
     let mut line = String::new();
-    let mut row = |r: &ScanRow, push: &mut dyn FnMut(&[u8]) -> Result<(), String>| {
+    let mut row = |r: &ScanRow, push: &mut dyn FnMut(&[u8]) -> Result<(), RobotFileError>| {
         line.clear();
         r.write_csv(&mut line);
-        push(line.as_bytes()).map_err(|e| LogError::file(LABEL, e))
+        push(line.as_bytes())
+            .map_err(|e| r.fault(LABEL, e.field.as_ref().map(|f| f.name()), e.message))
     };
     match input {
-        Input::Csv(p) => push(&std::fs::read(p).unwrap()),
+        Input::Csv(p) => push(&std::fs::read(p).unwrap()).map_err(|e| e.to_string()),
         Input::Bag(p, options) => {
-            push(HEADER.as_bytes())?;
+            push(HEADER.as_bytes()).map_err(|e| e.to_string())?;
             let bag = open_bag(p).map_err(|e| e.to_string())?;
             let s = convert_bag(&bag, options, &mut |r| row(r, push), &mut |_| {})
                 .map_err(|e| e.to_string())?;
@@ -52,7 +58,7 @@ fn feed(input: &Input, push: &mut dyn FnMut(&[u8]) -> Result<(), String>) -> Res
             Ok(())
         }
         Input::Carmen(p) => {
-            push(HEADER.as_bytes())?;
+            push(HEADER.as_bytes()).map_err(|e| e.to_string())?;
             let log = open_log(p).map_err(|e| e.to_string())?;
             let s = read_carmen(LABEL, log, &CarmenOptions::default(), |r| row(&r, push))
                 .map_err(|e| e.to_string())?;
@@ -130,7 +136,7 @@ fn every_input_of_one_recording_gives_the_same_chapter10_grade_bytes() {
     let mut first: Option<(String, GradeFiles)> = None;
     for (name, input) in inputs() {
         let mut reader = ScanReader::new(LABEL, &map, choice.range_window());
-        feed(&input, &mut |b| reader.push(b).map_err(|e| e.to_string())).unwrap();
+        feed(&input, &mut |b| reader.push(b)).unwrap();
         let readings = reader.finish().unwrap();
         assert_eq!(readings.scans.len(), 300, "{name}");
         assert!(
@@ -173,7 +179,7 @@ fn every_input_of_one_recording_gives_the_same_nav2_grade_bytes() {
     for (name, input) in inputs() {
         let nav2_map = Nav2Map::load(&yaml, "apartment.yaml", &pgm, "apartment.pgm").unwrap();
         let mut reader = Nav2ScanReader::new(LABEL, nav2_map, &params);
-        feed(&input, &mut |b| reader.push(b).map_err(|e| e.to_string())).unwrap();
+        feed(&input, &mut |b| reader.push(b)).unwrap();
         let data = reader.finish().unwrap();
         let (_, files) = nav2_grade_files(&data, &choice, &config, None).unwrap();
         let got = (files.report_json, files.amcl_yaml, files.readings_csv);
@@ -346,5 +352,33 @@ fn a_map_built_from_the_bags_scans_is_the_one_built_from_the_carmen_log() {
             bag.label
         );
         assert_eq!(from_bag.mapping_scans, 160);
+    }
+}
+
+#[test]
+fn a_fault_in_a_recorded_scan_is_named_where_it_was_recorded() {
+    // A map far from the robot: the first scan's pose lies outside it.
+    let files = inloop_logs::write_map(4, 4, &[0; 16], 0.5, [50.0, 50.0, 0.0], "far");
+    let map = GradeMap::load(&files.yaml, "far.yaml", &files.pgm, "far.pgm").unwrap();
+    let expect = [
+        ("csv", "recording line 2, column 'x': the pose"),
+        (
+            "mcap, tf",
+            "recording message 5 on /scan (stamp 100.000 s), field 'x': the pose",
+        ),
+        (
+            "sqlite3, tf",
+            "recording message 5 on /scan (stamp 100.000 s), field 'x': the pose",
+        ),
+        ("carmen", "recording line 3, field 'x': the pose"),
+    ];
+    for (name, input) in inputs() {
+        let Some((_, want)) = expect.iter().find(|(n, _)| *n == name) else {
+            continue;
+        };
+        let mut reader = ScanReader::new(LABEL, &map, choice().range_window());
+        let e = feed(&input, &mut |b| reader.push(b)).unwrap_err();
+        assert!(e.starts_with(want), "{name}: {e}");
+        assert!(e.contains("lies outside the map far.yaml"), "{name}: {e}");
     }
 }

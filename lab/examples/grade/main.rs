@@ -359,7 +359,7 @@ fn load_readings(
     let label = a.log_label();
     let mut reader = ScanReader::new(&label, &map, window);
     let provenance = feed_scans(a, log_map.as_mut(), progress, &mut |bytes| {
-        reader.push(bytes).map_err(|e| e.to_string())?;
+        reader.push(bytes)?;
         Ok(reader.progress().rows)
     })?;
     let mut readings = reader.finish().map_err(|e| e.to_string())?;
@@ -414,7 +414,7 @@ fn run_nav2(a: &Args, choice: &ModelChoice, progress: &mut Progress) -> Result<(
     let mut reader = Nav2ScanReader::new(&label, nav2_map, &params);
     progress.last_tenth = 0;
     let provenance = feed_scans(a, log_map.as_mut(), progress, &mut |bytes| {
-        reader.push(bytes).map_err(|e| e.to_string())?;
+        reader.push(bytes)?;
         Ok(reader.progress().rows)
     })?;
     let mut data = reader.finish().map_err(|e| e.to_string())?;

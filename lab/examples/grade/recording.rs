@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use inloop_lab::grade::{file_label, FileKind};
 use inloop_lab::robot::map::{parse_map_yaml, resolve_image_path};
+use inloop_lab::robot::RobotFileError;
 use inloop_logs::recording::CIRCULARITY;
 use inloop_logs::{
     convert_bag, find_map, map_files, map_from_log, open_bag, open_log, read_carmen, CarmenSummary,
@@ -166,23 +167,24 @@ pub(super) fn feed_scans(
     a: &Args,
     mut log_map: Option<&mut LogMap>,
     progress: &mut Progress,
-    push: &mut dyn FnMut(&[u8]) -> Result<usize, String>,
+    push: &mut dyn FnMut(&[u8]) -> Result<usize, RobotFileError>,
 ) -> Result<Option<String>, String> {
     if let Some(scans) = &a.scans {
-        stream(scans, progress, |b| push(b))?;
+        stream(scans, progress, |b| push(b).map_err(|e| e.to_string()))?;
         return Ok(None);
     }
     let label = a.log_label();
     let mut line = String::new();
-    let mut rows = 0usize;
-    let mut row = |r: &inloop_logs::ScanRow,
-                   push: &mut dyn FnMut(&[u8]) -> Result<usize, String>| {
+    // A fault the reader finds in a row is reported where the row came from: the CARMEN
+    // line, or the bag message with its topic and stamp.
+    let mut row = |r: &ScanRow, push: &mut dyn FnMut(&[u8]) -> Result<usize, RobotFileError>| {
         line.clear();
         r.write_csv(&mut line);
-        rows = push(line.as_bytes()).map_err(|e| LogError::file(&label, e))?;
-        Ok(())
+        push(line.as_bytes())
+            .map(|_| ())
+            .map_err(|e| r.fault(&label, e.field.as_ref().map(|f| f.name()), e.message))
     };
-    push(HEADER.as_bytes())?;
+    push(HEADER.as_bytes()).map_err(|e| e.to_string())?;
     if let Some(path) = &a.bag {
         let bag = open_bag(Path::new(path)).map_err(|e| e.to_string())?;
         let quiet = progress.quiet;
