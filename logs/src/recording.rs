@@ -132,7 +132,7 @@ impl BagSummary {
 }
 
 /// The chapter's caution about estimated poses, said once in each report of a recording.
-pub const CIRCULARITY: &str = "Poses are estimates: a model graded against poses that the same scans helped estimate (AMCL's, SLAM's, a corrected log's) is graded optimistically.";
+pub const CIRCULARITY: &str = "Poses are estimates. The chapter flags the circularity of a model graded by the simulator that made its training data (after learn_observation_model); its kin here: a model graded against poses that the same scans helped estimate (AMCL's, SLAM's, a corrected log's) is graded optimistically.";
 
 #[derive(Debug)]
 struct Pending {
