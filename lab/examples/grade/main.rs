@@ -286,6 +286,21 @@ impl Progress {
         }
     }
 
+    /// A bag's progress: the share of its bytes (MCAP) or messages (SQLite3) read.
+    fn bag(&mut self, label: &str, done: u64, total: u64, messages: u64) {
+        if self.quiet {
+            return;
+        }
+        let pct = (done * 100).checked_div(total).unwrap_or(100);
+        if self.tty {
+            eprint!("\rreading {label}: {pct:3}% ({messages} messages)");
+            let _ = std::io::stderr().flush();
+        } else if pct / 10 > self.last_tenth || done == total {
+            self.last_tenth = pct / 10;
+            eprintln!("reading {label}: {pct}% ({messages} messages)");
+        }
+    }
+
     fn step(&mut self, step: GradeStep) {
         if self.quiet {
             return;

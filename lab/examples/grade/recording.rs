@@ -198,7 +198,7 @@ pub(super) fn feed_scans(
         };
         let s = convert_bag(&bag, &a.bag_options, &mut take, &mut |p| {
             if p.messages % 1000 == 0 || p.done == p.total {
-                progress.reading(&bag.label, p.done, p.total, p.messages as usize);
+                progress.bag(&bag.label, p.done, p.total, p.messages);
             }
         })
         .map_err(|e| e.to_string())?;
