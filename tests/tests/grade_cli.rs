@@ -67,6 +67,7 @@ fn a_bag_a_carmen_log_and_a_csv_of_one_recording_grade_alike_from_the_command_li
         ("cli_carmen", vec!["--carmen", "recording/rec.clf"]),
     ];
     let mut first: Option<(String, String)> = None;
+    let mut csv_report = String::new();
     for (out, log) in runs {
         let args: Vec<&str> = log.iter().copied().chain(common).collect();
         let (stdout, stderr, ok, dir) = run(out, &args);
@@ -91,6 +92,22 @@ fn a_bag_a_carmen_log_and_a_csv_of_one_recording_grade_alike_from_the_command_li
                 assert!(stdout.contains("poses from the ROBOTLASER1 lines' laser poses"))
             }
             _ => {}
+        }
+        // The report differs from the CSV's only by the source's name and the provenance
+        // note.
+        let label = Path::new(log[1]).file_name().unwrap().to_str().unwrap();
+        let report: String = stdout
+            .lines()
+            .filter(|l| !l.contains("graded optimistically"))
+            .map(|l| l.replace(label, "scans.csv") + "\n")
+            .collect();
+        if out == "cli_csv" {
+            csv_report = report;
+        } else {
+            assert!(
+                report == csv_report,
+                "{out}: the report differs from the CSV's beyond its source"
+            );
         }
         match &first {
             None => first = Some((amcl, readings)),
