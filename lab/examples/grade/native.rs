@@ -1,19 +1,8 @@
-//! `cargo run --release -p inloop-lab --example grade -- --map m.yaml --scans s.csv
-//! --model amcl.yaml [--out DIR]`: grade your own sensor model on your own robot's log.
-//!
-//! Reads a ROS map_server map and a scan log with poses (or `--pairs p.csv --max-range R`),
-//! grades the model (an nav2 AMCL file or a model file with `--model`, the chapter's
-//! hand-tuned family with `--sigma-hit S`, or a typed beam model with `--beam
-//! z_hit,z_short,z_max,z_rand,sigma_hit,lambda_short`; nav2's defaults if none is named),
-//! fits it (EM, two temperatures), grades every fit, prints the Markdown report and writes
-//! `report.json`, `report.md`, `amcl_calibrated.yaml` and `model.json` into `--out`
-//! (default `grade-out`). Progress goes to stderr. The same functions run in the page.
-//!
-//! `--score nav2` (the default for an AMCL file, or no model, on a scan log) grades the
-//! function nav2's AMCL evaluates instead (its cells, `map_calc_range`, `occ_dist`,
-//! reading rules and `pz`, normalized along the beam), fits it keeping the model type,
-//! and writes `report.md`, `report.json`, `amcl_calibrated.yaml` and `readings.csv`;
-//! `--score chapter10` is Chapter 10's density on the exact traversal, as before.
+//! The grade example itself (native only: it reads files and, through `inloop-logs`,
+//! ROS 2 bags and CARMEN logs).
+
+#[path = "recording.rs"]
+mod recording;
 
 use std::fs::File;
 use std::io::{IsTerminal, Read, Write};
@@ -27,9 +16,15 @@ use inloop_lab::grade::{
     check_file_size, file_label, grade, BeamParams, FileKind, GradeConfig, GradeFiles, GradeMap,
     GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
 };
-use inloop_lab::robot::map::{parse_map_yaml, resolve_image_path};
+use inloop_lab::robot::Warning;
+use inloop_logs::{BagOptions, CarmenOptions, Laser, MapRule, MapSplit, PoseOf};
 
-const USAGE: &str = "usage: grade (--map MAP.yaml --scans SCANS.csv | --pairs PAIRS.csv [--max-range R])\n\
+use recording::{feed_scans, load_map};
+
+const USAGE: &str = "usage: grade (--map MAP.yaml --scans SCANS.csv | --pairs PAIRS.csv [--max-range R]\n\
+    \x20             | --bag DIR|FILE [--map MAP.yaml | --map-from-scans] [--scan-topic T] [--pose-topic T] [--tf-tolerance S] [--map-frame F] [--map-topic T]\n\
+    \x20             | --carmen LOG [--map MAP.yaml | --map-split time:F|interleave:N --map-resolution M --map-occupied R]\n\
+    \x20                          [--max-range R] [--carmen-pose laser|robot] [--carmen-laser front|rear])\n\
     \x20            [--model AMCL.yaml|MODEL.json | --sigma-hit S | --beam z_hit,z_short,z_max,z_rand,sigma_hit,lambda_short]\n\
     \x20            [--out DIR] [--seed N] [--pit-seed N] [--em-iterations N]\n\
     \x20            [--write given|em|temperature_nll|temperature_ece] [--score nav2|chapter10] [--quiet]";
@@ -50,6 +45,12 @@ struct Args {
     config: GradeConfig,
     score: Option<Score>,
     quiet: bool,
+    bag: Option<String>,
+    carmen: Option<String>,
+    bag_options: BagOptions,
+    carmen_options: CarmenOptions,
+    map_rule: MapRule,
+    map_from_scans: bool,
 }
 
 /// Which function a grade scores.
@@ -120,6 +121,52 @@ fn parse_args() -> Result<Args, String> {
                 });
             }
             "--quiet" => a.quiet = true,
+            "--bag" => a.bag = Some(value()?),
+            "--carmen" => a.carmen = Some(value()?),
+            "--scan-topic" => a.bag_options.scan_topic = Some(value()?),
+            "--pose-topic" => a.bag_options.pose_topic = Some(value()?),
+            "--map-frame" => a.bag_options.map_frame = value()?,
+            "--map-topic" => a.bag_options.map_topic = value()?,
+            "--tf-tolerance" => {
+                a.bag_options.tf_tolerance = number("--tf-tolerance", &value()?)?;
+            }
+            "--map-from-scans" => a.map_from_scans = true,
+            "--map-resolution" => {
+                a.map_rule.resolution = number("--map-resolution", &value()?)?;
+            }
+            "--map-occupied" => a.map_rule.occupied_ratio = number("--map-occupied", &value()?)?,
+            "--map-split" => {
+                let v = value()?;
+                a.map_rule.split = match v.split_once(':') {
+                    Some(("time", f)) => MapSplit::Time {
+                        fraction: number("--map-split time:", f)?,
+                    },
+                    Some(("interleave", n)) => MapSplit::Interleave {
+                        block: number("--map-split interleave:", n)?,
+                    },
+                    _ => {
+                        return Err(format!(
+                            "--map-split takes time:F (the first fraction F of the log maps) or interleave:N (blocks of N scans alternate), not '{v}'"
+                        ))
+                    }
+                };
+            }
+            "--carmen-pose" => {
+                let v = value()?;
+                a.carmen_options.pose_of = match v.as_str() {
+                    "laser" => PoseOf::Laser,
+                    "robot" => PoseOf::Robot,
+                    _ => return Err(format!("--carmen-pose takes laser or robot, not '{v}'")),
+                };
+            }
+            "--carmen-laser" => {
+                let v = value()?;
+                a.carmen_options.laser = match v.as_str() {
+                    "front" => Laser::Front,
+                    "rear" => Laser::Rear,
+                    _ => return Err(format!("--carmen-laser takes front or rear, not '{v}'")),
+                };
+            }
             "-h" | "--help" => return Err(USAGE.to_string()),
             other => return Err(format!("unknown argument '{other}'\n{USAGE}")),
         }
@@ -130,13 +177,41 @@ fn parse_args() -> Result<Args, String> {
             "name one model: --model, --sigma-hit or --beam\n{USAGE}"
         ));
     }
+    let logs = [
+        a.scans.is_some(),
+        a.pairs.is_some(),
+        a.bag.is_some(),
+        a.carmen.is_some(),
+    ];
+    if logs.iter().filter(|&&l| l).count() > 1 {
+        return Err(format!(
+            "name one log: --scans, --pairs, --bag or --carmen\n{USAGE}"
+        ));
+    }
+    if a.carmen.is_some() {
+        a.carmen_options.max_range = a.max_range;
+    }
+    if a.map_rule != MapRule::default() {
+        a.map_from_scans = true;
+    }
+    if a.map_from_scans && (a.map.is_some() || (a.carmen.is_none() && a.bag.is_none())) {
+        return Err(format!(
+            "--map-from-scans, --map-split, --map-resolution and --map-occupied build a map from a recording's own scans: --carmen or --bag, without --map\n{USAGE}"
+        ));
+    }
     match (&a.scans, &a.pairs, &a.map) {
+        _ if a.bag.is_some() || a.carmen.is_some() => {}
         (Some(_), None, Some(_)) | (None, Some(_), None) => {}
         (Some(_), None, None) => return Err(format!("--scans needs --map\n{USAGE}")),
         (None, Some(_), Some(_)) => {
             return Err(format!("--pairs carry their own z*: drop --map\n{USAGE}"))
         }
         _ => return Err(format!("give --scans (with --map) or --pairs\n{USAGE}")),
+    }
+    if a.bag.is_none() && (a.bag_options != BagOptions::default()) {
+        return Err(format!(
+            "--scan-topic, --pose-topic, --tf-tolerance, --map-frame and --map-topic go with --bag\n{USAGE}"
+        ));
     }
     if a.score == Some(Score::Nav2)
         && (a.pairs.is_some() || a.sigma_hit.is_some() || a.beam.is_some())
@@ -188,6 +263,21 @@ impl Progress {
         } else if pct / 10 > self.last_tenth || done == total {
             self.last_tenth = pct / 10;
             eprintln!("reading {label}: {pct}% ({rows} rows)");
+        }
+    }
+
+    /// A bag's progress: the share of its bytes (MCAP) or messages (SQLite3) read.
+    fn bag(&mut self, label: &str, done: u64, total: u64, messages: u64) {
+        if self.quiet {
+            return;
+        }
+        let pct = (done * 100).checked_div(total).unwrap_or(100);
+        if self.tty {
+            eprint!("\rreading {label}: {pct:3}% ({messages} messages)");
+            let _ = std::io::stderr().flush();
+        } else if pct / 10 > self.last_tenth || done == total {
+            self.last_tenth = pct / 10;
+            eprintln!("reading {label}: {pct}% ({messages} messages)");
         }
     }
 
@@ -253,21 +343,25 @@ fn load_readings(
         })?;
         return reader.finish().map_err(|e| e.to_string());
     }
-    let (Some(map_path), Some(scans)) = (&a.map, &a.scans) else {
-        return Err(USAGE.to_string());
-    };
-    let yaml = read_text(map_path)?;
-    let meta = parse_map_yaml(&yaml, file_label(map_path)).map_err(|e| e.to_string())?;
-    let pgm_path = resolve_image_path(map_path, &meta.image);
-    let pgm = read_file(&pgm_path, FileKind::Pgm)?;
-    let map = GradeMap::load(&yaml, file_label(map_path), &pgm, file_label(&pgm_path))
-        .map_err(|e| e.to_string())?;
-    let mut reader = ScanReader::new(file_label(scans), &map, window);
-    stream(scans, progress, |bytes| {
-        reader.push(bytes).map_err(|e| e.to_string())?;
+    let (map_files, mut log_map) = load_map(a, progress)?;
+    let map = GradeMap::load(
+        &map_files.yaml,
+        &map_files.yaml_label,
+        &map_files.pgm,
+        &map_files.pgm_label,
+    )
+    .map_err(|e| e.to_string())?;
+    let label = a.log_label();
+    let mut reader = ScanReader::new(&label, &map, window);
+    let provenance = feed_scans(a, log_map.as_mut(), progress, &mut |bytes| {
+        reader.push(bytes)?;
         Ok(reader.progress().rows)
     })?;
-    reader.finish().map_err(|e| e.to_string())
+    let mut readings = reader.finish().map_err(|e| e.to_string())?;
+    if let Some(p) = provenance {
+        readings.warnings.push(Warning::new(&label, None, None, p));
+    }
+    Ok(readings)
 }
 
 fn model_choice(a: &Args) -> Result<ModelChoice, String> {
@@ -303,30 +397,25 @@ fn write_outputs(dir: &Path, files: &GradeFiles) -> Result<Vec<PathBuf>, String>
 
 /// The nav2 grade: the scan log read as nav2's AMCL receives it, graded, fitted, written.
 fn run_nav2(a: &Args, choice: &ModelChoice, progress: &mut Progress) -> Result<(), String> {
-    let (Some(map_path), Some(scans)) = (&a.map, &a.scans) else {
-        return Err(USAGE.to_string());
-    };
     // Chapter 10's given row, for the side-by-side line (a first pass over the log).
     let readings = load_readings(a, choice, progress)?;
     let chapter10 = chapter10_given(&readings, choice, &a.config).map_err(|e| e.to_string())?;
     drop(readings);
-    let yaml = read_text(map_path)?;
-    let meta = parse_map_yaml(&yaml, file_label(map_path)).map_err(|e| e.to_string())?;
-    let pgm_path = resolve_image_path(map_path, &meta.image);
-    let pgm = read_file(&pgm_path, FileKind::Pgm)?;
-    let map = GradeMap::load(&yaml, file_label(map_path), &pgm, file_label(&pgm_path))
-        .map_err(|e| e.to_string())?;
+    let (map, mut log_map) = load_map(a, progress)?;
     let params = params_of(choice);
-    drop(map);
-    let nav2_map = Nav2Map::load(&yaml, file_label(map_path), &pgm, file_label(&pgm_path))
+    let nav2_map = Nav2Map::load(&map.yaml, &map.yaml_label, &map.pgm, &map.pgm_label)
         .map_err(|e| e.to_string())?;
-    let mut reader = Nav2ScanReader::new(file_label(scans), nav2_map, &params);
+    let label = a.log_label();
+    let mut reader = Nav2ScanReader::new(&label, nav2_map, &params);
     progress.last_tenth = 0;
-    stream(scans, progress, |bytes| {
-        reader.push(bytes).map_err(|e| e.to_string())?;
+    let provenance = feed_scans(a, log_map.as_mut(), progress, &mut |bytes| {
+        reader.push(bytes)?;
         Ok(reader.progress().rows)
     })?;
-    let data = reader.finish().map_err(|e| e.to_string())?;
+    let mut data = reader.finish().map_err(|e| e.to_string())?;
+    if let Some(p) = provenance {
+        data.warnings.push(Warning::new(&label, None, None, p));
+    }
     if !a.quiet {
         eprintln!(
             "grading under nav2's {} score ({:.1} s)",
@@ -365,7 +454,8 @@ fn run() -> Result<(), String> {
     let choice = model_choice(&a)?;
     let amcl_like =
         a.sigma_hit.is_none() && a.beam.is_none() && matches!(choice, ModelChoice::Amcl { .. });
-    let score = a.score.unwrap_or(if amcl_like && a.scans.is_some() {
+    let scan_log = a.scans.is_some() || a.bag.is_some() || a.carmen.is_some();
+    let score = a.score.unwrap_or(if amcl_like && scan_log {
         Score::Nav2
     } else {
         Score::Chapter10
@@ -392,7 +482,7 @@ fn run() -> Result<(), String> {
     Ok(())
 }
 
-fn main() -> ExitCode {
+pub(super) fn main() -> ExitCode {
     match run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
