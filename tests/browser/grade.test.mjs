@@ -272,6 +272,31 @@ pageTest("grade: each kind of malformed file is refused with its file, line and 
   assert.equal(await panel.locator('[data-grade="run"]').isDisabled(), true);
 });
 
+pageTest("grade: a ROS 2 bag or a CARMEN log dropped on the page is refused with the command that reads it", async ({ page, base }) => {
+  const panel = await openPanel(page, base);
+  const recordings = [
+    ["tests/recording/rec_mcap", "rec_mcap.mcap"],
+    ["tests/recording/rec_mcap", "metadata.yaml"],
+    ["tests/recording/rec_sqlite3", "rec_sqlite3.db3"],
+    ["tests/recording", "rec.clf"],
+  ];
+  for (const [dir, name] of recordings) {
+    const bytes = [...(await readFile(join(here, "../..", dir, name)))];
+    const before = await panel.getAttribute("data-files");
+    const dt = await page.evaluateHandle(({ n, b }) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([new Uint8Array(b)], n));
+      return dt;
+    }, { n: name, b: bytes });
+    await panel.locator('[data-grade="drop"]').dispatchEvent("drop", { dataTransfer: dt });
+    await page.waitForFunction(() => !document.querySelector('[data-grade="error"]').hidden);
+    const text = await panel.locator('[data-grade="error"]').textContent();
+    assert.match(text, new RegExp(`^${name.replace(".", "\\.")}: ROS 2 bags and CARMEN logs are not read in the page; grade them with the command: cargo run --release -p inloop-lab --example grade -- --bag`), text);
+    assert.equal(await panel.getAttribute("data-files"), before, `${name}: the file list changed`);
+    await panel.locator('[data-grade="clear"]').click();
+  }
+});
+
 pageTest("grade: a million-reading log streams with a progress bar and the page keeps running", async ({ page, base }) => {
   assert.ok(LARGE, "set GRADE_LARGE to grade_data --large's scans_large.csv");
   const panel = await openPanel(page, base);
