@@ -194,7 +194,7 @@ fn configuration_readers_are_closed_and_typed() {
 
         let v = config(&mut rng, &GradeOptions::FIELDS);
         let typed = well_typed(&v, &GradeOptions::FIELDS, &|k| {
-            k == "pit_seed" || k == "write"
+            k == "pit_seed" || k == "write" || k == "score"
         });
         match GradeOptions::from_value(v.clone()) {
             Ok(_) => assert!(typed, "case {case}: accepted {v:?}"),
