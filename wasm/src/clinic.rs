@@ -15,6 +15,7 @@ use inloop_lab::clinic::{
     baked_distribution, robustness_seeds, row_intervals, weighted_mean_position, Distribution,
     OverSeeds, Rule, Spread, BOOTSTRAP_LEVEL, CELL_COLUMNS,
 };
+use inloop_lab::register::number;
 use inloop_lab::world::Se2;
 use inloop_lab::{
     claims, run_clinic, run_clinic_on, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, RowEval,
@@ -164,6 +165,8 @@ pub struct ClaimView {
     pub book: String,
     /// Our figure on this seed.
     pub ours: f64,
+    /// Our figure as the register prints it (`inloop_lab::register::number`).
+    pub ours_text: String,
     /// Whether this seed's one draw passes the claim's one-draw test (not a verdict).
     pub pass: bool,
     /// `chapter`, `project` or `definitional` (the last two are not the chapter's verdicts).
@@ -184,6 +187,8 @@ pub struct DistributionView {
     pub verdict: &'static str,
     /// Our 95% interval, for a flat figure judged by it.
     pub interval: Option<Bounds>,
+    /// The interval's ends as the register prints them (`inloop_lab::register::number`).
+    pub interval_text: Option<(String, String)>,
 }
 
 impl From<Distribution> for DistributionView {
@@ -195,6 +200,10 @@ impl From<Distribution> for DistributionView {
             interval: match d.rule {
                 Rule::Share => None,
                 Rule::Interval { lo, hi } => Some((lo, hi)),
+            },
+            interval_text: match d.rule {
+                Rule::Share => None,
+                Rule::Interval { lo, hi } => Some((number(lo), number(hi))),
             },
         }
     }
@@ -448,6 +457,7 @@ impl ClinicVm {
                 reading: c.reading,
                 book: c.book.text(),
                 ours: c.ours,
+                ours_text: number(c.ours),
                 pass: c.pass,
             })
             .collect())
