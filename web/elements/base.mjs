@@ -2,7 +2,7 @@
 // entry point (inloop.mjs) registers the elements.
 
 import { loadPageWasm } from "../lib/wasm.mjs";
-import { clearNamespace, malformedParts, quote, readHash, readKey, saveNamespace } from "../lib/hash.mjs";
+import { clearNamespace, hasAnchor, malformedParts, quote, readHash, readKey, saveNamespace, stateUrl } from "../lib/hash.mjs";
 import { el, nextId, setAttr, setText } from "../lib/dom.mjs";
 import { downloadBlob, toCsv } from "../lib/export.mjs";
 import { nextFrame } from "../lib/slice.mjs";
@@ -198,7 +198,11 @@ export function reflectAttributes(cls) {
  * subclass marks its parts with `panel(name, node)`; the slider always shows), `theme`
  * ("dark" / "light"; default: the host's `--inloop-theme` custom property, else the
  * reader's colour scheme), `ns` (the hash prefix; a second widget of a kind on a page
- * gets its own, "clinic-2"), `hash="off"` (no URL-hash state, for notebooks), and the
+ * gets its own, "clinic-2"), `hash` (how the state meets the URL: "on", the default, keeps
+ * it in the hash but never replaces a heading anchor there, keeping the state in memory
+ * while one is; "link", a book's, reads a shared link's state once and otherwise keeps it
+ * in memory, the address bar untouched; "off", a notebook's, never reads or writes it;
+ * Copy link gives a link that restores the state in every mode but "off"), and the
  * author's own children (an image and its caption) shown until the widget starts.
  * Every attribute has a property (`reflectAttributes`); setting a preset attribute
  * after the start (even to the value it held) resets the widget to its presets, where
@@ -241,11 +245,14 @@ export class InloopWidget extends HTMLElement {
   #fallback = null;
   #lastState = null;
   /**
-   * The reader's choices (what `saveState` stored) when the widget keeps no hash: its
-   * presets read them first, as they read the hash, so a choice outlives a host's change
-   * of another attribute.
+   * The reader's choices (what `saveState` stored), kept in memory in every hash mode: the
+   * presets read them (before a shared link's with hash="link" and "off", after the hash's
+   * with "on"), so a choice outlives a host's change of another attribute.
    */
   #chosen = new Map();
+  /** hash="link": the link's keys no longer read (forgotten, or every key after a Reset). */
+  #linkIgnored = new Set();
+  #linkReset = false;
   #forcePaint = false;
   #started = false;
   #playing = false;
@@ -298,9 +305,16 @@ export class InloopWidget extends HTMLElement {
     else this.setAttribute("ns", String(value));
   }
 
-  /** Whether this widget keeps its settings in the URL hash (`hash="off"`: no). */
-  get #usesHash() {
-    return this.getAttribute("hash") !== "off";
+  /** How this widget's settings meet the URL hash: "on" (the default), "link" or "off" (see the class comment). */
+  get #hashMode() {
+    const mode = this.getAttribute("hash");
+    return mode === "off" || mode === "link" ? mode : "on";
+  }
+
+  /** hash="link": the shared link's value of `key`, unless forgotten. */
+  #linkValue(key) {
+    if (this.#linkReset || this.#linkIgnored.has(key)) return undefined;
+    return readKey(this.ns, key);
   }
 
   constructor() {
@@ -408,11 +422,16 @@ export class InloopWidget extends HTMLElement {
   // ---------------------------------------------------------------- presets and the hash
 
   /**
-   * Preset value: the reader's choice first (the URL hash, or with `hash="off"` what the
-   * widget stored in memory), then the attribute, then the default.
+   * Preset value: the reader's choice first (with hash="on" the URL hash, or what the
+   * widget kept in memory while a heading anchor held the hash; with "link" its memory,
+   * then the shared link's; with "off" its memory), then the attribute, then the default.
    */
   preset(key, fallback) {
-    const fromHash = this.#usesHash ? readKey(this.ns, key) : this.#chosen.get(key);
+    const mode = this.#hashMode;
+    const fromHash =
+      mode === "on" ? (hasAnchor() ? this.#chosen.get(key) ?? readKey(this.ns, key) : readKey(this.ns, key) ?? this.#chosen.get(key))
+      : mode === "link" ? this.#chosen.get(key) ?? this.#linkValue(key)
+      : this.#chosen.get(key);
     if (fromHash !== undefined) return fromHash;
     const attr = this.getAttribute(key);
     if (attr !== null) return attr;
@@ -442,7 +461,8 @@ export class InloopWidget extends HTMLElement {
   /** Stores this widget's settings in the hash (other widgets' keys are kept). */
   saveState(entries) {
     this.#chosen = new Map(Object.entries(entries).map(([k, v]) => [k, String(v)]));
-    if (this.#usesHash) saveNamespace(this.ns, entries);
+    // A heading anchor in the hash stays: the state is then kept in memory (saveNamespace).
+    if (this.#hashMode === "on") saveNamespace(this.ns, entries);
     this.clearNote("hash");
     this.emitChange();
   }
@@ -450,7 +470,8 @@ export class InloopWidget extends HTMLElement {
   /** Removes this widget's settings from the hash. */
   clearState() {
     this.#chosen.clear();
-    if (this.#usesHash) clearNamespace(this.ns);
+    if (this.#hashMode === "on") clearNamespace(this.ns);
+    if (this.#hashMode === "link") this.#linkReset = true;
     this.clearNote("hash");
   }
 
@@ -462,7 +483,8 @@ export class InloopWidget extends HTMLElement {
   /** Forgets the reader's choice of `keys` (in the hash or in memory); the other choices stay. */
   #forget(keys) {
     for (const k of keys) this.#chosen.delete(k);
-    if (!this.#usesHash) return;
+    if (this.#hashMode === "link") for (const k of keys) this.#linkIgnored.add(k);
+    if (this.#hashMode !== "on") return;
     const mine = new Map();
     for (const [k, v] of readHash()) if (k.startsWith(`${this.ns}.`)) mine.set(k.slice(this.ns.length + 1), v);
     if (!keys.some((k) => mine.has(k))) return;
@@ -785,7 +807,7 @@ export class InloopWidget extends HTMLElement {
   linkButtons() {
     const copy = this.button("Copy link", async () => {
       this.persist();
-      const url = location.href;
+      const url = this.#hashMode === "off" || (this.#hashMode === "on" && !hasAnchor()) ? location.href : stateUrl(this.ns, this.#chosen);
       try {
         await navigator.clipboard.writeText(url);
         this.say(`Link copied: ${url}`);

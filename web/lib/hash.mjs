@@ -1,7 +1,9 @@
 // Widget state in the URL hash: "trainer.lr=0.05&clinic.sigma=0.05".
 //
 // Every widget owns the keys under its prefix (its `ns`) and leaves the others alone.
-// The hash is rewritten with history.replaceState, so no navigation and no history entry.
+// The hash is rewritten with history.replaceState, so no navigation and no history entry,
+// and never while it holds a part without "=" (a heading anchor, as a book's links make):
+// the host's fragment stays, and the widget keeps its state in memory meanwhile.
 //
 // A shared link is untrusted input: a part whose percent-encoding is malformed
 // ("clinic.sigma=%E0%A4%A", a lone "%") is skipped, never thrown, and reported by
@@ -78,14 +80,34 @@ function withoutNamespace(ns) {
   return map;
 }
 
-/** Replaces every `ns.*` key by `entries` (other widgets' keys are kept; malformed parts are dropped). */
+/** Whether the hash holds a part without "=": a fragment of the host's (a heading anchor), not a widget's state. */
+export function hasAnchor() {
+  const raw = location.hash.replace(/^#/, "");
+  return raw !== "" && raw.split("&").some((part) => part !== "" && !part.includes("="));
+}
+
+/**
+ * Replaces every `ns.*` key by `entries` (other widgets' keys are kept; malformed parts are
+ * dropped). Returns false, writing nothing, while the hash holds a heading anchor.
+ */
 export function saveNamespace(ns, entries) {
+  if (hasAnchor()) return false;
   const map = withoutNamespace(ns);
   for (const [k, v] of Object.entries(entries)) map.set(`${ns}.${k}`, String(v));
   writeHash(map);
+  return true;
 }
 
-/** Removes every `ns.*` key (other widgets' keys are kept; malformed parts are dropped). */
+/** Removes every `ns.*` key (other widgets' keys are kept; malformed parts are dropped); not while the hash holds a heading anchor. */
 export function clearNamespace(ns) {
+  if (hasAnchor()) return false;
   writeHash(withoutNamespace(ns));
+  return true;
+}
+
+/** This page's URL with `entries` (a Map or object of key -> value) as the `ns.*` state in its hash, and nothing else there: the link Copy link gives when the address bar does not carry the state. */
+export function stateUrl(ns, entries) {
+  const pairs = entries instanceof Map ? [...entries] : Object.entries(entries);
+  const parts = pairs.map(([k, v]) => `${encodeURIComponent(`${ns}.${k}`)}=${encodeURIComponent(String(v))}`);
+  return location.origin + location.pathname + location.search + (parts.length ? "#" + parts.join("&") : "");
 }
