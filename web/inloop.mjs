@@ -9,7 +9,8 @@
 // wires controls, canvases and text. One module per element under elements/, the
 // shared base in elements/base.mjs, helpers under lib/. Those modules have no side
 // effect on import: a page that wants other tag names imports a class and defines it
-// itself; this module defines the three usual names, each only if the name is still free
+// itself; this module defines the three usual names (and <inloop-value>, an inline figure
+// of the claims register that follows the page's Clinic), each only if the name is still free
 // and the class not yet registered under another one, and links the widgets' stylesheet
 // (widgets.css, beside this file) unless the page already has it: one <script
 // type="module" src=".../inloop.mjs"> and a tag are a whole embedding.
@@ -18,6 +19,7 @@ import { InloopWidget } from "./elements/base.mjs";
 import { InloopTrainer } from "./elements/trainer.mjs";
 import { InloopTempering } from "./elements/tempering.mjs";
 import { InloopClinic } from "./elements/clinic.mjs";
+import { InloopValue } from "./elements/value.mjs";
 import { stylesheet } from "./lib/assets.mjs";
 
 /** Links widgets.css from beside this module unless the page has it (its --inloop-css on :root). */
@@ -34,11 +36,13 @@ for (const [name, cls] of [
   ["inloop-trainer", InloopTrainer],
   ["inloop-tempering", InloopTempering],
   ["inloop-clinic", InloopClinic],
+  ["inloop-value", InloopValue],
 ]) {
   if (!customElements.get(name) && !customElements.getName?.(cls)) customElements.define(name, cls);
 }
 
-export { InloopWidget, InloopTrainer, InloopTempering, InloopClinic };
+export { InloopWidget, InloopTrainer, InloopTempering, InloopClinic, InloopValue };
+export { claimTexts } from "./elements/value.mjs";
 export { loadClinicWasm, loadPageWasm, loadWasm } from "./lib/wasm.mjs";
 export { el, fmt, pct } from "./lib/dom.mjs";
 export { reflectAttributes } from "./elements/base.mjs";

@@ -246,6 +246,15 @@ export class InloopClinic extends InloopWidget {
     this.dataset.stage = String(k);
   }
 
+  /**
+   * Tells the page's inline figures (`<inloop-value>`, elements/value.mjs) that a seed's
+   * claims are coming (`inloop-claims-pending`) or here (`inloop-claims`, the worker's claim
+   * views): one event, bubbling and composed, so every figure on the page updates together.
+   */
+  #announce(type, detail) {
+    this.dispatchEvent(new CustomEvent(type, { bubbles: true, composed: true, detail }));
+  }
+
   /** Stage 1: a new scene for `seed` in the worker, shown at the slider's width. */
   async #open(seed) {
     const run = ++this.#run;
@@ -253,6 +262,7 @@ export class InloopClinic extends InloopWidget {
     this.showSeed(seed);
     for (const key of ["table", "claims", "optima", "intervals"]) delete this.dataset[key];
     this.#table = [];
+    this.#announce("inloop-claims-pending", { seed });
     this.#intervals = null;
     this.#optima = null;
     this.#stage(0, run);
@@ -286,6 +296,7 @@ export class InloopClinic extends InloopWidget {
       this.dataset.optima = "true";
       this.#fillClaims(claims);
       this.dataset.claims = "true";
+      this.#announce("inloop-claims", { seed: this.#seed, claims });
       this.#stage(3, run);
       const { intervals } = await this.#worker.call("intervals");
       if (run !== this.#run) return;
