@@ -32,8 +32,12 @@ export declare class InloopWidget<S extends object = Record<string, unknown>> ex
   theme: "dark" | "light" | null | string;
   /** `ns`: the prefix of this widget's keys in the URL hash; a second widget of a kind gets "<kind>-2". */
   ns: string;
-  /** `hash`: "off" keeps no state in the URL hash (notebooks). */
-  hash: "off" | null | string;
+  /**
+   * `hash`: "on" (the default) keeps the state in the URL hash, never over a heading anchor;
+   * "link" (a book's) reads a shared link's state and leaves the address bar alone, Copy link
+   * giving a link with the state; "off" keeps no state in the URL at all (notebooks).
+   */
+  hash: "on" | "link" | "off" | null | string;
   /** `paused`: do not start playing. */
   paused: boolean;
   /** The widget's settings (what its link stores and its change event carries). */
@@ -123,8 +127,48 @@ export declare class InloopTrainer extends InloopWidget<TrainerState> {
 /** Gives an element class a property per attribute (for subclasses of InloopWidget). */
 export declare function reflectAttributes(cls: typeof InloopWidget): void;
 
+/** A claim view of the register, as the Clinic's worker computes it on a seed (`inloop-claims`'s detail). */
+export interface ClaimView {
+  id: string;
+  line: number;
+  text: string;
+  reading: string;
+  /** The book's figure and the relation ours must bear to it. */
+  book: string;
+  ours: number;
+  /** Ours as the register prints it. */
+  ours_text: string;
+  /** Whether this draw passes the claim's one-draw test. */
+  pass: boolean;
+  kind: "chapter" | "project" | "definitional";
+  /** The verdict over the distribution seeds (baked), where there is one. */
+  distribution: { seeds: number; holds: number; verdict: "holds" | "fails" | "unsettled"; interval: [number, number] | null; interval_text: [string, string] | null } | null;
+}
+
+/** The Clinic's `inloop-claims` event (bubbling, composed): its claims on a seed. */
+export type InloopClaimsEvent = CustomEvent<{ seed: number; claims: ClaimView[] }>;
+
+/**
+ * <inloop-value claim seed>: one figure of the claims register in a sentence, with its
+ * claim's verdict badge and the book's figure in a tooltip; it follows the page's Clinic.
+ */
+export declare class InloopValue extends HTMLElement {
+  /** `claim`: the claim's id (`cell_hand_tuned_ece`, `hand_ece`). */
+  claim: string;
+  /** The seed of the figure shown. */
+  readonly seed: number | null;
+}
+
+/** The words of an inline figure for a claim view on a seed (what `<inloop-value>` shows). */
+export declare function claimTexts(claim: ClaimView, seed: number): { figure: string; badge: string; mark: string; spoken: string; tip: string; verdict: string; draw: "pass" | "fail" };
+
 declare global {
+  interface DocumentEventMap {
+    "inloop-claims": InloopClaimsEvent;
+    "inloop-claims-pending": CustomEvent<{ seed: number }>;
+  }
   interface HTMLElementTagNameMap {
+    "inloop-value": InloopValue;
     "inloop-clinic": InloopClinic;
     "inloop-tempering": InloopTempering;
     "inloop-trainer": InloopTrainer;
