@@ -41,8 +41,8 @@ pub struct Asset {
 
 include!(concat!(env!("OUT_DIR"), "/assets.rs"));
 
-/// The stylesheet that maps mdBook's themes to the widgets' (and the optional strict
-/// template's one class), written beside the widgets' files as `mdbook.css`.
+/// The stylesheet that maps mdBook's themes to the widgets', written beside the widgets'
+/// files as `mdbook.css`.
 pub const MDBOOK_CSS: &str = include_str!("mdbook.css");
 
 /// The manifest of the files written, one path a line, in the widget directory.
