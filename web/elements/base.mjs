@@ -246,8 +246,9 @@ export class InloopWidget extends HTMLElement {
   #lastState = null;
   /**
    * The reader's choices (what `saveState` stored), kept in memory in every hash mode: the
-   * presets read them (before a shared link's with hash="link" and "off", after the hash's
-   * with "on"), so a choice outlives a host's change of another attribute.
+   * presets read them (before a shared link's with hash="link", alone with "off", and with
+   * "on" while a heading anchor holds the hash), so a choice outlives a host's change of
+   * another attribute.
    */
   #chosen = new Map();
   /** hash="link": the link's keys no longer read (forgotten, or every key after a Reset). */
@@ -429,7 +430,7 @@ export class InloopWidget extends HTMLElement {
   preset(key, fallback) {
     const mode = this.#hashMode;
     const fromHash =
-      mode === "on" ? (hasAnchor() ? this.#chosen.get(key) ?? readKey(this.ns, key) : readKey(this.ns, key) ?? this.#chosen.get(key))
+      mode === "on" ? (hasAnchor() ? this.#chosen.get(key) ?? readKey(this.ns, key) : readKey(this.ns, key))
       : mode === "link" ? this.#chosen.get(key) ?? this.#linkValue(key)
       : this.#chosen.get(key);
     if (fromHash !== undefined) return fromHash;
