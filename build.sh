@@ -4,7 +4,8 @@
 #   ./build.sh serve [--port N]   install what is missing, build the wasm, serve web/ on 127.0.0.1
 #   ./build.sh serve --hosts      the same for the hosts' site: the plain pages, the mdBook
 #                                 book and the anywidget host (tests/hosts) built as the tests see them
-#   ./build.sh build              install what is missing, build the wasm into web/pkg and the
+#   ./build.sh build              install what is missing, build the wasm into web/pkg (and the
+#                                 book seed's figures, web/book-data.json, for mdbook-inloop) and the
 #                                 notebook bundle and Python wheel (python/: pip install ./python)
 #   ./build.sh weights [ARGS...]  run the native trainer (inloop-train) with ARGS
 #   ./build.sh bench [--quick]    time the engine natively, as wasm32 under Node and in Chromium,
@@ -167,6 +168,15 @@ build_web() {
     wasm_pack_release --target web --out-dir ../web/pkg-grade
   rm -f web/pkg-grade/.gitignore web/pkg-grade/package.json web/pkg-grade/README.md
   wasm_size web/pkg-grade/inloop_wasm_bg.wasm
+  build_book_data
+}
+
+# The book seed's figures for the mdBook preprocessor (web/book-data.json, ignored by git):
+# the Clinic's claim views on seed 25, its table and the widgets' constants, computed by
+# the page's own code natively (wasm/examples/book_data.rs); mdbook-inloop embeds them with
+# the wasm, to write each inline figure into the page at build time.
+build_book_data() {
+  cargo run --quiet --release -p inloop-wasm --example book_data -- web/book-data.json </dev/null
 }
 
 # mdBook, pinned, for the book host (tests/hosts/book); installed once, without its
@@ -190,31 +200,31 @@ copy_widget_files() {
   rm -f "$dest/lib/assets-inline.mjs"
 }
 
+# The mdBook preprocessor (mdbook-inloop/, build_web first: its build embeds web/'s
+# output), installed as an author installs it, into $WORK/mdbook-inloop/bin (put first on
+# PATH, so mdBook finds it by its name).
+install_preprocessor() {
+  cargo install --quiet --locked --path mdbook-inloop --root "$WORK/mdbook-inloop" --force </dev/null
+  export PATH="$WORK/mdbook-inloop/bin:$PATH"
+}
+
 # The hosts' site, $WORK/hosts (build_web first): the widgets' files as inloop/, the plain
 # pages (tests/hosts/plain) with the clinic example's figures as their fallback images, the
-# anywidget host (tests/hosts/anywidget) and the mdBook book (tests/hosts/book) built with
-# mdBook, its own copy of the widgets' files in its output.
+# anywidget host (tests/hosts/anywidget) and the author's example book (tests/hosts/book),
+# built by mdBook through the preprocessor alone (its [preprocessor.inloop] table), from a
+# copy, since the preprocessor writes the widgets' files into the book's src/inloop/.
 build_hosts() {
   ensure_mdbook
+  install_preprocessor
   local hosts="$WORK/hosts"
   say "building the hosts (plain HTML, anywidget, mdBook) into $hosts"
-  rm -rf "$hosts"
+  rm -rf "$hosts" "$WORK/book-src"
   mkdir -p "$hosts"
   copy_widget_files "$hosts/inloop"
   cp -r tests/hosts/plain tests/hosts/anywidget "$hosts/"
   cargo run --quiet --release -p inloop-lab --example clinic -- --svg "$hosts/plain/figures" >/dev/null </dev/null
-  mdbook build tests/hosts/book --dest-dir "$hosts/book" </dev/null
-  copy_widget_files "$hosts/book/inloop"
-  build_package
-}
-
-# The npm package's directory, $WORK/npm-pkg: the widgets' files and npm/ (package.json
-# with its exports map, the TypeScript declarations, the package's README). The browser
-# test packs it (npm pack) and installs the tarball into a scratch project.
-build_package() {
-  local pkg="$WORK/npm-pkg"
-  copy_widget_files "$pkg"
-  cp npm/package.json npm/README.md npm/index.d.ts npm/anywidget.d.ts "$pkg/"
+  cp -r tests/hosts/book "$WORK/book-src"
+  mdbook build "$WORK/book-src" --dest-dir "$hosts/book" </dev/null
 }
 
 # The notebook bundle (build_web first): tools/notebook/bundle.mjs builds the three widgets
@@ -365,6 +375,7 @@ STAGE_LIST=(
   "wasm test wasm:stage_wasm_test_wasm"
   "determinism:stage_determinism"
   "fuzz:stage_fuzz"
+  "mdbook:stage_mdbook"
   "browser:stage_browser"
   "notebook:stage_notebook"
 )
@@ -471,6 +482,26 @@ stage_fuzz() {
   node tests/fuzz/fuzz.mjs </dev/null
 }
 
+# The mdBook preprocessor (mdbook-inloop/, a workspace of its own, since its build embeds the
+# wasm): formatted, linted, and tested, its unit tests and a fresh `mdbook init` book built
+# by the pinned mdBook through it, rebuilt, and broken on purpose (tests/book.rs).
+stage_mdbook() {
+  ensure_mdbook
+  build_web
+  local manifest=(--manifest-path mdbook-inloop/Cargo.toml)
+  cargo fmt "${manifest[@]}" --check
+  cargo clippy "${manifest[@]}" --locked --all-targets -- -D warnings
+  MDBOOK="$(command -v mdbook)" cargo test "${manifest[@]}" --locked --release
+  # Without web/'s build the crate's build must stop, naming what is missing.
+  local out
+  if out=$(INLOOP_WEB_DIR="$WORK/no-web-build" cargo check "${manifest[@]}" --locked 2>&1); then
+    echo "mdbook-inloop built without the widgets' files" >&2
+    return 1
+  fi
+  grep -q "the widgets' built files are missing" <<<"$out" || { echo "$out" >&2; return 1; }
+  echo "without the wasm built, the preprocessor's build stops: $(grep -m1 -o "the widgets' built files are missing.*" <<<"$out")"
+}
+
 stage_browser() {
   ensure_node
   ensure_chromium
@@ -486,7 +517,8 @@ stage_browser() {
   npm ci --no-audit --no-fund --loglevel=error </dev/null
   # node --test over tests/browser/*.test.mjs (package.json's "test" script).
   CHROMIUM="$CHROMIUM" CLINIC_JSON="$WORK/clinic-native.json" GRADE_NATIVE="$WORK/grade-native" \
-    GRADE_LARGE="$WORK/scans_large.csv" HOSTS_ROOT="$WORK/hosts" PACKAGE_DIR="$WORK/npm-pkg" npm test --silent </dev/null
+    GRADE_LARGE="$WORK/scans_large.csv" HOSTS_ROOT="$WORK/hosts" PACKAGE_DIR="$ROOT/npm" BOOK_EXAMPLE="$ROOT/tests/hosts/book" \
+    npm test --silent </dev/null
 }
 
 # The widgets in real notebook hosts (tests/notebook): a venv under $CARGO_TARGET_DIR with

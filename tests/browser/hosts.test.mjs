@@ -16,10 +16,11 @@ import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 import { PNG } from "pngjs";
 import { startServer } from "../../tools/serve.mjs";
-import { target } from "./hosts-root.mjs";
+import "./hosts-root.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
-const PACKAGE = resolve(process.env.PACKAGE_DIR || join(target, "inloop-build", "npm-pkg"));
+/** The npm package's own folder: `npm pack` there (its prepack copies web/'s build) is the whole package. */
+const PACKAGE = resolve(process.env.PACKAGE_DIR || join(here, "..", "..", "npm"));
 const { assertPainted, frames, openWidget, pageTest, pixels, setRange, shotDir, tileTexts } = await import("./harness.mjs");
 const require = createRequire(import.meta.url);
 const AXE = require.resolve("axe-core/axe.min.js");
@@ -365,6 +366,24 @@ pageTest("mdBook: the widgets follow the five themes and survive chapter navigat
 });
 
 // ------------------------------------------------------------------ anywidget
+
+pageTest("mdBook: the page of prose in a subfolder: its inline figures and its Clinic, the loader at its depth, no axe violation on the whole page", async ({ page, base }) => {
+  await page.goto(base + "book/advanced/prose.html");
+  assert.equal(await page.locator('script[type="module"][src="../inloop/inloop.mjs"]').count(), 1);
+  const figures = page.locator("inloop-value");
+  assert.ok((await figures.count()) >= 8, "the prose's inline figures");
+  const ece = page.locator('inloop-value[claim="cell_hand_tuned_ece"]');
+  assert.equal(await ece.locator(".inloop-value-figure").textContent(), "0.1036");
+  assert.equal(await ece.getAttribute("data-verdict"), "holds");
+  await openWidget(page, "inloop-clinic");
+  await page.waitForFunction(() => document.querySelector("inloop-clinic").dataset.claims === "true", null, { timeout: 120000 });
+  // A focused badge shows its tooltip.
+  await ece.locator(".inloop-value-badge").focus();
+  assert.equal(await ece.locator(".inloop-value-tip").isVisible(), true);
+  await page.screenshot({ path: join(shotDir, "host-book-prose.png") });
+  assertNoViolations(await axe(page, "book advanced/prose.html (the inline figures)", ["inloop-value"]), "the inline figures");
+  assertNoViolations(await axe(page, "book advanced/prose.html (the whole page)"), "book prose page, the whole page");
+});
 
 pageTest("anywidget: presets as model traits, state written back with save_changes, traits followed", async ({ page, base }) => {
   await page.goto(base + "anywidget/index.html");
@@ -823,8 +842,7 @@ pageTest("lazy loading: a page whose only widget is far below the fold fetches n
 // ------------------------------------------------------------------ the npm package
 
 /** A consumer of the package in TypeScript: the tags, attributes as properties, the change event, an anywidget module. */
-const TYPED_CONSUMER = `import { InloopClinic, type TemperingState, type InloopChangeEvent } from "inloop-widgets";
-import tempering from "inloop-widgets/anywidget/tempering.mjs";
+const TYPED_CONSUMER = `import { InloopClinic, claimTexts, type TemperingState, type InloopChangeEvent } from "inloop-widgets";
 
 const clinic: InloopClinic | null = document.querySelector("inloop-clinic");
 if (clinic) {
@@ -843,21 +861,17 @@ lab.addEventListener("change", (e: InloopChangeEvent<TemperingState>) => console
 const trainer = document.createElement("inloop-trainer");
 trainer.epochsPerFrame = 20;
 const n: Promise<number> = trainer.exportPng();
-const values = new Map<string, unknown>();
-const cleanup: Promise<() => void> = tempering.render({
-  model: {
-    get: (k) => values.get(k),
-    set: (k, v) => void values.set(k, v),
-    on: () => {},
-    off: () => {},
-    save_changes: () => {},
-  },
-  el: document.body,
+trainer.hash = "link";
+const value = document.createElement("inloop-value");
+value.claim = "cell_hand_tuned_ece";
+document.addEventListener("inloop-claims", (e) => {
+  const first = e.detail.claims[0];
+  if (first) console.log(claimTexts(first, e.detail.seed).badge, first.distribution?.verdict);
 });
-console.log(n, cleanup);
+console.log(n, value.seed);
 `;
 
-pageTest("npm package: npm pack, installed offline into a scratch project, runs a page from node_modules", async ({ page }) => {
+pageTest("npm package: npm pack in its own folder, installed offline into a scratch project, runs a page from node_modules", async ({ page }) => {
   const run = promisify(execFile);
   const scratch = await mkdtemp(join(tmpdir(), "inloop-pack-"));
   try {
@@ -865,18 +879,22 @@ pageTest("npm package: npm pack, installed offline into a scratch project, runs 
     const [packed] = JSON.parse(stdout);
     const files = packed.files.map((f) => f.path).sort();
     for (const f of [
-      "package.json", "README.md", "index.d.ts", "anywidget.d.ts", "inloop.mjs", "widgets.css",
-      "elements/base.mjs", "elements/clinic.mjs", "lib/wasm.mjs", "anywidget/clinic.mjs", "anywidget/tempering.mjs", "anywidget/trainer.mjs",
+      "package.json", "README.md", "index.d.ts", "inloop.mjs", "widgets.css",
+      "elements/base.mjs", "elements/clinic.mjs", "elements/value.mjs", "lib/wasm.mjs", "lib/clinic-worker.mjs", "lib/grade-worker.mjs",
       "pkg/inloop_wasm.js", "pkg/inloop_wasm_bg.wasm", "pkg-clinic/inloop_wasm_bg.wasm", "pkg-grade/inloop_wasm_bg.wasm",
     ]) assert.ok(files.includes(f), `the tarball lacks ${f}`);
+    // Only what a page fetches: no anywidget modules (notebooks have the Python package),
+    // no notebook-bundle stand-in, no build-time data, no file of the repository's.
+    const extra = files.filter((f) => /^anywidget\/|assets-inline|book-data|prepack|\.tgz$/.test(f));
+    assert.deepEqual(extra, [], "files a page never fetches");
     console.log(`npm pack: ${packed.filename}, ${packed.entryCount} files, ${(packed.size / 1024).toFixed(1)} KiB packed, ${(packed.unpackedSize / 1024).toFixed(1)} KiB unpacked`);
     await writeFile(join(scratch, "package.json"), JSON.stringify({ name: "scratch", private: true, type: "module" }));
     await run("npm", ["install", `./${packed.filename}`, "--offline", "--no-audit", "--no-fund"], { cwd: scratch });
     const installed = JSON.parse(await readFile(join(scratch, "node_modules", "inloop-widgets", "package.json"), "utf8"));
     assert.equal(installed.exports["."].default, "./inloop.mjs");
     // Node resolves the exports map as a bundler would.
-    const { stdout: resolved } = await run("node", ["--input-type=module", "-e", 'console.log(import.meta.resolve("inloop-widgets"), import.meta.resolve("inloop-widgets/anywidget/clinic.mjs"), import.meta.resolve("inloop-widgets/widgets.css"))'], { cwd: scratch });
-    assert.match(resolved, /node_modules\/inloop-widgets\/inloop\.mjs .*anywidget\/clinic\.mjs .*widgets\.css/);
+    const { stdout: resolved } = await run("node", ["--input-type=module", "-e", 'console.log(import.meta.resolve("inloop-widgets"), import.meta.resolve("inloop-widgets/elements/value.mjs"), import.meta.resolve("inloop-widgets/widgets.css"))'], { cwd: scratch });
+    assert.match(resolved, /node_modules\/inloop-widgets\/inloop\.mjs .*elements\/value\.mjs .*widgets\.css/);
     // The declarations type a consumer's code (strict), and reject a wrong type.
     await writeFile(join(scratch, "check.ts"), TYPED_CONSUMER);
     const tsc = join(here, "node_modules", ".bin", "tsc");
