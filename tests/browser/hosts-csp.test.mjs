@@ -26,6 +26,8 @@ const PAGES = [
   ["anywidget/index.html?esm-by-url", 3, true],
   ["book/chapter_1.html", 3, true],
   ["book/chapter_2.html", 1, true],
+  // A subfolder's chapter: the loader at its depth, ten inline figures beside the Clinic.
+  ["book/advanced/prose.html", 1, true],
 ];
 
 pageTest(

@@ -22,6 +22,7 @@ const PAGES = [
   ["plain/two.html", 2],
   ["book/chapter_1.html", 3],
   ["book/chapter_2.html", 1],
+  ["book/advanced/prose.html", 1],
   ["anywidget/index.html", 3],
 ];
 const WIDGETS = "inloop-clinic, inloop-tempering, inloop-trainer";
