@@ -7,7 +7,7 @@
 // computes on the book seed and follow its new seeds (a badge's mark changes when the
 // draw does), the tooltip on focus, and the address bar keeps mdBook's heading anchors
 // while Copy link still gives a link that restores the state. Last, the README's
-// plain-HTML recipe from an empty directory.
+// plain-HTML and anywidget recipes, each from an empty directory.
 
 import assert from "node:assert/strict";
 import { execFile } from "node:child_process";
@@ -227,6 +227,55 @@ pageTest("author's plain-HTML recipe: an empty directory, the widgets' files as 
       await frames(page);
       const [figure] = await inlineFigures(page);
       assert.equal(figure.figure, ev.claims.find((c) => c.id === "cell_hand_tuned_ece").ours_text, "a script-made inline figure follows the Clinic");
+      assert.deepEqual(bad, [], "requests that failed");
+    } finally {
+      server.close();
+    }
+  } finally {
+    await rm(dir, { recursive: true, force: true });
+  }
+});
+
+pageTest("author's anywidget recipe: an empty directory, the widgets' files with anywidget/, a model of the contract, one module rendered", async ({ page }) => {
+  const dir = await mkdtemp(join(tmpdir(), "inloop-anywidget-"));
+  try {
+    const web = resolve(here, "..", "..", "web");
+    for (const f of ["inloop.mjs", "widgets.css", "elements", "lib", "anywidget", "pkg", "pkg-clinic", "pkg-grade"]) {
+      await cp(join(web, f), join(dir, "inloop", f), { recursive: true });
+    }
+    // The least a host brings: get / set / on / off / save_changes, and render into an element.
+    await writeFile(
+      join(dir, "host.mjs"),
+      `import widget from "./inloop/anywidget/tempering.mjs";
+const attrs = { kappa: 0.5, paused: true };
+const listeners = new Map();
+window.saved = [];
+const model = {
+  get: (k) => attrs[k],
+  set: (k, v) => { attrs[k] = v; for (const cb of listeners.get("change:" + k) ?? []) cb(v); },
+  on: (k, cb) => listeners.set(k, new Set([...(listeners.get(k) ?? []), cb])),
+  off: () => {},
+  save_changes: () => window.saved.push({ ...attrs }),
+};
+widget.initialize?.({ model });
+await widget.render({ model, el: document.getElementById("out") });
+`,
+    );
+    await writeFile(
+      join(dir, "index.html"),
+      `<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>An anywidget host of my own</title>
+<script type="module" src="host.mjs"></script></head>
+<body><main><h1>My notebook-like page</h1><div id="out"></div></main></body></html>
+`,
+    );
+    const { server, url: at } = await startServer({ root: dir });
+    try {
+      const bad = watchRequests(page);
+      await page.goto(at + "index.html");
+      const w = await openWidget(page, "#out inloop-tempering");
+      await setRange(w.locator('input[type="range"]'), Math.log10(2));
+      await page.waitForFunction(() => window.saved.some((s) => Number(s.state?.kappa) === 2 || Number(s.kappa) === 2), null, { timeout: 30000 });
       assert.deepEqual(bad, [], "requests that failed");
     } finally {
       server.close();
