@@ -45,21 +45,36 @@ fn components(path: &str) -> Vec<&str> {
 }
 
 /// One chapter's content with its directives replaced, and what it uses.
+/// What every chapter of one run shares.
+struct Run<'a> {
+    /// Whether the renderer is mdBook's HTML one (else the widgets become their text).
+    html_out: bool,
+    /// The table's options.
+    options: &'a Options,
+    /// `output.html.site-url` when the author set it: the loader's paths are then absolute
+    /// under it, right on every page, mdBook's print page included.
+    site_url: Option<String>,
+    /// The book seed's data.
+    data: &'a BookData,
+}
+
 fn chapter(
     content: &str,
     path: &str,
-    html_out: bool,
-    options: &Options,
-    data: &BookData,
+    run: &Run<'_>,
     uses: &mut Uses,
     report: &mut Report,
 ) -> Result<Option<String>, Error> {
+    let (html_out, options, data) = (run.html_out, run.options, run.data);
     let pieces = scan(content).map_err(|e| e.context(path))?;
     if !pieces.iter().any(|p| matches!(p, Piece::Directive { .. })) {
         return Ok(None);
     }
     let parts = components(path);
-    let prefix = "../".repeat(parts.len().saturating_sub(1));
+    let prefix = match &run.site_url {
+        Some(root) => root.clone(),
+        None => "../".repeat(parts.len().saturating_sub(1)),
+    };
     let slug: String = parts
         .join("-")
         .trim_end_matches(".md")
@@ -192,6 +207,26 @@ pub fn preprocess(input: &str) -> Result<(String, Report), Error> {
         ));
     }
     let data = BookData::embedded()?;
+    // A site-url of "/" is mdBook's default and says nothing of where the book is served.
+    let site_url = config
+        .get("output")
+        .and_then(|o| o.get("html"))
+        .and_then(|h| h.get("site-url"))
+        .and_then(Value::as_str)
+        .filter(|u| !u.is_empty() && *u != "/")
+        .map(|u| {
+            if u.ends_with('/') {
+                u.to_string()
+            } else {
+                format!("{u}/")
+            }
+        });
+    let run = Run {
+        html_out,
+        options: &options,
+        site_url,
+        data: &data,
+    };
     let mut uses = Uses::default();
     let key = if book.get("items").is_some() {
         "items"
@@ -206,15 +241,7 @@ pub fn preprocess(input: &str) -> Result<(String, Report), Error> {
             let Some(content) = ch.get("content").and_then(Value::as_str) else {
                 return Ok(());
             };
-            if let Some(new) = chapter(
-                content,
-                &path,
-                html_out,
-                &options,
-                &data,
-                &mut uses,
-                &mut report,
-            )? {
+            if let Some(new) = chapter(content, &path, &run, &mut uses, &mut report)? {
                 ch.insert("content".into(), Value::String(new));
             }
             Ok(())
@@ -244,4 +271,56 @@ pub fn preprocess(input: &str) -> Result<(String, Report), Error> {
     let out =
         serde_json::to_string(&book).map_err(|e| Error::new(format!("writing the book: {e}")))?;
     Ok((out, report))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn input(config: &str, path: &str) -> String {
+        format!(
+            r#"[{{"root":"/nonexistent-inloop-test","config":{config},"renderer":"markdown","mdbook_version":"0.5.4"}},
+               {{"items":[{{"Chapter":{{"name":"A","content":"{{{{#inloop-value hand_ece}}}}","number":null,"sub_items":[],"path":"{path}","source_path":"{path}","parent_names":[]}}}},"Separator"]}}]"#
+        )
+    }
+
+    fn content(out: &str) -> String {
+        let v: Value = serde_json::from_str(out).unwrap();
+        v["items"][0]["Chapter"]["content"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    }
+
+    #[test]
+    fn other_renderers_get_text_and_the_book_passes_through() {
+        let (out, report) = preprocess(&input(r#"{"book":{}}"#, "a/b.md")).unwrap();
+        assert_eq!(content(&out), "0.1036 (holds 52/100)");
+        assert!(
+            out.contains("\"Separator\""),
+            "other items pass through: {out}"
+        );
+        assert_eq!((report.values, report.files), (1, None));
+    }
+
+    #[test]
+    fn the_loader_is_relative_to_the_chapter_or_under_the_site_url() {
+        let root = std::env::temp_dir().join(format!("mdbook-inloop-site-{}", std::process::id()));
+        let html = |config: &str, path: &str| {
+            let text = input(config, path)
+                .replace("\"markdown\"", "\"html\"")
+                .replace("/nonexistent-inloop-test", &root.display().to_string());
+            content(&preprocess(&text).unwrap().0)
+        };
+        assert!(html("{}", "x.md").contains("src=\"inloop/inloop.mjs\""));
+        assert!(html("{}", "a/b/x.md").contains("src=\"../../inloop/inloop.mjs\""));
+        let site = |url: &str| format!(r#"{{"output":{{"html":{{"site-url":"{url}"}}}}}}"#);
+        assert!(
+            html(&site("/"), "a/x.md").contains("src=\"../inloop/inloop.mjs\""),
+            "mdBook's default site-url"
+        );
+        assert!(html(&site("/book"), "a/x.md").contains("src=\"/book/inloop/inloop.mjs\""));
+        assert!(root.join("src/inloop/elements/value.mjs").is_file());
+        let _ = std::fs::remove_dir_all(&root);
+    }
 }
