@@ -72,7 +72,7 @@ export class InloopValue extends HTMLElement {
     document.addEventListener("inloop-claims-pending", this.#onPending);
     this.addEventListener("keydown", this.#onKey);
     this.addEventListener("focusout", this.#onLeave);
-    this.addEventListener("mouseleave", this.#onLeave);
+    this.addEventListener("pointerleave", this.#onLeave);
     this.#parts();
   }
 
@@ -81,7 +81,7 @@ export class InloopValue extends HTMLElement {
     document.removeEventListener("inloop-claims-pending", this.#onPending);
     this.removeEventListener("keydown", this.#onKey);
     this.removeEventListener("focusout", this.#onLeave);
-    this.removeEventListener("mouseleave", this.#onLeave);
+    this.removeEventListener("pointerleave", this.#onLeave);
   }
 
   /** The element's parts, built when a script made the element without the preprocessor's markup. */
