@@ -59,13 +59,20 @@ after(async () => {
   if (book) await rm(book, { recursive: true, force: true });
 });
 
-/** Records every response of 400 or more and every failed request of `page`. */
+/**
+ * Records every response of 400 or more and every failed request of `page`, except one the
+ * browser itself cancelled (net::ERR_ABORTED: a favicon still loading when the test moves
+ * on to the next page).
+ */
 function watchRequests(page) {
   const bad = [];
   page.on("response", (r) => {
     if (r.status() >= 400) bad.push(`${r.status()} ${r.url()}`);
   });
-  page.on("requestfailed", (r) => bad.push(`failed ${r.url()}: ${r.failure()?.errorText}`));
+  page.on("requestfailed", (r) => {
+    const why = r.failure()?.errorText ?? "";
+    if (why !== "net::ERR_ABORTED") bad.push(`failed ${r.url()}: ${why}`);
+  });
   return bad;
 }
 
