@@ -133,10 +133,11 @@ export class ClinicGrade {
       el("option", { value: "typed", text: "a beam model typed in" }),
     ]);
     e.kind.addEventListener("change", () => this.#showModelFields());
+    // Short option texts: a select is as wide as its longest, and the panel fits a 320 px phone.
     e.score = el("select", { "data-grade": "score" }, [
-      el("option", { value: "", text: "as the command line chooses (nav2's for an AMCL file on a scan log)" }),
-      el("option", { value: "nav2", text: "nav2 AMCL's own beam or likelihood-field score" }),
-      el("option", { value: "chapter10", text: "Chapter 10's densities" }),
+      el("option", { value: "", text: "default (nav2's for AMCL)" }),
+      el("option", { value: "nav2", text: "nav2 AMCL's own" }),
+      el("option", { value: "chapter10", text: "Chapter 10's" }),
     ]);
     e.sigma = el("input", { type: "number", min: 0.01, max: 0.3, step: 0.005, value: 0.05, "data-grade": "sigma" });
     e.beam = BEAM_FIELDS.map(([key, v]) => [key, el("input", { type: "number", step: "any", value: v, "data-grade": `beam-${key}` })]);
