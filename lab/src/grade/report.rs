@@ -24,7 +24,8 @@ fn write_beam(w: &mut JsonWriter, key: &str, m: &BeamModel) {
     w.end_object();
 }
 
-fn write_report(w: &mut JsonWriter, r: &CalibrationReport) {
+/// A held-out report's fields, as every grade report writes them (Chapter 10's and nav2's).
+pub(crate) fn write_report(w: &mut JsonWriter, r: &CalibrationReport) {
     w.field_number("nll", r.mean_nll)
         .field_number("ece", r.ece)
         .field_number("max_calibration_error", r.max_calibration_error)

@@ -253,28 +253,6 @@ fn json_model(w: &mut JsonWriter, m: &Nav2Model) {
     }
 }
 
-fn json_report(w: &mut JsonWriter, r: &CalibrationReport) {
-    w.field_number("nll", r.mean_nll)
-        .field_number("ece", r.ece)
-        .field_number("max_calibration_error", r.max_calibration_error)
-        .field_number("pit_chi2", r.pit_chi2)
-        .field_number("pit_p_value", r.pit_p_value())
-        .field_integer("n", r.n as u64);
-    w.key("pit_histogram").begin_array();
-    for &c in &r.pit_histogram {
-        w.integer(c as u64);
-    }
-    w.end_array();
-    w.key("reliability").begin_array();
-    for b in &r.bins {
-        w.begin_array()
-            .number(b.nominal)
-            .number(b.empirical)
-            .end_array();
-    }
-    w.end_array();
-}
-
 /// The report as JSON (schema [`NAV2_REPORT_SCHEMA`]).
 pub fn nav2_json(data: &Nav2Readings, g: &Nav2Grade, extra: &[Warning]) -> String {
     let t = &data.tally;
@@ -315,7 +293,7 @@ pub fn nav2_json(data: &Nav2Readings, g: &Nav2Grade, extra: &[Warning]) -> Strin
         w.end_object();
         w.field_number("validation_nll", r.validation_nll);
         w.key("held_out").begin_object();
-        json_report(&mut w, &r.report);
+        crate::grade::report::write_report(&mut w, &r.report);
         w.end_object();
         w.end_object();
     }
