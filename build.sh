@@ -454,22 +454,25 @@ stage_determinism() {
   # Chapter 10's score and under nav2's.
   grade_native
   node tests/browser/grade_node.cjs "$WORK/pkg-node" tests/data "$WORK/grade-wasm"
-  local f
-  for f in report.json report.md amcl_calibrated.yaml model.json; do
-    if ! cmp -s "$WORK/grade-native/$f" "$WORK/grade-wasm/$f"; then
-      echo "native and wasm32 grade differ in $f:" >&2
-      diff "$WORK/grade-native/$f" "$WORK/grade-wasm/$f" | head -20 >&2 || true
-      return 1
-    fi
-  done
-  for f in report.json report.md amcl_calibrated.yaml readings.csv; do
-    if ! cmp -s "$WORK/grade-native-nav2/$f" "$WORK/grade-wasm-nav2/$f"; then
-      echo "native and wasm32 grade under nav2's score differ in $f:" >&2
-      diff "$WORK/grade-native-nav2/$f" "$WORK/grade-wasm-nav2/$f" | head -20 >&2 || true
-      return 1
-    fi
-  done
+  same_files "$WORK/grade-native" "$WORK/grade-wasm" "grade" \
+    report.json report.md amcl_calibrated.yaml model.json || return 1
+  same_files "$WORK/grade-native-nav2" "$WORK/grade-wasm-nav2" "grade under nav2's score" \
+    report.json report.md amcl_calibrated.yaml readings.csv || return 1
   echo "native and wasm32 grade files identical ($(wc -c <"$WORK/grade-native/report.json") bytes of report.json; under nav2's score $(wc -c <"$WORK/grade-native-nav2/readings.csv") bytes of readings.csv)"
+}
+
+# same_files NATIVE WASM WHAT FILE...: each FILE identical in both directories, else the
+# first difference shown and a failure.
+same_files() {
+  local native="$1" wasm="$2" what="$3" f
+  shift 3
+  for f in "$@"; do
+    if ! cmp -s "$native/$f" "$wasm/$f"; then
+      echo "native and wasm32 $what differ in $f:" >&2
+      diff "$native/$f" "$wasm/$f" | head -20 >&2 || true
+      return 1
+    fi
+  done
 }
 
 # The native grades of tests/data (the files the browser test drops): the clinic sensor's
