@@ -288,7 +288,7 @@ cmd_serve() {
 }
 
 # ---- bench: the engine beside its peers ---------------------------------------
-# Native timings (bench/work.rs through lab_bench, built for this CPU), perf profiles of
+# Native timings (bench/src/work.rs through inloop-bench's `work` bench, built for this CPU), perf profiles of
 # the goal items, the same items as wasm32 under Node, the peers on the same data
 # (bench/run.sh), the browser's timings (tests/browser/bench-run.mjs); then bench-report
 # writes bench/results.json, prints the table and rewrites the README's "speed" block.
@@ -314,9 +314,9 @@ cmd_bench() {
 
   say "bench: the engine natively (release, $native_flags)"
   INLOOP_BENCH_JSON="$out/native.json" RUSTFLAGS="$native_flags" CARGO_TARGET_DIR="$native_target" \
-    cargo bench -p inloop-lab --bench lab_bench </dev/null
+    cargo bench -p inloop-bench --bench work </dev/null
   local bin profiles=()
-  bin="$(find "$native_target/release/deps" -maxdepth 1 -type f -executable -name 'lab_bench-*' -printf '%T@ %p\n' | sort -n | tail -1 | cut -d' ' -f2)"
+  bin="$(find "$native_target/release/deps" -maxdepth 1 -type f -executable -name 'work-*' -printf '%T@ %p\n' | sort -n | tail -1 | cut -d' ' -f2)"
   if command -v perf >/dev/null && [ -n "$bin" ]; then
     local id
     for id in ess_log ess_soft calibrate_beam kalman tempering_1000; do
@@ -347,7 +347,7 @@ cmd_bench() {
   say "bench: the report"
   local page_build="opt-level z (core s; the lab s in web/pkg, z in the workers' modules), fat LTO, stripped"
   [ -n "$(wasm_rustflags)" ] && page_build+=", $(wasm_rustflags)"
-  cargo run --quiet --release -p inloop-tests --bin bench-report -- \
+  cargo run --quiet --release -p inloop-bench --bin bench-report -- \
     --native "$out/native.json" --wasm "$out/wasm.json" --peers "$out/peers.json" \
     --browser "$out/browser.json" "${profiles[@]}" "${sizes[@]}" \
     --native-build "release, $native_flags" \

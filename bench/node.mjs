@@ -1,5 +1,5 @@
-// Times the wasm32 build of the benchmark's work items (bench/wasm, bench/work.rs) under
-// Node, as the native harness does (core/benches/timing.rs): max(reps, 3) warm-up calls,
+// Times the wasm32 build of the benchmark's work items (bench/wasm, bench/src/work.rs) under
+// Node, as the native harness does (bench/src/timing.rs): max(reps, 3) warm-up calls,
 // then `batches` batches of `reps` calls; per-call time = batch time / reps; median, min
 // and max over the batches.
 //

@@ -2,12 +2,12 @@
 
     python bench/peers.py --data DIR [--out FILE] [--quick] [--only a,b,...]
 
-DIR is written by `cargo run --release -p inloop-lab --example bench_data -- DIR`; use
+DIR is written by `cargo run --release -p inloop-bench --bin bench-data -- DIR`; use
 bench/run.sh, which also installs the pinned peers (bench/requirements.txt). Every peer
 computation is first checked against the engine's answer on the same data (stated
 tolerance, recorded in the output as "check"), then timed: a warm-up call, then `repeats`
 batches of `calls` calls each; per-call time = batch time / calls; the JSON reports the
-median, min and max over the batches (the same statistic as core_bench's table).
+median, min and max over the batches (the same statistic as the kernels bench's table).
 
 Work items (the ids match the rows of the report and of the Rust timing plan):
   a  ESS from 1e5 log-weights                 particles.resampling.essl
@@ -530,7 +530,7 @@ def environment():
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--data", required=True, help="directory written by the bench_data example")
+    ap.add_argument("--data", required=True, help="directory written by the bench-data binary (inloop-bench)")
     ap.add_argument("--out", default=None, help="JSON output (default: DATA/../peers-bench.json)")
     ap.add_argument("--quick", action="store_true", help="few repeats, fewer dynamax epochs")
     ap.add_argument("--only", default="", help="comma-separated items (a,b,c,d,e,f)")

@@ -5,7 +5,7 @@
 #
 # Reuses the pinned venv of the peer checks ($CARGO_TARGET_DIR/peers-venv, from
 # tests/peers/run.sh --venv-only), adds bench/requirements.txt (jax + dynamax) to it once,
-# writes the engine's datasets with the bench_data example, and runs bench/peers.py, which
+# writes the engine's datasets with the bench-data binary (inloop-bench), and runs bench/peers.py, which
 # writes $CARGO_TARGET_DIR/peers-bench.json. No standard input.
 set -euo pipefail
 
@@ -25,6 +25,6 @@ if [ "$(cat "$VENV/.bench-stamp" 2>/dev/null)" != "$want" ]; then
   echo "$want" >"$VENV/.bench-stamp"
 fi
 
-cargo run --quiet --release -p inloop-lab --example bench_data -- "$DATA" </dev/null >/dev/null
+cargo run --quiet --release -p inloop-bench --bin bench-data -- "$DATA" </dev/null >/dev/null
 MPLBACKEND=Agg "$VENV/bin/python" "$HERE/peers.py" --data "$DATA" \
   --out "$CARGO_TARGET_DIR/peers-bench.json" "$@" </dev/null

@@ -42,7 +42,6 @@
 //!   Hermite-polynomial coefficients computed from `r`; `+-1` beyond.
 
 #[cfg(test)]
-#[path = "vmath_tests.rs"]
 mod tests;
 
 // ---------------------------------------------------------------------------------------

@@ -3,7 +3,7 @@
     python tests/peers/generate.py --data DIR --out DIR
 
 DIR (--data) holds the engine's datasets, written by
-`cargo run --release -p inloop-lab --example bench_data -- DIR`; every input a peer sees
+`cargo run --release -p inloop-bench --bin bench-data -- DIR`; every input a peer sees
 comes from there, and is copied verbatim into the fixture ("input"), so the Rust test reads
 the very numbers the peer read. Nothing here is random: the only draws are the engine's,
 exported as uniforms. Use tests/peers/run.sh, which also pins the peers (requirements.txt)
@@ -822,7 +822,7 @@ CASES = [
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--data", required=True, help="directory written by the bench_data example")
+    ap.add_argument("--data", required=True, help="directory written by the bench-data binary (inloop-bench)")
     ap.add_argument("--out", required=True, help="directory for the fixtures")
     ap.add_argument("--only", default="", help="comma-separated fixture names (default: all)")
     args = ap.parse_args()

@@ -66,7 +66,7 @@ fi
 
 # ---- the engine's datasets
 say "writing the engine's datasets to $DATA"
-cargo run --quiet --release -p inloop-lab --example bench_data -- "$DATA" </dev/null
+cargo run --quiet --release -p inloop-bench --bin bench-data -- "$DATA" </dev/null
 lap
 
 # ---- the peers' reference values

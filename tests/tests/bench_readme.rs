@@ -1,9 +1,7 @@
 //! The README's "Speed and size" block is what the committed bench/results.json renders
-//! to (bench/render.rs): rewrite both with `./build.sh bench`, never the block by hand.
+//! to (inloop_bench::render): rewrite both with `./build.sh bench`, never the block by hand.
 
-#[allow(dead_code)]
-#[path = "../../bench/render.rs"]
-mod render;
+use inloop_bench::render;
 
 #[test]
 fn the_readme_speed_block_is_the_committed_results() {
@@ -16,7 +14,7 @@ fn the_readme_speed_block_is_the_committed_results() {
     assert!(
         readme.contains(&render::marked(&body)),
         "README.md's `speed` block is not what bench/results.json renders to: run ./build.sh bench \
-         (or `cargo run -p inloop-tests --bin bench-report -- --render bench/results.json`)"
+         (or `cargo run -p inloop-bench --bin bench-report -- --render bench/results.json`)"
     );
 }
 

@@ -10,12 +10,10 @@
 //!
 //! Every convention that differs between a peer and the engine is listed in the fixture's
 //! "conventions" and tested here by name. The fixtures' inputs are the engine's datasets
-//! (`lab/examples/bench_data/datasets.rs`, included below): a fixture whose inputs are no
+//! (`inloop_bench::datasets`): a fixture whose inputs are no
 //! longer what the engine generates fails as stale.
 
-#[allow(dead_code)]
-#[path = "../../lab/examples/bench_data/datasets.rs"]
-mod datasets;
+use inloop_bench::datasets;
 
 // Every engine name this test uses comes through the datasets' one list.
 use datasets::engine::{
@@ -124,7 +122,7 @@ fn assert_fresh(name: &str, fx: &Value, generated: String) {
     let now: Value = serde_json::from_str(&generated).expect("the datasets write JSON");
     assert!(
         same(&fx["input"], &now),
-        "{name}: the fixture's input is not what lab/examples/bench_data/datasets.rs generates \
+        "{name}: the fixture's input is not what bench/src/datasets.rs generates \
          now; regenerate the fixtures with tests/peers/run.sh --update"
     );
     assert_eq!(text(&fx["format"]), "inloop-peers-fixture-v1", "{name}");

@@ -1,4 +1,4 @@
-//! The benchmark's work items (`bench/work.rs`, the same closures the native runner times)
+//! The benchmark's work items (`inloop_bench::work`, the same closures the native runner times)
 //! compiled to wasm32 for `bench/node.mjs`, which times them under Node exactly as the
 //! native harness does: warm-up, then batches of calls, median / min / max per call.
 
@@ -8,9 +8,7 @@ extern crate alloc;
 
 use wasm_bindgen::prelude::*;
 
-#[allow(dead_code)]
-#[path = "../../work.rs"]
-mod work;
+use inloop_bench::work;
 
 /// The items as JSON: `[{"id", "work", "peers": [..], "batches", "reps"}]`.
 #[wasm_bindgen]

@@ -1,7 +1,6 @@
 //! The grade example itself (native only: it reads files and, through `inloop-logs`,
 //! ROS 2 bags and CARMEN logs).
 
-#[path = "recording.rs"]
 mod recording;
 
 use std::fs::File;

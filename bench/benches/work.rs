@@ -1,5 +1,5 @@
-//! The benchmark's work timed natively (`cargo bench -p inloop-lab`): every item of
-//! `bench/work.rs` (the peers' work on the peers' data, the clinic's slider move and whole
+//! The benchmark's work timed natively (`cargo bench -p inloop-bench --bench work`): every item
+//! of `inloop_bench::work` (the peers' work on the peers' data, the clinic's slider move and whole
 //! run, the Tempering Lab's step at 1000 and 10,000 particles), the same closures the
 //! wasm32 runner times under Node. `./build.sh bench` puts them beside the peers;
 //! `INLOOP_BENCH_JSON=FILE` writes them as JSON.
@@ -8,12 +8,7 @@ extern crate alloc;
 
 use std::hint::black_box;
 
-#[path = "../../core/benches/timing.rs"]
-mod timing;
-// The peers each item names are read by the report (bench/report.rs), not here.
-#[allow(dead_code)]
-#[path = "../../bench/work.rs"]
-mod work;
+use inloop_bench::{timing, work};
 
 fn main() {
     let only: Vec<String> = std::env::var("INLOOP_BENCH_ONLY")
@@ -25,7 +20,7 @@ fn main() {
             continue;
         }
         let Some(mut run) = work::prepare(item.id) else {
-            eprintln!("lab_bench: item {} could not be prepared", item.id);
+            eprintln!("work bench: item {} could not be prepared", item.id);
             std::process::exit(1);
         };
         let t = timing::measure(item.id, item.work, item.batches, item.reps, || {

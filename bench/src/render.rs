@@ -1,7 +1,7 @@
 //! The README's "Speed and size" block, rendered from `bench/results.json` (what
 //! `./build.sh bench` measured): the side-by-side table against the peers, the browser's
 //! table, the machine, and where the time goes in every missed goal. Shared by the report
-//! (`bench/report.rs`, which writes the block) and `tests/tests/bench_readme.rs` (which
+//! (`bench-report`, which writes the block) and `tests/tests/bench_readme.rs` (which
 //! fails when the README's block is not what the committed JSON renders to).
 
 use serde_json::Value;

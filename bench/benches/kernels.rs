@@ -1,13 +1,13 @@
-//! Timings of vmath's kernels (`cargo bench -p inloop-core`): per element, on 1e5
+//! Timings of vmath's kernels (`cargo bench -p inloop-bench --bench kernels`): per element, on 1e5
 //! arguments over each function's working range, the slice kernel, the scalar function
 //! and `libm`'s, which vmath replaced. The engine's own work is timed by
-//! `cargo bench -p inloop-lab` (bench/work.rs), beside the peers by `./build.sh bench`.
+//! `cargo bench -p inloop-bench --bench work` (bench/src/work.rs), beside the peers by `./build.sh bench`.
 
 use std::hint::black_box;
 
 use inloop_core::{vmath, Rng};
 
-mod timing;
+use inloop_bench::timing;
 use timing::measure;
 
 const N: usize = 100_000;

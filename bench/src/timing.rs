@@ -1,4 +1,4 @@
-//! The timing harness both crates' benchmarks share (included with `#[path]`).
+//! The timing harness the `work` and `kernels` benches share.
 //!
 //! Dependency-free on purpose: `std::time::Instant`, a warm-up, then many batches of
 //! many calls; each batch gives a per-call time and the table reports the median batch,

@@ -1,18 +1,15 @@
-//! The benchmark's work items, defined once: the native runner (`lab/benches/lab_bench.rs`)
+//! The benchmark's work items, defined once: the native runner (`benches/work.rs`)
 //! and the wasm32 runner (`bench/wasm`, timed under Node by `bench/node.mjs`) both time
 //! exactly these closures, on the inputs the peers read (`bench_data`'s generators, whose
 //! `bench_data.json` `bench/peers.py` checks the peers against before timing them).
 //!
 //! Each item names the row of `bench/peers.py` that does the same work (`peer`), or none.
 
-#[allow(dead_code)]
-#[path = "../lab/examples/bench_data/datasets.rs"]
-mod datasets;
-
 use alloc::boxed::Box;
 use alloc::vec::Vec;
 
-use datasets::engine::{
+use crate::datasets;
+use crate::datasets::engine::{
     calibrate, ess_from_log_weights, learn_intrinsic_parameters, normalized_weights_from_log,
     soft_resample, ClinicConfig, ClinicScene, DkfLoss, Particle, Rng, BOOK_HAND_TUNED,
     BOOK_TRUE_SENSOR,

@@ -3,8 +3,8 @@
 //! generators, and written as JSON, so Python sees exactly the data the engine and its
 //! benchmarks use.
 //!
-//! Shared by the `bench_data` example (which writes the files) and by
-//! `tests/tests/peers.rs` (which includes this file with `#[path]` and checks that the
+//! Shared by the `bench-data` binary (which writes the files) and by
+//! `tests/tests/peers.rs` (which checks that the
 //! committed fixtures still carry these inputs, so a stale fixture fails `cargo test`).
 //!
 //! Conventions of the JSON: numbers are Rust's shortest round-trip text (exact f64);
@@ -39,7 +39,7 @@ pub const FORMAT: &str = "inloop-peers-data-v1";
 pub type KfCase = (&'static str, TrajLog1d, Vec<(f64, f64)>);
 
 /// The Kalman logs of the peer checks: `(name, log, thetas)`. The first is the benchmark's
-/// log (`core_bench`'s `loss_and_grad` rows and the F4 training test: T = 1500, a = 1,
+/// log (the kernels bench's `loss_and_grad` rows and the F4 training test: T = 1500, a = 1,
 /// b = 0.05, r = 0.08, q = 0.25, seed 1234); the second has a != 1 and an uncertain,
 /// off-centre initial belief (mu0 = 0.5, sigma0 = 0.3), so the peers' initial-state
 /// conventions are exercised too.
@@ -68,7 +68,7 @@ pub fn kf_cases() -> Vec<KfCase> {
     ]
 }
 
-/// The benchmark's 1500-step log (seed 1234), as `core_bench` and the F4 test build it.
+/// The benchmark's 1500-step log (seed 1234), as the kernels bench and the F4 test build it.
 pub fn kf_bench_log() -> TrajLog1d {
     simulate_traj_1d(1500, 1.0, 0.05, 0.08, 0.25, &mut Rng::seed_from_u64(1234))
 }
@@ -168,7 +168,7 @@ pub fn pit_models() -> Vec<(&'static str, BeamModel)> {
     ]
 }
 
-/// The calibrate benchmark's held-out set (`core_bench`: 1200 beams of the clinic's true
+/// The calibrate benchmark's held-out set (the kernels bench: 1200 beams of the clinic's true
 /// sensor, expected ranges uniform on [0.3, 7.5] m, seed 25) and its PIT stream (seed 3).
 pub fn beam_eval_set() -> (Vec<(f64, f64)>, u64) {
     let sensor = BOOK_TRUE_SENSOR;
@@ -202,7 +202,7 @@ pub fn uniforms(seed: u64, n: usize) -> Vec<f64> {
     (0..n).map(|_| rng.next_f64()).collect()
 }
 
-/// The benchmark's N = 1e5 log-weights (`core_bench`: seed 7, N(-3000, 2^2)).
+/// The benchmark's N = 1e5 log-weights (the kernels bench: seed 7, N(-3000, 2^2)).
 pub fn bench_log_weights() -> Vec<f64> {
     let mut rng = Rng::seed_from_u64(7);
     (0..100_000).map(|_| rng.gaussian(-3000.0, 2.0)).collect()
@@ -243,7 +243,7 @@ fn log_1d(w: &mut JsonWriter, log: &TrajLog1d) {
 fn header(w: &mut JsonWriter, what: &str) {
     w.field_string("format", FORMAT)
         .field_string("what", what)
-        .field_string("generator", "lab/examples/bench_data/datasets.rs");
+        .field_string("generator", "bench/src/datasets.rs");
 }
 
 fn report(w: &mut JsonWriter, key: &str, r: &CalibrationReport) {

@@ -1,5 +1,5 @@
 //! `bench-report`: the last step of `./build.sh bench`. Collects what the run measured
-//! (the native and wasm32 timings of bench/work.rs, the peers' timings from
+//! (the native and wasm32 timings of bench/src/work.rs, the peers' timings from
 //! bench/peers.py, the browser's from tests/browser/bench-run.mjs, the page's wasm size,
 //! perf profiles of the goal items) with the machine's name into one results JSON, prints
 //! the side-by-side table, and rewrites the README's "speed" block from that JSON.
@@ -14,8 +14,7 @@ use std::process::ExitCode;
 
 use serde_json::{json, Map, Value};
 
-#[path = "render.rs"]
-mod render;
+use inloop_bench::render;
 
 fn read_json(path: &str) -> Result<Value, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
