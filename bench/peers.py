@@ -489,6 +489,23 @@ def item_f(data, reps, quick):
 # --------------------------------------------------------------------------- environment
 
 
+def numpy_simd():
+    """numpy's SIMD dispatch on this machine, as `numpy.show_runtime()` prints it: the
+    baseline it was compiled for, and which of its dispatch targets the CPU has ("found")
+    or lacks ("not found"). numpy 1.26's float64 `exp` and `log` loops exist only for
+    AVX512F, so whether that target is found decides the peers' speed on every row that
+    takes a logarithm or an exponential."""
+    try:
+        from numpy.core._multiarray_umath import __cpu_baseline__, __cpu_dispatch__, __cpu_features__
+    except ImportError:  # informational only
+        return None
+    return {
+        "baseline": list(__cpu_baseline__),
+        "found": [f for f in __cpu_dispatch__ if __cpu_features__.get(f)],
+        "not_found": [f for f in __cpu_dispatch__ if not __cpu_features__.get(f)],
+    }
+
+
 def environment():
     cpu = "unknown"
     try:
@@ -516,6 +533,7 @@ def environment():
         "OPENBLAS_L2_SIZE": os.environ.get("OPENBLAS_L2_SIZE"),
         "date_utc": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
     }
+    env["numpy_simd"] = numpy_simd()
     try:
         import threadpoolctl
 

@@ -200,6 +200,7 @@ pub fn render(results: &Value) -> Result<String, String> {
         results["date_utc"].as_str().unwrap_or("?"),
         results["commit"].as_str().unwrap_or("?"),
     );
+    let _ = writeln!(s, "{}", machine_line(m));
     let _ = writeln!(
         s,
         "Ours natively: {}; as wasm32: {}. Peers: {}. Every cell is the median over repeated batches [fastest, slowest]; a ratio is the peer's median over ours; a goal is checked here and never asserted by a test.\n",
@@ -266,6 +267,54 @@ pub fn render(results: &Value) -> Result<String, String> {
     browser_table(&mut s, results);
     misses(&mut s, results);
     Ok(s)
+}
+
+/// The machine's SIMD features and how the peers dispatched on it: every ratio of the
+/// table holds for this kind of machine only (numpy's float64 `exp`/`log` are vectorized
+/// for AVX512F alone, OpenBLAS picks its kernels by core).
+fn machine_line(m: &Value) -> String {
+    let list = |v: &Value| -> String {
+        v.as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(Value::as_str)
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
+            .filter(|s| !s.is_empty())
+            .unwrap_or_else(|| "none".into())
+    };
+    let simd = m["simd_flags"].as_str().unwrap_or("?");
+    let numpy = match m.get("numpy_simd") {
+        Some(n) if n.is_object() => format!(
+            "numpy's dispatch: baseline {}; found {}; not found {}",
+            list(&n["baseline"]),
+            list(&n["found"]),
+            list(&n["not_found"])
+        ),
+        _ => "numpy's dispatch: not recorded by this run".into(),
+    };
+    let blas = m["blas"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .map(|b| {
+                    format!(
+                        "{} {} ({})",
+                        b["internal_api"].as_str().unwrap_or("?"),
+                        b["version"].as_str().unwrap_or("?"),
+                        b["architecture"].as_str().unwrap_or("?")
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .filter(|s| !s.is_empty())
+        .map_or_else(
+            || "BLAS: not recorded by this run".into(),
+            |b| format!("BLAS: {b}"),
+        );
+    format!("The CPU's SIMD features: {simd}. {numpy}. {blas}.")
 }
 
 fn ms(v: Option<f64>) -> String {

@@ -8,7 +8,8 @@
 //!                  [--profile ID=perf-report.txt ...] [--size RAW,GZIP]
 //!                  [--native-build TEXT] [--wasm-build TEXT] [--page-build TEXT]
 //!                  [--loadavg-before TEXT] --out bench/results.json [--readme README.md]
-//!     bench-report --render bench/results.json      (print the block only)
+//!     bench-report --render bench/results.json [--readme README.md]
+//!                  (print the block, or rewrite the README's block, from a results JSON)
 
 use std::process::ExitCode;
 
@@ -21,7 +22,10 @@ fn read_json(path: &str) -> Result<Value, String> {
     serde_json::from_str(&text).map_err(|e| format!("{path}: {e}"))
 }
 
-fn machine(loadavg_before: &str) -> Value {
+/// The machine the run measured: CPU, its SIMD features, the load, and how the peers'
+/// libraries dispatched on it (numpy's targets found and not found, OpenBLAS's core), since
+/// every ratio depends on all of them.
+fn machine(loadavg_before: &str, peers_env: &Value) -> Value {
     let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
     let cpu = cpuinfo
         .lines()
@@ -37,12 +41,14 @@ fn machine(loadavg_before: &str) -> Value {
         .lines()
         .find(|l| l.starts_with("flags"))
         .map(|l| {
-            ["avx512f", "avx2", "fma"]
-                .iter()
-                .filter(|f| l.split_whitespace().any(|w| w == **f))
-                .copied()
-                .collect::<Vec<_>>()
-                .join(" ")
+            [
+                "sse2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512vl",
+            ]
+            .iter()
+            .filter(|f| l.split_whitespace().any(|w| w == **f))
+            .copied()
+            .collect::<Vec<_>>()
+            .join(" ")
         })
         .unwrap_or_default();
     let loadavg = |s: String| s.split_whitespace().take(3).collect::<Vec<_>>().join(" ");
@@ -53,6 +59,8 @@ fn machine(loadavg_before: &str) -> Value {
         "os": std::fs::read_to_string("/proc/version").unwrap_or_default().split_whitespace().take(3).collect::<Vec<_>>().join(" "),
         "loadavg_before": loadavg_before,
         "loadavg_after": loadavg(std::fs::read_to_string("/proc/loadavg").unwrap_or_default()),
+        "numpy_simd": peers_env["numpy_simd"].clone(),
+        "blas": peers_env["blas"].clone(),
     })
 }
 
@@ -122,7 +130,11 @@ fn run() -> Result<(), String> {
     }
     let opt = |k: &str| opts.get(k).and_then(Value::as_str).map(str::to_string);
     if let Some(path) = opt("render") {
-        println!("{}", render::render(&read_json(&path)?)?);
+        let body = render::render(&read_json(&path)?)?;
+        match opt("readme") {
+            Some(readme) => splice_readme(&readme, &body)?,
+            None => println!("{body}"),
+        }
         return Ok(());
     }
     let need = |k: &str| opt(k).ok_or(format!("--{k} is required"));
@@ -202,7 +214,7 @@ fn run() -> Result<(), String> {
         "format": "inloop-bench-results-v1",
         "date_utc": date,
         "commit": commit,
-        "machine": machine(&opt("loadavg-before").unwrap_or_default()),
+        "machine": machine(&opt("loadavg-before").unwrap_or_default(), env),
         "native": { "build": opt("native-build").unwrap_or_default(), "rows": rows(&native) },
         "wasm": {
             "build": opt("wasm-build").unwrap_or_default(),
@@ -235,12 +247,18 @@ fn run() -> Result<(), String> {
     }
     println!("wrote {out}");
     if let Some(readme) = opt("readme") {
-        let old = std::fs::read_to_string(&readme).map_err(|e| format!("{readme}: {e}"))?;
-        let new = render::splice(&old, &body).map_err(|e| format!("{readme}: {e}"))?;
-        if new != old {
-            std::fs::write(&readme, new).map_err(|e| format!("{readme}: {e}"))?;
-            println!("{readme}: rewrote the {} block", render::BLOCK);
-        }
+        splice_readme(&readme, &body)?;
+    }
+    Ok(())
+}
+
+/// Rewrites the README's block with `body` (only when it changed).
+fn splice_readme(readme: &str, body: &str) -> Result<(), String> {
+    let old = std::fs::read_to_string(readme).map_err(|e| format!("{readme}: {e}"))?;
+    let new = render::splice(&old, body).map_err(|e| format!("{readme}: {e}"))?;
+    if new != old {
+        std::fs::write(readme, new).map_err(|e| format!("{readme}: {e}"))?;
+        println!("{readme}: rewrote the {} block", render::BLOCK);
     }
     Ok(())
 }
