@@ -305,15 +305,17 @@ cmd_bench() {
   ensure_python_venv
   ensure_chromium
   command -v perf >/dev/null || { say "installing perf (linux-perf) for the profiles"; apt_install linux-perf || true; }
-  local out="$WORK/bench" native_target="$CARGO_TARGET_DIR/bench-native"
-  local native_flags="-C target-cpu=native"
+  # Ours as a user builds it: the default target (x86-64 baseline, SSE2), the kernels
+  # dispatched at run time to the widest SIMD the CPU has (inloop-core's `std` feature).
+  local out="$WORK/bench" native_target="$CARGO_TARGET_DIR"
+  local native_build="release, the default target (no -C target-cpu), kernels dispatched at run time"
   mkdir -p "$out"
   rm -f "$out"/*.json "$out"/perf-*
   local loadavg_before
   loadavg_before="$(cut -d' ' -f1-3 /proc/loadavg)"
 
-  say "bench: the engine natively (release, $native_flags)"
-  INLOOP_BENCH_JSON="$out/native.json" RUSTFLAGS="$native_flags" CARGO_TARGET_DIR="$native_target" \
+  say "bench: the engine natively ($native_build)"
+  INLOOP_BENCH_JSON="$out/native.json" \
     cargo bench -p inloop-bench --bench work </dev/null
   local bin profiles=()
   bin="$(find "$native_target/release/deps" -maxdepth 1 -type f -executable -name 'work-*' -printf '%T@ %p\n' | sort -n | tail -1 | cut -d' ' -f2)"
@@ -350,7 +352,7 @@ cmd_bench() {
   cargo run --quiet --release -p inloop-bench --bin bench-report -- \
     --native "$out/native.json" --wasm "$out/wasm.json" --peers "$out/peers.json" \
     --browser "$out/browser.json" "${profiles[@]}" "${sizes[@]}" \
-    --native-build "release, $native_flags" \
+    --native-build "$native_build" \
     --wasm-build "the page's release settings ($page_build), Node $(node --version)" \
     --page-build "$page_build" --loadavg-before "$loadavg_before" \
     --out bench/results.json --readme README.md </dev/null

@@ -5,7 +5,7 @@
 
 use std::hint::black_box;
 
-use inloop_core::{vmath, Rng};
+use inloop_core::{kernel_path, vmath, with_kernel_path, KernelPath, Rng};
 
 use inloop_bench::timing;
 use timing::measure;
@@ -51,7 +51,7 @@ fn main() {
         let id = |what: &str| format!("{name}_{what}");
         timings.push(measure(
             &id("slice"),
-            &format!("{name}: slice kernel, 1e5"),
+            &format!("{name}: slice kernel, 1e5 ({})", kernel_path().name()),
             21,
             5,
             || {
@@ -59,6 +59,22 @@ fn main() {
                 black_box(&out);
             },
         ));
+        // Every path this machine has, forced, beside the dispatched one.
+        for path in KernelPath::ALL {
+            let timed = with_kernel_path(path, || {
+                measure(
+                    &id(&format!("slice_{}", path.name())),
+                    &format!("{name}: slice kernel, 1e5, forced {}", path.name()),
+                    21,
+                    5,
+                    || {
+                        to(black_box(&xs), &mut out);
+                        black_box(&out);
+                    },
+                )
+            });
+            timings.extend(timed);
+        }
         timings.push(measure(
             &id("scalar"),
             &format!("{name}: scalar vmath, 1e5"),
@@ -91,5 +107,8 @@ fn main() {
     }));
     println!("per element: divide by 1e5 (us per 1e5 = ns per element x 100)");
     timing::print_table(&timings);
-    timing::write_json_if_asked(&timings, &[]);
+    timing::write_json_if_asked(
+        &timings,
+        &[("kernel_path", kernel_path().name().to_string())],
+    );
 }

@@ -31,5 +31,8 @@ fn main() {
     }
     println!();
     timing::print_table(&timings);
-    timing::write_json_if_asked(&timings, &[]);
+    timing::write_json_if_asked(
+        &timings,
+        &[("kernel_path", inloop_core::kernel_path().name().to_string())],
+    );
 }

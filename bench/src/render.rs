@@ -203,8 +203,11 @@ pub fn render(results: &Value) -> Result<String, String> {
     let _ = writeln!(s, "{}", machine_line(m));
     let _ = writeln!(
         s,
-        "Ours natively: {}; as wasm32: {}. Peers: {}. Every cell is the median over repeated batches [fastest, slowest]; a ratio is the peer's median over ours; a goal is checked here and never asserted by a test.\n",
+        "Ours natively: {}{}; as wasm32: {}. Peers: {}. Every cell is the median over repeated batches [fastest, slowest]; a ratio is the peer's median over ours; a goal is checked here and never asserted by a test.\n",
         results["native"]["build"].as_str().unwrap_or("?"),
+        results["native"]["kernel_path"]
+            .as_str()
+            .map_or(String::new(), |p| format!(" (this run's kernel path: {p})")),
         results["wasm"]["build"].as_str().unwrap_or("?"),
         results["peers"]["versions"].as_str().unwrap_or("?"),
     );

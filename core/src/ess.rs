@@ -17,6 +17,7 @@
 
 use alloc::vec::Vec;
 
+use crate::dispatch::dispatched;
 use crate::error::{Error, Result};
 
 /// Checks a log-weight slice (F3) and returns its largest finite element. One pass
@@ -127,15 +128,22 @@ pub fn ess_from_weights(weights: &[f64]) -> Result<f64> {
     Ok(sum_w * (sum_w / sum_w2))
 }
 
-/// `sum (s w)` and `sum (s w)^2` for `s = scale` (F3, Step 3's two sums), and whether
-/// every weight is finite and `>= 0`, in one branch-free pass in four interleaved lanes
-/// (weight `k` into lane `k mod 4`, combined as `(l0 + l1) + (l2 + l3)`): a fixed order,
-/// with four independent chains of additions instead of one.
-///
-/// The check rides on the sums: a NaN or infinite weight makes the sum non-finite, and a
-/// negative one makes the lanes' minimum negative. Only a sum that is not finite (a bad
-/// weight, or an overflow of good ones) costs a second pass to tell which.
-fn weight_sums(weights: &[f64], scale: f64) -> (f64, f64, bool) {
+dispatched! {
+    /// `sum (s w)` and `sum (s w)^2` for `s = scale` (F3, Step 3's two sums), and whether
+    /// every weight is finite and `>= 0`, in one branch-free pass in four interleaved lanes
+    /// (weight `k` into lane `k mod 4`, combined as `(l0 + l1) + (l2 + l3)`): a fixed order,
+    /// with four independent chains of additions instead of one.
+    ///
+    /// The check rides on the sums: a NaN or infinite weight makes the sum non-finite, and a
+    /// negative one makes the lanes' minimum negative. Only a sum that is not finite (a bad
+    /// weight, or an overflow of good ones) costs a second pass to tell which.
+    ///
+    /// Dispatched ([`crate::dispatch`]): the same bits on every path.
+    fn weight_sums(weights: &[f64], scale: f64) -> (f64, f64, bool) = weight_sums_imp;
+}
+
+#[inline(always)]
+fn weight_sums_imp(weights: &[f64], scale: f64) -> (f64, f64, bool) {
     let (mut sum_w, mut sum_w2, mut lowest) = ([0.0; 4], [0.0; 4], [0.0f64; 4]);
     let mut add = |w: [f64; 4]| {
         for lane in 0..4 {
@@ -307,6 +315,30 @@ mod tests {
 
     use super::*;
     use crate::rng::Rng;
+
+    /// ESS from weights and from log-weights gives the same bits on every kernel path the
+    /// machine has (`crate::dispatch`), on a cloud long enough for every lane and a tail.
+    #[test]
+    fn every_kernel_path_gives_the_same_ess() {
+        use crate::dispatch::{with_kernel_path, KernelPath};
+        let mut rng = Rng::seed_from_u64(31);
+        let log_w: Vec<f64> = (0..10_007).map(|_| rng.gaussian(-50.0, 3.0)).collect();
+        let w: Vec<f64> = log_w.iter().map(|&l| crate::vmath::exp(l + 50.0)).collect();
+        let on = |path| {
+            with_kernel_path(path, || {
+                (
+                    ess_from_weights(&w).unwrap().to_bits(),
+                    ess_from_log_weights(&log_w).unwrap().to_bits(),
+                )
+            })
+        };
+        let build = on(KernelPath::Build).expect("the build's path always runs");
+        for path in KernelPath::ALL {
+            if let Some(got) = on(path) {
+                assert_eq!(got, build, "path {}", path.name());
+            }
+        }
+    }
 
     #[test]
     fn ess_of_hand_made_weights() {

@@ -29,14 +29,17 @@
 //! [`Result`] with an [`Error`] naming the input at fault.
 
 #![no_std]
-#![forbid(unsafe_code)]
+// The one exception, `dispatch::dispatched!`, exists only with `std` on x86_64.
+#![cfg_attr(not(all(feature = "std", target_arch = "x86_64")), forbid(unsafe_code))]
+#![cfg_attr(all(feature = "std", target_arch = "x86_64"), deny(unsafe_code))]
 #![deny(missing_docs)]
 
 extern crate alloc;
-#[cfg(test)]
+#[cfg(any(test, feature = "std"))]
 extern crate std;
 
 // Foundations.
+pub mod dispatch;
 pub mod error;
 pub mod rng;
 pub mod vmath;
@@ -74,6 +77,7 @@ pub use calib::{
 pub use diff_kf::{
     finite_diff_grad, simulate_traj_1d, simulated_control, DiffKf1d, DkfLoss, FilterStep, TrajLog1d,
 };
+pub use dispatch::{kernel_path, with_kernel_path, KernelPath};
 pub use em::{learn_intrinsic_parameters, EmFit, EM_MAX_ITERATIONS, EM_M_STEP_LOG_TOLERANCE};
 pub use error::{Error, Result, ResultExt};
 pub use ess::{

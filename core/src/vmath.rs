@@ -44,6 +44,8 @@
 #[cfg(test)]
 mod tests;
 
+use crate::dispatch::dispatched;
+
 // ---------------------------------------------------------------------------------------
 // Public API
 // ---------------------------------------------------------------------------------------
@@ -151,87 +153,145 @@ impl<const W: usize> Rows<W> {
 }
 
 macro_rules! slice_kernels {
-    ($entry:ident, $finish:ident, $w:literal, $in_place:ident, $to:ident, $name:literal) => {
-        #[doc = concat!("Replaces every element `x` of `xs` by `", $name, "(x)`, bit for bit ")]
-        #[doc = concat!("the same as [`", $name, "`]. Branch-free: vectorizes.")]
-        pub fn $in_place(xs: &mut [f64]) {
-            if !BLOCKED {
-                for x in xs.iter_mut() {
-                    *x = $finish(*x, &$entry(*x));
+    ($entry:ident, $finish:ident, $w:literal, $in_place:ident, $to:ident, $imp:ident, $name:literal) => {
+        /// The slice kernels' bodies, inlined into each dispatched copy (`crate::dispatch`).
+        mod $imp {
+            use super::{$entry, $finish, Rows, BLOCK, BLOCKED};
+
+            #[inline(always)]
+            pub(super) fn in_place(xs: &mut [f64]) {
+                if !BLOCKED {
+                    for x in xs.iter_mut() {
+                        *x = $finish(*x, &$entry(*x));
+                    }
+                    return;
                 }
-                return;
+                let mut rows = Rows::<$w>::new();
+                let mut copy = [0.0f64; BLOCK];
+                for xb in xs.chunks_mut(BLOCK) {
+                    rows.fill(xb, $entry);
+                    let copy = &mut copy[..xb.len()];
+                    copy.copy_from_slice(xb);
+                    for (i, (o, &x)) in xb.iter_mut().zip(copy.iter()).enumerate() {
+                        *o = $finish(x, &rows.row(i));
+                    }
+                }
             }
-            let mut rows = Rows::<$w>::new();
-            let mut copy = [0.0f64; BLOCK];
-            for xb in xs.chunks_mut(BLOCK) {
-                rows.fill(xb, $entry);
-                let copy = &mut copy[..xb.len()];
-                copy.copy_from_slice(xb);
-                for (i, (o, &x)) in xb.iter_mut().zip(copy.iter()).enumerate() {
-                    *o = $finish(x, &rows.row(i));
+
+            #[inline(always)]
+            pub(super) fn to(xs: &[f64], out: &mut [f64]) {
+                if !BLOCKED {
+                    for (o, &x) in out.iter_mut().zip(xs) {
+                        *o = $finish(x, &$entry(x));
+                    }
+                    return;
+                }
+                let n = xs.len().min(out.len());
+                let mut rows = Rows::<$w>::new();
+                for (xb, ob) in xs[..n].chunks(BLOCK).zip(out[..n].chunks_mut(BLOCK)) {
+                    rows.fill(xb, $entry);
+                    for (i, (o, &x)) in ob.iter_mut().zip(xb).enumerate() {
+                        *o = $finish(x, &rows.row(i));
+                    }
                 }
             }
         }
 
-        #[doc = concat!("Writes `", $name, "(xs[i])` to `out[i]`, bit for bit the same as [`")]
-        #[doc = concat!($name, "`], for `i` below `min(xs.len(), out.len())`; elements of a ")]
-        #[doc = "longer `out` are left as they were. Branch-free: vectorizes."]
-        pub fn $to(xs: &[f64], out: &mut [f64]) {
-            if !BLOCKED {
-                for (o, &x) in out.iter_mut().zip(xs) {
-                    *o = $finish(x, &$entry(x));
-                }
-                return;
-            }
-            let n = xs.len().min(out.len());
-            let mut rows = Rows::<$w>::new();
-            for (xb, ob) in xs[..n].chunks(BLOCK).zip(out[..n].chunks_mut(BLOCK)) {
-                rows.fill(xb, $entry);
-                for (i, (o, &x)) in ob.iter_mut().zip(xb).enumerate() {
-                    *o = $finish(x, &rows.row(i));
-                }
-            }
+        dispatched! {
+            #[doc = concat!("Replaces every element `x` of `xs` by `", $name, "(x)`, bit for bit ")]
+            #[doc = concat!("the same as [`", $name, "`]. Branch-free: vectorizes, on the widest ")]
+            #[doc = "path the machine has ([`crate::dispatch`])."]
+            pub fn $in_place(xs: &mut [f64]) = $imp::in_place;
+        }
+
+        dispatched! {
+            #[doc = concat!("Writes `", $name, "(xs[i])` to `out[i]`, bit for bit the same as [`")]
+            #[doc = concat!($name, "`], for `i` below `min(xs.len(), out.len())`; elements of a ")]
+            #[doc = "longer `out` are left as they were. Branch-free: vectorizes, on the widest "]
+            #[doc = "path the machine has ([`crate::dispatch`])."]
+            pub fn $to(xs: &[f64], out: &mut [f64]) = $imp::to;
         }
     };
 }
 
-slice_kernels!(exp_entry, exp_finish, 2, exp_in_place, exp_to, "exp");
-slice_kernels!(log_entry, log_finish, 4, log_in_place, log_to, "log");
+slice_kernels!(
+    exp_entry,
+    exp_finish,
+    2,
+    exp_in_place,
+    exp_to,
+    exp_slices,
+    "exp"
+);
+slice_kernels!(
+    log_entry,
+    log_finish,
+    4,
+    log_in_place,
+    log_to,
+    log_slices,
+    "log"
+);
 slice_kernels!(
     log1p_entry,
     log1p_finish,
     3,
     log1p_in_place,
     log1p_to,
+    log1p_slices,
     "log1p"
 );
-slice_kernels!(erf_entry, erf_finish, 3, erf_in_place, erf_to, "erf");
+slice_kernels!(
+    erf_entry,
+    erf_finish,
+    3,
+    erf_in_place,
+    erf_to,
+    erf_slices,
+    "erf"
+);
 
-/// Replaces every element `x` of `xs` by `expm1(x)`, bit for bit the same as [`expm1`].
-/// Branch-free: vectorizes.
-pub fn expm1_in_place(xs: &mut [f64]) {
+#[inline(always)]
+fn expm1_in_place_imp(xs: &mut [f64]) {
     for x in xs.iter_mut() {
         *x = expm1_kernel(*x);
     }
 }
 
-/// Writes `expm1(xs[i])` to `out[i]`, bit for bit the same as [`expm1`], for `i` below
-/// `min(xs.len(), out.len())`; elements of a longer `out` are left as they were.
-/// Branch-free: vectorizes.
-pub fn expm1_to(xs: &[f64], out: &mut [f64]) {
+#[inline(always)]
+fn expm1_to_imp(xs: &[f64], out: &mut [f64]) {
     for (o, &x) in out.iter_mut().zip(xs) {
         *o = expm1_kernel(x);
     }
 }
 
+dispatched! {
+    /// Replaces every element `x` of `xs` by `expm1(x)`, bit for bit the same as [`expm1`].
+    /// Branch-free: vectorizes, on the widest path the machine has ([`crate::dispatch`]).
+    pub fn expm1_in_place(xs: &mut [f64]) = expm1_in_place_imp;
+}
+
+dispatched! {
+    /// Writes `expm1(xs[i])` to `out[i]`, bit for bit the same as [`expm1`], for `i` below
+    /// `min(xs.len(), out.len())`; elements of a longer `out` are left as they were.
+    /// Branch-free: vectorizes, on the widest path the machine has ([`crate::dispatch`]).
+    pub fn expm1_to(xs: &[f64], out: &mut [f64]) = expm1_to_imp;
+}
+
+dispatched! {
 /// `(sum_i w_i, sum_i w_i^2)` with `w_i = exp(xs[i] - shift)`, the two sums of an effective
 /// sample size `(sum w)^2 / sum w^2` from log-weights (pass their maximum as `shift`).
 ///
 /// Each `w_i` is bit for bit `exp(xs[i] - shift)`. The sums run in a fixed order, in four
 /// interleaved lanes (element `i` into lane `i mod 4`, the last partial group padded with
 /// weights of exactly 0) combined as `(l0 + l1) + (l2 + l3)`, so the result is the same on
-/// every target and the loop vectorizes. An empty slice gives `(0, 0)`.
-pub fn exp_shifted_sums(xs: &[f64], shift: f64) -> (f64, f64) {
+/// every target and the loop vectorizes (on the widest path the machine has,
+/// [`crate::dispatch`]). An empty slice gives `(0, 0)`.
+pub fn exp_shifted_sums(xs: &[f64], shift: f64) -> (f64, f64) = exp_shifted_sums_imp;
+}
+
+#[inline(always)]
+fn exp_shifted_sums_imp(xs: &[f64], shift: f64) -> (f64, f64) {
     let mut sum_w = [0.0f64; 4];
     let mut sum_w2 = [0.0f64; 4];
     if !BLOCKED {

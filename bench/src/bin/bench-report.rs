@@ -215,7 +215,11 @@ fn run() -> Result<(), String> {
         "date_utc": date,
         "commit": commit,
         "machine": machine(&opt("loadavg-before").unwrap_or_default(), env),
-        "native": { "build": opt("native-build").unwrap_or_default(), "rows": rows(&native) },
+        "native": {
+            "build": opt("native-build").unwrap_or_default(),
+            "kernel_path": native["kernel_path"].clone(),
+            "rows": rows(&native),
+        },
         "wasm": {
             "build": opt("wasm-build").unwrap_or_default(),
             "page_build": opt("page-build").unwrap_or_default(),

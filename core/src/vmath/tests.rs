@@ -1110,6 +1110,54 @@ const GOLDEN: [(&str, u64); 5] = [
     ("erf", 0x980f_a033_2cf3_1172),
 ];
 
+/// The golden digests again with the kernels forced onto each path the machine supports
+/// (`crate::dispatch`): AVX2 and AVX-512F give the build's bits. A path the machine or
+/// the build lacks is named as skipped, never passed silently.
+#[test]
+fn golden_digests_on_every_path() {
+    use crate::dispatch::{kernel_path, with_kernel_path, KernelPath};
+    println!("dispatched path on this machine: {}", kernel_path().name());
+    let mut ran = 0;
+    for path in KernelPath::ALL {
+        let digests = with_kernel_path(path, || {
+            assert_eq!(kernel_path(), path);
+            KERNELS
+                .into_iter()
+                .enumerate()
+                .map(|(i, (name, scalar, _, to))| (name, digest(scalar, to, 1000 + i as u64)))
+                .collect::<Vec<_>>()
+        });
+        let Some(digests) = digests else {
+            println!(
+                "path {}: not on this machine or build, skipped",
+                path.name()
+            );
+            continue;
+        };
+        ran += 1;
+        for ((name, d), (golden_name, golden)) in digests.into_iter().zip(GOLDEN) {
+            assert_eq!(name, golden_name);
+            assert_eq!(d, golden, "{name} on path {}: {d:#018x}", path.name());
+        }
+        let (sw, sw2) = with_kernel_path(path, || exp_shifted_sums(&mixed_points(1 << 12, 7), 3.0))
+            .expect("supported a moment ago");
+        let (bw, bw2) = with_kernel_path(KernelPath::Build, || {
+            exp_shifted_sums(&mixed_points(1 << 12, 7), 3.0)
+        })
+        .expect("the build's path is always there");
+        assert_eq!((sw.to_bits(), sw2.to_bits()), (bw.to_bits(), bw2.to_bits()));
+        println!("path {}: every digest golden", path.name());
+    }
+    assert!(ran >= 1, "the build's own path always runs");
+    // Forcing ends with the closure: the thread is back on the detected path.
+    let detected = kernel_path();
+    assert_eq!(
+        with_kernel_path(KernelPath::Build, kernel_path),
+        Some(KernelPath::Build)
+    );
+    assert_eq!(kernel_path(), detected);
+}
+
 #[test]
 fn golden_digests() {
     let mut all_ok = true;
