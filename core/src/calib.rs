@@ -25,7 +25,7 @@ fn pit_from(cdf: f64, atom: f64, u: f64) -> f64 {
 /// exactly one `u` from `rng`, atom or not.
 ///
 /// ```
-/// use inloop_core::{randomized_pit, BeamModel, GaussianModel, Rng};
+/// use inloop_core::{randomized_pit, BeamModel, BeamParams, GaussianModel, Rng};
 ///
 /// // A reading at the forecast's median has PIT 1/2, whatever u is drawn.
 /// let g = GaussianModel::new(0.2).unwrap();
@@ -33,7 +33,15 @@ fn pit_from(cdf: f64, atom: f64, u: f64) -> f64 {
 /// assert_eq!(randomized_pit(&g, 3.0, 3.0, &mut rng), 0.5);
 /// // A dropout under a beam model with a 4% atom at max range lands uniformly on the
 /// // jump [F(8^-), F(8)] = [0.96, 1].
-/// let beam = BeamModel::new(0.9, 0.0, 0.04, 0.06, 0.1, 1.0, 8.0).unwrap();
+/// let params = BeamParams {
+///     z_hit: 0.9,
+///     z_short: 0.0,
+///     z_max: 0.04,
+///     z_rand: 0.06,
+///     sigma_hit: 0.1,
+///     lambda_short: 1.0,
+/// };
+/// let beam = BeamModel::new(params, 8.0).unwrap();
 /// let v = randomized_pit(&beam, 8.0, 5.0, &mut rng);
 /// assert!((0.96 - 1e-12..=1.0).contains(&v));
 /// ```
@@ -618,7 +626,18 @@ mod tests {
         // is a U: P(v < 1/15) = Phi(-1.50 / 1.25) = 0.115, the middle bin 2 Phi(0.067) - 1 = 0.053.
         assert!(hist[0] > hist[7] && hist[14] > hist[7]);
 
-        let beam = crate::beam::BeamModel::new(0.8, 0.1, 0.05, 0.05, 0.1, 1.0, 8.0).unwrap();
+        let beam = crate::beam::BeamModel::new(
+            crate::beam::BeamParams {
+                z_hit: 0.8,
+                z_short: 0.1,
+                z_max: 0.05,
+                z_rand: 0.05,
+                sigma_hit: 0.1,
+                lambda_short: 1.0,
+            },
+            8.0,
+        )
+        .unwrap();
         let eval: Vec<(f64, f64)> = (0..3000)
             .map(|_| {
                 let z_star = data_rng.uniform(0.2, 8.0);

@@ -26,7 +26,7 @@
 use alloc::vec::Vec;
 
 use crate::beam::{
-    erf_sat_in_place, BeamModel, BlockValues, BEAM_PARAM_MAX, BEAM_PARAM_MIN, BLOCK,
+    erf_sat_in_place, BeamModel, BeamParams, BlockValues, BEAM_PARAM_MAX, BEAM_PARAM_MIN, BLOCK,
 };
 use crate::error::{check_finite, check_range, Error, Result};
 use crate::minimize::golden_section_minimize;
@@ -277,7 +277,7 @@ fn m_step_lambda(model: &BeamModel, shares: &[Share], r_short: f64) -> f64 {
 /// `EM_MAX_ITERATIONS` iterations, or data `init` calls impossible in every reading.
 ///
 /// ```
-/// use inloop_core::{learn_intrinsic_parameters, BeamModel};
+/// use inloop_core::{learn_intrinsic_parameters, BeamModel, BeamParams};
 ///
 /// // 5 dropouts among 100 readings. Under the measure convention a max-range reading
 /// // belongs to the max atom alone, so one M-step sets z_max to their share, 5/100; and a
@@ -286,7 +286,15 @@ fn m_step_lambda(model: &BeamModel, shares: &[Share], r_short: f64) -> f64 {
 ///     .map(|i| (4.0, 4.0 + 0.01 * (i as f64 - 47.0)))
 ///     .collect();
 /// data.extend([(4.0, 8.0); 5]);
-/// let init = BeamModel::new(0.9, 0.0, 0.05, 0.05, 0.2, 1.0, 8.0).unwrap();
+/// let params = BeamParams {
+///     z_hit: 0.9,
+///     z_short: 0.0,
+///     z_max: 0.05,
+///     z_rand: 0.05,
+///     sigma_hit: 0.2,
+///     lambda_short: 1.0,
+/// };
+/// let init = BeamModel::new(params, 8.0).unwrap();
 /// let fit = learn_intrinsic_parameters(&data, &init, 1).unwrap();
 /// assert!((fit.model.z_max() - 0.05).abs() < 1e-12);
 /// assert_eq!(fit.model.z_short(), 0.0);
@@ -313,15 +321,7 @@ pub fn learn_intrinsic_parameters(
         check_range("z", z, 0.0, f64::MAX)?;
         check_range("z_star", z_star, 0.0, f64::MAX)?;
     }
-    let mut model = BeamModel::new(
-        init.z_hit,
-        init.z_short,
-        init.z_max,
-        init.z_rand,
-        init.sigma_hit,
-        init.lambda_short,
-        init.max_range,
-    )?;
+    let mut model = BeamModel::new(init.params(), init.max_range)?;
     let mut shares = Vec::with_capacity(data.len());
     let mut trajectory = Vec::with_capacity(iterations + 1);
     for k in 0..=iterations {
@@ -349,12 +349,14 @@ pub fn learn_intrinsic_parameters(
         };
         let used = e.used as f64;
         model = BeamModel::new(
-            r_hit / used,
-            r_short / used,
-            r_max / used,
-            r_rand / used,
-            sigma_hit,
-            lambda_short,
+            BeamParams {
+                z_hit: r_hit / used,
+                z_short: r_short / used,
+                z_max: r_max / used,
+                z_rand: r_rand / used,
+                sigma_hit,
+                lambda_short,
+            },
             model.max_range,
         )?;
     }
@@ -390,12 +392,34 @@ mod tests {
     }
 
     fn truth() -> BeamModel {
-        BeamModel::new(0.82, 0.08, 0.04, 0.06, 0.11, 1.0, 8.0).unwrap()
+        BeamModel::new(
+            BeamParams {
+                z_hit: 0.82,
+                z_short: 0.08,
+                z_max: 0.04,
+                z_rand: 0.06,
+                sigma_hit: 0.11,
+                lambda_short: 1.0,
+            },
+            8.0,
+        )
+        .unwrap()
     }
 
     /// The engineer's Tuesday-afternoon guess: sigma_hit 0.05, no short component.
     fn engineer() -> BeamModel {
-        BeamModel::new(0.92, 0.0, 0.03, 0.05, 0.05, 1.0, 8.0).unwrap()
+        BeamModel::new(
+            BeamParams {
+                z_hit: 0.92,
+                z_short: 0.0,
+                z_max: 0.03,
+                z_rand: 0.05,
+                sigma_hit: 0.05,
+                lambda_short: 1.0,
+            },
+            8.0,
+        )
+        .unwrap()
     }
 
     fn mean_ll(model: &BeamModel, data: &[(f64, f64)]) -> f64 {
@@ -446,7 +470,18 @@ mod tests {
         // Started with a short component (wrong weights, widths and rate), EM has the
         // structure it needs; 4000 readings pin the weights to a few hundredths.
         let data = true_data(&truth(), 2602);
-        let init = BeamModel::new(0.7, 0.1, 0.1, 0.1, 0.05, 3.0, 8.0).unwrap();
+        let init = BeamModel::new(
+            BeamParams {
+                z_hit: 0.7,
+                z_short: 0.1,
+                z_max: 0.1,
+                z_rand: 0.1,
+                sigma_hit: 0.05,
+                lambda_short: 3.0,
+            },
+            8.0,
+        )
+        .unwrap();
         let fit = learn_intrinsic_parameters(&data, &init, 60).unwrap();
         let ll = &fit.mean_log_likelihood;
         for k in 1..ll.len() {
@@ -495,7 +530,18 @@ mod tests {
         // Pure hit readings with z* = sigma = 0.2: a third of the Gaussian lies below zero and
         // is cut. Thrun's closed form estimates the second moment of the truncated law,
         // sigma^2 (1 - a phi(a) / Phi(a)) at a = 1, i.e. sigma * 0.844 = 0.169; the MLE is 0.2.
-        let truth = BeamModel::new(1.0, 0.0, 0.0, 0.0, 0.2, 1.0, 8.0).unwrap();
+        let truth = BeamModel::new(
+            BeamParams {
+                z_hit: 1.0,
+                z_short: 0.0,
+                z_max: 0.0,
+                z_rand: 0.0,
+                sigma_hit: 0.2,
+                lambda_short: 1.0,
+            },
+            8.0,
+        )
+        .unwrap();
         let mut rng = Rng::seed_from_u64(2603);
         let data: Vec<(f64, f64)> = (0..4000)
             .map(|_| (0.2, truth.sample(0.2, &mut rng)))
@@ -516,7 +562,18 @@ mod tests {
     fn m_step_lambda_accounts_for_truncation() {
         // Pure short readings, lambda = 1 truncated to [0, 2]: the mean is
         // 1 - 2 / (e^2 - 1) = 0.687, so Thrun's 1 / mean(z) says 1.46; the MLE is near 1.
-        let truth = BeamModel::new(0.0, 1.0, 0.0, 0.0, 0.1, 1.0, 8.0).unwrap();
+        let truth = BeamModel::new(
+            BeamParams {
+                z_hit: 0.0,
+                z_short: 1.0,
+                z_max: 0.0,
+                z_rand: 0.0,
+                sigma_hit: 0.1,
+                lambda_short: 1.0,
+            },
+            8.0,
+        )
+        .unwrap();
         let mut rng = Rng::seed_from_u64(2604);
         let data: Vec<(f64, f64)> = (0..4000)
             .map(|_| (2.0, truth.sample(2.0, &mut rng)))
@@ -561,7 +618,18 @@ mod tests {
         };
         assert!(learn_intrinsic_parameters(&[(1.0, 1.0)], &bad, 5).is_err());
         // No atom and only max readings: nothing to learn from.
-        let no_atom = BeamModel::new(0.9, 0.0, 0.0, 0.1, 0.1, 1.0, 8.0).unwrap();
+        let no_atom = BeamModel::new(
+            BeamParams {
+                z_hit: 0.9,
+                z_short: 0.0,
+                z_max: 0.0,
+                z_rand: 0.1,
+                sigma_hit: 0.1,
+                lambda_short: 1.0,
+            },
+            8.0,
+        )
+        .unwrap();
         assert!(matches!(
             learn_intrinsic_parameters(&[(3.0, 8.0)], &no_atom, 5),
             Err(Error::Invalid { .. })

@@ -63,7 +63,7 @@ pub mod ess;
 pub mod particles;
 
 pub use beam::{
-    BeamComponents, BeamModel, BEAM_PARAM_MAX, BEAM_PARAM_MIN, WEIGHT_SUM_TOLERANCE,
+    BeamComponents, BeamModel, BeamParams, BEAM_PARAM_MAX, BEAM_PARAM_MIN, WEIGHT_SUM_TOLERANCE,
     Z_STAR_MIN_FRACTION,
 };
 pub use calib::{
@@ -83,7 +83,7 @@ pub use ess::{
 pub use gaussian::GaussianModel;
 pub use log_sum::LogDensitySum;
 pub use minimize::{golden_section_minimize, GoldenSection};
-pub use mlp::{checksum, gelu, BeamMixtureParams, BeamNet, LearnedBeamModel};
+pub use mlp::{checksum, gelu, BeamNet, LearnedBeamModel};
 pub use model::{BeamScore, ObservationModel, ScaleFamily, DENSITY_FLOOR, LOG_DENSITY_FLOOR};
 pub use particles::{low_variance_resample, soft_resample, weighted_mean, Particle};
 pub use rng::Rng;

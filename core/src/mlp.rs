@@ -15,7 +15,7 @@
 use alloc::format;
 use alloc::vec::Vec;
 
-use crate::beam::{BeamModel, BEAM_PARAM_MAX, BEAM_PARAM_MIN};
+use crate::beam::{BeamModel, BeamParams, BEAM_PARAM_MAX, BEAM_PARAM_MIN};
 use crate::error::{check_range, Error, Result};
 use crate::model::{BeamScore, ObservationModel, ScaleFamily};
 
@@ -60,22 +60,6 @@ pub struct BeamNet {
     w2: Vec<f64>,
     b2: [f64; BEAM_NET_OUTPUTS],
     max_range: f64,
-}
-
-/// The mixture a BeamNet predicts at one expected range: the four weights (summing to
-/// 1) and the hit width, in metres (learned_beam.rs, `nll`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BeamMixtureParams {
-    /// Weight of the hit Gaussian around z_star.
-    pub z_hit: f64,
-    /// Weight of the unexpected-obstacle exponential.
-    pub z_short: f64,
-    /// Weight of the max-range atom.
-    pub z_max: f64,
-    /// Weight of the uniform floor.
-    pub z_rand: f64,
-    /// Standard deviation of the hit Gaussian, exp(out4) + 1e-3.
-    pub sigma_hit: f64,
 }
 
 impl BeamNet {
@@ -202,8 +186,9 @@ impl BeamNet {
     }
 
     /// The mixture at `z_star`: softmax weights (via log-softmax with max-subtraction)
-    /// and sigma_hit = exp(out4) + 1e-3.
-    pub fn mixture(&self, z_star: f64) -> BeamMixtureParams {
+    /// and sigma_hit = exp(out4) + 1e-3 (learned_beam.rs, `nll`), with the short rate
+    /// `lambda_short` the net does not learn.
+    pub fn mixture(&self, z_star: f64, lambda_short: f64) -> BeamParams {
         let out = self.forward(z_star);
         let logits = [out[0], out[1], out[2], out[3]];
         let max = logits.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -214,12 +199,13 @@ impl BeamNet {
                 .sum::<f64>(),
         );
         let weight = |l: f64| crate::vmath::exp(l - max - log_norm);
-        BeamMixtureParams {
+        BeamParams {
             z_hit: weight(logits[0]),
             z_short: weight(logits[1]),
             z_max: weight(logits[2]),
             z_rand: weight(logits[3]),
             sigma_hit: crate::vmath::exp(out[4].min(MAX_LOG_SIGMA)) + SIGMA_HIT_MIN,
+            lambda_short,
         }
     }
 }
@@ -280,7 +266,7 @@ impl LearnedBeamModel {
     /// range, as `BeamModel::with_sigma_scale` does), this model's `lambda_short` and
     /// the net's `max_range`.
     pub fn beam_at(&self, z_star: f64) -> BeamModel {
-        let mix = self.net.mixture(z_star);
+        let mix = self.net.mixture(z_star, self.lambda_short);
         let sigma = mix.sigma_hit * self.scale;
         let sigma_hit = if sigma.is_nan() {
             mix.sigma_hit.clamp(BEAM_PARAM_MIN, BEAM_PARAM_MAX)
@@ -293,7 +279,7 @@ impl LearnedBeamModel {
             z_max: mix.z_max,
             z_rand: mix.z_rand,
             sigma_hit,
-            lambda_short: self.lambda_short,
+            lambda_short: mix.lambda_short,
             max_range: self.net.max_range,
         }
     }
@@ -422,7 +408,7 @@ mod tests {
             assert!((o - e).abs() < 1e-14, "{out:?} vs {expected:?}");
         }
         for z_star in [0.0, 2.0, 5.5, 8.0] {
-            let mix = net.mixture(z_star);
+            let mix = net.mixture(z_star, 1.0);
             assert!((mix.z_hit - 0.5).abs() < 1e-15);
             assert!((mix.z_short - 0.25).abs() < 1e-15);
             assert!((mix.z_max - 0.125).abs() < 1e-15);
@@ -441,7 +427,7 @@ mod tests {
         let b2 = params.len() - 5;
         params[b2..].copy_from_slice(&[9e5, 9e5 - crate::vmath::log(3.0), -9e5, 0.0, 9e5]);
         let net = BeamNet::from_flat(1, &params, 4.0).unwrap();
-        let mix = net.mixture(1.0);
+        let mix = net.mixture(1.0, 1.0);
         // 9e5 - ln 3 is stored to about 6e-11, hence the tolerance.
         assert!((mix.z_hit - 0.75).abs() < 1e-9 && (mix.z_short - 0.25).abs() < 1e-9);
         assert_eq!(mix.z_max, 0.0);
@@ -561,7 +547,7 @@ mod tests {
                 (a.z_hit, a.z_short, a.z_max, a.z_rand),
                 (b.z_hit, b.z_short, b.z_max, b.z_rand)
             );
-            let mix = model.net.mixture(z_star);
+            let mix = model.net.mixture(z_star, model.lambda_short);
             assert_eq!(a.sigma_hit, mix.sigma_hit);
         }
         assert_eq!(model.scaled(f64::NAN).scale, 1.0);

@@ -9,7 +9,7 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use inloop_core::{calibrate, BeamModel, Rng};
+use inloop_core::{calibrate, BeamModel, BeamParams, Rng};
 
 #[test]
 fn prng_stream_is_pinned() {
@@ -39,8 +39,30 @@ fn prng_stream_is_pinned() {
 
 #[test]
 fn calibration_report_is_pinned() {
-    let truth = BeamModel::new(0.82, 0.08, 0.04, 0.06, 0.11, 1.0, 8.0).expect("valid");
-    let graded = BeamModel::new(0.92, 0.0, 0.03, 0.05, 0.05, 1.0, 8.0).expect("valid");
+    let truth = BeamModel::new(
+        BeamParams {
+            z_hit: 0.82,
+            z_short: 0.08,
+            z_max: 0.04,
+            z_rand: 0.06,
+            sigma_hit: 0.11,
+            lambda_short: 1.0,
+        },
+        8.0,
+    )
+    .expect("valid");
+    let graded = BeamModel::new(
+        BeamParams {
+            z_hit: 0.92,
+            z_short: 0.0,
+            z_max: 0.03,
+            z_rand: 0.05,
+            sigma_hit: 0.05,
+            lambda_short: 1.0,
+        },
+        8.0,
+    )
+    .expect("valid");
     let mut rng = Rng::seed_from_u64(2025);
     let eval: Vec<(f64, f64)> = (0..1200)
         .map(|_| {

@@ -10,8 +10,8 @@ use alloc::vec::Vec;
 
 use crate::world::{expected_ranges, sample_free_pose, OccGrid, Se2};
 use inloop_core::error::{check_range, Error, Result};
-use inloop_core::BeamModel;
 use inloop_core::Rng;
+use inloop_core::{BeamModel, BeamParams};
 use inloop_core::{BeamScore, ObservationModel};
 
 /// A simulator of one beam's reading given its noise-free expected range:
@@ -149,12 +149,14 @@ impl RangeDependentSensor {
         let z_short = self.z_short_0 + self.z_short_1 * u;
         let z_max = self.z_max_0 + self.z_max_1 * u * u;
         let model = BeamModel::from_normalized(
-            1.0 - z_short - z_max - self.z_rand,
-            z_short,
-            z_max,
-            self.z_rand,
-            self.sigma_0 + self.sigma_1 * z_star,
-            self.lambda_short,
+            BeamParams {
+                z_hit: 1.0 - z_short - z_max - self.z_rand,
+                z_short,
+                z_max,
+                z_rand: self.z_rand,
+                sigma_hit: self.sigma_0 + self.sigma_1 * z_star,
+                lambda_short: self.lambda_short,
+            },
             self.max_range,
         );
         // `new` and `lidar` admit only coefficients whose weights stay in [0, 1] with
@@ -162,12 +164,14 @@ impl RangeDependentSensor {
         // hit Gaussian alone) is never taken; it keeps the method total.
         model.unwrap_or_else(|| {
             BeamModel::new(
-                1.0,
-                0.0,
-                0.0,
-                0.0,
-                self.sigma_0,
-                self.lambda_short,
+                BeamParams {
+                    z_hit: 1.0,
+                    z_short: 0.0,
+                    z_max: 0.0,
+                    z_rand: 0.0,
+                    sigma_hit: self.sigma_0,
+                    lambda_short: self.lambda_short,
+                },
                 self.max_range,
             )
             .unwrap_or(crate::clinic::BOOK_TRUE_SENSOR)
@@ -441,7 +445,18 @@ mod tests {
         assert!(sample_readings(&grid, &Exact, 5, &[], 8.0, 0.3, &mut rng).is_empty());
 
         // The BeamModel sensor draws exactly what BeamModel::sample draws.
-        let beam = BeamModel::new(0.82, 0.08, 0.04, 0.06, 0.11, 1.0, 8.0).unwrap();
+        let beam = BeamModel::new(
+            BeamParams {
+                z_hit: 0.82,
+                z_short: 0.08,
+                z_max: 0.04,
+                z_rand: 0.06,
+                sigma_hit: 0.11,
+                lambda_short: 1.0,
+            },
+            8.0,
+        )
+        .unwrap();
         let mut a = Rng::seed_from_u64(11);
         let mut b = a.clone();
         let pairs = sample_readings(&grid, &beam, 20, &angles, 8.0, 0.3, &mut a);

@@ -36,10 +36,10 @@ use crate::world::{
     LikelihoodField, LikelihoodFieldTable, OccGrid, Se2, MAX_RANGE, PATROL_LOOP,
 };
 use inloop_core::error::{check_range, Error, Result};
-use inloop_core::BeamModel;
 use inloop_core::Rng;
 use inloop_core::{ess_from_weights, log_likelihood_spread, predicted_ess_fraction};
 use inloop_core::{low_variance_resample, Particle};
+use inloop_core::{BeamModel, BeamParams};
 
 /// One weighting step's numbers (F3).
 struct Weighted {
@@ -172,11 +172,20 @@ pub struct TemperingLabConfig {
 
 /// The lab's LiDAR: the clinic's true sensor with a little more clutter (z_hit 0.80, z_short
 /// 0.08, z_max 0.04, z_rand 0.08, sigma_hit 0.11 m, lambda_short 1 / m).
-pub const LAB_SENSOR: BeamModel =
-    match BeamModel::from_normalized(0.80, 0.08, 0.04, 0.08, 0.11, 1.0, MAX_RANGE) {
-        Some(model) => model,
-        None => panic!("LAB_SENSOR's constants are not a beam model"),
-    };
+pub const LAB_SENSOR: BeamModel = match BeamModel::from_normalized(
+    BeamParams {
+        z_hit: 0.80,
+        z_short: 0.08,
+        z_max: 0.04,
+        z_rand: 0.08,
+        sigma_hit: 0.11,
+        lambda_short: 1.0,
+    },
+    MAX_RANGE,
+) {
+    Some(model) => model,
+    None => panic!("LAB_SENSOR's constants are not a beam model"),
+};
 
 impl Default for TemperingLabConfig {
     fn default() -> TemperingLabConfig {

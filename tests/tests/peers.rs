@@ -20,8 +20,8 @@ mod datasets;
 // Every engine name this test uses comes through the datasets' one list.
 use datasets::engine::{
     calibrate, ess_from_log_weights, low_variance_resample, randomized_pit, soft_resample,
-    BeamModel, DiffKf1d, DkfLoss, GaussianModel, ObservationModel, Particle, Rng, TrajLog1d,
-    N_BINS,
+    BeamModel, BeamParams, DiffKf1d, DkfLoss, GaussianModel, ObservationModel, Particle, Rng,
+    TrajLog1d, N_BINS,
 };
 use serde_json::Value;
 
@@ -82,12 +82,14 @@ fn pairs(v: &Value) -> Vec<(f64, f64)> {
 fn beam(v: &Value) -> BeamModel {
     // from_normalized, not BeamModel::new: the exact exported bits, not renormalized.
     BeamModel::from_normalized(
-        num(&v["z_hit"]),
-        num(&v["z_short"]),
-        num(&v["z_max"]),
-        num(&v["z_rand"]),
-        num(&v["sigma_hit"]),
-        num(&v["lambda_short"]),
+        BeamParams {
+            z_hit: num(&v["z_hit"]),
+            z_short: num(&v["z_short"]),
+            z_max: num(&v["z_max"]),
+            z_rand: num(&v["z_rand"]),
+            sigma_hit: num(&v["sigma_hit"]),
+            lambda_short: num(&v["lambda_short"]),
+        },
         num(&v["max_range"]),
     )
     .unwrap_or_else(|| panic!("not a beam model: {v}"))

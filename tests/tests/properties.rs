@@ -4,7 +4,7 @@
 
 use inloop_core::{
     calibrate, ess_from_log_weights, learn_intrinsic_parameters, randomized_pit, soft_resample,
-    BeamModel, DiffKf1d, DkfLoss, GaussianModel, Particle, Rng,
+    BeamModel, BeamParams, DiffKf1d, DkfLoss, GaussianModel, Particle, Rng,
 };
 use inloop_lab::{cast_ray, OccGrid};
 use proptest::prelude::*;
@@ -34,7 +34,18 @@ fn beam_model() -> impl Strategy<Value = BeamModel> {
         prop_oneof![Just(8.0), 0.5..100.0f64],
     )
         .prop_filter_map("weights sum to zero", |(h, s, m, r, sigma, lambda, max)| {
-            BeamModel::new(h, s, m, r, sigma, lambda, max).ok()
+            BeamModel::new(
+                BeamParams {
+                    z_hit: h,
+                    z_short: s,
+                    z_max: m,
+                    z_rand: r,
+                    sigma_hit: sigma,
+                    lambda_short: lambda,
+                },
+                max,
+            )
+            .ok()
         })
 }
 
@@ -242,8 +253,30 @@ fn the_kalman_loss_and_gradient_are_finite_over_the_whole_box() {
 
 #[test]
 fn em_never_returns_nan_on_degenerate_data() {
-    let start = BeamModel::new(0.92, 0.0, 0.03, 0.05, 0.05, 1.0, 8.0).unwrap();
-    let full = BeamModel::new(0.25, 0.25, 0.25, 0.25, 0.5, 1.0, 8.0).unwrap();
+    let start = BeamModel::new(
+        BeamParams {
+            z_hit: 0.92,
+            z_short: 0.0,
+            z_max: 0.03,
+            z_rand: 0.05,
+            sigma_hit: 0.05,
+            lambda_short: 1.0,
+        },
+        8.0,
+    )
+    .unwrap();
+    let full = BeamModel::new(
+        BeamParams {
+            z_hit: 0.25,
+            z_short: 0.25,
+            z_max: 0.25,
+            z_rand: 0.25,
+            sigma_hit: 0.5,
+            lambda_short: 1.0,
+        },
+        8.0,
+    )
+    .unwrap();
     let datasets: Vec<(&str, Vec<(f64, f64)>)> = vec![
         ("all at max range", vec![(3.0, 8.0); 500]),
         ("all identical", vec![(2.5, 2.5); 500]),

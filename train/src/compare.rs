@@ -6,8 +6,8 @@
 //! z* should beat every constant mixture on held-out NLL while staying calibrated.
 
 use inloop_core::{
-    calibrate, fit_temperature, learn_intrinsic_parameters, BeamModel, CalibrationReport,
-    ObservationModel, Rng, ScaleFamily, TemperatureObjective,
+    calibrate, fit_temperature, learn_intrinsic_parameters, BeamModel, BeamParams,
+    CalibrationReport, ObservationModel, Rng, ScaleFamily, TemperatureObjective,
 };
 use inloop_lab::{ClinicConfig, RangeDependentSensor};
 
@@ -44,7 +44,17 @@ pub fn hand_tuned() -> BeamModel {
 /// An EM start that gives every component a chance (EM cannot revive a weight
 /// initialized at zero): equal weights, sigma_hit 0.1 m, lambda_short 1 / m.
 pub fn full_family_start(max_range: f64) -> TrainResult<BeamModel> {
-    Ok(BeamModel::new(0.25, 0.25, 0.25, 0.25, 0.1, 1.0, max_range)?)
+    Ok(BeamModel::new(
+        BeamParams {
+            z_hit: 0.25,
+            z_short: 0.25,
+            z_max: 0.25,
+            z_rand: 0.25,
+            sigma_hit: 0.1,
+            lambda_short: 1.0,
+        },
+        max_range,
+    )?)
 }
 
 /// Grades `learned` against the constant-parameter models (hand-tuned; EM from the

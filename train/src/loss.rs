@@ -13,7 +13,7 @@
 //! and core's `calibrate(..).mean_nll` the same number (the parity test).
 
 use candle_core::{Device, Result, Tensor};
-use inloop_core::BeamModel;
+use inloop_core::{BeamModel, BeamParams};
 
 use crate::net::{column, CandleBeamNet, SIGMA_FLOOR};
 
@@ -68,8 +68,18 @@ impl Batch {
     ) -> Result<Self> {
         let n = pairs.len();
         // Any valid BeamModel serves: short and rand do not depend on the weights or sigma.
-        let components = BeamModel::new(0.25, 0.25, 0.25, 0.25, 0.1, lambda_short, max_range)
-            .map_err(|e| candle_core::Error::Msg(format!("component model: {e}")))?;
+        let components = BeamModel::new(
+            BeamParams {
+                z_hit: 0.25,
+                z_short: 0.25,
+                z_max: 0.25,
+                z_rand: 0.25,
+                sigma_hit: 0.1,
+                lambda_short,
+            },
+            max_range,
+        )
+        .map_err(|e| candle_core::Error::Msg(format!("component model: {e}")))?;
         let mut z_star = Vec::with_capacity(n);
         let mut z_star_eff = Vec::with_capacity(n);
         let mut z = Vec::with_capacity(n);

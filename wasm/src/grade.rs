@@ -13,12 +13,13 @@
 //!   histogram, drawn from the numbers of the report the Worker sent back ([`GradeRowView`]).
 //!   It is in the page's module (feature `page`), where all the drawing is.
 
+use inloop_core::BeamParams;
 use inloop_lab::grade::nav2::{
     chapter10_given, nav2_grade_files, params_of, Nav2Map, Nav2Readings, Nav2ScanReader,
 };
 use inloop_lab::grade::{
-    check_file_size, file_label, grade, BeamParams, FileKind, GradeConfig, GradeFiles, GradeMap,
-    GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
+    check_file_size, file_label, grade, FileKind, GradeConfig, GradeFiles, GradeMap, GradeRow,
+    GradeStep, ModelChoice, PairReader, Readings, ScanReader,
 };
 use serde::Serialize;
 #[cfg(any(feature = "grade", feature = "page"))]
@@ -481,22 +482,10 @@ fn checked_size(size: f64) -> WidgetResult<u64> {
     }
 }
 
-/// A beam model typed in, as the page sends it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JsBeamParams {
-    /// Weight of the hit Gaussian.
-    pub z_hit: f64,
-    /// Weight of the short exponential.
-    pub z_short: f64,
-    /// Weight of the max-range atom.
-    pub z_max: f64,
-    /// Weight of the uniform floor.
-    pub z_rand: f64,
-    /// Width of the hit Gaussian, metres.
-    pub sigma_hit: f64,
-    /// Rate of the short exponential, 1 / m.
-    pub lambda_short: f64,
-}
+/// A beam model typed in, as the page sends it: the JavaScript boundary of core's
+/// [`BeamParams`] (its field names and their reader), not a second copy of its fields.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct JsBeamParams;
 
 /// One graded row's numbers, as the report writes them: what its two charts draw.
 #[derive(Debug, Clone, PartialEq)]

@@ -186,22 +186,15 @@ pub struct BeamComponents {
 
 impl BeamModel {
     /// Validates the parameters and normalizes the four weights to sum to one (Chapter 10's
-    /// mixture). Weights must be finite and `>= 0` with a positive sum; `sigma_hit`,
-    /// `lambda_short` and `max_range` must lie in `[BEAM_PARAM_MIN, BEAM_PARAM_MAX]`.
-    pub fn new(
-        z_hit: f64,
-        z_short: f64,
-        z_max: f64,
-        z_rand: f64,
-        sigma_hit: f64,
-        lambda_short: f64,
-        max_range: f64,
-    ) -> Result<BeamModel> {
+    /// mixture): the one check every beam model passes. Weights must be finite and `>= 0`
+    /// with a positive sum; `sigma_hit`, `lambda_short` and `max_range` must lie in
+    /// `[BEAM_PARAM_MIN, BEAM_PARAM_MAX]`; the error names the field at fault.
+    pub fn new(params: BeamParams, max_range: f64) -> Result<BeamModel> {
         let weights = [
-            check_range("z_hit", z_hit, 0.0, f64::MAX)?,
-            check_range("z_short", z_short, 0.0, f64::MAX)?,
-            check_range("z_max", z_max, 0.0, f64::MAX)?,
-            check_range("z_rand", z_rand, 0.0, f64::MAX)?,
+            check_range("z_hit", params.z_hit, 0.0, f64::MAX)?,
+            check_range("z_short", params.z_short, 0.0, f64::MAX)?,
+            check_range("z_max", params.z_max, 0.0, f64::MAX)?,
+            check_range("z_rand", params.z_rand, 0.0, f64::MAX)?,
         ];
         let total = weights[0] + weights[1] + weights[2] + weights[3];
         if !(total > 0.0 && total.is_finite()) {
@@ -212,9 +205,18 @@ impl BeamModel {
                 ),
             });
         }
-        let sigma_hit = check_range("sigma_hit", sigma_hit, BEAM_PARAM_MIN, BEAM_PARAM_MAX)?;
-        let lambda_short =
-            check_range("lambda_short", lambda_short, BEAM_PARAM_MIN, BEAM_PARAM_MAX)?;
+        let sigma_hit = check_range(
+            "sigma_hit",
+            params.sigma_hit,
+            BEAM_PARAM_MIN,
+            BEAM_PARAM_MAX,
+        )?;
+        let lambda_short = check_range(
+            "lambda_short",
+            params.lambda_short,
+            BEAM_PARAM_MIN,
+            BEAM_PARAM_MAX,
+        )?;
         let max_range = check_range("max_range", max_range, BEAM_PARAM_MIN, BEAM_PARAM_MAX)?;
         Ok(BeamModel {
             z_hit: weights[0] / total,
@@ -232,22 +234,21 @@ impl BeamModel {
     /// parameter breaks the type's invariant. Usable in `const` items:
     /// `match BeamModel::from_normalized(..) { Some(m) => m, None => panic!() }` fails the
     /// build, not the program.
-    #[allow(clippy::too_many_arguments)]
-    pub const fn from_normalized(
-        z_hit: f64,
-        z_short: f64,
-        z_max: f64,
-        z_rand: f64,
-        sigma_hit: f64,
-        lambda_short: f64,
-        max_range: f64,
-    ) -> Option<BeamModel> {
+    pub const fn from_normalized(params: BeamParams, max_range: f64) -> Option<BeamModel> {
         const fn weight_ok(w: f64) -> bool {
             w >= 0.0 && w <= 1.0
         }
         const fn param_ok(p: f64) -> bool {
             p >= BEAM_PARAM_MIN && p <= BEAM_PARAM_MAX
         }
+        let BeamParams {
+            z_hit,
+            z_short,
+            z_max,
+            z_rand,
+            sigma_hit,
+            lambda_short,
+        } = params;
         let sum = z_hit + z_short + z_max + z_rand;
         let ok = weight_ok(z_hit)
             && weight_ok(z_short)
@@ -270,6 +271,19 @@ impl BeamModel {
             })
         } else {
             None
+        }
+    }
+
+    /// The six parameters, as a value to change and check again through [`BeamModel::new`]
+    /// (`BeamParams { z_short: 0.1, ..m.params() }`).
+    pub const fn params(&self) -> BeamParams {
+        BeamParams {
+            z_hit: self.z_hit,
+            z_short: self.z_short,
+            z_max: self.z_max,
+            z_rand: self.z_rand,
+            sigma_hit: self.sigma_hit,
+            lambda_short: self.lambda_short,
         }
     }
 
@@ -478,7 +492,10 @@ impl ScaleFamily for BeamModel {
 }
 
 mod fast;
+mod params;
 pub mod textbook;
+
+pub use params::BeamParams;
 
 pub(crate) use fast::{erf_sat_in_place, BlockValues, BLOCK};
 

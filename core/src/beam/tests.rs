@@ -11,7 +11,18 @@ use alloc::vec::Vec;
 
 /// The chapter's true sensor shape (sigma_hit 0.11 m, z_short 0.08), with a real atom.
 fn true_sensor() -> BeamModel {
-    BeamModel::new(0.82, 0.08, 0.04, 0.06, 0.11, 1.0, 8.0).unwrap()
+    BeamModel::new(
+        BeamParams {
+            z_hit: 0.82,
+            z_short: 0.08,
+            z_max: 0.04,
+            z_rand: 0.06,
+            sigma_hit: 0.11,
+            lambda_short: 1.0,
+        },
+        8.0,
+    )
+    .unwrap()
 }
 
 /// Expected ranges spread over [0.3, max_range], one in ten exactly at max_range and a
@@ -158,7 +169,18 @@ fn max_reading_scores_the_atom_only() {
     assert_eq!(model.beam_log_density(11.0, 3.0), expected);
     assert_eq!(model.density(8.0, 8.0), 0.0);
     // No atom: a max reading gets the floor, never -inf.
-    let no_atom = BeamModel::new(0.9, 0.0, 0.0, 0.1, 0.1, 1.0, 8.0).unwrap();
+    let no_atom = BeamModel::new(
+        BeamParams {
+            z_hit: 0.9,
+            z_short: 0.0,
+            z_max: 0.0,
+            z_rand: 0.1,
+            sigma_hit: 0.1,
+            lambda_short: 1.0,
+        },
+        8.0,
+    )
+    .unwrap();
     assert_eq!(
         no_atom.beam_log_density(8.0, 8.0),
         crate::vmath::log(DENSITY_FLOOR)
@@ -180,7 +202,18 @@ fn max_reading_scores_the_atom_only() {
 #[test]
 fn score_matches_the_separate_calls_bit_for_bit() {
     // With and without a short component (z_short = 0 skips its normalizer).
-    let hand_tuned = BeamModel::new(0.92, 0.0, 0.03, 0.05, 0.05, 1.0, 8.0).unwrap();
+    let hand_tuned = BeamModel::new(
+        BeamParams {
+            z_hit: 0.92,
+            z_short: 0.0,
+            z_max: 0.03,
+            z_rand: 0.05,
+            sigma_hit: 0.05,
+            lambda_short: 1.0,
+        },
+        8.0,
+    )
+    .unwrap();
     let mut rng = Rng::seed_from_u64(2503);
     for model in [true_sensor(), hand_tuned] {
         for _ in 0..2000 {
@@ -233,14 +266,36 @@ fn score_matches_the_separate_calls_bit_for_bit() {
 
 #[test]
 fn zero_weight_components_are_never_sampled() {
-    let model = BeamModel::new(0.9, 0.0, 0.0, 0.1, 0.05, 1.0, 8.0).unwrap();
+    let model = BeamModel::new(
+        BeamParams {
+            z_hit: 0.9,
+            z_short: 0.0,
+            z_max: 0.0,
+            z_rand: 0.1,
+            sigma_hit: 0.05,
+            lambda_short: 1.0,
+        },
+        8.0,
+    )
+    .unwrap();
     let mut rng = Rng::seed_from_u64(2504);
     for _ in 0..5000 {
         let z = model.sample(4.0, &mut rng);
         assert!(z < 8.0, "a max reading from a model with z_max = 0");
     }
     // Wide hit Gaussian: the uniform-proposal branch, still inside [0, max_range).
-    let wide = BeamModel::new(1.0, 0.0, 0.0, 0.0, 50.0, 1.0, 8.0).unwrap();
+    let wide = BeamModel::new(
+        BeamParams {
+            z_hit: 1.0,
+            z_short: 0.0,
+            z_max: 0.0,
+            z_rand: 0.0,
+            sigma_hit: 50.0,
+            lambda_short: 1.0,
+        },
+        8.0,
+    )
+    .unwrap();
     let draws: Vec<f64> = (0..4000).map(|_| wide.sample(8.0, &mut rng)).collect();
     assert!(draws.iter().all(|&z| (0.0..8.0).contains(&z)));
     let mean = draws.iter().sum::<f64>() / draws.len() as f64;
@@ -252,36 +307,107 @@ fn zero_weight_components_are_never_sampled() {
 #[test]
 fn new_rejects_bad_parameters() {
     assert!(matches!(
-        BeamModel::new(-0.1, 0.0, 0.0, 1.0, 0.1, 1.0, 8.0),
+        BeamModel::new(
+            BeamParams {
+                z_hit: -0.1,
+                z_short: 0.0,
+                z_max: 0.0,
+                z_rand: 1.0,
+                sigma_hit: 0.1,
+                lambda_short: 1.0
+            },
+            8.0
+        ),
         Err(Error::OutOfRange { what: "z_hit", .. })
     ));
     assert!(matches!(
-        BeamModel::new(0.9, 0.0, 0.0, 0.1, 0.0, 1.0, 8.0),
+        BeamModel::new(
+            BeamParams {
+                z_hit: 0.9,
+                z_short: 0.0,
+                z_max: 0.0,
+                z_rand: 0.1,
+                sigma_hit: 0.0,
+                lambda_short: 1.0
+            },
+            8.0
+        ),
         Err(Error::OutOfRange {
             what: "sigma_hit",
             ..
         })
     ));
     assert!(matches!(
-        BeamModel::new(0.9, f64::NAN, 0.0, 0.1, 0.1, 1.0, 8.0),
+        BeamModel::new(
+            BeamParams {
+                z_hit: 0.9,
+                z_short: f64::NAN,
+                z_max: 0.0,
+                z_rand: 0.1,
+                sigma_hit: 0.1,
+                lambda_short: 1.0
+            },
+            8.0
+        ),
         Err(Error::NonFinite { what: "z_short" })
     ));
     assert!(matches!(
-        BeamModel::new(0.0, 0.0, 0.0, 0.0, 0.1, 1.0, 8.0),
+        BeamModel::new(
+            BeamParams {
+                z_hit: 0.0,
+                z_short: 0.0,
+                z_max: 0.0,
+                z_rand: 0.0,
+                sigma_hit: 0.1,
+                lambda_short: 1.0
+            },
+            8.0
+        ),
         Err(Error::Invalid { .. })
     ));
     assert!(matches!(
-        BeamModel::new(0.9, 0.0, 0.0, 0.1, 0.1, 0.0, 8.0),
+        BeamModel::new(
+            BeamParams {
+                z_hit: 0.9,
+                z_short: 0.0,
+                z_max: 0.0,
+                z_rand: 0.1,
+                sigma_hit: 0.1,
+                lambda_short: 0.0
+            },
+            8.0
+        ),
         Err(Error::OutOfRange {
             what: "lambda_short",
             ..
         })
     ));
     assert!(matches!(
-        BeamModel::new(0.9, 0.0, 0.0, 0.1, 0.1, 1.0, f64::INFINITY),
+        BeamModel::new(
+            BeamParams {
+                z_hit: 0.9,
+                z_short: 0.0,
+                z_max: 0.0,
+                z_rand: 0.1,
+                sigma_hit: 0.1,
+                lambda_short: 1.0
+            },
+            f64::INFINITY
+        ),
         Err(Error::NonFinite { what: "max_range" })
     ));
-    let m = BeamModel::new(2.0, 1.0, 0.5, 0.5, 0.1, 1.0, 8.0).unwrap();
+    let m = BeamModel::new(
+        BeamParams {
+            z_hit: 2.0,
+            z_short: 1.0,
+            z_max: 0.5,
+            z_rand: 0.5,
+            sigma_hit: 0.1,
+            lambda_short: 1.0,
+        },
+        8.0,
+    )
+    .unwrap();
     assert_eq!(
         (m.z_hit, m.z_short, m.z_max, m.z_rand),
         (0.5, 0.25, 0.125, 0.125)
@@ -344,10 +470,54 @@ fn vmath_and_libm_saturate_where_the_shortcuts_say() {
 fn scan_test_models() -> [BeamModel; 5] {
     [
         true_sensor(),
-        BeamModel::new(0.92, 0.0, 0.03, 0.05, 0.05, 1.0, 8.0).unwrap(),
-        BeamModel::new(0.85, 0.1, 0.05, 0.0, 0.2, 0.7, 8.0).unwrap(),
-        BeamModel::new(0.7, 0.1, 0.1, 0.1, 12.0, 1.0, 8.0).unwrap(),
-        BeamModel::new(0.6, 0.3, 0.0, 0.1, 0.02, 6.0, 5.0).unwrap(),
+        BeamModel::new(
+            BeamParams {
+                z_hit: 0.92,
+                z_short: 0.0,
+                z_max: 0.03,
+                z_rand: 0.05,
+                sigma_hit: 0.05,
+                lambda_short: 1.0,
+            },
+            8.0,
+        )
+        .unwrap(),
+        BeamModel::new(
+            BeamParams {
+                z_hit: 0.85,
+                z_short: 0.1,
+                z_max: 0.05,
+                z_rand: 0.0,
+                sigma_hit: 0.2,
+                lambda_short: 0.7,
+            },
+            8.0,
+        )
+        .unwrap(),
+        BeamModel::new(
+            BeamParams {
+                z_hit: 0.7,
+                z_short: 0.1,
+                z_max: 0.1,
+                z_rand: 0.1,
+                sigma_hit: 12.0,
+                lambda_short: 1.0,
+            },
+            8.0,
+        )
+        .unwrap(),
+        BeamModel::new(
+            BeamParams {
+                z_hit: 0.6,
+                z_short: 0.3,
+                z_max: 0.0,
+                z_rand: 0.1,
+                sigma_hit: 0.02,
+                lambda_short: 6.0,
+            },
+            5.0,
+        )
+        .unwrap(),
     ]
 }
 
@@ -768,7 +938,18 @@ const HIT_CDF_MPMATH: [(f64, f64, f64, f64); 113] = [
 fn hit_cdf_keeps_relative_accuracy_in_the_lower_tail() {
     let (mut worst_plain, mut worst_ulps) = (0.0f64, 0.0f64);
     for &(sigma, z_star, z, reference) in &HIT_CDF_MPMATH {
-        let pure_hit = BeamModel::new(1.0, 0.0, 0.0, 0.0, sigma, 1.0, 8.0).unwrap();
+        let pure_hit = BeamModel::new(
+            BeamParams {
+                z_hit: 1.0,
+                z_short: 0.0,
+                z_max: 0.0,
+                z_rand: 0.0,
+                sigma_hit: sigma,
+                lambda_short: 1.0,
+            },
+            8.0,
+        )
+        .unwrap();
         let ours = textbook::hit_cdf(&pure_hit, z, z_star);
         assert_eq!(
             ours.to_bits(),

@@ -20,8 +20,8 @@ pub mod engine {
     pub use inloop_core::{
         calibrate, ess_from_log_weights, learn_intrinsic_parameters, low_variance_resample,
         normalized_weights_from_log, randomized_pit, simulate_traj_1d, soft_resample, BeamModel,
-        CalibrationReport, DiffKf1d, DkfLoss, GaussianModel, ObservationModel, Particle, Rng,
-        TrajLog1d, N_BINS,
+        BeamParams, CalibrationReport, DiffKf1d, DkfLoss, GaussianModel, ObservationModel,
+        Particle, Rng, TrajLog1d, N_BINS,
     };
     pub use inloop_lab::{
         ClinicConfig, ClinicScene, JsonWriter, BOOK_HAND_TUNED, BOOK_TRUE_SENSOR,
@@ -145,11 +145,33 @@ pub fn beam_models() -> Vec<(&'static str, BeamModel)> {
         ("book_hand_tuned", BOOK_HAND_TUNED),
         (
             "wide_sigma_3m",
-            BeamModel::new(0.7, 0.1, 0.1, 0.1, 3.0, 1.0, 8.0).expect("valid model"),
+            BeamModel::new(
+                BeamParams {
+                    z_hit: 0.7,
+                    z_short: 0.1,
+                    z_max: 0.1,
+                    z_rand: 0.1,
+                    sigma_hit: 3.0,
+                    lambda_short: 1.0,
+                },
+                8.0,
+            )
+            .expect("valid model"),
         ),
         (
             "steep_short_no_atom",
-            BeamModel::new(0.6, 0.3, 0.0, 0.1, 0.02, 6.0, 5.0).expect("valid model"),
+            BeamModel::new(
+                BeamParams {
+                    z_hit: 0.6,
+                    z_short: 0.3,
+                    z_max: 0.0,
+                    z_rand: 0.1,
+                    sigma_hit: 0.02,
+                    lambda_short: 6.0,
+                },
+                5.0,
+            )
+            .expect("valid model"),
         ),
     ]
 }
@@ -163,7 +185,18 @@ pub fn pit_models() -> Vec<(&'static str, BeamModel)> {
         ("book_true_sensor", BOOK_TRUE_SENSOR),
         (
             "big_atom_0.3",
-            BeamModel::new(0.6, 0.0, 0.3, 0.1, 0.11, 1.0, 8.0).expect("valid model"),
+            BeamModel::new(
+                BeamParams {
+                    z_hit: 0.6,
+                    z_short: 0.0,
+                    z_max: 0.3,
+                    z_rand: 0.1,
+                    sigma_hit: 0.11,
+                    lambda_short: 1.0,
+                },
+                8.0,
+            )
+            .expect("valid model"),
         ),
     ]
 }
@@ -429,7 +462,18 @@ pub fn bench_json() -> String {
     pairs(&mut w, "train", &scene.train);
     w.field_integer("iterations", 40);
     w.key("runs").begin_array();
-    let short_start = BeamModel::new(0.7, 0.1, 0.1, 0.1, 0.05, 3.0, 8.0).expect("valid model");
+    let short_start = BeamModel::new(
+        BeamParams {
+            z_hit: 0.7,
+            z_short: 0.1,
+            z_max: 0.1,
+            z_rand: 0.1,
+            sigma_hit: 0.05,
+            lambda_short: 3.0,
+        },
+        8.0,
+    )
+    .expect("valid model");
     for (name, init) in [
         ("book_hand_tuned", BOOK_HAND_TUNED),
         ("with_short", short_start),

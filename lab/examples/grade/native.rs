@@ -9,12 +9,13 @@ use std::io::{IsTerminal, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use inloop_core::BeamParams;
 use inloop_lab::grade::nav2::{
     chapter10_given, nav2_grade_files, params_of, Nav2Map, Nav2ScanReader,
 };
 use inloop_lab::grade::{
-    check_file_size, file_label, grade, BeamParams, FileKind, GradeConfig, GradeFiles, GradeMap,
-    GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
+    check_file_size, file_label, grade, FileKind, GradeConfig, GradeFiles, GradeMap, GradeRow,
+    GradeStep, ModelChoice, PairReader, Readings, ScanReader,
 };
 use inloop_lab::robot::Warning;
 use inloop_logs::{BagOptions, CarmenOptions, Laser, MapRule, MapSplit, PoseOf};

@@ -7,7 +7,7 @@ use super::scene::ClinicScene;
 use inloop_core::error::Result;
 use inloop_core::{
     calibrate, chi2_against_flat, chi2_survival_even, fit_temperature, pit_histogram,
-    randomized_pit, BeamModel, CalibrationReport, ObservationModel, Rng, ScaleFamily,
+    randomized_pit, BeamModel, BeamParams, CalibrationReport, ObservationModel, Rng, ScaleFamily,
     TemperatureFit, TemperatureObjective, N_BINS,
 };
 
@@ -178,12 +178,11 @@ fn log_likelihood_spread<M: ObservationModel>(scene: &ClinicScene, model: &M) ->
 /// the short rate divided by 100), NLL minus the NLL in metres.
 fn unit_shift(scene: &ClinicScene, m: &BeamModel) -> Result<f64> {
     let cm = BeamModel::new(
-        m.z_hit(),
-        m.z_short(),
-        m.z_max(),
-        m.z_rand(),
-        100.0 * m.sigma_hit(),
-        m.lambda_short() / 100.0,
+        BeamParams {
+            sigma_hit: 100.0 * m.sigma_hit(),
+            lambda_short: m.lambda_short() / 100.0,
+            ..m.params()
+        },
         100.0 * m.max_range(),
     )?;
     let in_cm: Vec<(f64, f64)> = scene

@@ -40,9 +40,7 @@ pub use data::{
 };
 pub use error::{GradeError, GradeResult};
 pub use input::{check_file_size, file_label, FileKind, GradeMap};
-pub use model::{
-    BeamParams, GradeModel, ModelChoice, ResolvedModel, MODEL_FORMAT, NAV2_DEFAULTS_FILE,
-};
+pub use model::{GradeModel, ModelChoice, ResolvedModel, MODEL_FORMAT, NAV2_DEFAULTS_FILE};
 pub use report::{report_json, report_markdown, REPORT_SCHEMA};
 pub use run::{grade, mean_nll, Grade, GradeConfig, GradeRow, GradeStep, GradedRow};
 pub use split::{split_readings, Split, SplitSource, SPLIT_PROPORTIONS};

@@ -21,7 +21,9 @@ use crate::robot::amcl::{parse_amcl_params, AmclFile, AmclKey, AmclParams, Laser
 use crate::robot::yaml::{parse_yaml, YamlValue};
 use crate::robot::{ErrorKind, Field, RobotFileError, Warning};
 use crate::world::LikelihoodField;
-use inloop_core::{BeamModel, BeamScore, ObservationModel, ScaleFamily, WEIGHT_SUM_TOLERANCE};
+use inloop_core::{
+    BeamModel, BeamParams, BeamScore, ObservationModel, ScaleFamily, WEIGHT_SUM_TOLERANCE,
+};
 
 /// The label of the file [`ModelChoice::nav2_defaults`] stands for.
 pub const NAV2_DEFAULTS_FILE: &str = "nav2_defaults.yaml";
@@ -101,23 +103,6 @@ impl ScaleFamily for GradeModel {
     }
 }
 
-/// Beam-model parameters typed in (the maximum range comes from the readings).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BeamParams {
-    /// Weight of the hit Gaussian.
-    pub z_hit: f64,
-    /// Weight of the short exponential.
-    pub z_short: f64,
-    /// Weight of the max-range atom.
-    pub z_max: f64,
-    /// Weight of the uniform floor.
-    pub z_rand: f64,
-    /// Width of the hit Gaussian, metres.
-    pub sigma_hit: f64,
-    /// Rate of the short exponential, 1 / m.
-    pub lambda_short: f64,
-}
-
 /// The model to grade, as named before the readings fix the maximum range.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ModelChoice {
@@ -126,7 +111,7 @@ pub enum ModelChoice {
         /// Claimed width, metres.
         sigma_hit: f64,
     },
-    /// A beam model typed in.
+    /// A beam model typed in (the maximum range comes from the readings).
     Beam(BeamParams),
     /// An nav2 AMCL parameter file, graded as it stands.
     Amcl {
@@ -170,17 +155,9 @@ fn beam_model(
     file: &str,
     warnings: &mut Vec<Warning>,
 ) -> GradeResult<BeamModel> {
-    let sum = p.z_hit + p.z_short + p.z_max + p.z_rand;
+    let sum = p.weight_sum();
     if weights_sum_to_one(sum) {
-        if let Some(m) = BeamModel::from_normalized(
-            p.z_hit,
-            p.z_short,
-            p.z_max,
-            p.z_rand,
-            p.sigma_hit,
-            p.lambda_short,
-            max_range,
-        ) {
+        if let Some(m) = BeamModel::from_normalized(*p, max_range) {
             return Ok(m);
         }
     } else {
@@ -191,15 +168,7 @@ fn beam_model(
             format!("the beam model's weights sum to {sum}; they are graded divided by that sum"),
         ));
     }
-    Ok(BeamModel::new(
-        p.z_hit,
-        p.z_short,
-        p.z_max,
-        p.z_rand,
-        p.sigma_hit,
-        p.lambda_short,
-        max_range,
-    )?)
+    Ok(BeamModel::new(*p, max_range)?)
 }
 
 /// A likelihood field from possibly unnormalized weights: kept bit for bit when they
@@ -349,14 +318,7 @@ impl ModelChoice {
                 }
                 match a.laser_model_type {
                     LaserModel::Beam => {
-                        let p = BeamParams {
-                            z_hit: a.z_hit,
-                            z_short: a.z_short,
-                            z_max: a.z_max,
-                            z_rand: a.z_rand,
-                            sigma_hit: a.sigma_hit,
-                            lambda_short: a.lambda_short,
-                        };
+                        let p = a.beam_params();
                         (
                             GradeModel::Beam(beam_model(&p, max_range, file, &mut warnings)?),
                             a.lambda_short,

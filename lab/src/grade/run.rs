@@ -16,7 +16,7 @@ use super::split::{split_readings, Split};
 use crate::robot::Warning;
 use inloop_core::error::{Error, ResultExt};
 use inloop_core::{calibrate, fit_temperature, learn_intrinsic_parameters, ObservationModel};
-use inloop_core::{BeamModel, CalibrationReport, EmFit, Rng, ScaleFamily};
+use inloop_core::{BeamModel, BeamParams, CalibrationReport, EmFit, Rng, ScaleFamily};
 use inloop_core::{TemperatureFit, TemperatureObjective};
 
 /// The rows of a grade, in report order.
@@ -229,12 +229,14 @@ pub fn em_start(given: &ResolvedModel) -> inloop_core::Result<BeamModel> {
     match given.model {
         GradeModel::Beam(b) => Ok(b),
         GradeModel::LikelihoodField(lf) => BeamModel::new(
-            lf.z_hit(),
-            0.0,
-            0.0,
-            lf.z_rand(),
-            lf.sigma_hit(),
-            given.lambda_short,
+            BeamParams {
+                z_hit: lf.z_hit(),
+                z_short: 0.0,
+                z_max: 0.0,
+                z_rand: lf.z_rand(),
+                sigma_hit: lf.sigma_hit(),
+                lambda_short: given.lambda_short,
+            },
             lf.max_range(),
         ),
     }

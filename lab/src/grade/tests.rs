@@ -15,6 +15,7 @@ use super::simulated::{
 };
 use super::*;
 use crate::clinic::{run_clinic_on, ClinicConfig, ClinicRow, ClinicScene, BOOK_HAND_TUNED};
+use inloop_core::BeamParams;
 
 fn map() -> GradeMap {
     let (yaml, pgm) = apartment_map();

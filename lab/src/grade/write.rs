@@ -17,16 +17,7 @@ use crate::robot::amcl::{
 /// no short or max-range weights, so those keys are left as they are).
 pub fn amcl_update(model: &GradeModel) -> AmclUpdate {
     match model {
-        GradeModel::Beam(m) => AmclUpdate {
-            laser_model_type: Some(LaserModel::Beam),
-            z_hit: Some(m.z_hit()),
-            z_short: Some(m.z_short()),
-            z_max: Some(m.z_max()),
-            z_rand: Some(m.z_rand()),
-            sigma_hit: Some(m.sigma_hit()),
-            lambda_short: Some(m.lambda_short()),
-            ..AmclUpdate::default()
-        },
+        GradeModel::Beam(m) => AmclUpdate::beam(m.params()),
         GradeModel::LikelihoodField(m) => AmclUpdate {
             laser_model_type: Some(LaserModel::LikelihoodField),
             z_hit: Some(m.z_hit()),

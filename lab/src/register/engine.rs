@@ -8,8 +8,8 @@ use alloc::vec::Vec;
 use crate::clinic::{Book, Claim, Figure, BOOK_TRUE_SENSOR};
 use inloop_core::{
     ess_from_log_weights, finite_diff_grad, predicted_ess_fraction, simulate_traj_1d,
-    soft_resample, BeamModel, DiffKf1d, DkfLoss, GaussianModel, ObservationModel, Particle, Rng,
-    ScaleFamily, TrajLog1d,
+    soft_resample, BeamModel, BeamParams, DiffKf1d, DkfLoss, GaussianModel, ObservationModel,
+    Particle, Rng, ScaleFamily, TrajLog1d,
 };
 
 use super::spec;
@@ -42,39 +42,34 @@ fn propriety() -> f64 {
         Ok(m.scaled(0.8)),
         Ok(m.scaled(1.25)),
         BeamModel::new(
-            m.z_hit(),
-            0.04,
-            m.z_max(),
-            m.z_rand(),
-            m.sigma_hit(),
-            1.0,
+            BeamParams {
+                z_short: 0.04,
+                lambda_short: 1.0,
+                ..m.params()
+            },
             8.0,
         ),
         BeamModel::new(
-            m.z_hit(),
-            0.12,
-            m.z_max(),
-            m.z_rand(),
-            m.sigma_hit(),
-            1.0,
+            BeamParams {
+                z_short: 0.12,
+                lambda_short: 1.0,
+                ..m.params()
+            },
             8.0,
         ),
         BeamModel::new(
-            m.z_hit(),
-            m.z_short(),
-            m.z_max(),
-            0.12,
-            m.sigma_hit(),
-            1.0,
+            BeamParams {
+                z_rand: 0.12,
+                lambda_short: 1.0,
+                ..m.params()
+            },
             8.0,
         ),
         BeamModel::new(
-            m.z_hit(),
-            m.z_short(),
-            m.z_max(),
-            m.z_rand(),
-            m.sigma_hit(),
-            2.0,
+            BeamParams {
+                lambda_short: 2.0,
+                ..m.params()
+            },
             8.0,
         ),
     ];

@@ -31,6 +31,7 @@ use super::text::{fmt_f64, show};
 use super::yaml::{
     describe, parse_yaml, Resolved, ScalarStyle, YamlDoc, YamlMap, YamlNode, YamlValue,
 };
+use inloop_core::BeamParams;
 
 /// The laser model AMCL weights particles with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -96,6 +97,19 @@ impl AmclParams {
         laser_likelihood_max_dist: 2.0,
         max_beams: 60,
     };
+
+    /// The file's six beam-model numbers as core's [`BeamParams`] (what the grade checks
+    /// and grades); the one conversion from nav2's names, [`AmclUpdate::beam`] the other way.
+    pub fn beam_params(&self) -> BeamParams {
+        BeamParams {
+            z_hit: self.z_hit,
+            z_short: self.z_short,
+            z_max: self.z_max,
+            z_rand: self.z_rand,
+            sigma_hit: self.sigma_hit,
+            lambda_short: self.lambda_short,
+        }
+    }
 
     /// The max range AMCL uses for a scan reporting `scan_range_max`, as in
     /// `AmclNode::laserReceived`: `min(scan, laser_max_range)` when `laser_max_range > 0`.
@@ -751,6 +765,21 @@ pub struct AmclUpdate {
 }
 
 impl AmclUpdate {
+    /// An update to `laser_model_type: beam` with `p`'s six numbers; the one conversion
+    /// into nav2's names, [`AmclParams::beam_params`] the other way.
+    pub fn beam(p: BeamParams) -> Self {
+        Self {
+            laser_model_type: Some(LaserModel::Beam),
+            z_hit: Some(p.z_hit),
+            z_short: Some(p.z_short),
+            z_max: Some(p.z_max),
+            z_rand: Some(p.z_rand),
+            sigma_hit: Some(p.sigma_hit),
+            lambda_short: Some(p.lambda_short),
+            ..Self::default()
+        }
+    }
+
     /// An update setting every parameter to `p`'s value.
     pub fn all(p: &AmclParams) -> Self {
         Self {
