@@ -31,6 +31,7 @@ pub mod grade;
 pub mod json;
 pub mod mcl;
 pub mod median;
+pub mod pipeline;
 pub mod readme;
 pub mod register;
 pub mod robot;

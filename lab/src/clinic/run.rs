@@ -1,5 +1,6 @@
-//! One whole clinic run: EM, the width and temperature fits, every row of the table,
-//! the sweep points and Exercise 6, on a scene built once.
+//! One whole clinic run: the fit-and-grade [`crate::pipeline`] the grade runs too (EM, the
+//! two temperatures, their held-out reports), the width-only fit, every row of the table
+//! with its downstream tiles, the sweep points and Exercise 6, on a scene built once.
 
 use alloc::vec::Vec;
 
@@ -9,10 +10,11 @@ use super::rows::{ClinicRow, RowModel};
 use super::scene::{ClinicScene, RowEval, SweepPoint};
 
 use crate::baked::baked_temperature;
+use crate::pipeline::{fit_and_grade, FitConfig, Parts};
 use crate::world::LikelihoodField;
 use inloop_core::error::{Result, ResultExt};
+use inloop_core::EmFit;
 use inloop_core::{fit_temperature, ScaleFamily, TemperatureFit, TemperatureObjective};
-use inloop_core::{learn_intrinsic_parameters, EmFit};
 use inloop_core::{CalibrationReport, N_BINS};
 
 /// One computed row of the table.
@@ -89,8 +91,17 @@ pub fn run_clinic_on(scene: &ClinicScene) -> Result<ClinicResult> {
     let config = &scene.config;
     let hand = config.hand_tuned;
     let seed = scene.pit_seed;
-    let em = learn_intrinsic_parameters(&scene.train, &hand, config.em_iterations)
-        .context(|| "the clinic's EM fit")?;
+    let parts = Parts {
+        fit: &scene.train,
+        validation: &scene.validation,
+        held_out: &scene.evaluation,
+    };
+    let fit_config = FitConfig {
+        em_iterations: config.em_iterations,
+        pit_seed: seed,
+    };
+    let fitted = fit_and_grade(&hand, &|m| Ok(*m), parts, fit_config, &mut |_| {})
+        .context(|| "the clinic's fit")?;
     let best_width = fit_temperature(
         &hand,
         &scene.evaluation,
@@ -98,37 +109,35 @@ pub fn run_clinic_on(scene: &ClinicScene) -> Result<ClinicResult> {
         seed,
     )
     .context(|| "the clinic's width-only fit")?;
-    let temperature_nll = fit_temperature(
-        &hand,
-        &scene.validation,
-        TemperatureObjective::HeldOutNll,
-        seed,
-    )
-    .context(|| "the clinic's temperature fit by NLL")?;
-    let temperature_ece =
-        fit_temperature(&hand, &scene.validation, TemperatureObjective::Ece, seed)
-            .context(|| "the clinic's temperature fit by ECE")?;
 
     let baked = config.true_sensor.baked();
     let learned = baked.model();
 
     let mut rows = Vec::with_capacity(ClinicRow::ALL.len());
     for row in ClinicRow::ALL {
-        let model = match row {
-            ClinicRow::HandTuned => RowModel::Beam(hand),
-            ClinicRow::Em => RowModel::Beam(em.model),
-            ClinicRow::BestNllWidth => RowModel::Beam(hand.scaled(best_width.scale)),
-            ClinicRow::TemperatureNll => RowModel::Beam(hand.scaled(temperature_nll.scale)),
-            ClinicRow::TemperatureEce => RowModel::Beam(hand.scaled(temperature_ece.scale)),
-            ClinicRow::Learned => RowModel::Learned(learned.clone()),
-            ClinicRow::LearnedTemperature => {
+        // The pipeline's four rows come graded; the clinic adds their downstream tiles.
+        let graded = match row {
+            ClinicRow::HandTuned => Some(&fitted.given),
+            ClinicRow::Em => Some(&fitted.em),
+            ClinicRow::TemperatureNll => Some(&fitted.temperature_nll),
+            ClinicRow::TemperatureEce => Some(&fitted.temperature_ece),
+            _ => None,
+        };
+        let model = match (row, graded) {
+            (_, Some(g)) => RowModel::Beam(g.model),
+            (ClinicRow::BestNllWidth, _) => RowModel::Beam(hand.scaled(best_width.scale)),
+            (ClinicRow::Learned, _) => RowModel::Learned(learned.clone()),
+            (ClinicRow::LearnedTemperature, _) => {
                 RowModel::Learned(learned.scaled(baked_temperature(baked)))
             }
-            ClinicRow::TrueSensor => RowModel::Sensor(config.true_sensor),
+            (_, None) => RowModel::Sensor(config.true_sensor),
         };
-        let eval = scene
-            .evaluate(&model, model.claimed_sigma_hit(&scene.evaluation))
-            .context(|| alloc::format!("clinic row '{}'", row.id()))?;
+        let claimed = model.claimed_sigma_hit(&scene.evaluation);
+        let eval = match graded {
+            Some(g) => scene.evaluate_graded(&model, claimed, g.report.clone()),
+            None => scene.evaluate(&model, claimed),
+        }
+        .context(|| alloc::format!("clinic row '{}'", row.id()))?;
         rows.push(ClinicRowResult { row, model, eval });
     }
 
@@ -144,12 +153,13 @@ pub fn run_clinic_on(scene: &ClinicScene) -> Result<ClinicResult> {
         .filter(|&b| lf_report.pit_histogram[b] as f64 > expected + 3.0 * libm::sqrt(expected))
         .collect();
 
+    let temperature_ece = fitted.temperature_ece_fit;
     Ok(ClinicResult {
         config: config.clone(),
         rows,
-        em,
+        em: fitted.em_fit,
         best_width,
-        temperature_nll,
+        temperature_nll: fitted.temperature_nll_fit,
         temperature_ece,
         prior_error: scene.prior_error(),
         hand_tuned_half_coverage: scene.central_coverage(&hand, 0.5)?,

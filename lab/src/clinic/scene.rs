@@ -11,8 +11,8 @@ use crate::world::{apartment, beam_angles, sample_free_pose, OccGrid, Scene, Se2
 use inloop_core::error::{Error, Result};
 use inloop_core::BeamModel;
 use inloop_core::Rng;
-use inloop_core::{calibrate, randomized_pit, CalibrationReport, ObservationModel};
 use inloop_core::{ess_fraction_from_log_weights, normalized_weights_from_log};
+use inloop_core::{randomized_pit, CalibrationReport, ObservationModel};
 
 /// One particle cloud of the downstream test, with its geometry cached.
 #[derive(Debug, Clone)]
@@ -170,11 +170,7 @@ impl ClinicScene {
         &self,
         model: &M,
     ) -> Result<CalibrationReport> {
-        calibrate(
-            model,
-            &self.evaluation,
-            &mut Rng::seed_from_u64(self.pit_seed),
-        )
+        crate::pipeline::held_out_report(model, &self.evaluation, self.pit_seed)
     }
 
     /// Normalized weights of cloud `cloud`'s particles after one update with `model`.
@@ -237,7 +233,17 @@ impl ClinicScene {
         model: &M,
         claimed_sigma_hit: f64,
     ) -> Result<RowEval> {
-        let report = self.calibration(model)?;
+        self.evaluate_graded(model, claimed_sigma_hit, self.calibration(model)?)
+    }
+
+    /// [`ClinicScene::evaluate`] for a model whose held-out report is already computed
+    /// (the pipeline's rows, graded by [`crate::pipeline::fit_and_grade`]): downstream only.
+    pub fn evaluate_graded<M: ObservationModel + ?Sized>(
+        &self,
+        model: &M,
+        claimed_sigma_hit: f64,
+        report: CalibrationReport,
+    ) -> Result<RowEval> {
         let d = self.downstream(model)?;
         Ok(RowEval {
             claimed_sigma_hit,

@@ -66,6 +66,13 @@ impl GradeModel {
     }
 }
 
+/// EM's fit, a beam model, as a model the grade grades (what the pipeline's EM row holds).
+impl From<BeamModel> for GradeModel {
+    fn from(m: BeamModel) -> GradeModel {
+        GradeModel::Beam(m)
+    }
+}
+
 macro_rules! forward {
     ($self:ident, $m:ident => $e:expr) => {
         match $self {

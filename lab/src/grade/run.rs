@@ -1,6 +1,7 @@
 //! The grade itself, the chapter's advice on a robot's own readings: grade the model by
 //! PIT and ECE on held-out readings, fit it (EM from it, a temperature by NLL and by ECE on
-//! validation), and grade each fitted model again on the same held-out readings.
+//! validation), and grade each fitted model again on the same held-out readings; all of it
+//! the [`crate::pipeline`] the clinic runs too, on the readings split by scan.
 //!
 //! Every calibration report draws its randomized-PIT `u`s from one seed (common random
 //! numbers), as the clinic does, so rows differ only by model. The model written back is
@@ -13,11 +14,11 @@ use super::data::Readings;
 use super::error::GradeResult;
 use super::model::{GradeModel, ModelChoice, ResolvedModel};
 use super::split::{split_readings, Split};
+use crate::pipeline::{fit_and_grade, FitAndGrade, FitConfig, FitStep, Graded, Parts};
 use crate::robot::Warning;
 use inloop_core::error::{Error, ResultExt};
-use inloop_core::{calibrate, fit_temperature, learn_intrinsic_parameters, ObservationModel};
-use inloop_core::{BeamModel, BeamParams, CalibrationReport, EmFit, Rng, ScaleFamily};
-use inloop_core::{TemperatureFit, TemperatureObjective};
+use inloop_core::TemperatureFit;
+use inloop_core::{BeamModel, BeamParams, CalibrationReport, EmFit, ObservationModel, Rng};
 
 /// The rows of a grade, in report order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -254,16 +255,26 @@ pub fn grade(
     let split = split_readings(readings, config.seed)?;
     let given = choice.resolve(readings.max_range)?;
     let pit_seed = config.pit_seed();
-    let report = |model: &GradeModel| -> inloop_core::Result<CalibrationReport> {
-        calibrate(model, &split.held_out, &mut Rng::seed_from_u64(pit_seed))
+    let parts = Parts {
+        fit: &split.fit,
+        validation: &split.validation,
+        held_out: &split.held_out,
     };
-    progress(GradeStep::Given);
-    let given_report = report(&given.model).context(|| "grading the model as given")?;
-
-    progress(GradeStep::Em);
-    let start = em_start(&given).context(|| "EM's starting model")?;
-    let em = learn_intrinsic_parameters(&split.fit, &start, config.em_iterations)
-        .context(|| "EM on the fit readings")?;
+    let fit_config = FitConfig {
+        em_iterations: config.em_iterations,
+        pit_seed,
+    };
+    let start = |_: &GradeModel| em_start(&given).context(|| "EM's starting model");
+    let fitted = fit_and_grade(&given.model, &start, parts, fit_config, &mut |step| {
+        progress(match step {
+            FitStep::Given => GradeStep::Given,
+            FitStep::Em => GradeStep::Em,
+            FitStep::TemperatureNll => GradeStep::TemperatureNll,
+            FitStep::TemperatureEce => GradeStep::TemperatureEce,
+            FitStep::Reports => GradeStep::Reports,
+        })
+    })?;
+    let start = fitted.em_start;
     let em_trapped = [
         ("z_hit", start.z_hit()),
         ("z_short", start.z_short()),
@@ -275,44 +286,26 @@ pub fn grade(
     .map(|(name, _)| name)
     .collect();
 
-    progress(GradeStep::TemperatureNll);
-    let temperature_nll = fit_temperature(
-        &given.model,
-        &split.validation,
-        TemperatureObjective::HeldOutNll,
-        pit_seed,
-    )
-    .context(|| "the temperature fitted by NLL")?;
-    progress(GradeStep::TemperatureEce);
-    let temperature_ece = fit_temperature(
-        &given.model,
-        &split.validation,
-        TemperatureObjective::Ece,
-        pit_seed,
-    )
-    .context(|| "the temperature fitted by ECE")?;
-
-    progress(GradeStep::Reports);
-    let mut rows = Vec::with_capacity(GradeRow::ALL.len());
-    for row in GradeRow::ALL {
-        let model = match row {
-            GradeRow::Given => given.model,
-            GradeRow::Em => GradeModel::Beam(em.model),
-            GradeRow::TemperatureNll => given.model.scaled(temperature_nll.scale),
-            GradeRow::TemperatureEce => given.model.scaled(temperature_ece.scale),
-        };
-        let report = if row == GradeRow::Given {
-            given_report.clone()
-        } else {
-            report(&model).context(|| alloc::format!("grading row '{}'", row.id()))?
-        };
-        rows.push(GradedRow {
+    let FitAndGrade {
+        em_start: _,
+        em_fit: em,
+        temperature_nll_fit: temperature_nll,
+        temperature_ece_fit: temperature_ece,
+        given: given_row,
+        em: em_row,
+        temperature_nll: nll_row,
+        temperature_ece: ece_row,
+    } = fitted;
+    let rows: Vec<GradedRow> = GradeRow::ALL
+        .into_iter()
+        .zip([given_row, em_row, nll_row, ece_row])
+        .map(|(row, Graded { model, report })| GradedRow {
             row,
             model,
             report,
             validation_nll: mean_nll(&model, &split.validation),
-        });
-    }
+        })
+        .collect();
     let written = match config.write {
         Some(row) => row,
         None => {

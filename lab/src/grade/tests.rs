@@ -50,8 +50,10 @@ fn quiet() -> impl FnMut(GradeStep) {
     |_| {}
 }
 
-/// The clinic's rows and the grade's, side by side: the same model, the same readings in
-/// the same order and the same PIT seed must give the same bits.
+/// The clinic's rows and the grade's, side by side. Both run [`crate::pipeline`]'s
+/// `fit_and_grade`, so this states that the grade hands it the clinic's inputs: the same
+/// model (read from an AMCL file), the same readings in the same order (read from a log
+/// and split by its column) and the same PIT seed, hence the same bits.
 fn assert_reproduces_the_clinic(config: &ClinicConfig, readings: &Readings) {
     let scene = ClinicScene::build(config).unwrap();
     let clinic = run_clinic_on(&scene).unwrap();
