@@ -16,27 +16,19 @@
 //! scored by that mass, `z_max / N` (the other terms' values at one point carry no
 //! probability); any other reading by `pz / N`.
 
+use inloop_core::BeamParams;
+
 /// Φ(x), the standard normal CDF, through erfc (both tails keep their precision).
 pub fn normal_cdf(x: f64) -> f64 {
     0.5 * libm::erfc(-x * core::f64::consts::FRAC_1_SQRT_2)
 }
 
-/// nav2's beam-model parameters (`z_hit`, `z_short`, `z_max`, `z_rand`, `sigma_hit`,
-/// `lambda_short`), unnormalized as nav2 reads them.
+/// nav2's beam model: core's six [`BeamParams`], unnormalized as nav2 reads them and
+/// scored by nav2's expression, not by Chapter 10's densities.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Nav2Beam {
-    /// `z_hit`.
-    pub z_hit: f64,
-    /// `z_short`.
-    pub z_short: f64,
-    /// `z_max`.
-    pub z_max: f64,
-    /// `z_rand`.
-    pub z_rand: f64,
-    /// `sigma_hit` (m).
-    pub sigma_hit: f64,
-    /// `lambda_short` (1/m).
-    pub lambda_short: f64,
+    /// `z_hit`, `z_short`, `z_max`, `z_rand`, `sigma_hit` (m), `lambda_short` (1/m).
+    pub params: BeamParams,
 }
 
 /// One reading's score under a normalized nav2 model: the log density (or log mass, for
@@ -59,58 +51,65 @@ impl Nav2Beam {
     pub fn pz(&self, z: f64, map_range: f64, range_max: f64) -> f64 {
         let mut pz = 0.0;
         let d = z - map_range;
-        pz += self.z_hit * libm::exp(-(d * d) / (2.0 * self.sigma_hit * self.sigma_hit));
+        pz += self.params.z_hit
+            * libm::exp(-(d * d) / (2.0 * self.params.sigma_hit * self.params.sigma_hit));
         if d < 0.0 {
-            pz += self.z_short * self.lambda_short * libm::exp(-self.lambda_short * z);
+            pz += self.params.z_short
+                * self.params.lambda_short
+                * libm::exp(-self.params.lambda_short * z);
         }
         if z == range_max {
-            pz += self.z_max * 1.0;
+            pz += self.params.z_max * 1.0;
         }
         if z < range_max {
-            pz += self.z_rand * 1.0 / range_max;
+            pz += self.params.z_rand * 1.0 / range_max;
         }
         pz
     }
 
     /// The hit Gaussian's mass on `[0, z]`, unnormalized (`z_hit` times it).
     fn hit_mass(&self, z: f64, z_star: f64) -> f64 {
-        let s = self.sigma_hit;
+        let s = self.params.sigma_hit;
         let upper = if z.is_infinite() {
             1.0
         } else {
             normal_cdf((z - z_star) / s)
         };
-        self.z_hit * s * SQRT_2PI * (upper - normal_cdf(-z_star / s))
+        self.params.z_hit * s * SQRT_2PI * (upper - normal_cdf(-z_star / s))
     }
 
     /// The short term's mass on `[0, z]`.
     fn short_mass(&self, z: f64, z_star: f64) -> f64 {
         let top = z.min(z_star).max(0.0);
-        self.z_short * -libm::expm1(-self.lambda_short * top)
+        self.params.z_short * -libm::expm1(-self.params.lambda_short * top)
     }
 
     /// `N(z*)`: the model's total mass over `z ≥ 0`.
     pub fn mass(&self, z_star: f64) -> f64 {
         self.hit_mass(f64::INFINITY, z_star)
             + self.short_mass(f64::INFINITY, z_star)
-            + self.z_rand
-            + self.z_max
+            + self.params.z_rand
+            + self.params.z_max
     }
 
     /// The normalized model's score of reading `z` (`z ≥ 0`).
     pub fn score(&self, z: f64, z_star: f64, range_max: f64) -> Nav2Score {
         let n = self.mass(z_star);
-        let rand = self.z_rand * (z.min(range_max) / range_max);
+        let rand = self.params.z_rand * (z.min(range_max) / range_max);
         let below = self.hit_mass(z, z_star) + self.short_mass(z, z_star) + rand;
         if z == range_max {
-            let atom = self.z_max / n;
+            let atom = self.params.z_max / n;
             Nav2Score {
                 log_density: libm::log(atom),
-                cdf: (below + self.z_max) / n,
+                cdf: (below + self.params.z_max) / n,
                 atom,
             }
         } else {
-            let with_max = if z > range_max { self.z_max } else { 0.0 };
+            let with_max = if z > range_max {
+                self.params.z_max
+            } else {
+                0.0
+            };
             Nav2Score {
                 log_density: libm::log(self.pz(z, z_star, range_max) / n),
                 cdf: (below + with_max) / n,
@@ -123,8 +122,10 @@ impl Nav2Beam {
     /// tempers only the hit term's width; the other terms keep their shapes).
     pub fn scaled(&self, s: f64) -> Nav2Beam {
         Nav2Beam {
-            sigma_hit: self.sigma_hit * s,
-            ..*self
+            params: BeamParams {
+                sigma_hit: self.params.sigma_hit * s,
+                ..self.params
+            },
         }
     }
 }

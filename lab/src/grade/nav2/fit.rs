@@ -21,7 +21,7 @@ use super::beam::Nav2Beam;
 use super::field::Nav2Field;
 use super::reading::Nav2Readings;
 use super::score::Nav2Model;
-use inloop_core::golden_section_minimize;
+use inloop_core::{golden_section_minimize, BeamParams};
 
 /// Mean negative log score of `model` on readings `idx`, summed in order.
 pub fn mean_nll(model: &Nav2Model, data: &Nav2Readings, idx: &[usize]) -> f64 {
@@ -100,18 +100,18 @@ pub fn fit_beam(
     idx: &[usize],
     start: &Nav2Beam,
 ) -> (Nav2Beam, Vec<&'static str>) {
-    let total = match start.z_hit + start.z_short + start.z_max + start.z_rand {
+    let total = match start.params.weight_sum() {
         t if t > 0.0 => t,
         _ => 1.0,
     };
     let mut raised = Vec::new();
     let mut th = [
-        start.z_hit,
-        start.z_short,
-        start.z_max,
-        start.z_rand,
-        start.sigma_hit,
-        start.lambda_short,
+        start.params.z_hit,
+        start.params.z_short,
+        start.params.z_max,
+        start.params.z_rand,
+        start.params.sigma_hit,
+        start.params.lambda_short,
     ];
     for (k, name) in ["z_hit", "z_short", "z_max", "z_rand"].iter().enumerate() {
         if th[k] <= 0.0 {
@@ -122,12 +122,14 @@ pub fn fit_beam(
     let mut ln: [f64; 6] = th.map(libm::log);
     let model = |ln: &[f64; 6]| {
         Nav2Model::Beam(Nav2Beam {
-            z_hit: libm::exp(ln[0]),
-            z_short: libm::exp(ln[1]),
-            z_max: libm::exp(ln[2]),
-            z_rand: libm::exp(ln[3]),
-            sigma_hit: libm::exp(ln[4]),
-            lambda_short: libm::exp(ln[5]),
+            params: BeamParams {
+                z_hit: libm::exp(ln[0]),
+                z_short: libm::exp(ln[1]),
+                z_max: libm::exp(ln[2]),
+                z_rand: libm::exp(ln[3]),
+                sigma_hit: libm::exp(ln[4]),
+                lambda_short: libm::exp(ln[5]),
+            },
         })
     };
     for _sweep in 0..4 {

@@ -78,7 +78,7 @@ fn a_beam_file_is_fitted_as_a_beam_model_from_small_positive_weights() {
     };
     // The file's z_short is 0: the fit starts it above 0 and says so.
     assert_eq!(g.raised, ["z_short"]);
-    assert!(b.z_short > 0.0);
+    assert!(b.params.z_short > 0.0);
     let back = ModelChoice::from_file(&files.amcl_yaml, AMCL_YAML).unwrap();
     let data2 = nav2_readings(&back);
     let (g2, _) = nav2_grade_files(&data2, &back, &config, None).unwrap();

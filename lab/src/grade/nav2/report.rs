@@ -237,12 +237,12 @@ fn json_model(w: &mut JsonWriter, m: &Nav2Model) {
     match m {
         Nav2Model::Beam(b) => {
             w.field_string("laser_model_type", "beam")
-                .field_number("z_hit", b.z_hit)
-                .field_number("z_short", b.z_short)
-                .field_number("z_max", b.z_max)
-                .field_number("z_rand", b.z_rand)
-                .field_number("sigma_hit", b.sigma_hit)
-                .field_number("lambda_short", b.lambda_short);
+                .field_number("z_hit", b.params.z_hit)
+                .field_number("z_short", b.params.z_short)
+                .field_number("z_max", b.params.z_max)
+                .field_number("z_rand", b.params.z_rand)
+                .field_number("sigma_hit", b.params.sigma_hit)
+                .field_number("lambda_short", b.params.lambda_short);
         }
         Nav2Model::Field(f) => {
             w.field_string("laser_model_type", "likelihood_field")

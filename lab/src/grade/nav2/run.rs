@@ -410,12 +410,12 @@ pub fn describe(model: &Nav2Model) -> String {
     match model {
         Nav2Model::Beam(b) => format!(
             "beam: z_hit {}, z_short {}, z_max {}, z_rand {}, sigma_hit {}, lambda_short {}",
-            f(b.z_hit),
-            f(b.z_short),
-            f(b.z_max),
-            f(b.z_rand),
-            f(b.sigma_hit),
-            f(b.lambda_short)
+            f(b.params.z_hit),
+            f(b.params.z_short),
+            f(b.params.z_max),
+            f(b.params.z_rand),
+            f(b.params.sigma_hit),
+            f(b.params.lambda_short)
         ),
         Nav2Model::Field(l) => format!(
             "likelihood_field: z_hit {}, z_rand {}, sigma_hit {}",

@@ -22,12 +22,7 @@ impl Nav2Model {
     pub fn from_params(p: &AmclParams) -> Nav2Model {
         match p.laser_model_type {
             LaserModel::Beam => Nav2Model::Beam(Nav2Beam {
-                z_hit: p.z_hit,
-                z_short: p.z_short,
-                z_max: p.z_max,
-                z_rand: p.z_rand,
-                sigma_hit: p.sigma_hit,
-                lambda_short: p.lambda_short,
+                params: p.beam_params(),
             }),
             LaserModel::LikelihoodField => Nav2Model::Field(Nav2Field {
                 z_hit: p.z_hit,
@@ -41,16 +36,7 @@ impl Nav2Model {
     /// the beam-only keys as they are).
     pub fn update(&self) -> AmclUpdate {
         match *self {
-            Nav2Model::Beam(b) => AmclUpdate {
-                laser_model_type: Some(LaserModel::Beam),
-                z_hit: Some(b.z_hit),
-                z_short: Some(b.z_short),
-                z_max: Some(b.z_max),
-                z_rand: Some(b.z_rand),
-                sigma_hit: Some(b.sigma_hit),
-                lambda_short: Some(b.lambda_short),
-                ..AmclUpdate::default()
-            },
+            Nav2Model::Beam(b) => AmclUpdate::beam(b.params),
             Nav2Model::Field(f) => AmclUpdate {
                 laser_model_type: Some(LaserModel::LikelihoodField),
                 z_hit: Some(f.z_hit),
@@ -64,7 +50,7 @@ impl Nav2Model {
     /// `sigma_hit`.
     pub fn sigma_hit(&self) -> f64 {
         match self {
-            Nav2Model::Beam(b) => b.sigma_hit,
+            Nav2Model::Beam(b) => b.params.sigma_hit,
             Nav2Model::Field(f) => f.sigma_hit,
         }
     }

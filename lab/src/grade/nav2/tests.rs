@@ -18,6 +18,7 @@ use super::range::{calc_range, map_calc_range, Stop};
 use crate::robot::amcl::{AmclParams, LaserModel};
 use crate::robot::map::Cell;
 use crate::robot::scans::{Pose2, Reading, Scan};
+use inloop_core::BeamParams;
 
 /// A map of `w × h` free cells at 0.05 m, corner at the origin, with `cells` set.
 fn map_with(w: u32, h: u32, cells: &[(u32, u32, Cell)]) -> Nav2Map {
@@ -311,12 +312,14 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
 #[test]
 fn beam_pz_matches_the_formula_term_by_term() {
     let m = Nav2Beam {
-        z_hit: 0.5,
-        z_short: 0.05,
-        z_max: 0.05,
-        z_rand: 0.5,
-        sigma_hit: 0.2,
-        lambda_short: 0.1,
+        params: BeamParams {
+            z_hit: 0.5,
+            z_short: 0.05,
+            z_max: 0.05,
+            z_rand: 0.5,
+            sigma_hit: 0.2,
+            lambda_short: 0.1,
+        },
     };
     // Short of z* = 2: hit e^{-0.1²/0.08}, short 0.05·0.1·e^{-0.19}, random 0.5/8.
     let want = 0.5 * libm::exp(-0.125) + 0.005 * libm::exp(-0.19) + 0.0625;
@@ -349,12 +352,14 @@ fn field_pz_matches_the_formula() {
 #[test]
 fn the_normalized_beam_density_integrates_to_one() {
     let m = Nav2Beam {
-        z_hit: 0.7,
-        z_short: 0.1,
-        z_max: 0.05,
-        z_rand: 0.15,
-        sigma_hit: 0.2,
-        lambda_short: 0.5,
+        params: BeamParams {
+            z_hit: 0.7,
+            z_short: 0.1,
+            z_max: 0.05,
+            z_rand: 0.15,
+            sigma_hit: 0.2,
+            lambda_short: 0.5,
+        },
     };
     for &(z_star, r) in &[(2.0f64, 8.0f64), (0.1, 8.0), (7.9, 8.0), (8.05, 8.0)] {
         // Midpoint rule over [0, R + 3] (the hit Gaussian runs past R), piece by piece
