@@ -7,7 +7,7 @@
 //! calibration clinic, its claims register and its reports (`clinic`, `register`); the README's generated blocks
 //! (`readme`); the two BeamNets the
 //! trainer baked (`baked`); the deterministic JSON writer the reports use (`json`); and the
-//! clinic on a robot's own files: their formats (`robot`) and the grade (`grade`).
+//! clinic on a robot's own files (`grade`), whose formats are `inloop_files`'.
 //!
 //! Dependencies point one way: this crate uses `inloop-core`, never the reverse, so the
 //! instruments stay usable on any robot's data.
@@ -33,7 +33,6 @@ pub mod mcl;
 pub mod median;
 pub mod readme;
 pub mod register;
-pub mod robot;
 pub mod sensor;
 pub mod tempering_lab;
 pub mod world;

@@ -1,5 +1,5 @@
 //! The grade's scan log written from a recording: one CSV row per scan, in the format
-//! `inloop_lab::robot::scans` reads, so a bag, a CARMEN log and a hand-written CSV reach
+//! `inloop_files::scans` reads, so a bag, a CARMEN log and a hand-written CSV reach
 //! the grade through the same reader (one path for every input).
 //!
 //! Numbers are written in Rust's shortest round-trip form (`{:?}`), which the CSV reader

@@ -1,5 +1,5 @@
 //! A robot's own recordings, read as they are recorded, and turned into the grade's scan
-//! log (the CSV `inloop_lab::robot::scans` reads), so every input reaches the grade through
+//! log (the CSV `inloop_files::scans` reads), so every input reaches the grade through
 //! one reader:
 //!
 //! - [`carmen`]: CARMEN logs (`FLASER`, `RLASER`, `ROBOTLASER1/2`, `PARAM`s), gzip or not;

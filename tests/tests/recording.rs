@@ -7,9 +7,9 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use inloop_files::RobotFileError;
 use inloop_lab::grade::nav2::{nav2_grade_files, params_of, Nav2Map, Nav2ScanReader};
 use inloop_lab::grade::{grade, GradeConfig, GradeFiles, GradeMap, ModelChoice, ScanReader};
-use inloop_lab::robot::RobotFileError;
 use inloop_logs::{
     convert_bag, find_map, map_files, map_from_log, open_bag, open_log, read_carmen, BagOptions,
     CarmenOptions, LogError, MapRule, ScanRow, HEADER,
@@ -314,7 +314,7 @@ fn a_map_built_from_the_log_uses_none_of_the_graded_scans() {
 
 #[test]
 fn unknown_cells_of_a_bags_map_stay_unknown() {
-    use inloop_lab::robot::{load_map, Cell, OccupancyRule};
+    use inloop_files::{load_map, Cell, OccupancyRule};
     let files = inloop_logs::write_map(2, 2, &[-1, 0, 100, 50], 0.05, [0.0, 0.0, 0.0], "m");
     let (map, _) = load_map(
         &files.yaml,

@@ -10,11 +10,11 @@ use std::path::Path;
 
 use inloop_core::weights::WeightsFile;
 use inloop_core::{calibrate, checksum, CalibrationReport, Rng};
+use inloop_files::map::{parse_map_yaml, resolve_image_path};
 use inloop_lab::grade::{
     check_file_size, file_label, grade, split_readings, FileKind, Grade, GradeConfig, GradeMap,
     ModelChoice, PairReader, Readings, ScanReader, Split,
 };
-use inloop_lab::robot::map::{parse_map_yaml, resolve_image_path};
 
 use crate::data::{SensorChoice, Splits};
 use crate::error::{TrainError, TrainResult};
@@ -102,7 +102,7 @@ pub fn load_user_data(
     }
     .map_err(grade_error)?;
     let window = choice.range_window();
-    let usage = |e: inloop_lab::robot::RobotFileError| TrainError::Usage(e.to_string());
+    let usage = |e: inloop_files::RobotFileError| TrainError::Usage(e.to_string());
     let readings = match log {
         UserLog::Pairs { pairs, max_range } => {
             let mut reader = PairReader::new(file_label(pairs), *max_range, window);

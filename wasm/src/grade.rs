@@ -40,8 +40,8 @@ impl From<inloop_lab::grade::GradeError> for WidgetError {
     }
 }
 
-impl From<inloop_lab::robot::RobotFileError> for WidgetError {
-    fn from(e: inloop_lab::robot::RobotFileError) -> WidgetError {
+impl From<inloop_files::RobotFileError> for WidgetError {
+    fn from(e: inloop_files::RobotFileError) -> WidgetError {
         WidgetError(e.to_string())
     }
 }

@@ -9,6 +9,7 @@ use std::io::{IsTerminal, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use inloop_files::Warning;
 use inloop_lab::grade::nav2::{
     chapter10_given, nav2_grade_files, params_of, Nav2Map, Nav2ScanReader,
 };
@@ -16,7 +17,6 @@ use inloop_lab::grade::{
     check_file_size, file_label, grade, BeamParams, FileKind, GradeConfig, GradeFiles, GradeMap,
     GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
 };
-use inloop_lab::robot::Warning;
 use inloop_logs::{BagOptions, CarmenOptions, Laser, MapRule, MapSplit, PoseOf};
 
 use recording::{feed_scans, load_map};

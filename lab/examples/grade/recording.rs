@@ -5,9 +5,9 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use inloop_files::map::{parse_map_yaml, resolve_image_path};
+use inloop_files::RobotFileError;
 use inloop_lab::grade::{file_label, FileKind};
-use inloop_lab::robot::map::{parse_map_yaml, resolve_image_path};
-use inloop_lab::robot::RobotFileError;
 use inloop_logs::recording::CIRCULARITY;
 use inloop_logs::{
     convert_bag, find_map, map_files, map_from_log, open_bag, open_log, read_carmen, CarmenSummary,

@@ -27,10 +27,10 @@ use core::borrow::Borrow;
 
 use super::error::GradeResult;
 use super::input::GradeMap;
-use crate::robot::pairs::{Pair, PairStream};
-use crate::robot::scans::{InvalidReason, Progress, Reading, Scan, ScanStream, SplitTag};
-use crate::robot::{ErrorKind, Field, RobotFileError, Warning};
 use crate::world::{cast_ray, wrap_angle};
+use inloop_files::pairs::{Pair, PairStream};
+use inloop_files::scans::{InvalidReason, Progress, Reading, Scan, ScanStream, SplitTag};
+use inloop_files::{ErrorKind, Field, RobotFileError, Warning};
 
 /// The range window a grade reads readings in, beyond what each file states: an AMCL
 /// file's `laser_max_range` and `laser_min_range`, when positive (as `AmclNode` applies

@@ -3,7 +3,7 @@
 
 use core::fmt;
 
-use crate::robot::RobotFileError;
+use inloop_files::RobotFileError;
 
 /// Why a grade could not be made.
 #[derive(Debug, Clone, PartialEq)]

@@ -15,14 +15,14 @@ use alloc::format;
 use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 
-pub use crate::robot::pgm::MAX_MAP_CELLS;
-pub use crate::robot::scans::{MAX_BEAMS_PER_SCAN, MAX_SCAN_ROWS, MAX_TOTAL_READINGS};
-pub use crate::robot::yaml::MAX_YAML_BYTES;
+pub use inloop_files::pgm::MAX_MAP_CELLS;
+pub use inloop_files::scans::{MAX_BEAMS_PER_SCAN, MAX_SCAN_ROWS, MAX_TOTAL_READINGS};
+pub use inloop_files::yaml::MAX_YAML_BYTES;
 
 use super::error::GradeResult;
-use crate::robot::map::{build_map, parse_map_yaml, OccupancyRule};
-use crate::robot::{parse_pgm, ErrorKind, Field, RobotFileError, Warning};
 use crate::world::OccGrid;
+use inloop_files::map::{build_map, parse_map_yaml, OccupancyRule};
+use inloop_files::{parse_pgm, Cell, ErrorKind, Field, RobotFileError, RosMap, Warning};
 
 /// The largest map image read: 16-bit samples for [`MAX_MAP_CELLS`] pixels, plus 64 KiB
 /// of header and comments.
@@ -119,7 +119,7 @@ impl GradeMap {
         }
         let pgm = parse_pgm(pgm_bytes, pgm_file)?;
         let map = build_map(&meta, &pgm, OccupancyRule::Nav2Jazzy);
-        let grid = map.occupancy_grid().map_err(|e| {
+        let grid = occupancy_grid(&map).map_err(|e| {
             RobotFileError::new(
                 ErrorKind::Value,
                 yaml_file,
@@ -149,4 +149,91 @@ fn image_line(text: &str) -> Option<usize> {
     text.lines()
         .position(|l| l.trim_start().starts_with("image"))
         .map(|i| i + 1)
+}
+
+/// The map as the lab's ray caster sees it, AMCL's way (`map_calc_range` treats unknown
+/// and off-map cells as occupied): an [`OccGrid`] whose cell `(col, row)` is occupied
+/// unless it is [`Cell::Free`]. The grid's corner is the map's origin, so a world point
+/// `(x, y)` is the grid point `(x − ox, y − oy)`. Here, not in `inloop_files`, so the
+/// files crate knows no world.
+pub fn occupancy_grid(map: &RosMap) -> inloop_core::Result<OccGrid> {
+    let occupied = map.cells.iter().map(|&c| c != Cell::Free).collect();
+    OccGrid::from_cells(
+        map.width as usize,
+        map.height as usize,
+        map.resolution,
+        occupied,
+    )
+}
+
+/// A map of `grid`'s cells (occupied or free, none unknown) with its corner at
+/// `(origin_x, origin_y)`: what `inloop_files::write_map_yaml` and `write_pgm` turn into
+/// files.
+pub fn ros_map(grid: &OccGrid, origin_x: f64, origin_y: f64) -> RosMap {
+    RosMap {
+        width: grid.width() as u32,
+        height: grid.height() as u32,
+        resolution: grid.resolution(),
+        origin: (origin_x, origin_y, 0.0),
+        cells: grid
+            .cells()
+            .iter()
+            .map(|&o| if o { Cell::Occupied } else { Cell::Free })
+            .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{occupancy_grid, ros_map};
+    use crate::world::{apartment, cast_ray};
+    use alloc::vec;
+    use alloc::vec::Vec;
+    use inloop_files::{load_map, write_map_yaml, write_pgm, Cell, OccupancyRule, RosMap};
+
+    /// The Apartment written as map_saver would and read back is the same grid, cell for
+    /// cell; unknown cells become occupied for the ray caster, as in AMCL.
+    #[test]
+    fn grids_round_trip_and_unknown_stops_rays() {
+        let grid = apartment();
+        let map = ros_map(&grid, 0.0, 0.0);
+        let (back, _) = load_map(
+            &write_map_yaml(&map, "apartment.pgm"),
+            "apartment.yaml",
+            &write_pgm(&map),
+            "apartment.pgm",
+            OccupancyRule::Nav2Jazzy,
+        )
+        .unwrap();
+        assert_eq!(occupancy_grid(&back).unwrap(), grid);
+        let odd = RosMap {
+            width: 3,
+            height: 1,
+            resolution: 0.5,
+            origin: (0.0, 0.0, 0.0),
+            cells: vec![Cell::Free, Cell::Unknown, Cell::Occupied],
+        };
+        let g = occupancy_grid(&odd).unwrap();
+        assert_eq!(g.cells(), &[false, true, true]);
+        assert_eq!(cast_ray(&g, 0.25, 0.25, 0.0, 10.0), 0.25);
+    }
+
+    /// A hand-made map whose cells do not fill it, or whose resolution is not a number,
+    /// is refused by the grid, not a panic.
+    #[test]
+    fn inconsistent_maps_are_refused() {
+        let odd = RosMap {
+            width: 3,
+            height: 3,
+            resolution: f64::NAN,
+            origin: (0.0, 0.0, 0.0),
+            cells: Vec::new(),
+        };
+        assert!(occupancy_grid(&odd).is_err());
+        let short = RosMap {
+            resolution: 0.5,
+            ..odd
+        };
+        assert!(occupancy_grid(&short).is_err());
+    }
 }

@@ -17,11 +17,11 @@ use super::data::RangeWindow;
 use super::error::GradeResult;
 use super::input::{check_file_size, FileKind};
 use crate::clinic::BOOK_HAND_TUNED;
-use crate::robot::amcl::{parse_amcl_params, AmclFile, AmclKey, AmclParams, LaserModel};
-use crate::robot::yaml::{parse_yaml, YamlValue};
-use crate::robot::{ErrorKind, Field, RobotFileError, Warning};
 use crate::world::LikelihoodField;
 use inloop_core::{BeamModel, BeamScore, ObservationModel, ScaleFamily, WEIGHT_SUM_TOLERANCE};
+use inloop_files::amcl::{parse_amcl_params, AmclFile, AmclKey, AmclParams, LaserModel};
+use inloop_files::yaml::{parse_yaml, YamlValue};
+use inloop_files::{ErrorKind, Field, RobotFileError, Warning};
 
 /// The label of the file [`ModelChoice::nav2_defaults`] stands for.
 pub const NAV2_DEFAULTS_FILE: &str = "nav2_defaults.yaml";
@@ -233,7 +233,7 @@ impl ModelChoice {
     /// `nav2_defaults.yaml` that holds them (so the calibrated file is a fresh `amcl:`
     /// section).
     pub fn nav2_defaults() -> GradeResult<ModelChoice> {
-        let text = crate::robot::amcl::write_amcl_params(&AmclParams::NAV2_DEFAULTS)?;
+        let text = inloop_files::amcl::write_amcl_params(&AmclParams::NAV2_DEFAULTS)?;
         ModelChoice::from_file(&text, NAV2_DEFAULTS_FILE)
     }
 

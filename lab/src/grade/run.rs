@@ -13,11 +13,11 @@ use super::data::Readings;
 use super::error::GradeResult;
 use super::model::{GradeModel, ModelChoice, ResolvedModel};
 use super::split::{split_readings, Split};
-use crate::robot::Warning;
 use inloop_core::error::{Error, ResultExt};
 use inloop_core::{calibrate, fit_temperature, learn_intrinsic_parameters, ObservationModel};
 use inloop_core::{BeamModel, CalibrationReport, EmFit, Rng, ScaleFamily};
 use inloop_core::{TemperatureFit, TemperatureObjective};
+use inloop_files::Warning;
 
 /// The rows of a grade, in report order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

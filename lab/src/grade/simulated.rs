@@ -15,13 +15,14 @@ use alloc::vec::Vec;
 use core::f64::consts::TAU;
 use core::fmt::Write;
 
+use super::input::ros_map;
 use crate::clinic::{ClinicConfig, ClinicScene, BOOK_HAND_TUNED};
-use crate::robot::map::{write_map_yaml, write_pgm, RosMap};
-use crate::robot::scans::SplitTag;
 use crate::sensor::{sample_scan_splits, PosedScan};
 use crate::world::{apartment, beam_angles};
 use inloop_core::error::Result;
 use inloop_core::Rng;
+use inloop_files::map::{write_map_yaml, write_pgm};
+use inloop_files::scans::SplitTag;
 
 /// The map YAML's file name.
 pub const MAP_YAML: &str = "apartment.yaml";
@@ -32,7 +33,7 @@ pub const AMCL_YAML: &str = "amcl_hand_tuned.yaml";
 
 /// The Apartment as map_saver would write it: `(yaml, pgm)`, origin at the grid's corner.
 pub fn apartment_map() -> (String, Vec<u8>) {
-    let map = RosMap::from_grid(&apartment(), 0.0, 0.0);
+    let map = ros_map(&apartment(), 0.0, 0.0);
     (write_map_yaml(&map, MAP_PGM), write_pgm(&map))
 }
 

@@ -12,9 +12,9 @@ use alloc::vec::Vec;
 
 use super::data::Readings;
 use super::error::GradeResult;
-use crate::robot::scans::SplitTag;
-use crate::robot::{ErrorKind, Field, RobotFileError};
 use inloop_core::Rng;
+use inloop_files::scans::SplitTag;
+use inloop_files::{ErrorKind, Field, RobotFileError};
 
 /// The clinic's proportions of fit, validation and held-out readings (4000 : 800 : 1200).
 pub const SPLIT_PROPORTIONS: [usize; 3] = [10, 2, 3];

@@ -9,7 +9,7 @@ use super::error::GradeResult;
 use super::model::{GradeModel, ModelChoice, MODEL_FORMAT};
 use super::run::Grade;
 use crate::json::JsonWriter;
-use crate::robot::amcl::{
+use inloop_files::amcl::{
     update_amcl_params, write_amcl_params, AmclParams, AmclUpdate, LaserModel,
 };
 

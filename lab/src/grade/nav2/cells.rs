@@ -9,7 +9,7 @@
 
 use alloc::vec::Vec;
 
-use crate::robot::map::{Cell, RosMap};
+use inloop_files::map::{Cell, RosMap};
 
 /// AMCL's occupancy state of an unknown cell (`occ_state` 0).
 pub const UNKNOWN: i8 = 0;
@@ -140,13 +140,13 @@ impl Nav2Map {
         yaml_file: &str,
         pgm_bytes: &[u8],
         pgm_file: &str,
-    ) -> Result<Nav2Map, crate::robot::RobotFileError> {
-        let (map, _) = crate::robot::map::load_map(
+    ) -> Result<Nav2Map, inloop_files::RobotFileError> {
+        let (map, _) = inloop_files::map::load_map(
             yaml_text,
             yaml_file,
             pgm_bytes,
             pgm_file,
-            crate::robot::map::OccupancyRule::Nav2Jazzy,
+            inloop_files::map::OccupancyRule::Nav2Jazzy,
         )?;
         Ok(Nav2Map::from_ros(&map))
     }

@@ -15,10 +15,10 @@ use crate::grade::error::GradeResult;
 use crate::grade::model::ModelChoice;
 use crate::grade::run::GradeConfig;
 use crate::grade::split::split_readings;
-use crate::robot::amcl::{update_amcl_params, write_amcl_params, AmclParams};
-use crate::robot::Warning;
 use inloop_core::error::ResultExt;
 use inloop_core::{calibrate, CalibrationReport, Rng};
+use inloop_files::amcl::{update_amcl_params, write_amcl_params, AmclParams};
+use inloop_files::Warning;
 
 /// Everything a nav2 grade writes.
 #[derive(Debug, Clone, PartialEq)]

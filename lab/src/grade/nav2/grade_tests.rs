@@ -14,7 +14,7 @@ use crate::grade::run::{GradeConfig, GradeRow};
 use crate::grade::simulated::{
     apartment_map, clinic_scan_csv, clinics, hand_tuned_amcl_yaml, AMCL_YAML, MAP_PGM, MAP_YAML,
 };
-use crate::robot::amcl::LaserModel;
+use inloop_files::amcl::LaserModel;
 
 fn nav2_readings(choice: &ModelChoice) -> Nav2Readings {
     let (yaml, pgm) = apartment_map();

@@ -20,8 +20,8 @@
 //! - **Skips.** The likelihood field skips NaN and readings `≥ range_max`; the beam model
 //!   skips NaN and gives `+inf` no term at all (every term of its `pz` is 0 there).
 
-use crate::robot::amcl::{AmclParams, LaserModel};
-use crate::robot::scans::{InvalidReason, Reading, Scan};
+use inloop_files::amcl::{AmclParams, LaserModel};
+use inloop_files::scans::{InvalidReason, Reading, Scan};
 
 /// A LaserScan's limits and beam geometry as nav2 uses them.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -12,9 +12,9 @@ use super::cspace::{update_cspace, OccDist};
 use super::field::{endpoint_cell, BeamProfile};
 use super::laser::{handling, logged_value, Handling, LaserSetup};
 use super::range::{calc_range, Stop};
-use crate::robot::amcl::{AmclParams, LaserModel};
-use crate::robot::scans::{Pose2, Progress, Scan, ScanStream, SplitTag};
-use crate::robot::{ErrorKind, RobotFileError, Warning};
+use inloop_files::amcl::{AmclParams, LaserModel};
+use inloop_files::scans::{Pose2, Progress, Scan, ScanStream, SplitTag};
+use inloop_files::{ErrorKind, RobotFileError, Warning};
 
 /// One scan as nav2 receives it.
 #[derive(Debug, Clone, Copy, PartialEq)]

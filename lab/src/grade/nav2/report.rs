@@ -11,9 +11,9 @@ use super::reading::Nav2Readings;
 use super::run::{describe, num, Nav2Grade};
 use super::score::Nav2Model;
 use crate::json::JsonWriter;
-use crate::robot::scans::SplitTag;
-use crate::robot::Warning;
 use inloop_core::{CalibrationReport, Rng};
+use inloop_files::scans::SplitTag;
+use inloop_files::Warning;
 
 /// The nav2 report's schema tag.
 pub const NAV2_REPORT_SCHEMA: &str = "inloop-grade-nav2-v1";

@@ -15,12 +15,12 @@ use super::downstream::{downstream, Downstream};
 use super::fit::{fit_beam, fit_field, mean_nll};
 use super::reading::Nav2Readings;
 use super::score::Nav2Model;
-use crate::robot::amcl::AmclParams;
-use crate::robot::scans::SplitTag;
-use crate::robot::Warning;
 use inloop_core::error::ResultExt;
 use inloop_core::{calibrate, golden_section_minimize, CalibrationReport, ObservationModel, Rng};
 use inloop_core::{TEMPERATURE_SCALE_MAX, TEMPERATURE_SCALE_MIN};
+use inloop_files::amcl::AmclParams;
+use inloop_files::scans::SplitTag;
+use inloop_files::Warning;
 
 /// The rows of a nav2 grade (the Chapter 10 grade's rows, EM's replaced by nav2's fit).
 pub type Nav2Row = GradeRow;
@@ -394,7 +394,7 @@ pub fn written_update(
     data: &Nav2Readings,
     params: &AmclParams,
     g: &Nav2Grade,
-) -> (crate::robot::amcl::AmclUpdate, Vec<Warning>) {
+) -> (inloop_files::amcl::AmclUpdate, Vec<Warning>) {
     let mut u = g.written_model().update();
     let (max, min, notes) = range_keys(data, params);
     u.laser_max_range = max;

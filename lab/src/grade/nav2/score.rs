@@ -5,8 +5,8 @@
 use super::beam::{Nav2Beam, Nav2Score};
 use super::field::{field_score, Nav2Field};
 use super::reading::{Nav2Reading, Nav2Readings};
-use crate::robot::amcl::{AmclParams, AmclUpdate, LaserModel};
 use inloop_core::LOG_DENSITY_FLOOR;
+use inloop_files::amcl::{AmclParams, AmclUpdate, LaserModel};
 
 /// nav2's beam model or likelihood field, with its parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]

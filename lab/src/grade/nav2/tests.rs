@@ -15,9 +15,9 @@ use super::field::{endpoint_cell, field_score, BeamProfile, Nav2Field};
 use super::heap::{Keyed, StdHeap};
 use super::laser::{handling, Handling, LaserSetup};
 use super::range::{calc_range, map_calc_range, Stop};
-use crate::robot::amcl::{AmclParams, LaserModel};
-use crate::robot::map::Cell;
-use crate::robot::scans::{Pose2, Reading, Scan};
+use inloop_files::amcl::{AmclParams, LaserModel};
+use inloop_files::map::Cell;
+use inloop_files::scans::{Pose2, Reading, Scan};
 
 /// A map of `w × h` free cells at 0.05 m, corner at the origin, with `cells` set.
 fn map_with(w: u32, h: u32, cells: &[(u32, u32, Cell)]) -> Nav2Map {

@@ -1,3 +1,5 @@
+//! # inloop-files
+//!
 //! Robot file formats: what a roboticist brings to grade their own robot's beam model.
 //!
 //! - [`map`] and [`pgm`]: a ROS map_server map (YAML + PGM) into [`map::RosMap`] cells,
@@ -10,8 +12,18 @@
 //! - [`error`]: [`RobotFileError`], which names the file, line and field at fault, and
 //!   [`Warning`].
 //!
-//! Pure `core` + `alloc`, no dependencies and no panics on any input, so the browser and
-//! the command line read the same bytes into the same values.
+//! Pure `core` + `alloc` (and `libm`), no panics on any input, so the browser and the
+//! command line read the same bytes into the same values. The crate knows no simulated
+//! world: the lab turns a [`RosMap`] into its ray caster's grid (`inloop_lab::grade`), so
+//! the arrows point one way, core <- files <- lab.
+
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+extern crate alloc;
+#[cfg(test)]
+extern crate std;
 
 pub mod amcl;
 pub mod error;

@@ -60,7 +60,6 @@ use super::error::{ErrorKind, Field, RobotFileError, Warning};
 use super::pgm::{parse_pgm, write_pgm8, Pgm};
 use super::text::{fmt_f64, show};
 use super::yaml::{describe, parse_yaml, yaml_string, Resolved, YamlNode, YamlValue};
-use crate::world::OccGrid;
 
 /// How map_server turns grey levels into occupancy (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -161,7 +160,7 @@ impl RosMap {
 
     /// The cell containing world point `(x, y)` under the map_server/costmap convention
     /// (`col = floor((x − ox)/res)`), if inside the map: the convention of the lab's
-    /// [`OccGrid`] and its ray caster, after shifting by the origin (nav2's AMCL puts its
+    /// `OccGrid` and its ray caster, after shifting by the origin (nav2's AMCL puts its
     /// cell centres half a cell off this, a quirk of `convertMap` not reproduced here).
     pub fn world_to_cell(&self, x: f64, y: f64) -> Option<(u32, u32)> {
         let fx = (x - self.origin.0) / self.resolution;
@@ -169,36 +168,6 @@ impl RosMap {
         let inside = |f: f64, n: u32| f.is_finite() && f >= 0.0 && f < f64::from(n);
         // For 0 ≤ f < n the cast truncates, which is floor.
         (inside(fx, self.width) && inside(fy, self.height)).then_some((fx as u32, fy as u32))
-    }
-
-    /// The map as the lab's ray caster sees it, AMCL's way (`map_calc_range` treats
-    /// unknown and off-map cells as occupied): an [`OccGrid`] whose cell `(col, row)` is
-    /// occupied unless it is [`Cell::Free`]. The grid's corner is the map's origin, so a
-    /// world point `(x, y)` is the grid point `(x − ox, y − oy)`.
-    pub fn occupancy_grid(&self) -> inloop_core::Result<OccGrid> {
-        let occupied = self.cells.iter().map(|&c| c != Cell::Free).collect();
-        OccGrid::from_cells(
-            self.width as usize,
-            self.height as usize,
-            self.resolution,
-            occupied,
-        )
-    }
-
-    /// A map of `grid`'s cells (occupied or free, none unknown) with its corner at
-    /// `(origin_x, origin_y)`: what [`write_map_yaml`] and [`write_pgm`] turn into files.
-    pub fn from_grid(grid: &OccGrid, origin_x: f64, origin_y: f64) -> RosMap {
-        RosMap {
-            width: grid.width() as u32,
-            height: grid.height() as u32,
-            resolution: grid.resolution(),
-            origin: (origin_x, origin_y, 0.0),
-            cells: grid
-                .cells()
-                .iter()
-                .map(|&o| if o { Cell::Occupied } else { Cell::Free })
-                .collect(),
-        }
     }
 
     /// The world coordinates of the centre of cell `(col, row)`.
@@ -976,33 +945,6 @@ mod tests {
         assert_eq!(map.world_to_cell(-1.01, 2.0), None);
         assert_eq!(map.world_to_cell(f64::NAN, 2.0), None);
         assert_eq!(map.cell_center(0, 0), (-0.75, 2.25));
-    }
-
-    /// The Apartment written as map_saver would and read back is the same grid, cell for
-    /// cell; unknown cells become occupied for the ray caster, as in AMCL.
-    #[test]
-    fn grids_round_trip_and_unknown_stops_rays() {
-        let grid = crate::world::apartment();
-        let map = RosMap::from_grid(&grid, 0.0, 0.0);
-        let (back, _) = load_map(
-            &write_map_yaml(&map, "apartment.pgm"),
-            "apartment.yaml",
-            &write_pgm(&map),
-            "apartment.pgm",
-            OccupancyRule::Nav2Jazzy,
-        )
-        .unwrap();
-        assert_eq!(back.occupancy_grid().unwrap(), grid);
-        let odd = RosMap {
-            width: 3,
-            height: 1,
-            resolution: 0.5,
-            origin: (0.0, 0.0, 0.0),
-            cells: vec![Cell::Free, Cell::Unknown, Cell::Occupied],
-        };
-        let g = odd.occupancy_grid().unwrap();
-        assert_eq!(g.cells(), &[false, true, true]);
-        assert_eq!(crate::world::cast_ray(&g, 0.25, 0.25, 0.0, 10.0), 0.25);
     }
 
     #[test]

@@ -282,7 +282,6 @@ fn map_and_pgm_never_panic() {
     assert_eq!(write_pgm(&odd).len(), "P5\n3 3\n255\n".len() + 9);
     assert_eq!(odd.cell(1, 1), None);
     assert_eq!(odd.world_to_cell(0.0, 0.0), None);
-    assert!(odd.occupancy_grid().is_err());
     let huge = RosMap {
         width: u32::MAX,
         height: u32::MAX,
