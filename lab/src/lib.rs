@@ -1,16 +1,17 @@
 //! # inloop-lab
 //!
 //! The scenario of Chapter 25, "Learning in the Loop": where core's instruments are put to
-//! work. The Apartment and its occupancy grid, ray casting, the distance transform and the
-//! likelihood field (`world`); the simulated range sensors and `sample_readings` (`sensor`);
-//! MCL's parts (`mcl`) and the Tempering Lab built from them (`tempering_lab`); the
-//! calibration clinic, its claims register and its reports (`clinic`, `register`); the README's generated blocks
-//! (`readme`); the two BeamNets the
-//! trainer baked (`baked`); the deterministic JSON writer the reports use (`json`); and the
-//! clinic on a robot's own files (`grade`), whose formats are `inloop_files`'.
+//! work. The chapter's own constants (`book`); the Apartment and its occupancy grid, ray
+//! casting, the distance transform and the likelihood field (`world`); the simulated range
+//! sensors and `sample_readings` (`sensor`); MCL's parts (`mcl`) and the Tempering Lab
+//! built from them (`tempering_lab`); the calibration clinic, its claims register and its
+//! reports (`clinic`, `register`); the README's generated blocks (`readme`); the two
+//! BeamNets the trainer baked (`baked`); the deterministic JSON writer the reports use
+//! (`json`); and the clinic on a robot's own files (`grade`), whose formats are
+//! `inloop_files`'.
 //!
-//! Dependencies point one way: this crate uses `inloop-core`, never the reverse, so the
-//! instruments stay usable on any robot's data.
+//! Dependencies point one way: this crate uses `inloop-core` and `inloop-files`, never
+//! the reverse, so the instruments and the file formats stay usable on any robot's data.
 //!
 //! The same determinism and no-panic contracts as core's hold here: all randomness from
 //! core's `Rng`, `exp`/`expm1`/`log`/`log1p`/`erf` from core's `vmath` and the other
@@ -26,6 +27,7 @@ extern crate alloc;
 extern crate std;
 
 pub mod baked;
+pub mod book;
 pub mod clinic;
 pub mod grade;
 pub mod json;
@@ -38,11 +40,11 @@ pub mod tempering_lab;
 pub mod world;
 
 pub use baked::{baked_temperature, BakedMetadata, BakedSensor};
+pub use book::{BOOK_HAND_TUNED, BOOK_SEED, BOOK_TRUE_SENSOR};
 pub use clinic::{
     claims, claims_over_seeds, clinic_report_json, default_sweep_sigmas, run_clinic, run_clinic_on,
     Claim, ClaimKind, ClaimStats, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, ClinicSensor,
-    Distribution, Distributions, Outcome, RowEval, RowModel, BOOK_HAND_TUNED, BOOK_SEED,
-    BOOK_TRUE_SENSOR,
+    Distribution, Distributions, Outcome, RowEval, RowModel,
 };
 pub use json::JsonWriter;
 pub use mcl::{

@@ -170,7 +170,7 @@ impl RangeDependentSensor {
                 self.lambda_short,
                 self.max_range,
             )
-            .unwrap_or(crate::clinic::BOOK_TRUE_SENSOR)
+            .unwrap_or(crate::book::BOOK_TRUE_SENSOR)
         })
     }
 }

@@ -2,29 +2,11 @@
 //! readings, and `ClinicConfig` with the constants the chapter leaves open.
 
 use crate::baked::BakedSensor;
+use crate::book::{BOOK_HAND_TUNED, BOOK_SEED, BOOK_TRUE_SENSOR};
 use crate::sensor::{RangeDependentSensor, RangeSensor};
 use inloop_core::error::{Error, Result};
 use inloop_core::BeamModel;
 use inloop_core::Rng;
-
-/// The seed of the book's table. Chapter 25, so 25.
-pub const BOOK_SEED: u64 = 25;
-
-/// The chapter's true sensor: sigma_hit 0.11 m and z_short 0.08 are the chapter's; z_hit
-/// 0.82, z_max 0.04, z_rand 0.06 and lambda_short 1 / m are ours (README).
-pub const BOOK_TRUE_SENSOR: BeamModel =
-    match BeamModel::from_normalized(0.82, 0.08, 0.04, 0.06, 0.11, 1.0, 8.0) {
-        Some(model) => model,
-        None => panic!("BOOK_TRUE_SENSOR's constants are not a beam model"),
-    };
-
-/// The engineer's Tuesday-afternoon model: the datasheet's 5 cm, a small dropout spike, a
-/// thin floor, no z_short.
-pub const BOOK_HAND_TUNED: BeamModel =
-    match BeamModel::from_normalized(0.92, 0.0, 0.03, 0.05, 0.05, 1.0, 8.0) {
-        Some(model) => model,
-        None => panic!("BOOK_HAND_TUNED's constants are not a beam model"),
-    };
 
 /// The sensor that generates a clinic's readings.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -27,7 +27,7 @@ pub use claims::{
     chapter_claims, claims, learned_claims, Claim, EM_ROUNDING, LEARNED_ECE_MARGIN,
     WIDTH_RESOLUTION,
 };
-pub use config::{ClinicConfig, ClinicSensor, BOOK_HAND_TUNED, BOOK_SEED, BOOK_TRUE_SENSOR};
+pub use config::{ClinicConfig, ClinicSensor};
 pub use distribution::{baked_distribution, Distributions, SeedRunner, SensorDistribution};
 pub use probes::{Probes, DETECTION_BLOCKS, DETECTION_LEVEL, DETECTION_SHARE};
 pub use report::{

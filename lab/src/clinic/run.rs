@@ -3,10 +3,11 @@
 
 use alloc::vec::Vec;
 
-use super::config::{ClinicConfig, BOOK_TRUE_SENSOR};
+use super::config::ClinicConfig;
 use super::probes::Probes;
 use super::rows::{ClinicRow, RowModel};
 use super::scene::{ClinicScene, RowEval, SweepPoint};
+use crate::book::BOOK_TRUE_SENSOR;
 
 use crate::baked::baked_temperature;
 use crate::world::LikelihoodField;

@@ -16,7 +16,7 @@ use alloc::vec::Vec;
 use super::data::RangeWindow;
 use super::error::GradeResult;
 use super::input::{check_file_size, FileKind};
-use crate::clinic::BOOK_HAND_TUNED;
+use crate::book::BOOK_HAND_TUNED;
 use crate::world::LikelihoodField;
 use inloop_core::{BeamModel, BeamScore, ObservationModel, ScaleFamily, WEIGHT_SUM_TOLERANCE};
 use inloop_files::amcl::{parse_amcl_params, AmclFile, AmclKey, AmclParams, LaserModel};

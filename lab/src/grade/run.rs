@@ -85,7 +85,7 @@ impl Default for GradeConfig {
     /// Seed 25 (the chapter's), 40 EM iterations, the written row chosen by validation NLL.
     fn default() -> GradeConfig {
         GradeConfig {
-            seed: crate::clinic::BOOK_SEED,
+            seed: crate::book::BOOK_SEED,
             pit_seed: None,
             em_iterations: 40,
             write: None,

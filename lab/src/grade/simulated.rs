@@ -16,7 +16,8 @@ use core::f64::consts::TAU;
 use core::fmt::Write;
 
 use super::input::ros_map;
-use crate::clinic::{ClinicConfig, ClinicScene, BOOK_HAND_TUNED};
+use crate::book::BOOK_HAND_TUNED;
+use crate::clinic::{ClinicConfig, ClinicScene};
 use crate::sensor::{sample_scan_splits, PosedScan};
 use crate::world::{apartment, beam_angles};
 use inloop_core::error::Result;

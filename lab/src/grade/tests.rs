@@ -14,7 +14,8 @@ use super::simulated::{
     MAP_YAML,
 };
 use super::*;
-use crate::clinic::{run_clinic_on, ClinicConfig, ClinicRow, ClinicScene, BOOK_HAND_TUNED};
+use crate::book::BOOK_HAND_TUNED;
+use crate::clinic::{run_clinic_on, ClinicConfig, ClinicRow, ClinicScene};
 
 fn map() -> GradeMap {
     let (yaml, pgm) = apartment_map();

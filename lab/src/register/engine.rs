@@ -5,7 +5,8 @@
 
 use alloc::vec::Vec;
 
-use crate::clinic::{Book, Claim, Figure, BOOK_TRUE_SENSOR};
+use crate::book::BOOK_TRUE_SENSOR;
+use crate::clinic::{Book, Claim, Figure};
 use inloop_core::{
     ess_from_log_weights, finite_diff_grad, predicted_ess_fraction, simulate_traj_1d,
     soft_resample, BeamModel, DiffKf1d, DkfLoss, GaussianModel, ObservationModel, Particle, Rng,

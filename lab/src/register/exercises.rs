@@ -74,7 +74,7 @@ pub fn exercise_1(scene: &ClinicScene) -> Result<Exercise1> {
     };
     let truth = match scene.config.true_sensor {
         crate::clinic::ClinicSensor::Beam(m) => m,
-        crate::clinic::ClinicSensor::RangeDependent(_) => crate::clinic::BOOK_TRUE_SENSOR,
+        crate::clinic::ClinicSensor::RangeDependent(_) => crate::book::BOOK_TRUE_SENSOR,
     };
     let liar = truth.with_sigma_hit(0.5 * truth.sigma_hit())?;
     Ok(Exercise1 {
