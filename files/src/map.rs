@@ -473,21 +473,8 @@ fn quantum16(v: u16, maxval: u16) -> u32 {
     }
 }
 
-fn round_half_away_f32(x: f32) -> f32 {
-    // |x| ≤ a few hundred here, so the i32 cast is exact.
-    let t = x as i32 as f32;
-    let frac = x - t;
-    if frac >= 0.5 {
-        t + 1.0
-    } else if frac <= -0.5 {
-        t - 1.0
-    } else {
-        t
-    }
-}
-
 fn rint_half_even(x: f64) -> f64 {
-    let t = super::text::floor(x);
+    let t = libm::floor(x);
     let frac = x - t;
     if frac > 0.5 || (frac == 0.5 && (t as i64) % 2 != 0) {
         t + 1.0
@@ -518,7 +505,8 @@ fn occupancy_value(v: u16, maxval: u16, meta: &MapYaml, rule: OccupancyRule) -> 
             if meta.mode == MapMode::Scale && p > free && p < occ {
                 let denom = (meta.occupied_thresh - meta.free_thresh) as f32;
                 let scaled = ((p - free) / denom) * 100.0f32;
-                cell = round_half_away_f32(scaled).clamp(-1.0, 100.0) as i8;
+                // `roundf` rounds half away from zero, as std::round in map_io does.
+                cell = libm::roundf(scaled).clamp(-1.0, 100.0) as i8;
             }
             cell
         }
@@ -540,7 +528,7 @@ fn occupancy_value(v: u16, maxval: u16, meta: &MapYaml, rule: OccupancyRule) -> 
                     }
                 }
                 MapMode::Raw => {
-                    let pct = super::text::round_half_away(shade * 255.0);
+                    let pct = libm::round(shade * 255.0);
                     if (0.0..=100.0).contains(&pct) {
                         pct as i8
                     } else {

@@ -42,9 +42,7 @@ use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 
 use super::error::{ErrorKind, Field, RobotFileError, Warning};
-use super::text::{
-    csv_cells, fmt_f64, parse_csv_number, round_half_away, show, LineAssembler, LineSink,
-};
+use super::text::{csv_cells, fmt_f64, parse_csv_number, show, LineAssembler, LineSink};
 
 /// Most beams one scan row may hold (100,000; a 0.1° lidar has 3,600).
 pub const MAX_BEAMS_PER_SCAN: usize = 100_000;
@@ -693,11 +691,11 @@ impl ScanSink {
                         fmt_f64(angle_max),
                         fmt_f64(angle_min),
                         fmt_f64(inc),
-                        fmt_f64(round_half_away(span.clamp(-1e15, 1e15)) + 1.0)
+                        fmt_f64(libm::round(span.clamp(-1e15, 1e15)) + 1.0)
                     ),
                 ));
             }
-            Some(round_half_away(span) as usize + 1)
+            Some(libm::round(span) as usize + 1)
         } else {
             None
         };

@@ -117,35 +117,6 @@ pub(crate) fn parse_csv_number(s: &str) -> Option<f64> {
     }
 }
 
-/// Rounds half away from zero, for finite `x` with `|x| < 2^52` (callers check).
-pub(crate) fn round_half_away(x: f64) -> f64 {
-    let t = trunc(x);
-    let frac = x - t;
-    if frac >= 0.5 {
-        t + 1.0
-    } else if frac <= -0.5 {
-        t - 1.0
-    } else {
-        t
-    }
-}
-
-/// Truncates toward zero, for finite `x` with `|x| < 2^52` (callers check).
-pub(crate) fn trunc(x: f64) -> f64 {
-    // The `as` casts saturate, so even an unchecked caller cannot panic here.
-    (x as i64) as f64
-}
-
-/// The largest integer not above `x`, for finite `x` with `|x| < 2^52` (callers check).
-pub(crate) fn floor(x: f64) -> f64 {
-    let t = trunc(x);
-    if t > x {
-        t - 1.0
-    } else {
-        t
-    }
-}
-
 /// Splits one CSV line into trimmed cells; a cell wrapped in double quotes is unwrapped
 /// (quoted cells may not contain commas or line breaks).
 pub(crate) fn csv_cells(line: &str) -> impl Iterator<Item = &str> {
@@ -306,15 +277,6 @@ mod tests {
         assert!(parse_csv_number("NaN").is_some_and(f64::is_nan));
         assert_eq!(parse_csv_number("1e400"), None);
         assert_eq!(parse_csv_number("1.2.3"), None);
-    }
-
-    #[test]
-    fn rounding_helpers() {
-        assert_eq!(round_half_away(2.5), 3.0);
-        assert_eq!(round_half_away(-2.5), -3.0);
-        assert_eq!(round_half_away(2.4999), 2.0);
-        assert_eq!(floor(-0.5), -1.0);
-        assert_eq!(floor(3.0), 3.0);
     }
 
     #[test]
