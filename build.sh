@@ -124,8 +124,9 @@ wasm_size() {
 # opt-level "z" for the glue, plotters and serde with "s" for inloop-core and inloop-lab,
 # the numbers' hot loops: the page fits its 150 KB gzip budget and keeps its speed (README, "Speed and
 # size"). INLOOP_WASM_OPT_LEVEL / INLOOP_WASM_CORE_OPT_LEVEL override them for experiments;
-# INLOOP_WASM_LAB_OPT_LEVEL sets inloop-lab's apart (the Clinic's module takes "z": its lab
-# code runs in a worker, its hot loops are core's).
+# INLOOP_WASM_LAB_OPT_LEVEL sets inloop-lab's (and inloop-files', which was the lab's
+# until issue 17) apart (the Clinic's module takes "z": its lab code runs in a worker, its
+# hot loops are core's).
 # wasm-opt stays off (see wasm/Cargo.toml). Cargo features go in $WASM_FEATURES (which
 # replace the crate's default features).
 wasm_pack_release() {
@@ -141,6 +142,7 @@ wasm_pack_release() {
     wasm-pack build "${WASM_CRATE:-wasm}" --release --no-typescript "$@" -- \
     --config "profile.release.package.inloop-core.opt-level=$core_opt" \
     --config "profile.release.package.inloop-lab.opt-level=$lab_opt" \
+    --config "profile.release.package.inloop-files.opt-level=$lab_opt" \
     ${WASM_FEATURES:+--no-default-features --features "$WASM_FEATURES"} </dev/null
 }
 
