@@ -9,6 +9,7 @@
 //! - [`amcl`]: nav2 AMCL laser-model parameters, read with nav2's defaults, and written
 //!   back in place;
 //! - [`yaml`]: the YAML subset the two YAML formats need;
+//! - [`json`]: the one JSON writer every report and file uses;
 //! - [`error`]: [`RobotFileError`], which names the file, line and field at fault, and
 //!   [`Warning`].
 //!
@@ -27,6 +28,7 @@ extern crate std;
 
 pub mod amcl;
 pub mod error;
+pub mod json;
 pub mod map;
 pub mod pairs;
 pub mod pgm;
@@ -42,6 +44,7 @@ pub use amcl::{
     AmclUpdate, LaserModel,
 };
 pub use error::{ErrorKind, Field, RobotFileError, Warning};
+pub use json::JsonWriter;
 pub use map::{
     load_map, parse_map_yaml, write_map_yaml, write_pgm, Cell, MapMode, MapYaml, OccupancyRule,
     RosMap,

@@ -6,9 +6,8 @@
 //! sensors and `sample_readings` (`sensor`); MCL's parts (`mcl`) and the Tempering Lab
 //! built from them (`tempering_lab`); the calibration clinic, its claims register and its
 //! reports (`clinic`, `register`); the README's generated blocks (`readme`); the two
-//! BeamNets the trainer baked (`baked`); the deterministic JSON writer the reports use
-//! (`json`); and the clinic on a robot's own files (`grade`), whose formats are
-//! `inloop_files`'.
+//! BeamNets the trainer baked (`baked`); and the clinic on a robot's own files (`grade`),
+//! whose formats, and the deterministic JSON writer the reports use, are `inloop_files`'.
 //!
 //! Dependencies point one way: this crate uses `inloop-core` and `inloop-files`, never
 //! the reverse, so the instruments and the file formats stay usable on any robot's data.
@@ -30,7 +29,6 @@ pub mod baked;
 pub mod book;
 pub mod clinic;
 pub mod grade;
-pub mod json;
 pub mod mcl;
 pub mod median;
 pub mod readme;
@@ -46,7 +44,8 @@ pub use clinic::{
     Claim, ClaimKind, ClaimStats, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, ClinicSensor,
     Distribution, Distributions, Outcome, RowEval, RowModel,
 };
-pub use json::JsonWriter;
+/// The reports' JSON writer, `inloop_files`' (re-exported for the examples that write JSON).
+pub use inloop_files::JsonWriter;
 pub use mcl::{
     log_mean_exp, sample_motion_model_odometry, tempered_weights, MotionNoise, OdometryDelta,
     RecoveryMonitor,

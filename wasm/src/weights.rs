@@ -13,7 +13,7 @@ use inloop_core::mlp::BeamNet;
 use inloop_core::weights::{
     check_format, format_checksum_hex, parse_checksum_hex, WeightsFile, WEIGHTS_FORMAT,
 };
-use inloop_lab::json::JsonWriter;
+use inloop_files::JsonWriter;
 use inloop_lab::BakedSensor;
 
 use crate::error::{clip, WidgetError, WidgetResult};

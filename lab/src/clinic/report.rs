@@ -10,11 +10,11 @@ use super::{
     ClaimKind, ClaimStats, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, ClinicSensor,
     Column, Distribution, Outcome, OverSeeds, RowModel, Rule, SweepPoint, CELL_COLUMNS,
 };
-use crate::json::JsonWriter;
 use inloop_core::error::Result;
 use inloop_core::BeamModel;
 use inloop_core::TemperatureFit;
 use inloop_core::{CalibrationIntervals, CalibrationReport};
+use inloop_files::JsonWriter;
 
 fn write_model(w: &mut JsonWriter, key: &str, m: &BeamModel) {
     w.key(key).begin_object();

@@ -1,5 +1,5 @@
 //! A grade's report, as JSON (schema `inloop-grade-v1`, documented in the README; the
-//! lab's deterministic [`JsonWriter`]) and as Markdown. Both are pure functions of the
+//! deterministic [`JsonWriter`]) and as Markdown. Both are pure functions of the
 //! inputs' bytes, their labels and the configuration: the command line and the page
 //! write the same bytes.
 
@@ -12,8 +12,8 @@ use super::model::ModelChoice;
 use super::run::{all_warnings, Grade};
 use super::split::SplitSource;
 use super::write::write_model_fields;
-use crate::json::JsonWriter;
 use inloop_core::{BeamModel, CalibrationReport, TemperatureFit, N_BINS};
+use inloop_files::JsonWriter;
 
 /// The report schema's tag.
 pub const REPORT_SCHEMA: &str = "inloop-grade-v1";

@@ -8,10 +8,10 @@ use alloc::string::String;
 use super::error::GradeResult;
 use super::model::{GradeModel, ModelChoice, MODEL_FORMAT};
 use super::run::Grade;
-use crate::json::JsonWriter;
 use inloop_files::amcl::{
     update_amcl_params, write_amcl_params, AmclParams, AmclUpdate, LaserModel,
 };
+use inloop_files::JsonWriter;
 
 /// The AMCL values that say `model`: its type and its parameters (a likelihood field has
 /// no short or max-range weights, so those keys are left as they are).

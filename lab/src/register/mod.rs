@@ -16,8 +16,8 @@ use crate::clinic::{
     cell_text, claims, line_text, markdown_claims, markdown_table, Book, Claim, ClaimKind,
     ClaimSpec, Distributions,
 };
-use crate::json::JsonWriter;
 use inloop_core::error::Result;
+use inloop_files::JsonWriter;
 
 /// A claim's description for the register's builders.
 pub(crate) fn spec(id: &'static str, line: u32, text: &'static str, book: Book) -> ClaimSpec {

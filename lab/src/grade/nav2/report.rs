@@ -10,9 +10,9 @@ use super::laser::Handling;
 use super::reading::Nav2Readings;
 use super::run::{describe, num, Nav2Grade};
 use super::score::Nav2Model;
-use crate::json::JsonWriter;
 use inloop_core::{CalibrationReport, Rng};
 use inloop_files::scans::SplitTag;
+use inloop_files::JsonWriter;
 use inloop_files::Warning;
 
 /// The nav2 report's schema tag.

@@ -1,9 +1,9 @@
-//! A minimal JSON writer, so the clinic's numbers leave core as the same bytes natively
-//! and in the browser.
+//! A minimal JSON writer, so the reports' numbers leave the engine as the same bytes
+//! natively and in the browser.
 //!
 //! Numbers are written with Rust's shortest round-trip formatting of `f64`, a pure
 //! integer algorithm, so identical bits give identical text on every platform. Non-finite
-//! numbers become `null`. Core parses no JSON: readers do that on their side.
+//! numbers become `null`.
 
 use alloc::string::String;
 use core::fmt::Write;
