@@ -9,7 +9,8 @@
 //! - [`amcl`]: nav2 AMCL laser-model parameters, read with nav2's defaults, and written
 //!   back in place;
 //! - [`yaml`]: the YAML subset the two YAML formats need;
-//! - [`json`]: the one JSON writer every report and file uses;
+//! - [`json`]: the one JSON writer every report and file uses, and the one float
+//!   formatter ([`fmt_f64`]) every format writes numbers with;
 //! - [`error`]: [`RobotFileError`], which names the file, line and field at fault, and
 //!   [`Warning`].
 //!
@@ -44,7 +45,7 @@ pub use amcl::{
     AmclUpdate, LaserModel,
 };
 pub use error::{ErrorKind, Field, RobotFileError, Warning};
-pub use json::JsonWriter;
+pub use json::{fmt_f64, JsonWriter};
 pub use map::{
     load_map, parse_map_yaml, write_map_yaml, write_pgm, Cell, MapMode, MapYaml, OccupancyRule,
     RosMap,

@@ -1,6 +1,6 @@
-//! Small text helpers shared by the formats: quoting values in messages, shortest
-//! round-trip float formatting, number grammar checks, CSV cells, and the chunked line
-//! assembler behind the streaming CSV parsers.
+//! Small text helpers shared by the formats: quoting values in messages, the one float
+//! formatter (`json::fmt_f64`, re-exported), number grammar checks, CSV cells, and the
+//! chunked line assembler behind the streaming CSV parsers.
 
 use alloc::format;
 use alloc::string::String;
@@ -8,6 +8,7 @@ use alloc::vec::Vec;
 use core::fmt::Write;
 
 use super::error::{ErrorKind, RobotFileError};
+pub(crate) use super::json::fmt_f64;
 
 /// At most this many characters of a user's value are quoted back in a message.
 const SHOW_CHARS: usize = 40;
@@ -39,12 +40,6 @@ pub(crate) fn show_bytes(b: &[u8]) -> String {
     }
     out.push('"');
     out
-}
-
-/// Rust's shortest round-trip text for `x` (`0.5`, `100.0`, `1e-7`): parsing it gives back
-/// the same bits, on every platform.
-pub(crate) fn fmt_f64(x: f64) -> String {
-    format!("{x:?}")
 }
 
 /// Is `s` a decimal integer: an optional sign, then one or more digits?

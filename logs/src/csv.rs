@@ -5,9 +5,8 @@
 //! Numbers are written in Rust's shortest round-trip form (`{:?}`), which the CSV reader
 //! parses back to the same bits: the CSV is the recording, not an approximation of it.
 
-use std::fmt::Write;
-
 use crate::error::{LogError, Place};
+use inloop_files::json::write_f64;
 
 /// The CSV header this module writes: the laser's pose, the beam geometry, the ranges.
 pub const HEADER: &str = "x,y,theta,angle_min,angle_increment,range_min,range_max,ranges\n";
@@ -35,7 +34,8 @@ pub struct ScanRow {
     pub ranges: Vec<f64>,
 }
 
-/// Appends `x` in shortest round-trip form, REP 117's specials as `inf`, `-inf`, `nan`.
+/// Appends `x` in the files crate's one shortest round-trip form ([`write_f64`]), REP 117's
+/// specials as `inf`, `-inf`, `nan`.
 fn number(out: &mut String, x: f64) {
     if x.is_nan() {
         out.push_str("nan");
@@ -44,7 +44,7 @@ fn number(out: &mut String, x: f64) {
     } else if x == f64::NEG_INFINITY {
         out.push_str("-inf");
     } else {
-        let _ = write!(out, "{x:?}");
+        write_f64(out, x);
     }
 }
 

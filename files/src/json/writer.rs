@@ -1,12 +1,14 @@
 //! A minimal JSON writer, so the reports' numbers leave the engine as the same bytes
 //! natively and in the browser.
 //!
-//! Numbers are written with Rust's shortest round-trip formatting of `f64`, a pure
-//! integer algorithm, so identical bits give identical text on every platform. Non-finite
-//! numbers become `null`.
+//! Numbers are written by [`write_f64`], the one float formatter (shortest round-trip, a
+//! pure integer algorithm, the form the YAML and CSV writers use too), so identical bits
+//! give identical text on every platform. Non-finite numbers become `null`.
 
 use alloc::string::String;
 use core::fmt::Write;
+
+use super::number::write_f64;
 
 /// Builds one JSON document into a string; keys and values are written in call order.
 #[derive(Debug, Default)]
@@ -100,11 +102,11 @@ impl JsonWriter {
         }
     }
 
-    /// A number (shortest round-trip text; `null` if not finite).
+    /// A number ([`write_f64`]'s shortest round-trip text; `null` if not finite).
     pub fn number(&mut self, value: f64) -> &mut Self {
         self.separate();
         if value.is_finite() {
-            let _ = write!(self.out, "{value}");
+            write_f64(&mut self.out, value);
         } else {
             self.out.push_str("null");
         }
@@ -204,7 +206,7 @@ mod tests {
         w.end_array().end_object();
         assert_eq!(
             w.finish(),
-            r#"{"name":"a \"quoted\"\nline","x":0.1,"bad":null,"v":[1,-0.000000025],"rows":[{"n":3,"ok":true},{}]}"#
+            r#"{"name":"a \"quoted\"\nline","x":0.1,"bad":null,"v":[1.0,-2.5e-8],"rows":[{"n":3,"ok":true},{}]}"#
         );
     }
 }
