@@ -33,6 +33,7 @@ pub mod mcl;
 pub mod median;
 pub mod readme;
 pub mod register;
+pub mod report_json;
 pub mod sensor;
 pub mod tempering_lab;
 pub mod world;

@@ -10,10 +10,11 @@ use super::{
     ClaimKind, ClaimStats, ClinicConfig, ClinicResult, ClinicRow, ClinicScene, ClinicSensor,
     Column, Distribution, Outcome, OverSeeds, RowModel, Rule, SweepPoint, CELL_COLUMNS,
 };
+use crate::report_json::write_calibration_report;
 use inloop_core::error::Result;
 use inloop_core::BeamModel;
+use inloop_core::CalibrationIntervals;
 use inloop_core::TemperatureFit;
-use inloop_core::{CalibrationIntervals, CalibrationReport};
 use inloop_files::JsonWriter;
 
 fn write_model(w: &mut JsonWriter, key: &str, m: &BeamModel) {
@@ -45,27 +46,6 @@ fn write_row_model(w: &mut JsonWriter, m: &RowModel) {
             w.end_object();
         }
     }
-}
-
-fn write_report(w: &mut JsonWriter, r: &CalibrationReport) {
-    w.field_number("nll", r.mean_nll)
-        .field_number("ece", r.ece)
-        .field_number("max_calibration_error", r.max_calibration_error)
-        .field_number("pit_chi2", r.pit_chi2)
-        .field_integer("n", r.n as u64);
-    w.key("pit_histogram").begin_array();
-    for &c in &r.pit_histogram {
-        w.integer(c as u64);
-    }
-    w.end_array();
-    w.key("reliability").begin_array();
-    for b in &r.bins {
-        w.begin_array()
-            .number(b.nominal)
-            .number(b.empirical)
-            .end_array();
-    }
-    w.end_array();
 }
 
 fn write_fit(w: &mut JsonWriter, key: &str, f: &TemperatureFit) {
@@ -185,7 +165,7 @@ impl ClinicResult {
                 .field_number("ess_particles", r.eval.ess_particles)
                 .field_number("ess_particles_median", r.eval.ess_particles_median)
                 .field_number("posterior_error", r.eval.posterior_error);
-            write_report(w, &r.eval.report);
+            write_calibration_report(w, &r.eval.report);
             write_row_model(w, &r.model);
             w.key("book");
             match book {
@@ -231,7 +211,7 @@ impl ClinicResult {
         w.field_number("z_hit", lf.model.z_hit)
             .field_number("z_rand", lf.model.z_rand)
             .field_number("sigma_hit", lf.model.sigma_hit);
-        write_report(w, &lf.report);
+        write_calibration_report(w, &lf.report);
         w.key("bulges").begin_array();
         for &b in &lf.bulges {
             w.integer(b as u64);

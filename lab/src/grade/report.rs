@@ -12,7 +12,8 @@ use super::model::ModelChoice;
 use super::run::{all_warnings, Grade};
 use super::split::SplitSource;
 use super::write::write_model_fields;
-use inloop_core::{BeamModel, CalibrationReport, TemperatureFit, N_BINS};
+use crate::report_json::write_calibration_report;
+use inloop_core::{BeamModel, TemperatureFit, N_BINS};
 use inloop_files::JsonWriter;
 
 /// The report schema's tag.
@@ -22,29 +23,6 @@ fn write_beam(w: &mut JsonWriter, key: &str, m: &BeamModel) {
     w.key(key).begin_object();
     write_model_fields(w, &super::model::GradeModel::Beam(*m));
     w.end_object();
-}
-
-/// A held-out report's fields, as every grade report writes them (Chapter 10's and nav2's).
-pub(crate) fn write_report(w: &mut JsonWriter, r: &CalibrationReport) {
-    w.field_number("nll", r.mean_nll)
-        .field_number("ece", r.ece)
-        .field_number("max_calibration_error", r.max_calibration_error)
-        .field_number("pit_chi2", r.pit_chi2)
-        .field_number("pit_p_value", r.pit_p_value())
-        .field_integer("n", r.n as u64);
-    w.key("pit_histogram").begin_array();
-    for &c in &r.pit_histogram {
-        w.integer(c as u64);
-    }
-    w.end_array();
-    w.key("reliability").begin_array();
-    for b in &r.bins {
-        w.begin_array()
-            .number(b.nominal)
-            .number(b.empirical)
-            .end_array();
-    }
-    w.end_array();
 }
 
 fn write_fit(w: &mut JsonWriter, key: &str, f: &TemperatureFit) {
@@ -138,7 +116,7 @@ pub fn report_json(readings: &Readings, choice: &ModelChoice, grade: &Grade) -> 
         w.end_object();
         w.field_number("claimed_sigma_hit", r.model.sigma_hit())
             .field_number("validation_nll", r.validation_nll);
-        write_report(&mut w, &r.report);
+        write_calibration_report(&mut w, &r.report);
         w.end_object();
     }
     w.end_array();

@@ -293,7 +293,7 @@ pub fn nav2_json(data: &Nav2Readings, g: &Nav2Grade, extra: &[Warning]) -> Strin
         w.end_object();
         w.field_number("validation_nll", r.validation_nll);
         w.key("held_out").begin_object();
-        crate::grade::report::write_report(&mut w, &r.report);
+        crate::report_json::write_calibration_report(&mut w, &r.report);
         w.end_object();
         w.end_object();
     }
