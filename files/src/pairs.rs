@@ -16,7 +16,8 @@
 //! (any order). Two more columns are optional: `scan`, a whole number naming the scan a
 //! reading came from (consecutive rows with one number form one scan, which a grade keeps
 //! together when it splits the readings), and `split` (`fit`, `validation`, `held_out`;
-//! see [`SplitTag`]). Other columns are ignored with a warning. `z_star` must be finite, in
+//! see [`SplitTag`]). Other columns are ignored with a warning. Cells are trimmed and may
+//! be quoted RFC 4180's way, commas inside a quoted cell being its own, as in a scan log. `z_star` must be finite, in
 //! `0..=max_range`. `z` is classified like a scan's reading ([`Reading`]) against
 //! `[0, max_range]`: `inf` no return, `-inf` too close, `nan` invalid, finite values below 0
 //! or above `max_range` invalid. Limits: [`ScanLimits::max_readings`] rows and

@@ -5,7 +5,8 @@
 //!
 //! Comma-separated, UTF-8 (a byte-order mark is skipped), `\n` or `\r\n` line ends. Blank
 //! lines and lines whose first non-blank character is `#` are skipped anywhere. Cells are
-//! trimmed; a cell may be wrapped in double quotes (without commas inside).
+//! trimmed; a cell may be wrapped in double quotes, RFC 4180's way (commas inside are the
+//! cell's own, so an ignored `note` column may hold `"left, then right"`).
 //!
 //! The first other line is the header. It must name, in any order:
 //!
@@ -1046,6 +1047,19 @@ mod tests {
             f.summary.warnings[2].message.contains("1 reading is nan"),
             "{:?}",
             f.summary.warnings
+        );
+    }
+
+    /// An ignored column whose quoted cell holds commas (RFC 4180) is one cell, so the
+    /// ranges after it stay in place.
+    #[test]
+    fn quoted_commas_are_one_cell() {
+        let text =
+            format!("{HEAD},note,r0,r1\n1,2,0.5,-1.5,0.5,0.1,8,\"left, then right\",1.0,2.0\n");
+        let f = parse_all(&text, "scans.csv").unwrap();
+        assert_eq!(
+            f.scans[0].readings,
+            vec![Reading::Range(1.0), Reading::Range(2.0)]
         );
     }
 

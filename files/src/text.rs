@@ -112,17 +112,68 @@ pub(crate) fn parse_csv_number(s: &str) -> Option<f64> {
     }
 }
 
-/// Splits one CSV line into trimmed cells; a cell wrapped in double quotes is unwrapped
-/// (quoted cells may not contain commas or line breaks).
-pub(crate) fn csv_cells(line: &str) -> impl Iterator<Item = &str> {
-    line.split(',').map(|raw| {
-        let t = raw.trim();
-        if t.len() >= 2 && t.starts_with('"') && t.ends_with('"') {
-            t.get(1..t.len() - 1).unwrap_or(t).trim()
-        } else {
-            t
+/// Splits one CSV line into trimmed cells, quotes as RFC 4180 has them: a cell whose first
+/// non-blank character is `"` runs to its closing quote, so commas inside it are its own
+/// (`"hello, world"` is one cell) and `""` inside it is an escaped quote, which the cell
+/// keeps as written (no number, split tag or column name contains a quote). The quotes are
+/// removed and the text inside trimmed. A quote that is not closed before the line ends,
+/// or is followed by more than blanks before the next comma, is not a quoted cell: the cell
+/// then runs to the next comma as written, quotes and all, so its error can show it.
+pub(crate) fn csv_cells(line: &str) -> CsvCells<'_> {
+    CsvCells { rest: Some(line) }
+}
+
+/// The cells of one CSV line ([`csv_cells`]).
+#[derive(Debug, Clone)]
+pub(crate) struct CsvCells<'a> {
+    /// The text after the last comma taken; `None` once the last cell is out.
+    rest: Option<&'a str>,
+}
+
+impl<'a> Iterator for CsvCells<'a> {
+    type Item = &'a str;
+
+    fn next(&mut self) -> Option<&'a str> {
+        let s = self.rest?;
+        if let Some((cell, after)) = quoted_cell(s) {
+            self.rest = after;
+            return Some(cell);
         }
-    })
+        match s.split_once(',') {
+            Some((cell, after)) => {
+                self.rest = Some(after);
+                Some(cell.trim())
+            }
+            None => {
+                self.rest = None;
+                Some(s.trim())
+            }
+        }
+    }
+}
+
+/// A quoted cell at the start of `s`: its trimmed text between the quotes and the text
+/// after its comma (`None` at the line's end), or `None` if `s` does not start with a
+/// closed quoted cell.
+fn quoted_cell(s: &str) -> Option<(&str, Option<&str>)> {
+    let body = s.trim_start().strip_prefix('"')?;
+    let bytes = body.as_bytes();
+    let mut from = 0;
+    loop {
+        let q = from + body.get(from..)?.find('"')?;
+        if bytes.get(q + 1) == Some(&b'"') {
+            from = q + 2;
+            continue;
+        }
+        let (inside, after) = (body.get(..q)?, body.get(q + 1..)?.trim_start());
+        return if after.is_empty() {
+            Some((inside.trim(), None))
+        } else {
+            after
+                .strip_prefix(',')
+                .map(|rest| (inside.trim(), Some(rest)))
+        };
+    }
 }
 
 /// What a line-oriented parser does with each complete line the assembler hands it.
@@ -272,6 +323,27 @@ mod tests {
         assert!(parse_csv_number("NaN").is_some_and(f64::is_nan));
         assert_eq!(parse_csv_number("1e400"), None);
         assert_eq!(parse_csv_number("1.2.3"), None);
+    }
+
+    /// RFC 4180's quoted cells: commas inside are the cell's own, `""` stays as written,
+    /// and a quote that is not a whole cell leaves the cell as written.
+    #[test]
+    fn csv_cells_read_quoted_commas() {
+        fn cells(l: &str) -> Vec<&str> {
+            csv_cells(l).collect()
+        }
+        assert_eq!(cells("a, b ,c"), ["a", "b", "c"]);
+        assert_eq!(cells(r#"x,"a, b", c"#), ["x", "a, b", "c"]);
+        assert_eq!(cells(r#" " 1.5 " ,"""#), ["1.5", ""]);
+        assert_eq!(
+            cells(r#""say ""hi"", then",2"#),
+            [r#"say ""hi"", then"#, "2"]
+        );
+        assert_eq!(cells("a,"), ["a", ""]);
+        assert_eq!(cells(""), [""]);
+        // Not closed, or text after the closing quote: the cell as written, to the comma.
+        assert_eq!(cells(r#""a,b"#), [r#""a"#, "b"]);
+        assert_eq!(cells(r#""a"x,b"#), [r#""a"x"#, "b"]);
     }
 
     #[test]
