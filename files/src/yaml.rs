@@ -27,6 +27,22 @@
 //! (`? k`, or a collection as a key), `key: value` pairs directly inside `[ ]`, directives `%YAML`, several documents in one file, and a value
 //! alone on the line after its key. Input above [`MAX_YAML_BYTES`] or nested deeper than
 //! [`MAX_YAML_DEPTH`] is refused before it is parsed.
+//! A character YAML 1.2 does not allow (outside `c-printable`, or a byte-order mark past
+//! the start) is refused, naming its line, as is a plain key or value starting with `%`.
+//!
+//! # Why by hand, not `saphyr-parser` (issue 17, measured)
+//!
+//! The grade's Worker module (`web/pkg-grade`, budget 180 KB gzip) was built as `build.sh`
+//! builds it (feature `grade`, `gzip -9`): with this parser and the hand CSV tokenizer,
+//! 399,859 bytes raw, 177,681 gzip (173.5 KB; 172.7 KB before the crate split); with
+//! `saphyr-parser` 0.4.1 and `csv-core` 0.1.13 linked in beside them, 195.4 KB; with
+//! `saphyr-parser` in place of this parser's scanner (the hand path removed, no tree builder
+//! yet) and `csv-core`, 441,742 bytes raw, 192,033 gzip (187.5 KB). The swap alone puts the
+//! Worker 7.5 KB over its budget before it builds the tree of lines and spans the AMCL
+//! splice needs, so the hand version stays, held to the library instead: the differential
+//! tests (`tests/differential.rs`, `saphyr-parser` and `csv-core` as dev-dependencies only)
+//! parse every committed YAML and CSV file and a seeded corpus of mutations both ways, and
+//! whatever this parser accepts, the library reads as the same tree.
 
 use alloc::collections::BTreeMap;
 use alloc::format;
@@ -211,6 +227,12 @@ impl YamlDoc {
     }
 }
 
+/// YAML 1.2's `c-printable`: tab, line breaks, and the printable rest of Unicode.
+fn yaml_printable(c: char) -> bool {
+    matches!(c, '\t' | '\n' | '\r' | ' '..='~' | '\u{85}' | '\u{a0}'..='\u{d7ff}' | '\u{e000}'..='\u{fffd}')
+        || c >= '\u{10000}'
+}
+
 /// Describes a value for "got ..." in messages: `"high"`, `true`, `a mapping`.
 pub fn describe(v: &YamlValue) -> String {
     match v {
@@ -393,6 +415,34 @@ pub fn parse_yaml(text: &str, file: &str) -> Result<YamlDoc, RobotFileError> {
         ));
     }
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    // YAML 1.2 allows only printable characters (`c-printable`), comments included, and a
+    // byte-order mark only at the start: saphyr-parser, which the differential test holds
+    // this parser to, refuses the rest, and so does this.
+    if let Some((at, c)) = text
+        .char_indices()
+        .find(|&(_, c)| c == '\u{feff}' || !yaml_printable(c))
+    {
+        let line = text
+            .get(..at)
+            .map_or(0, |before| before.matches('\n').count())
+            + 1;
+        let what = if c == '\u{feff}' {
+            "a byte-order mark (U+FEFF) inside the document: YAML allows one only at its start"
+                .to_string()
+        } else {
+            format!(
+                "the character U+{:04X} is not printable, which YAML does not allow",
+                c as u32
+            )
+        };
+        return Err(RobotFileError::new(
+            ErrorKind::Syntax,
+            file,
+            Some(line),
+            None,
+            what,
+        ));
+    }
     let mut p = Parser {
         file,
         lines: Vec::new(),
@@ -782,7 +832,7 @@ impl<'a> Parser<'a, '_> {
             Some(&c)
                 if matches!(
                     c,
-                    b'&' | b'*' | b'!' | b'[' | b'{' | b'|' | b'>' | b'@' | b'`'
+                    b'&' | b'*' | b'!' | b'[' | b'{' | b'|' | b'>' | b'@' | b'`' | b'%'
                 ) =>
             {
                 Err(self.indicator_error(idx, c))
@@ -839,6 +889,10 @@ impl<'a> Parser<'a, '_> {
                 ErrorKind::Syntax,
                 "'@' and '`' are reserved and cannot start a value",
             ),
+            b'%' => (
+                ErrorKind::Syntax,
+                "'%' starts a directive, not a key or value; quote it",
+            ),
             _ => (ErrorKind::Syntax, "unexpected character"),
         };
         self.err(kind, idx, what.to_string())
@@ -879,7 +933,7 @@ impl<'a> Parser<'a, '_> {
                 }
                 Ok((self.scalar_node(s, idx, col, end), idx))
             }
-            Some(&c) if matches!(c, b'&' | b'*' | b'!' | b'|' | b'>' | b'@' | b'`') => {
+            Some(&c) if matches!(c, b'&' | b'*' | b'!' | b'|' | b'>' | b'@' | b'`' | b'%') => {
                 Err(self.indicator_error(idx, c))
             }
             Some(&c) if matches!(c, b']' | b'}' | b',') => Err(self.err(
@@ -1274,7 +1328,7 @@ impl<'a> Parser<'a, '_> {
                 cur.col = end;
                 Ok(node)
             }
-            Some(c @ (b'&' | b'*' | b'!' | b'|' | b'>' | b'@' | b'`')) => {
+            Some(c @ (b'&' | b'*' | b'!' | b'|' | b'>' | b'@' | b'`' | b'%')) => {
                 Err(self.indicator_error(cur.idx, c))
             }
             _ => {
@@ -1687,6 +1741,11 @@ mod tests {
         );
         let d = parse("\u{feff}a: 1\r\nb: [x, y]\r\n").unwrap();
         assert_eq!(d.root_map().unwrap().entries.len(), 2);
+        let e = parse("a: 1\nb\u{feff}: 2\n").unwrap_err();
+        assert_eq!(e.line, Some(2), "{e}");
+        let e = parse("a: 1 # bell \u{7}\n").unwrap_err();
+        assert_eq!(e.line, Some(1), "{e}");
+        assert!(e.to_string().contains("U+0007"), "{e}");
         assert!(parse("hello").unwrap().root_map().is_err());
         let d = parse("- 1\n- [2, 3]\n").unwrap();
         assert!(matches!(d.root.value, YamlValue::Seq(ref v) if v.len() == 2));

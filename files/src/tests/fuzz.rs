@@ -129,7 +129,7 @@ fn boundary(s: &str, mut i: usize) -> usize {
 }
 
 /// A few random edits of `s`: deletions, insertions of tokens, line swaps and duplications.
-fn mutate(rng: &mut Rng, s: &str) -> String {
+pub(super) fn mutate(rng: &mut Rng, s: &str) -> String {
     let mut out = s.to_string();
     for _ in 0..1 + rng.below(4) {
         let len = out.len().max(1);
@@ -424,7 +424,9 @@ fn same_bits(a: &AmclParams, b: &AmclParams) -> bool {
 fn amcl_never_panics_and_updates_always_read_back() {
     let mut rng = Rng::seed_from_u64(4);
     let mut updated = 0;
-    for i in 0..3000 {
+    // 3300 rounds: the YAML reader refuses unprintable characters and a BOM past the start
+    // (as YAML 1.2 does), so a few more mutations than before fail to parse.
+    for i in 0..3300 {
         let text = if i % 4 == 0 {
             random_text(&mut rng, 30)
         } else {
