@@ -15,10 +15,10 @@ use super::error::GradeResult;
 use super::model::{GradeModel, ModelChoice, ResolvedModel};
 use super::split::{split_readings, Split};
 use crate::pipeline::{fit_and_grade, FitAndGrade, FitConfig, FitStep, Graded, Parts};
-use crate::robot::Warning;
 use inloop_core::error::{Error, ResultExt};
 use inloop_core::TemperatureFit;
 use inloop_core::{BeamModel, BeamParams, CalibrationReport, EmFit, ObservationModel, Rng};
+use inloop_files::Warning;
 
 /// The rows of a grade, in report order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -86,7 +86,7 @@ impl Default for GradeConfig {
     /// Seed 25 (the chapter's), 40 EM iterations, the written row chosen by validation NLL.
     fn default() -> GradeConfig {
         GradeConfig {
-            seed: crate::clinic::BOOK_SEED,
+            seed: crate::book::BOOK_SEED,
             pit_seed: None,
             em_iterations: 40,
             write: None,

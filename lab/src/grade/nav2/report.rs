@@ -10,10 +10,10 @@ use super::laser::Handling;
 use super::reading::Nav2Readings;
 use super::run::{describe, num, Nav2Grade};
 use super::score::Nav2Model;
-use crate::json::JsonWriter;
-use crate::robot::scans::SplitTag;
-use crate::robot::Warning;
 use inloop_core::{CalibrationReport, Rng};
+use inloop_files::scans::SplitTag;
+use inloop_files::JsonWriter;
+use inloop_files::Warning;
 
 /// The nav2 report's schema tag.
 pub const NAV2_REPORT_SCHEMA: &str = "inloop-grade-nav2-v1";
@@ -293,7 +293,7 @@ pub fn nav2_json(data: &Nav2Readings, g: &Nav2Grade, extra: &[Warning]) -> Strin
         w.end_object();
         w.field_number("validation_nll", r.validation_nll);
         w.key("held_out").begin_object();
-        crate::grade::report::write_report(&mut w, &r.report);
+        crate::report_json::write_calibration_report(&mut w, &r.report);
         w.end_object();
         w.end_object();
     }

@@ -5,7 +5,8 @@
 //!
 //! Comma-separated, UTF-8 (a byte-order mark is skipped), `\n` or `\r\n` line ends. Blank
 //! lines and lines whose first non-blank character is `#` are skipped anywhere. Cells are
-//! trimmed; a cell may be wrapped in double quotes (without commas inside).
+//! trimmed; a cell may be wrapped in double quotes, RFC 4180's way (commas inside are the
+//! cell's own, so an ignored `note` column may hold `"left, then right"`).
 //!
 //! The first other line is the header. It must name, in any order:
 //!
@@ -42,9 +43,7 @@ use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 
 use super::error::{ErrorKind, Field, RobotFileError, Warning};
-use super::text::{
-    csv_cells, fmt_f64, parse_csv_number, round_half_away, show, LineAssembler, LineSink,
-};
+use super::text::{csv_cells, fmt_f64, parse_csv_number, show, LineAssembler, LineSink};
 
 /// Most beams one scan row may hold (100,000; a 0.1° lidar has 3,600).
 pub const MAX_BEAMS_PER_SCAN: usize = 100_000;
@@ -693,11 +692,11 @@ impl ScanSink {
                         fmt_f64(angle_max),
                         fmt_f64(angle_min),
                         fmt_f64(inc),
-                        fmt_f64(round_half_away(span.clamp(-1e15, 1e15)) + 1.0)
+                        fmt_f64(libm::round(span.clamp(-1e15, 1e15)) + 1.0)
                     ),
                 ));
             }
-            Some(round_half_away(span) as usize + 1)
+            Some(libm::round(span) as usize + 1)
         } else {
             None
         };
@@ -1048,6 +1047,19 @@ mod tests {
             f.summary.warnings[2].message.contains("1 reading is nan"),
             "{:?}",
             f.summary.warnings
+        );
+    }
+
+    /// An ignored column whose quoted cell holds commas (RFC 4180) is one cell, so the
+    /// ranges after it stay in place.
+    #[test]
+    fn quoted_commas_are_one_cell() {
+        let text =
+            format!("{HEAD},note,r0,r1\n1,2,0.5,-1.5,0.5,0.1,8,\"left, then right\",1.0,2.0\n");
+        let f = parse_all(&text, "scans.csv").unwrap();
+        assert_eq!(
+            f.scans[0].readings,
+            vec![Reading::Range(1.0), Reading::Range(2.0)]
         );
     }
 

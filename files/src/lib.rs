@@ -1,3 +1,5 @@
+//! # inloop-files
+//!
 //! Robot file formats: what a roboticist brings to grade their own robot's beam model.
 //!
 //! - [`map`] and [`pgm`]: a ROS map_server map (YAML + PGM) into [`map::RosMap`] cells,
@@ -7,14 +9,27 @@
 //! - [`amcl`]: nav2 AMCL laser-model parameters, read with nav2's defaults, and written
 //!   back in place;
 //! - [`yaml`]: the YAML subset the two YAML formats need;
+//! - [`json`]: the one JSON writer every report and file uses, and the one float
+//!   formatter ([`fmt_f64`]) every format writes numbers with;
 //! - [`error`]: [`RobotFileError`], which names the file, line and field at fault, and
 //!   [`Warning`].
 //!
-//! Pure `core` + `alloc`, no dependencies and no panics on any input, so the browser and
-//! the command line read the same bytes into the same values.
+//! Pure `core` + `alloc` (and `libm`), no panics on any input, so the browser and the
+//! command line read the same bytes into the same values. The crate knows no simulated
+//! world: the lab turns a [`RosMap`] into its ray caster's grid (`inloop_lab::grade`), so
+//! the arrows point one way, core <- files <- lab.
+
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+extern crate alloc;
+#[cfg(test)]
+extern crate std;
 
 pub mod amcl;
 pub mod error;
+pub mod json;
 pub mod map;
 pub mod pairs;
 pub mod pgm;
@@ -30,6 +45,7 @@ pub use amcl::{
     AmclUpdate, LaserModel,
 };
 pub use error::{ErrorKind, Field, RobotFileError, Warning};
+pub use json::{fmt_f64, JsonWriter};
 pub use map::{
     load_map, parse_map_yaml, write_map_yaml, write_pgm, Cell, MapMode, MapYaml, OccupancyRule,
     RosMap,
