@@ -14,7 +14,7 @@ use plotters::prelude::*;
 
 use crate::backend::{CanvasBackend, PageBackend};
 use crate::canvas::Canvas2d;
-use crate::error::{WidgetError, WidgetResult};
+use crate::error::{plot_err, WidgetResult};
 use crate::map::MapRects;
 use crate::paint;
 use crate::picture::{ClinicGeometry, ClinicPicture};
@@ -79,11 +79,6 @@ pub fn palette(dark: bool) -> Palette {
             robot: RGBColor(20, 140, 80),
         }
     }
-}
-
-/// Turns any plotters error into a readable widget error.
-pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> WidgetError {
-    WidgetError::new(format!("drawing failed: {e:?}"))
 }
 
 /// The page's backend on a checked canvas.

@@ -28,6 +28,12 @@ pub fn in_field<T>(config: &str, field: &str, check: WidgetResult<T>) -> WidgetR
     check.map_err(|e| e.in_field(config, field))
 }
 
+/// Turns a drawing backend's error (plotters' or the pixel painter's) into a readable
+/// widget error; both `draw` and `paint` report through it.
+pub(crate) fn plot_err<E: fmt::Debug>(e: E) -> WidgetError {
+    WidgetError::new(format!("drawing failed: {e:?}"))
+}
+
 impl fmt::Display for WidgetError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.0)

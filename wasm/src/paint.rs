@@ -16,8 +16,7 @@ use plotters_backend::{BackendCoord, DrawingBackend};
 
 use crate::backend::PageBackend;
 use crate::canvas::Canvas2d;
-use crate::draw::plot_err;
-use crate::error::WidgetResult;
+use crate::error::{plot_err, WidgetResult};
 use crate::map::MapRects;
 use crate::raster::{self, Square};
 
