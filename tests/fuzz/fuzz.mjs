@@ -457,7 +457,8 @@ if (!alive.ok) stats.deaths++;
 // The handles held here are all the modules hold (nothing leaked, no borrow left set).
 const held = Object.fromEntries(Object.entries(pools).map(([k, p]) => [k, p.live.length]));
 const counted = { ...page.m.liveHandles(), ...clinic.m.liveHandles(), ...grade.m.liveHandles() };
-const leaked = Object.keys(held).filter((k) => counted[k] !== held[k]).map((k) => `${k}: ${counted[k]} alive, ${held[k]} held`);
+// A kind a module never made is absent from its liveHandles: none alive.
+const leaked = Object.keys(held).filter((k) => (counted[k] ?? 0) !== held[k]).map((k) => `${k}: ${counted[k] ?? 0} alive, ${held[k]} held`);
 
 const memoryEnd = modules.map((m) => m.memory.buffer.byteLength);
 const growth = memoryEnd.map((b, k) => b - (memoryBase?.[k] ?? b));

@@ -668,20 +668,6 @@ impl SeedSpreadVm {
     }
 }
 
-/// The clinic example's `--json` report for `seed`, computed here (for the
-/// native-versus-wasm32 determinism check): the same call, so the same bytes. Only the
-/// Node build for that check has it (feature `report-json`): the page does not need it.
-#[cfg(feature = "report-json")]
-pub fn report_json(seed: f64, extra_seeds: f64) -> WidgetResult<String> {
-    use inloop_lab::clinic_report_json;
-    let seed = check_seed(seed)?;
-    let extra = crate::error::check_count("extra seeds", extra_seeds, 0, 1000)?;
-    Ok(clinic_report_json(
-        &ClinicConfig::book().with_seed(seed),
-        extra,
-    )?)
-}
-
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]

@@ -6,12 +6,12 @@
 //! budget:
 //! - [`GradeVm`], the state machine the Worker drives (map, model, the log pushed in
 //!   slices, then the grade under Chapter 10's score or nav2's, as the command line's
-//!   `--score`; nav2's reads the log a second time, as nav2 receives it), exported as the `Grader` class only in the build with the
-//!   `grade` feature (`web/pkg-grade`, loaded by the Worker when a grade starts), so the
-//!   page's own module stays within its size budget;
-//! - `drawGradeRow`, on the page's thread: one graded row's reliability diagram and PIT
-//!   histogram, drawn from the numbers of the report the Worker sent back ([`GradeRowView`]).
-//!   It is in the page's module (feature `page`), where all the drawing is.
+//!   `--score`; nav2's reads the log a second time, as nav2 receives it), exported as the
+//!   `Grader` class by `handles/grade.rs`, only in the grade's Worker module
+//!   (`web/pkg-grade`, loaded when a grade starts), so the page's stays within its budget;
+//! - [`GradeRowView`], on the page's thread: one graded row's reliability diagram and PIT
+//!   histogram, from the numbers of the report the Worker sent back, drawn by the page's
+//!   `drawGradeRow` (`handles/page/grade_row.rs`), where all the drawing is.
 
 use inloop_lab::grade::nav2::{
     chapter10_given, nav2_grade_files, params_of, Nav2Map, Nav2Readings, Nav2ScanReader,
@@ -21,17 +21,9 @@ use inloop_lab::grade::{
     GradeRow, GradeStep, ModelChoice, PairReader, Readings, ScanReader,
 };
 use serde::Serialize;
-#[cfg(any(feature = "grade", feature = "page"))]
-use wasm_bindgen::prelude::*;
 
-#[cfg(feature = "page")]
-use crate::draw;
 use crate::error::{check_count, check_seed, in_field, Short, WidgetError, WidgetResult};
 use crate::input::{Fields, Value};
-#[cfg(any(feature = "grade", feature = "page"))]
-use crate::js;
-#[cfg(any(feature = "grade", feature = "page"))]
-use crate::limits::MAX_NAME_CHARS;
 use crate::picture::ClinicPicture;
 
 impl From<inloop_lab::grade::GradeError> for WidgetError {
@@ -567,48 +559,6 @@ impl GradeRowView<'_> {
     }
 }
 
-/// Draws one graded row of the report as the clinic draws its own: the reliability
-/// diagram (`nominal`, `empirical`, 15 each, from the row's `reliability`) and the PIT
-/// histogram (`histogram`, its 15 counts). In the page's module (feature `page`): the
-/// grade's Worker module carries no drawing. Every argument is checked before drawing.
-#[cfg(feature = "page")]
-#[wasm_bindgen(js_name = drawGradeRow)]
-#[allow(clippy::too_many_arguments)]
-pub fn draw_grade_row(
-    label: JsValue,
-    ece: JsValue,
-    pit_chi2: JsValue,
-    n: JsValue,
-    nominal: JsValue,
-    empirical: JsValue,
-    histogram: JsValue,
-    reliability: JsValue,
-    pit: JsValue,
-    dpr: JsValue,
-    dark: JsValue,
-) -> Result<(), JsError> {
-    let bins = 4 * inloop_core::N_BINS;
-    let label = js::string("label", &label, MAX_NAME_CHARS)?;
-    let nominal = js::f64_array("nominal", &nominal, bins)?;
-    let empirical = js::f64_array("empirical", &empirical, bins)?;
-    let histogram = js::f64_array("histogram", &histogram, bins)?;
-    let row = GradeRowView {
-        label: &label,
-        ece: js::number("ece", &ece)?,
-        pit_chi2: js::number("pit_chi2", &pit_chi2)?,
-        n: js::number("n", &n)?,
-        nominal: &nominal,
-        empirical: &empirical,
-        histogram: &histogram,
-    };
-    let snap = row.snapshot()?;
-    let reliability = crate::canvas::Canvas2d::from_js("reliability canvas", &reliability)?;
-    let pit = crate::canvas::Canvas2d::from_js("PIT canvas", &pit)?;
-    let (dpr, dark) = crate::handles::draw_args(&dpr, &dark)?;
-    draw::clinic_reliability(&snap, draw::on_canvas(&reliability), dpr, dark)?;
-    Ok(draw::clinic_pit(&snap, draw::on_canvas(&pit), dpr, dark)?)
-}
-
 impl GradeOptions {
     /// The fields of the options object, as the page spells them.
     pub const FIELDS: [&'static str; 5] = ["seed", "pit_seed", "em_iterations", "write", "score"];
@@ -650,202 +600,6 @@ impl JsBeamParams {
             lambda_short: f.required_number("lambda_short")?,
         })
     }
-}
-
-#[cfg(feature = "grade")]
-thread_local! {
-    static GRADERS: crate::registry::Registry<GradeVm> =
-        const { crate::registry::Registry::new("Grader") };
-}
-
-/// The live graders.
-#[cfg(feature = "grade")]
-pub(crate) fn live() -> [(&'static str, usize); 1] {
-    [("Grader", GRADERS.with(crate::registry::Registry::len))]
-}
-
-/// A file name argument (a label in messages and reports).
-#[cfg(feature = "grade")]
-fn name_arg(what: &str, value: &JsValue) -> WidgetResult<String> {
-    js::string(what, value, MAX_NAME_CHARS)
-}
-
-/// A grader with no files yet and nav2's defaults as the model (only in the `grade`
-/// build, `web/pkg-grade`); its handle. `web/lib/handles.mjs` wraps it as `Grader`.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderNew)]
-pub fn grader_new() -> Result<f64, JsError> {
-    Ok(crate::handles::insert(&GRADERS, GradeVm::new()?)?)
-}
-
-/// Drops a grader.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderFree)]
-pub fn grader_free(h: JsValue) -> Result<(), JsError> {
-    Ok(crate::handles::free(&GRADERS, &h)?)
-}
-
-/// Refuses a file larger than its kind's limit (`"yaml"`, `"pgm"`, `"log"`), before reading it.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderCheckSize)]
-pub fn grader_check_size(name: JsValue, kind: JsValue, size: JsValue) -> Result<(), JsError> {
-    let name = name_arg("file name", &name)?;
-    let kind = js::id("file kind", &kind)?;
-    let size = js::number("file size", &size)?;
-    Ok(GradeVm::check_size(&name, &kind, size)?)
-}
-
-/// Reads the map (YAML text, image bytes).
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderSetMap)]
-pub fn grader_set_map(
-    h: JsValue,
-    yaml: JsValue,
-    yaml_name: JsValue,
-    pgm: JsValue,
-    pgm_name: JsValue,
-) -> Result<(), JsError> {
-    let yaml_name = name_arg("map YAML name", &yaml_name)?;
-    let pgm_name = name_arg("map image name", &pgm_name)?;
-    let yaml = js::string("map YAML", &yaml, FileKind::Yaml.max_bytes() as usize)?;
-    let pgm = js::u8_array("map image", &pgm, FileKind::Pgm.max_bytes() as usize)?;
-    Ok(crate::handles::with(&GRADERS, &h, |vm| {
-        vm.set_map(&yaml, &yaml_name, &pgm, &pgm_name)
-    })?)
-}
-
-/// The model from an AMCL parameter file or a model file.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderSetModelFile)]
-pub fn grader_set_model_file(h: JsValue, text: JsValue, name: JsValue) -> Result<(), JsError> {
-    let name = name_arg("model file name", &name)?;
-    let text = js::string("model file", &text, FileKind::Yaml.max_bytes() as usize)?;
-    Ok(crate::handles::with(&GRADERS, &h, |vm| {
-        vm.set_model_file(&text, &name)
-    })?)
-}
-
-/// The model: the hand-tuned family at `sigma_hit` metres.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderSetHandTuned)]
-pub fn grader_set_hand_tuned(h: JsValue, sigma_hit: JsValue) -> Result<(), JsError> {
-    let sigma_hit = js::number("sigma_hit", &sigma_hit)?;
-    Ok(crate::handles::with(&GRADERS, &h, |vm| {
-        vm.set_hand_tuned(sigma_hit)
-    })?)
-}
-
-/// The model: a typed beam model `{z_hit, z_short, z_max, z_rand, sigma_hit, lambda_short}`.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderSetBeam)]
-pub fn grader_set_beam(h: JsValue, params: JsValue) -> Result<(), JsError> {
-    let params = JsBeamParams::from_value(js::config("typed beam model", &params)?)?;
-    Ok(crate::handles::with(&GRADERS, &h, |vm| {
-        vm.set_beam(params)
-    })?)
-}
-
-/// Starts a scan log of `size` bytes.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderBeginScans)]
-pub fn grader_begin_scans(h: JsValue, name: JsValue, size: JsValue) -> Result<(), JsError> {
-    let name = name_arg("log name", &name)?;
-    let size = js::number("log size", &size)?;
-    Ok(crate::handles::with(&GRADERS, &h, |vm| {
-        vm.begin_scans(&name, size)
-    })?)
-}
-
-/// Starts a pair file of `size` bytes; `max_range` metres, or NaN (or undefined) when the
-/// file states it.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderBeginPairs)]
-pub fn grader_begin_pairs(
-    h: JsValue,
-    name: JsValue,
-    size: JsValue,
-    max_range: JsValue,
-) -> Result<(), JsError> {
-    let name = name_arg("log name", &name)?;
-    let size = js::number("log size", &size)?;
-    let max_range = if max_range.is_undefined() || max_range.is_null() {
-        None
-    } else {
-        Some(js::number("max_range", &max_range)?).filter(|m| !m.is_nan())
-    };
-    Ok(crate::handles::with(&GRADERS, &h, |vm| {
-        vm.begin_pairs(&name, size, max_range)
-    })?)
-}
-
-/// The score a grade with `options` uses (`"nav2"` or `"chapter10"`), once the log's first
-/// pass has finished: `"nav2"` asks for the nav2 pass before the grade.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderScore)]
-pub fn grader_score(h: JsValue, options: JsValue) -> Result<String, JsError> {
-    let options = GradeOptions::from_value(js::config("grade options", &options)?)?;
-    let asked = options.score()?;
-    let score = crate::handles::with(&GRADERS, &h, |vm| vm.score(asked))?;
-    Ok(score.id().into())
-}
-
-/// Starts the scan log's nav2 pass (the same file again, `size` bytes), after its first.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderBeginNav2Scans)]
-pub fn grader_begin_nav2_scans(h: JsValue, name: JsValue, size: JsValue) -> Result<(), JsError> {
-    let name = name_arg("log name", &name)?;
-    let size = js::number("log size", &size)?;
-    Ok(crate::handles::with(&GRADERS, &h, |vm| {
-        vm.begin_nav2_scans(&name, size)
-    })?)
-}
-
-/// Feeds a slice of the log (a Uint8Array); returns `{bytes, rows}` read so far.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderPush)]
-pub fn grader_push(h: JsValue, bytes: JsValue) -> Result<JsValue, JsError> {
-    let bytes = js::u8_array("log slice", &bytes, crate::limits::MAX_PUSH_BYTES)?;
-    let p = crate::handles::with(&GRADERS, &h, |vm| vm.push(&bytes))?;
-    crate::handles::to_js(&p)
-}
-
-/// Ends the log.
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderFinish)]
-pub fn grader_finish(h: JsValue) -> Result<(), JsError> {
-    Ok(crate::handles::with(&GRADERS, &h, |vm| vm.finish())?)
-}
-
-/// Grades; `progress(step, steps, text)` is called as each step starts (an exception it
-/// throws is caught and ignored; a call back into this grader meanwhile is refused as
-/// busy). Returns `{score, report_json, report_markdown, amcl_yaml, model_json,
-/// readings_csv}` (the last two as the score writes them, else undefined).
-#[cfg(feature = "grade")]
-#[wasm_bindgen(js_name = graderGrade)]
-pub fn grader_grade(h: JsValue, options: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
-    let options = GradeOptions::from_value(js::config("grade options", &options)?)?;
-    let config = options.config()?;
-    let score = options.score()?;
-    let progress = if progress.is_undefined() {
-        None
-    } else {
-        Some(js::function("progress", &progress)?)
-    };
-    let out = crate::handles::with(&GRADERS, &h, |vm| {
-        let mut report = |step: GradeStep| {
-            if let Some(progress) = &progress {
-                // Declared `catch` by js-sys: a failing callback must not stop the grade.
-                let _ = progress.call3(
-                    &JsValue::NULL,
-                    &JsValue::from(step.index() as f64),
-                    &JsValue::from(GradeStep::ALL.len() as f64),
-                    &JsValue::from_str(step.describe()),
-                );
-            }
-        };
-        vm.grade(&config, score, &mut report)
-    })?;
-    crate::handles::to_js(&out)
 }
 
 #[cfg(test)]

@@ -55,5 +55,3 @@ pub mod weights;
 mod fuzz_tests;
 
 pub use handles::{book_seed, draw_seed, start, widget_constants};
-#[cfg(feature = "report-json")]
-pub use handles::{clinic_json, clinic_json_seeds};

@@ -12,14 +12,37 @@
 //! module: a call on the same table is then answered "busy", never a second borrow.
 
 use std::cell::{Cell, RefCell};
+use std::thread::LocalKey;
+
+use wasm_bindgen::JsValue;
 
 use crate::error::{WidgetError, WidgetResult};
+use crate::js;
 
 /// The largest handle: 2^53, the last integer a JavaScript number holds exactly.
 const MAX_HANDLE: u64 = 1 << 53;
 
 thread_local! {
     static NEXT: Cell<u64> = const { Cell::new(1) };
+    /// How many objects of each kind made so far are alive, kept by every table's
+    /// `insert` and `remove`, so `liveHandles` needs no list of the kinds a module holds.
+    static LIVE: RefCell<Vec<(&'static str, usize)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Adds `change` to the count of `what`'s live objects.
+fn count(what: &'static str, change: isize) {
+    LIVE.with(|live| {
+        let mut live = live.borrow_mut();
+        match live.iter_mut().find(|(k, _)| *k == what) {
+            Some((_, n)) => *n = n.saturating_add_signed(change),
+            None => live.push((what, change.max(0) as usize)),
+        }
+    });
+}
+
+/// Every kind of object made so far, with how many of it are alive, in the order first made.
+pub fn live() -> Vec<(&'static str, usize)> {
+    LIVE.with(|live| live.borrow().clone())
 }
 
 /// A table of live objects of one kind, named `what` in messages. A page holds a handful
@@ -65,6 +88,7 @@ impl<T> Registry<T> {
             .try_borrow_mut()
             .map_err(|_| self.busy())?
             .push((id, item));
+        count(self.what, 1);
         Ok(id as f64)
     }
 
@@ -114,7 +138,9 @@ impl<T> Registry<T> {
         };
         // Dropped after the table is released: a drop runs no JavaScript, but keep the
         // borrow short anyway.
-        removed.map(drop).ok_or_else(|| self.missing(id))
+        removed.map(drop).ok_or_else(|| self.missing(id))?;
+        count(self.what, -1);
+        Ok(())
     }
 
     /// How many objects of this kind are alive.
@@ -126,6 +152,39 @@ impl<T> Registry<T> {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+}
+
+/// The handle argument of a call on a `what` (a number; the registry checks the rest).
+pub fn handle(what: &str, value: &JsValue) -> WidgetResult<f64> {
+    js::number(&format!("the {what} handle"), value)
+}
+
+/// Runs `f` on the object `handle` names in `table` (the thread-local registry of its kind).
+pub fn with<T: 'static, R>(
+    table: &'static LocalKey<Registry<T>>,
+    handle_value: &JsValue,
+    f: impl FnOnce(&mut T) -> WidgetResult<R>,
+) -> WidgetResult<R> {
+    table.with(|t| {
+        let h = handle(t.what(), handle_value)?;
+        t.with(h, f)
+    })
+}
+
+/// Adds `item` to `table`; its handle.
+pub fn insert<T: 'static>(table: &'static LocalKey<Registry<T>>, item: T) -> WidgetResult<f64> {
+    table.with(|t| t.insert(item))
+}
+
+/// Drops the object `handle` names in `table`.
+pub fn free<T: 'static>(
+    table: &'static LocalKey<Registry<T>>,
+    handle_value: &JsValue,
+) -> WidgetResult<()> {
+    table.with(|t| {
+        let h = handle(t.what(), handle_value)?;
+        t.remove(h)
+    })
 }
 
 #[cfg(test)]
@@ -159,5 +218,7 @@ mod tests {
         let inner = a.with(h2, |_| Ok(a.with(h2, |v| Ok(*v)))).unwrap();
         assert!(inner.unwrap_err().0.contains("busy"));
         assert_eq!(a.len(), 1);
+        let counted = |what| live().iter().find(|(k, _)| *k == what).map(|(_, n)| *n);
+        assert_eq!((counted("Thing"), counted("Other")), (Some(1), None));
     }
 }

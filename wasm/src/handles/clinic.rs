@@ -5,26 +5,16 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::{free, insert, to_js, with, JsResult};
-#[cfg(feature = "report-json")]
-use crate::clinic::report_json;
+use super::{to_js, JsResult};
 use crate::clinic::{ClinicVm, SeedSpreadVm};
 use crate::js;
 use crate::limits::{MAX_NAME_CHARS, MAX_WEIGHTS_BYTES};
-use crate::registry::Registry;
+use crate::registry::{free, insert, with, Registry};
 use crate::weights::parse_weights;
 
 thread_local! {
     static CLINICS: Registry<ClinicVm> = const { Registry::new("Clinic") };
     static SPREADS: Registry<SeedSpreadVm> = const { Registry::new("SeedSpread") };
-}
-
-/// The live objects of this file's kinds.
-pub(super) fn live() -> [(&'static str, usize); 2] {
-    [
-        ("Clinic", CLINICS.with(Registry::len)),
-        ("SeedSpread", SPREADS.with(Registry::len)),
-    ]
 }
 
 /// The Calibration Clinic for `seed`: builds the scene (readings and ray casts: the slow
@@ -187,20 +177,4 @@ pub fn spread_done(h: JsValue) -> JsResult<f64> {
 pub fn spread_view(h: JsValue) -> JsResult<JsValue> {
     let view = with(&SPREADS, &h, |vm| vm.view())?;
     to_js(&view)
-}
-
-/// The clinic example's `--json` report for `seed`, with the example's default
-/// 20 robustness seeds: byte-identical to the native run (the determinism check).
-#[cfg(feature = "report-json")]
-#[wasm_bindgen]
-pub fn clinic_json(seed: JsValue) -> JsResult<String> {
-    Ok(report_json(js::number("seed", &seed)?, 20.0)?)
-}
-
-/// [`clinic_json`] with a chosen number of robustness seeds.
-#[cfg(feature = "report-json")]
-#[wasm_bindgen(js_name = clinicJsonSeeds)]
-pub fn clinic_json_seeds(seed: JsValue, extra_seeds: JsValue) -> JsResult<String> {
-    let seed = js::number("seed", &seed)?;
-    Ok(report_json(seed, js::number("extra seeds", &extra_seeds)?)?)
 }

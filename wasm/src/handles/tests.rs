@@ -6,8 +6,11 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use super::clinic::*;
-use super::page::*;
+use super::page::draw_args;
+use super::page::tempering::*;
+use super::page::trainer::*;
 use crate::limits::{max_lab_steps_per_call, MAX_WEIGHTS_BYTES};
+use crate::registry::with;
 
 /// The message of a refusal (the test fails if the call was not refused).
 fn refused<T>(r: Result<T, JsError>) -> String {
@@ -116,7 +119,7 @@ fn wrong_types_are_named() {
     let canvas = JsValue::NULL;
     let e = refused(trainer_draw_loss(t.clone(), canvas, num(1.0), num(0.5)));
     assert!(e.contains("loss canvas"), "{e}");
-    let e = refused(super::draw_args(&num(1.0), &num(0.5)).map_err(JsError::from));
+    let e = refused(draw_args(&num(1.0), &num(0.5)).map_err(JsError::from));
     assert_eq!(e, "dark must be true or false (got number)");
     let e = refused(trainer_set_loss(t.clone(), num(1.0)));
     assert_eq!(e, "loss must be a string (got number)");
@@ -306,7 +309,7 @@ fn svg_exports_draw_the_view_model() {
     );
     assert!(svg.trim_end().ends_with("</svg>"));
     assert!(svg.contains("evidence loss per step (nats)"));
-    let history = super::with(&TRAINERS, &t, |vm| Ok(vm.history().len())).unwrap();
+    let history = with(&TRAINERS, &t, |vm| Ok(vm.history().len())).unwrap();
     assert!(history > 0);
     assert_eq!(polylines(&svg, &hex(pal.mean)), vec![history]);
     // The series plot: the filter mean over the whole 60-step log (shorter than the view's

@@ -4,21 +4,17 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::{canvas_arg, draw_args, free, insert, svg_args, svg_document, with, JsResult};
+use super::{canvas_arg, draw_args, svg_args, svg_document, unknown_panel};
 use crate::draw;
 use crate::error::WidgetError;
+use crate::handles::JsResult;
 use crate::js;
 use crate::limits::MAX_PICTURE_VALUES;
 use crate::picture::ClinicViewVm;
-use crate::registry::Registry;
+use crate::registry::{free, insert, with, Registry};
 
 thread_local! {
     static VIEWS: Registry<ClinicViewVm> = const { Registry::new("ClinicView") };
-}
-
-/// The live objects of this file's kind.
-pub(super) fn live() -> [(&'static str, usize); 1] {
-    [("ClinicView", VIEWS.with(Registry::len))]
 }
 
 /// A view with nothing to draw until a geometry and a picture have arrived; its handle.
@@ -124,10 +120,7 @@ pub fn clinic_view_svg(
             "pit" => draw::clinic_pit(picture, target, dpr, dark),
             "before" => draw::clinic_map_before(vm.map(), geometry, target, dpr, dark),
             "after" => draw::clinic_map_after(vm.map(), geometry, picture, target, dpr, dark),
-            other => Err(super::page::unknown(
-                other,
-                "reliability, pit, before, after",
-            )),
+            other => Err(unknown_panel(other, "reliability, pit, before, after")),
         })
     })?)
 }

@@ -1,28 +1,17 @@
-//! The page's handles: the Differentiable Filter Trainer and the Tempering Lab.
-//!
-//! `web/lib/handles.mjs` wraps them as the classes `FilterTrainer` and `TemperingLab`.
+//! The Differentiable Filter Trainer's handles; `web/lib/handles.mjs` wraps them as the
+//! class `FilterTrainer`.
 
 use wasm_bindgen::prelude::*;
 
-use super::{canvas_arg, draw_args, free, insert, svg_args, svg_document, to_js, with, JsResult};
+use super::{canvas_arg, draw_args, svg_args, svg_document, unknown_panel};
 use crate::draw;
-use crate::error::WidgetError;
+use crate::handles::{to_js, JsResult};
 use crate::js;
-use crate::registry::Registry;
-use crate::tempering_lab::{TemperingLabPreset, TemperingLabVm};
+use crate::registry::{free, insert, with, Registry};
 use crate::trainer::{LossKind, TrainerConfig, TrainerVm};
 
 thread_local! {
-    pub(super) static TRAINERS: Registry<TrainerVm> = const { Registry::new("FilterTrainer") };
-    static LABS: Registry<TemperingLabVm> = const { Registry::new("TemperingLab") };
-}
-
-/// The live objects of this file's kinds.
-pub(super) fn live() -> [(&'static str, usize); 2] {
-    [
-        ("FilterTrainer", TRAINERS.with(Registry::len)),
-        ("TemperingLab", LABS.with(Registry::len)),
-    ]
+    pub(crate) static TRAINERS: Registry<TrainerVm> = const { Registry::new("FilterTrainer") };
 }
 
 /// A trainer (the widget after `train_dkf`, F4-F5) from a preset object (`{seed, steps,
@@ -153,110 +142,4 @@ pub fn trainer_svg(
             other => Err(unknown_panel(other, "series, loss, params")),
         })
     })?)
-}
-
-/// An SVG request for a plot this widget does not have.
-fn unknown_panel(name: &str, valid: &str) -> WidgetError {
-    WidgetError::new(format!(
-        "panel: no plot called '{name}'; this widget's plots are {valid}"
-    ))
-}
-
-/// A Tempering Lab (F3: MCL with p(z|x)^kappa on a kidnapped robot) from a preset object
-/// (`{seed, nParticles, kappa}`; every field optional); its handle.
-#[wasm_bindgen(js_name = labNew)]
-pub fn lab_new(config: JsValue) -> JsResult<f64> {
-    let config = TemperingLabPreset::from_value(js::config("lab config", &config)?)?;
-    Ok(insert(&LABS, TemperingLabVm::new(config)?)?)
-}
-
-/// Drops a lab.
-#[wasm_bindgen(js_name = labFree)]
-pub fn lab_free(h: JsValue) -> JsResult<()> {
-    Ok(free(&LABS, &h)?)
-}
-
-/// Runs `steps` steps (drive, kidnap when due, weight, resample), at most
-/// `labMaxStepsPerCall`.
-#[wasm_bindgen(js_name = labStep)]
-pub fn lab_step(h: JsValue, steps: JsValue) -> JsResult<()> {
-    let steps = js::number("steps", &steps)?;
-    Ok(with(&LABS, &h, |vm| vm.step(steps))?)
-}
-
-/// The most steps one `labStep` runs with this lab's particles (the page slices more).
-#[wasm_bindgen(js_name = labMaxStepsPerCall)]
-pub fn lab_max_steps_per_call(h: JsValue) -> JsResult<f64> {
-    Ok(with(&LABS, &h, |vm| Ok(vm.max_steps_per_call() as f64))?)
-}
-
-/// Back to step 0 with the same seed, keeping kappa.
-#[wasm_bindgen(js_name = labReset)]
-pub fn lab_reset(h: JsValue) -> JsResult<()> {
-    Ok(with(&LABS, &h, |vm| {
-        vm.reset();
-        Ok(())
-    })?)
-}
-
-/// Sets kappa (0.1-5) from the next step on.
-#[wasm_bindgen(js_name = labSetKappa)]
-pub fn lab_set_kappa(h: JsValue, kappa: JsValue) -> JsResult<()> {
-    let kappa = js::number("kappa", &kappa)?;
-    Ok(with(&LABS, &h, |vm| vm.set_kappa(kappa))?)
-}
-
-/// The tiles' numbers.
-#[wasm_bindgen(js_name = labSnapshot)]
-pub fn lab_snapshot(h: JsValue) -> JsResult<JsValue> {
-    let snap = with(&LABS, &h, |vm| Ok(vm.snapshot()))?;
-    to_js(&snap)
-}
-
-/// Draws the map with the particles (alone: a slow device redraws the ESS history less
-/// often than the map).
-#[wasm_bindgen(js_name = labDrawMap)]
-pub fn lab_draw_map(h: JsValue, canvas: JsValue, dpr: JsValue, dark: JsValue) -> JsResult<()> {
-    let canvas = canvas_arg("map canvas", &canvas)?;
-    let (dpr, dark) = draw_args(&dpr, &dark)?;
-    Ok(with(&LABS, &h, |vm| {
-        draw::tempering_map(vm, draw::on_canvas(&canvas), dpr, dark)
-    })?)
-}
-
-/// Draws the ESS history (alone).
-#[wasm_bindgen(js_name = labDrawEss)]
-pub fn lab_draw_ess(h: JsValue, canvas: JsValue, dpr: JsValue, dark: JsValue) -> JsResult<()> {
-    let canvas = canvas_arg("ESS canvas", &canvas)?;
-    let (dpr, dark) = draw_args(&dpr, &dark)?;
-    Ok(with(&LABS, &h, |vm| {
-        draw::tempering_ess(vm, draw::on_canvas(&canvas), dpr, dark)
-    })?)
-}
-
-/// One of the lab's plots (`"map"` or `"ess"`) as an SVG document (see `trainerSvg`).
-#[wasm_bindgen(js_name = labSvg)]
-pub fn lab_svg(
-    h: JsValue,
-    panel: JsValue,
-    measure: JsValue,
-    css_width: JsValue,
-    css_height: JsValue,
-    dpr: JsValue,
-    dark: JsValue,
-) -> JsResult<String> {
-    let panel = js::id("panel", &panel)?;
-    let args = svg_args(&measure, &css_width, &css_height, &dpr, &dark)?;
-    Ok(with(&LABS, &h, |vm| {
-        svg_document(&args, |target, dpr, dark| match panel.as_str() {
-            "map" => draw::tempering_map(vm, target, dpr, dark),
-            "ess" => draw::tempering_ess(vm, target, dpr, dark),
-            other => Err(unknown_panel(other, "map, ess")),
-        })
-    })?)
-}
-
-/// The plot names of this file's kinds, for `clinic_view`'s message.
-pub(super) fn unknown(name: &str, valid: &str) -> WidgetError {
-    unknown_panel(name, valid)
 }
