@@ -11,7 +11,7 @@
 //! canvas method while drawing, the grade's progress callback) may call back into the
 //! module: a call on the same table is then answered "busy", never a second borrow.
 
-use std::cell::{Cell, RefCell};
+use std::cell::{Cell, RefCell, RefMut};
 use std::thread::LocalKey;
 
 use wasm_bindgen::JsValue;
@@ -119,13 +119,23 @@ impl<T> Registry<T> {
         handle: f64,
         f: impl FnOnce(&mut T) -> WidgetResult<R>,
     ) -> WidgetResult<R> {
+        f(&mut *self.slot(handle)?)
+    }
+
+    /// The object with this handle, borrowed for one call: the part of [`Registry::with`]
+    /// that does not depend on the call, kept out of line so that it is compiled once per
+    /// kind instead of once per export (a module's size budget).
+    #[inline(never)]
+    fn slot(&self, handle: f64) -> WidgetResult<RefMut<'_, T>> {
         let id = self.key(handle)?;
-        let mut items = self.items.try_borrow_mut().map_err(|_| self.busy())?;
-        let item = items
-            .iter_mut()
-            .find(|(k, _)| *k == id)
-            .ok_or_else(|| self.missing(id))?;
-        f(&mut item.1)
+        let items = self.items.try_borrow_mut().map_err(|_| self.busy())?;
+        RefMut::filter_map(items, |items| {
+            items
+                .iter_mut()
+                .find(|(k, _)| *k == id)
+                .map(|(_, item)| item)
+        })
+        .map_err(|_| self.missing(id))
     }
 
     /// Removes the object with this handle (its memory is released).
