@@ -104,19 +104,48 @@ ensure_chromium() {
 
 # ---------------------------------------------------------------- builds
 
-# wasm_size [FILE [NOTE]]: a module's size, raw and gzipped (default: the page's module,
-# against its 150 KB budget). The page's modules are web/pkg (the trainer and the Tempering
-# Lab) and web/pkg-clinic (the Clinic, in its worker and on the page); each must stay within
-# the budget.
-wasm_size() {
-  local wasm="${1:-web/pkg/inloop_wasm_bg.wasm}" note="${2:-target <= 150 KB}"
-  [ -f "$wasm" ] || return 0
-  local raw gz
-  raw=$(wc -c <"$wasm")
-  gz=$(gzip -9 -c "$wasm" | wc -c)
-  awk -v raw="$raw" -v gz="$gz" -v file="$wasm" -v note="$note" 'BEGIN {
-    printf "wasm size (%s): %d bytes raw (%.1f KB), %d bytes gzip (%.1f KB; %s)\n",
-      file, raw, raw / 1024, gz, gz / 1024, note }'
+# The wasm modules built from inloop-wasm into web/, one entry each: its directory under
+# web/ | its cargo features | inloop-lab's opt-level in it (empty: core's) | its gzip budget
+# in KB | the budget's reason. build_web builds them, wasm_sizes and the size stage hold
+# them to their budgets, copy_widget_files copies them and the bench records their sizes.
+WASM_MODULES=(
+  "pkg|page||150|the page's: the trainer, the Tempering Lab and the Clinic's drawing, loaded with the page"
+  "pkg-clinic|clinic|z|150|the Clinic's worker's (its lab code runs there, its hot loops are core's), loaded with the page"
+  "pkg-grade|grade|z|180|the grade Worker's: fetched only by that Worker, when a grade starts, never while the page loads"
+)
+
+# module_field ENTRY N: field N (1-5) of a WASM_MODULES entry.
+module_field() { cut -d'|' -f"$2" <<<"$1"; }
+
+# The directories under web/ of every module, separated by spaces.
+module_dirs() {
+  local entry dirs=""
+  for entry in "${WASM_MODULES[@]}"; do dirs+="${dirs:+ }$(module_field "$entry" 1)"; done
+  printf '%s' "$dirs"
+}
+
+# wasm_sizes: every module's size, raw and gzipped, against its budget; fails naming each
+# module over its budget (the size stage; build_web prints the same lines).
+wasm_sizes() {
+  local entry dir budget wasm raw gz over=0
+  for entry in "${WASM_MODULES[@]}"; do
+    dir="$(module_field "$entry" 1)"
+    budget="$(module_field "$entry" 4)"
+    wasm="web/$dir/inloop_wasm_bg.wasm"
+    [ -f "$wasm" ] || { echo "wasm size: $wasm is missing (build_web first)" >&2; return 1; }
+    raw=$(wc -c <"$wasm")
+    gz=$(gzip -9 -c "$wasm" | wc -c)
+    awk -v raw="$raw" -v gz="$gz" -v dir="web/$dir" -v budget="$budget" -v why="$(module_field "$entry" 5)" 'BEGIN {
+      printf "wasm size (%s): %d bytes raw (%.1f KB), %d bytes gzip (%.1f KB; budget %d KB: %s)\n",
+        dir, raw, raw / 1024, gz, gz / 1024, budget, why }'
+    if [ "$gz" -gt $((budget * 1024)) ]; then
+      awk -v gz="$gz" -v dir="web/$dir" -v budget="$budget" 'BEGIN {
+        printf "wasm size: %s is over its budget: %.1f KB gzip (%d bytes) > %d KB\n",
+          dir, gz / 1024, gz, budget }' >&2
+      over=1
+    fi
+  done
+  return "$over"
 }
 
 # Release settings for the wasm builds only (the native release profile is untouched):
@@ -153,24 +182,27 @@ wasm_rustflags() {
   if [ "${INLOOP_WASM_SIMD:-0}" = 1 ]; then printf '%s' "-C target-feature=+simd128"; fi
 }
 
+# Builds every module of WASM_MODULES into web/ (and the book's figures), once per
+# `./build.sh test` run: the stages that need the modules (size, fuzz, mdbook, browser,
+# notebook) each call it, and the first builds them for all.
 build_web() {
   ensure_rust_tools
-  say "building the wasm for the page (web/pkg) and for the Clinic (web/pkg-clinic)"
-  WASM_FEATURES=page wasm_pack_release --target web --out-dir ../web/pkg
-  INLOOP_WASM_LAB_OPT_LEVEL="${INLOOP_WASM_LAB_OPT_LEVEL:-z}" WASM_FEATURES=clinic \
-    wasm_pack_release --target web --out-dir ../web/pkg-clinic
-  rm -f web/pkg*/.gitignore web/pkg*/package.json web/pkg*/README.md
-  wasm_size web/pkg/inloop_wasm_bg.wasm
-  wasm_size web/pkg-clinic/inloop_wasm_bg.wasm
-  # The grade's Worker loads its own build (feature grade) when a grade starts.
-  say "building the grade's Worker module (web/pkg-grade)"
-  INLOOP_WASM_LAB_OPT_LEVEL="${INLOOP_WASM_LAB_OPT_LEVEL:-z}" WASM_FEATURES=grade \
-    wasm_pack_release --target web --out-dir ../web/pkg-grade
-  rm -f web/pkg-grade/.gitignore web/pkg-grade/package.json web/pkg-grade/README.md
-  # Its own budget (README, "What nav2 computes"): fetched by the grade's Worker only, when a
-  # grade starts, never while the page loads.
-  wasm_size web/pkg-grade/inloop_wasm_bg.wasm "target <= 180 KB: the grade's Worker only"
+  if [ -n "${INLOOP_RUN:-}" ] && [ "$(cat "$WORK/web-built" 2>/dev/null)" = "$INLOOP_RUN" ]; then
+    say "the wasm modules ($(module_dirs)) are built already in this run: reusing them"
+    return 0
+  fi
+  rm -f "$WORK/web-built"
+  local entry dir
+  for entry in "${WASM_MODULES[@]}"; do
+    dir="$(module_field "$entry" 1)"
+    say "building the wasm module web/$dir (features $(module_field "$entry" 2))"
+    INLOOP_WASM_LAB_OPT_LEVEL="${INLOOP_WASM_LAB_OPT_LEVEL:-$(module_field "$entry" 3)}" \
+      WASM_FEATURES="$(module_field "$entry" 2)" wasm_pack_release --target web --out-dir "../web/$dir"
+    rm -f "web/$dir/.gitignore" "web/$dir/package.json" "web/$dir/README.md"
+  done
+  wasm_sizes || true
   build_book_data
+  [ -z "${INLOOP_RUN:-}" ] || printf '%s' "$INLOOP_RUN" >"$WORK/web-built"
 }
 
 # The book seed's figures for the mdBook preprocessor (web/book-data.json, ignored by git):
@@ -197,7 +229,9 @@ copy_widget_files() {
   local dest="$1"
   rm -rf "$dest"
   mkdir -p "$dest"
-  cp -r web/inloop.mjs web/widgets.css web/elements web/lib web/anywidget web/pkg web/pkg-clinic web/pkg-grade "$dest/"
+  local dir
+  cp -r web/inloop.mjs web/widgets.css web/elements web/lib web/anywidget "$dest/"
+  for dir in $(module_dirs); do cp -r "web/$dir" "$dest/"; done
   # The notebook bundle's stand-in for lib/assets.mjs exists only at bundling time.
   rm -f "$dest/lib/assets-inline.mjs"
 }
@@ -331,7 +365,7 @@ cmd_bench() {
   say "bench: the page's wasm modules (their sizes) and the same work as wasm32 under Node"
   build_web
   local module sizes=()
-  for module in pkg pkg-clinic pkg-grade; do
+  for module in $(module_dirs); do
     sizes+=(--size "web/$module=$(wc -c <"web/$module/inloop_wasm_bg.wasm"),$(gzip -9 -c "web/$module/inloop_wasm_bg.wasm" | wc -c)")
   done
   WASM_CRATE=bench/wasm wasm_pack_release --target nodejs --out-dir "$out/pkg-bench"
@@ -376,6 +410,7 @@ STAGE_LIST=(
   "wasm test lab:stage_wasm_test_lab"
   "wasm test wasm:stage_wasm_test_wasm"
   "determinism:stage_determinism"
+  "size:stage_size"
   "fuzz:stage_fuzz"
   "mdbook:stage_mdbook"
   "browser:stage_browser"
@@ -487,6 +522,13 @@ grade_native() {
     --model tests/data/amcl_hand_tuned.yaml --score nav2 >/dev/null
   cargo run --release -p inloop-lab --example grade -- --quiet --out "$WORK/grade-native-pairs" \
     --pairs tests/data/pairs_lidar.csv --model tests/data/amcl_hand_tuned.yaml >/dev/null
+}
+
+# Every wasm module of WASM_MODULES within its gzip budget, or a failure naming each one
+# over it with its size and budget.
+stage_size() {
+  build_web
+  wasm_sizes
 }
 
 # Every export of the three web builds under Node with hostile arguments (tests/fuzz/fuzz.mjs:
@@ -629,6 +671,8 @@ cmd_test() {
   done
   [ -z "$ONLY" ] || check_only
   export CI="${CI:-true}"
+  # One id per run: the stages that need the wasm modules build them once (build_web).
+  export INLOOP_RUN="$$.$(date +%s)"
   ensure_rust_tools
   ensure_node
   local entry
