@@ -131,7 +131,7 @@ const smallPairs = new Uint8Array(pairs.subarray(0, Math.min(pairs.length, 40_00
 /** Live objects by kind, each made by its module's constructor function. */
 const pools = {
   FilterTrainer: { m: page.m, make: () => page.m.trainerNew({ steps: 100 }), free: page.m.trainerFree, live: [], made: 0 },
-  TemperingLab: { m: page.m, make: () => page.m.labNew({ nParticles: 50 }), free: page.m.labFree, live: [], made: 0 },
+  TemperingLab: { m: page.m, make: () => page.m.temperingNew({ nParticles: 50 }), free: page.m.temperingFree, live: [], made: 0 },
   ClinicView: { m: page.m, make: () => page.m.clinicViewNew(), free: page.m.clinicViewFree, live: [], made: 0 },
   Clinic: { m: clinic.m, make: () => clinic.m.clinicNew(C.bookSeed(), 0.05), free: clinic.m.clinicFree, live: [], made: 0, max: 2 },
   SeedSpread: { m: clinic.m, make: () => clinic.m.spreadNew(1), free: clinic.m.spreadFree, live: [], made: 0 },
@@ -238,16 +238,16 @@ const specs = {
     trainerDrawLoss: [handleOf("FilterTrainer"), ...drawTail],
     trainerDrawParams: [handleOf("FilterTrainer"), ...drawTail],
     trainerSvg: [handleOf("FilterTrainer"), ...svgTail(["series", "loss", "params"])],
-    labNew: [arg(() => ({ nParticles: 50, kappa: 1 }), "lab config", "seed", "nParticles", "particles", "kappa")],
-    labFree: [arg(() => page.m.labNew({ nParticles: 10 }), "handle", "TemperingLab")],
-    labStep: [handleOf("TemperingLab"), arg(() => 2, "steps")],
-    labMaxStepsPerCall: [handleOf("TemperingLab")],
-    labReset: [handleOf("TemperingLab")],
-    labSetKappa: [handleOf("TemperingLab"), arg(() => 1.5, "kappa")],
-    labSnapshot: [handleOf("TemperingLab")],
-    labDrawMap: [handleOf("TemperingLab"), ...drawTail],
-    labDrawEss: [handleOf("TemperingLab"), ...drawTail],
-    labSvg: [handleOf("TemperingLab"), ...svgTail(["map", "ess"])],
+    temperingNew: [arg(() => ({ nParticles: 50, kappa: 1 }), "tempering config", "seed", "nParticles", "particles", "kappa")],
+    temperingFree: [arg(() => page.m.temperingNew({ nParticles: 10 }), "handle", "TemperingLab")],
+    temperingStep: [handleOf("TemperingLab"), arg(() => 2, "steps")],
+    temperingMaxStepsPerCall: [handleOf("TemperingLab")],
+    temperingReset: [handleOf("TemperingLab")],
+    temperingSetKappa: [handleOf("TemperingLab"), arg(() => 1.5, "kappa")],
+    temperingSnapshot: [handleOf("TemperingLab")],
+    temperingDrawMap: [handleOf("TemperingLab"), ...drawTail],
+    temperingDrawEss: [handleOf("TemperingLab"), ...drawTail],
+    temperingSvg: [handleOf("TemperingLab"), ...svgTail(["map", "ess"])],
     clinicViewNew: [],
     clinicViewFree: [arg(() => page.m.clinicViewNew(), "handle", "ClinicView")],
     clinicViewSetGeometry: [handleOf("ClinicView"), arg(() => geometry, "geometry")],
@@ -305,7 +305,7 @@ const specs = {
     graderGrade: Object.assign([handleOf("Grader"), arg(() => ({ em_iterations: 2 }), "grade options", "seed", "pit_seed", "em_iterations", "write", "score"), arg(() => () => {}, "progress")], slow),
   },
 };
-const common = { widgetConstants: [], drawSeed: [], bookSeed: [], limits: [], liveHandles: [] };
+const common = { widgetConstants: [], newSeed: [], bookSeed: [], limits: [], liveHandles: [] };
 for (const dir of Object.keys(specs)) Object.assign(specs[dir], common);
 specs[page.dir].clinicRowNames = [];
 specs[clinic.dir].clinicRowNames = [];
@@ -341,7 +341,7 @@ function outcome(f) {
 }
 
 /** The kind each constructor function makes. */
-const newKinds = { trainerNew: "FilterTrainer", labNew: "TemperingLab", clinicViewNew: "ClinicView", clinicNew: "Clinic", spreadNew: "SeedSpread", graderNew: "Grader" };
+const newKinds = { trainerNew: "FilterTrainer", temperingNew: "TemperingLab", clinicViewNew: "ClinicView", clinicNew: "Clinic", spreadNew: "SeedSpread", graderNew: "Grader" };
 
 const entries = [];
 for (const mod of modules) for (const [name, spec] of Object.entries(specs[mod.dir])) entries.push({ mod, name, spec });
@@ -377,7 +377,7 @@ for (let i = 0; i < CALLS; i++) {
   }
   if (mutateAll) bad = -2;
   // A context that calls back into the module while it draws (the call must be refused as busy or run).
-  reenter = () => { try { page.m.trainerStep(live("FilterTrainer"), 1); page.m.labSnapshot(live("TemperingLab")); } catch { /* a refusal */ } };
+  reenter = () => { try { page.m.trainerStep(live("FilterTrainer"), 1); page.m.temperingSnapshot(live("TemperingLab")); } catch { /* a refusal */ } };
   const before = panics;
   const r = outcome(() => fn(...values));
   reenter = null;

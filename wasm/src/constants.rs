@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::clinic::SIGMA_HIT_RANGE;
 use crate::seed::MAX_DRAWN_SEED;
-use crate::tempering_lab::{TemperingLabPreset, KAPPA_RANGE, PARTICLES_RANGE};
+use crate::tempering::{TemperingPreset, KAPPA_RANGE, PARTICLES_RANGE};
 use crate::trainer::{TrainerConfig, LR_RANGE};
 
 /// The Clinic's controls and the counts its text names.
@@ -83,7 +83,7 @@ pub struct WidgetConstants {
 /// The widgets' constants, read from their owners.
 pub fn widget_constants() -> WidgetConstants {
     let book = ClinicConfig::book();
-    let lab = TemperingLabPreset::default();
+    let lab = TemperingPreset::default();
     let trainer = TrainerConfig::default();
     WidgetConstants {
         max_drawn_seed: MAX_DRAWN_SEED,

@@ -18,7 +18,7 @@ use crate::error::{plot_err, WidgetResult};
 use crate::map::MapRects;
 use crate::paint;
 use crate::picture::{ClinicGeometry, ClinicPicture};
-use crate::tempering_lab::TemperingLabVm;
+use crate::tempering::TemperingVm;
 use crate::trainer::TrainerVm;
 
 /// Colours of one theme (light or dark, following `prefers-color-scheme`).
@@ -816,7 +816,7 @@ fn clouds_after(
 /// The Tempering Lab's map: walls, the particles, the estimate (cross) and the true
 /// robot (disc with a heading tick). Painted directly ([`crate::paint`]).
 pub fn tempering_map(
-    vm: &TemperingLabVm,
+    vm: &TemperingVm,
     target: PageBackend<'_>,
     dpr: f64,
     dark: bool,
@@ -882,7 +882,7 @@ pub fn tempering_map(
 /// Observed ESS / M against F3's exp(-kappa^2 s^2) over the recent steps (log axis),
 /// with the kidnaps marked.
 pub fn tempering_ess(
-    vm: &TemperingLabVm,
+    vm: &TemperingVm,
     target: PageBackend<'_>,
     dpr: f64,
     dark: bool,

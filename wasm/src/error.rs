@@ -98,13 +98,13 @@ mod tests {
             "seed = 1e308 is invalid: it must be a whole number between 0 and 2^53"
         );
         let e = in_field(
-            "lab config",
+            "tempering config",
             "nParticles",
             check_count("particles", 9.0, 10, 20),
         );
         assert_eq!(
             e.unwrap_err().0,
-            "lab config field 'nParticles': particles = 9 is invalid: it must be a whole number in [10, 20]"
+            "tempering config field 'nParticles': particles = 9 is invalid: it must be a whole number in [10, 20]"
         );
     }
 }

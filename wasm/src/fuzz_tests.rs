@@ -12,7 +12,7 @@ use inloop_lab::BakedSensor;
 
 use crate::grade::{GradeOptions, JsBeamParams};
 use crate::input::Value;
-use crate::tempering_lab::TemperingLabPreset;
+use crate::tempering::TemperingPreset;
 use crate::trainer::TrainerConfig;
 use crate::weights::{parse_weights, write_weights};
 
@@ -185,11 +185,14 @@ fn configuration_readers_are_closed_and_typed() {
             ),
         }
 
-        let v = config(&mut rng, &TemperingLabPreset::FIELDS);
-        let typed = well_typed(&v, &TemperingLabPreset::FIELDS, &never);
-        match TemperingLabPreset::from_value(v.clone()) {
+        let v = config(&mut rng, &TemperingPreset::FIELDS);
+        let typed = well_typed(&v, &TemperingPreset::FIELDS, &never);
+        match TemperingPreset::from_value(v.clone()) {
             Ok(_) => assert!(typed, "case {case}: accepted {v:?}"),
-            Err(e) => assert!(!typed && e.0.contains("lab config"), "case {case}: {e}"),
+            Err(e) => assert!(
+                !typed && e.0.contains("tempering config"),
+                "case {case}: {e}"
+            ),
         }
 
         let v = config(&mut rng, &GradeOptions::FIELDS);

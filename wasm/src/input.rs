@@ -173,7 +173,7 @@ mod tests {
     fn fields_are_typed_and_unknown_ones_refused() {
         let known = ["seed", "nParticles", "kappa"];
         let f = Fields::read(
-            "lab config",
+            "tempering config",
             obj(&[("seed", Value::Number(3.0)), ("kappa", Value::Undefined)]),
             &known,
         )
@@ -183,35 +183,40 @@ mod tests {
         assert_eq!(f.number("nParticles").unwrap(), None);
 
         let e = Fields::read(
-            "lab config",
+            "tempering config",
             obj(&[("nParticle", Value::Number(5.0))]),
             &known,
         )
         .unwrap_err();
         assert!(e.0.contains("unknown field 'nParticle'"), "{e}");
-        let e = Fields::read("lab config", Value::Other("array"), &known).unwrap_err();
+        let e = Fields::read("tempering config", Value::Other("array"), &known).unwrap_err();
         assert!(e.0.contains("plain object") && e.0.contains("array"), "{e}");
-        let f = Fields::read("lab config", obj(&[("seed", Value::Bool(true))]), &known).unwrap();
+        let f = Fields::read(
+            "tempering config",
+            obj(&[("seed", Value::Bool(true))]),
+            &known,
+        )
+        .unwrap();
         let e = f.number("seed").unwrap_err();
         assert_eq!(
             e.0,
-            "lab config field 'seed' must be a number (got boolean)"
+            "tempering config field 'seed' must be a number (got boolean)"
         );
         let e = Fields::read(
-            "lab config",
+            "tempering config",
             obj(&[("seed", Value::Number(1.0)), ("seed", Value::Number(2.0))]),
             &known,
         )
         .unwrap_err();
         assert!(e.0.contains("twice"), "{e}");
-        assert!(Fields::read("lab config", Value::Null, &known).is_ok());
+        assert!(Fields::read("tempering config", Value::Null, &known).is_ok());
         assert!(boolean("dark", &Value::Number(0.5)).is_err());
         assert_eq!(
             string("row id", &Value::Number(5.0)).unwrap_err().0,
             "row id must be a string (got number)"
         );
         let long = "k".repeat(1000);
-        let e = Fields::read("lab config", obj(&[(&long, Value::Null)]), &known).unwrap_err();
+        let e = Fields::read("tempering config", obj(&[(&long, Value::Null)]), &known).unwrap_err();
         assert!(e.0.len() < 300, "{e}");
     }
 }

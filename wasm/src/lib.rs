@@ -47,11 +47,11 @@ pub mod picture;
 pub mod raster;
 pub mod registry;
 pub mod seed;
-pub mod tempering_lab;
+pub mod tempering;
 pub mod trainer;
 pub mod weights;
 
 #[cfg(test)]
 mod fuzz_tests;
 
-pub use handles::{book_seed, draw_seed, start, widget_constants};
+pub use handles::{book_seed, new_seed, start, widget_constants};

@@ -41,7 +41,7 @@ pub const TRAINER_WORK_PER_CALL: usize = 1 << 19;
 /// 1000 particles (8 steps took 5 ms of wasm under Node on the 2-core test machine); a call
 /// always runs at least one step, so the largest lab (20,000 particles, 14 ms a step there)
 /// runs one.
-pub const LAB_WORK_PER_CALL: usize = 1 << 14;
+pub const TEMPERING_WORK_PER_CALL: usize = 1 << 14;
 
 /// Widest or tallest canvas backing store drawn on, in device pixels.
 pub const MAX_CANVAS_SIDE: u32 = 8192;
@@ -74,7 +74,7 @@ pub struct Limits {
     pub max_page_hidden: usize,
     /// [`TRAINER_WORK_PER_CALL`].
     pub trainer_work_per_call: usize,
-    /// [`LAB_WORK_PER_CALL`].
+    /// [`TEMPERING_WORK_PER_CALL`].
     pub lab_work_per_call: usize,
     /// [`MAX_CANVAS_SIDE`].
     pub max_canvas_side: u32,
@@ -97,7 +97,7 @@ impl Limits {
             max_weights_depth: MAX_WEIGHTS_DEPTH,
             max_page_hidden: MAX_PAGE_HIDDEN,
             trainer_work_per_call: TRAINER_WORK_PER_CALL,
-            lab_work_per_call: LAB_WORK_PER_CALL,
+            lab_work_per_call: TEMPERING_WORK_PER_CALL,
             max_canvas_side: MAX_CANVAS_SIDE,
             max_canvas_pixels: MAX_CANVAS_PIXELS,
             max_picture_values: MAX_PICTURE_VALUES,
@@ -112,8 +112,8 @@ pub fn max_epochs_per_call(steps: usize) -> usize {
 }
 
 /// Steps one call of the Tempering Lab may run with `particles` particles (at least one).
-pub fn max_lab_steps_per_call(particles: usize) -> usize {
-    (LAB_WORK_PER_CALL / particles.max(1)).max(1)
+pub fn max_tempering_steps_per_call(particles: usize) -> usize {
+    (TEMPERING_WORK_PER_CALL / particles.max(1)).max(1)
 }
 
 #[cfg(test)]
@@ -127,8 +127,8 @@ mod tests {
     fn work_budgets_give_at_least_one_unit_and_fit_the_defaults() {
         assert_eq!(max_epochs_per_call(1500), 349);
         assert_eq!(max_epochs_per_call(usize::MAX), 1);
-        assert_eq!(max_lab_steps_per_call(1000), 16);
-        assert_eq!(max_lab_steps_per_call(20_000), 1);
-        assert_eq!(max_lab_steps_per_call(0), LAB_WORK_PER_CALL);
+        assert_eq!(max_tempering_steps_per_call(1000), 16);
+        assert_eq!(max_tempering_steps_per_call(20_000), 1);
+        assert_eq!(max_tempering_steps_per_call(0), TEMPERING_WORK_PER_CALL);
     }
 }

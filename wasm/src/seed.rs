@@ -14,7 +14,7 @@ use crate::error::{WidgetError, WidgetResult};
 pub const MAX_DRAWN_SEED: u64 = u32::MAX as u64;
 
 /// A seed in `[0, MAX_DRAWN_SEED]` drawn from the system's entropy.
-pub fn draw_seed() -> WidgetResult<u64> {
+pub fn new_seed() -> WidgetResult<u64> {
     let mut rng = Rng::try_from_rng(&mut SysRng).map_err(|e| {
         WidgetError::new(format!(
             "the browser gave no random numbers for a new seed: {e}"
@@ -34,7 +34,7 @@ mod tests {
     /// collide with probability below 1e-6).
     #[test]
     fn drawn_seeds_are_in_range_and_vary() {
-        let seeds: Vec<u64> = (0..64).map(|_| draw_seed().unwrap()).collect();
+        let seeds: Vec<u64> = (0..64).map(|_| new_seed().unwrap()).collect();
         assert!(seeds.iter().all(|&s| s <= MAX_DRAWN_SEED));
         let mut distinct = seeds.clone();
         distinct.sort_unstable();

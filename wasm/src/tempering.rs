@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use crate::error::{check_count, check_seed, in_field, Short, WidgetError, WidgetResult};
 use crate::input::{Fields, Value};
-use crate::limits::max_lab_steps_per_call;
+use crate::limits::max_tempering_steps_per_call;
 use crate::map::MapRects;
 
 /// Range of the kappa slider (log scale on the page).
@@ -40,7 +40,7 @@ pub fn check_kappa(kappa: f64) -> WidgetResult<f64> {
 /// The lab's preset, as the page's attributes or URL hash give it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
-pub struct TemperingLabPreset {
+pub struct TemperingPreset {
     /// Seed of the run (robot, scans, kidnaps and the filter's draws).
     pub seed: f64,
     /// Particles M.
@@ -49,9 +49,9 @@ pub struct TemperingLabPreset {
     pub kappa: f64,
 }
 
-impl Default for TemperingLabPreset {
-    fn default() -> TemperingLabPreset {
-        TemperingLabPreset {
+impl Default for TemperingPreset {
+    fn default() -> TemperingPreset {
+        TemperingPreset {
             seed: 25.0,
             n_particles: 1000.0,
             kappa: 1.0,
@@ -59,16 +59,16 @@ impl Default for TemperingLabPreset {
     }
 }
 
-impl TemperingLabPreset {
+impl TemperingPreset {
     /// The preset object's fields, as JavaScript spells them.
     pub const FIELDS: [&'static str; 3] = ["seed", "nParticles", "kappa"];
 
     /// A preset from JavaScript's object (every field optional: the defaults fill in;
     /// unknown fields and wrong types are refused), not yet range-checked.
-    pub fn from_value(value: Value) -> WidgetResult<TemperingLabPreset> {
-        let f = Fields::read("lab config", value, &Self::FIELDS)?;
-        let d = TemperingLabPreset::default();
-        Ok(TemperingLabPreset {
+    pub fn from_value(value: Value) -> WidgetResult<TemperingPreset> {
+        let f = Fields::read("tempering config", value, &Self::FIELDS)?;
+        let d = TemperingPreset::default();
+        Ok(TemperingPreset {
             seed: f.number("seed")?.unwrap_or(d.seed),
             n_particles: f.number("nParticles")?.unwrap_or(d.n_particles),
             kappa: f.number("kappa")?.unwrap_or(d.kappa),
@@ -126,19 +126,19 @@ pub struct TemperingLabSnapshot {
 
 /// The lab widget's state.
 #[derive(Debug, Clone)]
-pub struct TemperingLabVm {
+pub struct TemperingVm {
     lab: TemperingLab,
     last: Option<StepReport>,
     history: VecDeque<EssPoint>,
     map: MapRects,
 }
 
-impl TemperingLabVm {
+impl TemperingVm {
     /// Builds the lab for `config` (map, likelihood table, free space, first cloud).
-    pub fn new(config: TemperingLabPreset) -> WidgetResult<TemperingLabVm> {
-        let seed = in_field("lab config", "seed", check_seed(config.seed))?;
+    pub fn new(config: TemperingPreset) -> WidgetResult<TemperingVm> {
+        let seed = in_field("tempering config", "seed", check_seed(config.seed))?;
         let n_particles = in_field(
-            "lab config",
+            "tempering config",
             "nParticles",
             check_count(
                 "particles",
@@ -147,7 +147,7 @@ impl TemperingLabVm {
                 PARTICLES_RANGE.1,
             ),
         )?;
-        let kappa = in_field("lab config", "kappa", check_kappa(config.kappa))?;
+        let kappa = in_field("tempering config", "kappa", check_kappa(config.kappa))?;
         let lab_config = TemperingLabConfig {
             n_particles,
             kappa,
@@ -155,7 +155,7 @@ impl TemperingLabVm {
         };
         let lab = TemperingLab::new(lab_config, seed)?;
         let map = MapRects::from_grid(lab.grid());
-        Ok(TemperingLabVm {
+        Ok(TemperingVm {
             lab,
             last: None,
             history: VecDeque::with_capacity(HISTORY_STEPS + 1),
@@ -163,14 +163,14 @@ impl TemperingLabVm {
         })
     }
 
-    /// The most steps one [`TemperingLabVm::step`] runs with this lab's particles (the
-    /// page slices longer runs over frames): [`crate::limits::LAB_WORK_PER_CALL`]
+    /// The most steps one [`TemperingVm::step`] runs with this lab's particles (the
+    /// page slices longer runs over frames): [`crate::limits::TEMPERING_WORK_PER_CALL`]
     /// particle-steps of work.
     pub fn max_steps_per_call(&self) -> usize {
-        max_lab_steps_per_call(self.lab.config().n_particles)
+        max_tempering_steps_per_call(self.lab.config().n_particles)
     }
 
-    /// Runs `steps` steps of the lab, at most [`TemperingLabVm::max_steps_per_call`]
+    /// Runs `steps` steps of the lab, at most [`TemperingVm::max_steps_per_call`]
     /// (more is refused before any step runs).
     pub fn step(&mut self, steps: f64) -> WidgetResult<()> {
         let steps = check_count("steps", steps, 1, self.max_steps_per_call())?;
@@ -272,41 +272,38 @@ mod tests {
 
     use super::*;
 
-    fn small(kappa: f64) -> TemperingLabPreset {
-        TemperingLabPreset {
+    fn small(kappa: f64) -> TemperingPreset {
+        TemperingPreset {
             n_particles: 200.0,
             kappa,
-            ..TemperingLabPreset::default()
+            ..TemperingPreset::default()
         }
     }
 
     #[test]
     fn kappa_outside_the_slider_range_is_an_error_with_a_message() {
         for bad in [0.05, 5.5, f64::NAN, f64::INFINITY, -1.0] {
-            let e = TemperingLabVm::new(small(bad)).unwrap_err();
+            let e = TemperingVm::new(small(bad)).unwrap_err();
             assert!(e.0.contains("kappa"), "{e}");
         }
-        let mut vm = TemperingLabVm::new(small(1.0)).unwrap();
+        let mut vm = TemperingVm::new(small(1.0)).unwrap();
         assert!(vm.set_kappa(0.09).is_err());
         assert_eq!(vm.snapshot().kappa, 1.0);
         vm.set_kappa(2.5).unwrap();
         assert_eq!(vm.snapshot().kappa, 2.5);
         assert!(vm.step(0.0).is_err());
-        let bad = TemperingLabPreset {
+        let bad = TemperingPreset {
             n_particles: 1.5,
             ..small(1.0)
         };
-        assert!(TemperingLabVm::new(bad)
-            .unwrap_err()
-            .0
-            .contains("particles"));
+        assert!(TemperingVm::new(bad).unwrap_err().0.contains("particles"));
     }
 
     /// Stepping advances the count and fills the ESS history with fractions in
     /// (0, 1]; the predicted tile is F3's exp(-kappa^2 s^2) of the reported spread.
     #[test]
     fn steps_fill_the_history_and_the_tiles() {
-        let mut vm = TemperingLabVm::new(small(1.0)).unwrap();
+        let mut vm = TemperingVm::new(small(1.0)).unwrap();
         assert!(vm.snapshot().ess_fraction.is_nan());
         vm.step(20.0).unwrap();
         let s = vm.snapshot();
@@ -327,45 +324,46 @@ mod tests {
     /// runs, the budget shrinks as the particles grow, and presets are typed and closed.
     #[test]
     fn work_per_call_is_capped_and_presets_are_closed() {
-        let mut vm = TemperingLabVm::new(small(1.0)).unwrap();
+        let mut vm = TemperingVm::new(small(1.0)).unwrap();
         let max = vm.max_steps_per_call();
-        assert_eq!(max, crate::limits::LAB_WORK_PER_CALL / 200);
+        assert_eq!(max, crate::limits::TEMPERING_WORK_PER_CALL / 200);
         let e = vm.step((max + 1) as f64).unwrap_err();
         assert!(e.0.contains(&format!("steps = {}", max + 1)), "{e}");
         assert_eq!(vm.snapshot().step, 0.0);
         vm.step(max as f64).unwrap();
         assert_eq!(vm.snapshot().step, max as f64);
 
-        let p = TemperingLabPreset::from_value(Value::Object(vec![(
+        let p = TemperingPreset::from_value(Value::Object(vec![(
             "nParticles".into(),
             Value::Number(500.0),
         )]))
         .unwrap();
         assert_eq!((p.n_particles, p.seed), (500.0, 25.0));
-        let e = TemperingLabPreset::from_value(Value::Object(vec![(
+        let e = TemperingPreset::from_value(Value::Object(vec![(
             "nparticles".into(),
             Value::Number(500.0),
         )]))
         .unwrap_err();
         assert!(e.0.contains("unknown field 'nparticles'"), "{e}");
-        let e = TemperingLabPreset::from_value(Value::Other("Map")).unwrap_err();
-        assert!(e.0.contains("lab config") && e.0.contains("Map"), "{e}");
-        let e = TemperingLabPreset::from_value(Value::Object(vec![(
-            "kappa".into(),
-            Value::Bool(true),
-        )]))
-        .unwrap_err();
+        let e = TemperingPreset::from_value(Value::Other("Map")).unwrap_err();
+        assert!(
+            e.0.contains("tempering config") && e.0.contains("Map"),
+            "{e}"
+        );
+        let e =
+            TemperingPreset::from_value(Value::Object(vec![("kappa".into(), Value::Bool(true))]))
+                .unwrap_err();
         assert!(e.0.contains("'kappa' must be a number"), "{e}");
     }
 
     /// The history window stays bounded however long the lab runs.
     #[test]
     fn history_is_bounded() {
-        let cfg = TemperingLabPreset {
+        let cfg = TemperingPreset {
             n_particles: 20.0,
-            ..TemperingLabPreset::default()
+            ..TemperingPreset::default()
         };
-        let mut vm = TemperingLabVm::new(cfg).unwrap();
+        let mut vm = TemperingVm::new(cfg).unwrap();
         vm.step((HISTORY_STEPS + 40) as f64).unwrap();
         assert_eq!(vm.history().len(), HISTORY_STEPS);
         assert_eq!(vm.history()[0].step, 41.0);

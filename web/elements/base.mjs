@@ -159,7 +159,7 @@ export function reflectAttributes(cls) {
  *   sizes the canvases, calls `refresh()`, sets `data-ready="true"` and, unless reduced
  *   motion is requested, starts playing if `autoplay()` says so.
  * - `reseed(seed)`: the New seed button, after `seed` was drawn from the browser's entropy
- *   (the wasm module's `drawSeed`) and shown. Must store it in the hash (`persist()`) and
+ *   (the wasm module's `newSeed`) and shown. Must store it in the hash (`persist()`) and
  *   rerun the widget on it, so the link reproduces the view.
  * - `draw(dpr, dark)`: called whenever the pixels may be stale: by `refresh()`, after a
  *   canvas backing store was resized, when the colour scheme changes, and when a canvas
@@ -784,13 +784,13 @@ export class InloopWidget extends HTMLElement {
 
   /**
    * The New seed button and the output that names the seed in use: a click draws a seed
-   * from the browser's entropy (the wasm module's `drawSeed`, rand over getrandom) and
+   * from the browser's entropy (the wasm module's `newSeed`, rand over getrandom) and
    * hands it to `reseed()`.
    */
   seedControls() {
     this.#seedOutput = el("output", { class: "seed", "data-seed": "" });
     const button = this.button("New seed", () => {
-      const seed = this.wasm.drawSeed();
+      const seed = this.wasm.newSeed();
       this.showSeed(seed);
       return this.reseed(seed);
     }, { "data-action": "new-seed", title: "Rerun on a seed drawn from this device's randomness" });

@@ -79,19 +79,19 @@ export function wrapPage(m) {
 
   class TemperingLab extends Handle {
     constructor(config) {
-      super("TemperingLab", m.labNew(config), m.labFree);
+      super("TemperingLab", m.temperingNew(config), m.temperingFree);
     }
-    step(steps) { m.labStep(this.handle, steps); }
+    step(steps) { m.temperingStep(this.handle, steps); }
     /** The most steps one `step` runs with this lab's particles (slice longer runs over frames). */
-    maxStepsPerCall() { return m.labMaxStepsPerCall(this.handle); }
-    reset() { m.labReset(this.handle); }
-    setKappa(kappa) { m.labSetKappa(this.handle, kappa); }
-    snapshot() { return m.labSnapshot(this.handle); }
-    drawMap(canvas, dpr, dark) { m.labDrawMap(this.handle, canvas, dpr, dark); }
-    drawEss(canvas, dpr, dark) { m.labDrawEss(this.handle, canvas, dpr, dark); }
+    maxStepsPerCall() { return m.temperingMaxStepsPerCall(this.handle); }
+    reset() { m.temperingReset(this.handle); }
+    setKappa(kappa) { m.temperingSetKappa(this.handle, kappa); }
+    snapshot() { return m.temperingSnapshot(this.handle); }
+    drawMap(canvas, dpr, dark) { m.temperingDrawMap(this.handle, canvas, dpr, dark); }
+    drawEss(canvas, dpr, dark) { m.temperingDrawEss(this.handle, canvas, dpr, dark); }
     /** The plot `panel` ("map", "ess") as an SVG document's text (see FilterTrainer.svg). */
     svg(panel, measure, cssWidth, cssHeight, dpr, dark) {
-      return m.labSvg(this.handle, panel, measure, cssWidth, cssHeight, dpr, dark);
+      return m.temperingSvg(this.handle, panel, measure, cssWidth, cssHeight, dpr, dark);
     }
     draw(map, ess, dpr, dark) {
       this.drawMap(map, dpr, dark);
@@ -193,7 +193,7 @@ export function wrapGrade(m) {
 function common(m) {
   const out = {
     widgetConstants: m.widgetConstants,
-    drawSeed: m.drawSeed,
+    newSeed: m.newSeed,
     bookSeed: m.bookSeed,
     limits: m.limits,
     liveHandles: m.liveHandles,

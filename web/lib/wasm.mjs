@@ -28,7 +28,7 @@ function shared(start) {
   };
 }
 
-/** The page's module (FilterTrainer, TemperingLab, ClinicView, drawGradeRow, drawSeed, widgetConstants), initialised once. */
+/** The page's module (FilterTrainer, TemperingLab, ClinicView, drawGradeRow, newSeed, widgetConstants), initialised once. */
 export const loadPageWasm = shared(async () => {
   await initPage({ module_or_path: await wasmResponse("pkg/inloop_wasm_bg.wasm") });
   return wrapPage(pageModule);

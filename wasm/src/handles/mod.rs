@@ -56,9 +56,9 @@ pub fn widget_constants() -> JsResult<JsValue> {
 
 /// A fresh seed from the browser's entropy (the widgets' "new seed" buttons), as a whole
 /// number below 2^32.
-#[wasm_bindgen(js_name = drawSeed)]
-pub fn draw_seed() -> JsResult<f64> {
-    Ok(crate::seed::draw_seed()? as f64)
+#[wasm_bindgen(js_name = newSeed)]
+pub fn new_seed() -> JsResult<f64> {
+    Ok(crate::seed::new_seed()? as f64)
 }
 
 /// The seed of the chapter's table (the clinic example's default).

@@ -9,7 +9,7 @@ use super::clinic::*;
 use super::page::draw_args;
 use super::page::tempering::*;
 use super::page::trainer::*;
-use crate::limits::{max_lab_steps_per_call, MAX_WEIGHTS_BYTES};
+use crate::limits::{max_tempering_steps_per_call, MAX_WEIGHTS_BYTES};
 use crate::registry::with;
 
 /// The message of a refusal (the test fails if the call was not refused).
@@ -105,10 +105,10 @@ fn wrong_types_are_named() {
     assert_eq!(e, "baked model must be a string (got object)");
     clinic_free(h).unwrap();
 
-    let e = refused(lab_new(obj(&[("nParticle", num(100.0))])));
+    let e = refused(tempering_new(obj(&[("nParticle", num(100.0))])));
     assert!(e.contains("unknown field 'nParticle'"), "{e}");
-    let e = refused(lab_new(js("[1, 2]")));
-    assert!(e.contains("lab config") && e.contains("array"), "{e}");
+    let e = refused(tempering_new(js("[1, 2]")));
+    assert!(e.contains("tempering config") && e.contains("array"), "{e}");
     let e = refused(trainer_new(js("new Map([['seed', 1]])")));
     assert!(e.contains("trainer config") && e.contains("Map"), "{e}");
     let e = refused(trainer_new(obj(&[("seed", JsValue::from_str("3"))])));
@@ -159,16 +159,16 @@ fn exceptions_never_cross_a_rust_frame() {
                 JsValue::FALSE,
             )),
             2 => refused(trainer_new(getter.clone())),
-            3 => refused(lab_new(proxy.clone())),
-            4 => refused(lab_new(revoked.clone())),
+            3 => refused(tempering_new(proxy.clone())),
+            4 => refused(tempering_new(revoked.clone())),
             _ => refused(trainer_step(freed.clone(), num(1.0))),
         };
         let names = [
             "series canvas",
             "series canvas",
             "trainer config",
-            "lab config",
-            "lab config",
+            "tempering config",
+            "tempering config",
             "handle",
         ];
         assert!(e.contains(names[i % 6]), "{i}: {e}");
@@ -241,19 +241,19 @@ fn work_and_messages_are_bounded() {
     trainer_step(t.clone(), num(max)).unwrap();
     trainer_free(t).unwrap();
 
-    let e = refused(lab_new(obj(&[("nParticles", num(20_001.0))])));
+    let e = refused(tempering_new(obj(&[("nParticles", num(20_001.0))])));
     assert!(
-        e.contains("lab config field 'nParticles': particles = 20001"),
+        e.contains("tempering config field 'nParticles': particles = 20001"),
         "{e}"
     );
-    let lab = num(lab_new(obj(&[("nParticles", num(20_000.0))])).unwrap());
+    let lab = num(tempering_new(obj(&[("nParticles", num(20_000.0))])).unwrap());
     assert_eq!(
-        lab_max_steps_per_call(lab.clone()).unwrap(),
-        max_lab_steps_per_call(20_000) as f64
+        tempering_max_steps_per_call(lab.clone()).unwrap(),
+        max_tempering_steps_per_call(20_000) as f64
     );
-    let e = refused(lab_step(lab.clone(), num(500.0)));
+    let e = refused(tempering_step(lab.clone(), num(500.0)));
     assert!(e.contains("steps = 500"), "{e}");
-    lab_free(lab).unwrap();
+    tempering_free(lab).unwrap();
 
     let h = num(clinic_new(num(inloop_lab::BOOK_SEED as f64), num(0.05)).unwrap());
     let long = js("'x'.repeat(2 ** 28)");
@@ -357,9 +357,9 @@ fn svg_exports_draw_the_view_model() {
         c.ctx = ctx;
         return c;
     })()"#);
-    let l = num(lab_new(obj(&[("nParticles", num(200.0))])).unwrap());
-    lab_step(l.clone(), num(3.0)).unwrap();
-    let map = lab_svg(
+    let l = num(tempering_new(obj(&[("nParticles", num(200.0))])).unwrap());
+    tempering_step(l.clone(), num(3.0)).unwrap();
+    let map = tempering_svg(
         l.clone(),
         "map".into(),
         canvas.clone(),
@@ -377,7 +377,7 @@ fn svg_exports_draw_the_view_model() {
         .count();
     assert_eq!(particles, 200);
     assert!(map.contains("step 3: estimate"));
-    let ess = lab_svg(
+    let ess = tempering_svg(
         l.clone(),
         "ess".into(),
         canvas.clone(),
@@ -406,7 +406,7 @@ fn svg_exports_draw_the_view_model() {
     );
     assert_eq!(count("drawn"), 0.0, "the SVG export drew on the canvas");
 
-    let e = refused(lab_svg(
+    let e = refused(tempering_svg(
         l.clone(),
         "pit".into(),
         JsValue::NULL,
@@ -420,7 +420,7 @@ fn svg_exports_draw_the_view_model() {
         "{e}"
     );
     for (w, h) in [(0.0, 100.0), (f64::NAN, 100.0), (100.0, 1e9)] {
-        let e = refused(lab_svg(
+        let e = refused(tempering_svg(
             l.clone(),
             "ess".into(),
             JsValue::NULL,
@@ -435,5 +435,5 @@ fn svg_exports_draw_the_view_model() {
         );
     }
     trainer_free(t).unwrap();
-    lab_free(l).unwrap();
+    tempering_free(l).unwrap();
 }
