@@ -28,6 +28,12 @@ pub fn in_field<T>(config: &str, field: &str, check: WidgetResult<T>) -> WidgetR
     check.map_err(|e| e.in_field(config, field))
 }
 
+/// Turns a drawing backend's error (plotters' or the pixel painter's) into a readable
+/// widget error; both `draw` and `paint` report through it.
+pub(crate) fn plot_err<E: fmt::Debug>(e: E) -> WidgetError {
+    WidgetError::new(format!("drawing failed: {e:?}"))
+}
+
 impl fmt::Display for WidgetError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.0)
@@ -92,13 +98,13 @@ mod tests {
             "seed = 1e308 is invalid: it must be a whole number between 0 and 2^53"
         );
         let e = in_field(
-            "lab config",
+            "tempering config",
             "nParticles",
             check_count("particles", 9.0, 10, 20),
         );
         assert_eq!(
             e.unwrap_err().0,
-            "lab config field 'nParticles': particles = 9 is invalid: it must be a whole number in [10, 20]"
+            "tempering config field 'nParticles': particles = 9 is invalid: it must be a whole number in [10, 20]"
         );
     }
 }
