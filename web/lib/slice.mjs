@@ -4,7 +4,7 @@
 // step of the Tempering Lab) from the calls it times, and says how many units the next
 // call may run so that it lasts about SLICE_MS. The browser counts a task over 50 ms as a
 // long task (input waits behind it); a slice, its drawing and the rest of the frame stay
-// under that.
+// under that. `SlicedRuns` runs such work for a widget, one call an animation frame.
 
 /** What one call of sliced work should last (ms), a Step's slices (a frame of their own). */
 export const SLICE_MS = 16;
@@ -66,4 +66,67 @@ export class WorkMeter {
 /** The next animation frame (the page renders before it). */
 export function nextFrame() {
   return new Promise((resolve) => requestAnimationFrame(resolve));
+}
+
+/** How often a sliced run (a long Step) shows its progress (ms). */
+const SLICED_REFRESH_MS = 100;
+
+/**
+ * A widget's sliced runs (elements/base.mjs's `runSliced`), one at a time: starting one,
+ * or `end()` (a pause, Play), ends the one under way. The widget passes itself; the
+ * runs call its `refresh()` and mark it `data-working` while one is under way.
+ */
+export class SlicedRuns {
+  #host;
+  /** Counts the sliced runs started: a pause, Play or a new Step ends the one under way. */
+  #token = 0;
+
+  /** `host`: the widget the runs refresh. */
+  constructor(host) {
+    this.#host = host;
+  }
+
+  /**
+   * Runs `total` units of work as calls `run(n)`, each sized by `meter` (and at most `cap`
+   * units) to fit a slice of the main thread, one call an animation frame; every
+   * SLICED_REFRESH_MS a frame of its own refreshes the widget (so a frame computes or
+   * draws, never both), and a last refresh shows the result. A Step of a million epochs
+   * never blocks the page. Resolves to true when done,
+   * false when ended early by `end()` or another run.
+   */
+  async run(total, meter, run, cap = Infinity) {
+    const host = this.#host;
+    const token = ++this.#token;
+    host.dataset.working = "true";
+    const ended = async () => {
+      await nextFrame();
+      return token !== this.#token;
+    };
+    try {
+      let left = Math.max(0, Math.floor(total));
+      let shown = performance.now();
+      while (left > 0) {
+        const n = meter.fit(left, cap);
+        meter.run(n, run);
+        left -= n;
+        if (left === 0) break;
+        if (performance.now() - shown >= SLICED_REFRESH_MS) {
+          if (await ended()) return false;
+          host.refresh();
+          shown = performance.now();
+        }
+        if (await ended()) return false;
+      }
+      host.refresh();
+      return true;
+    } finally {
+      if (token === this.#token) delete host.dataset.working;
+    }
+  }
+
+  /** Ends the sliced run under way, if any. */
+  end() {
+    this.#token += 1;
+    delete this.#host.dataset.working;
+  }
 }
