@@ -1,13 +1,11 @@
 // The base class of the three widgets. Importing this module defines nothing: the page's
 // entry point (inloop.mjs) registers the elements.
 //
-// The class keeps the life cycle (the start on scroll-into-view, Retry, refresh, the host's
-// attribute changes) and the hooks' defaults; each other concern is a controller of its
-// own under lib/, holding its own state, which the class composes and delegates to:
-// presets and the hash (presets.mjs), the theme (theme.mjs), the canvases (canvases.mjs),
-// messages and errors (status.mjs), sliced runs (slice.mjs), the player (player.mjs), the
-// exports and links (export-controller.mjs), the controls (controls.mjs) and what a host
-// meets (embedding.mjs). None of those modules imports this one.
+// The class keeps the life cycle (the start, Retry, refresh, a host's attribute change) and
+// the hooks' defaults, and delegates each other concern to a controller under lib/ holding
+// its own state: presets.mjs, theme.mjs, canvases.mjs, status.mjs (messages and errors),
+// slice.mjs (sliced runs), player.mjs, export-controller.mjs, controls.mjs, embedding.mjs
+// (what a host meets). None of those modules imports this one.
 
 import { loadPageWasm } from "../lib/wasm.mjs";
 import { Presets } from "../lib/presets.mjs";
@@ -123,7 +121,6 @@ export class InloopWidget extends HTMLElement {
 
   #built = false;
   #fallback = null;
-  #lastState = null;
   #started = false;
   #wasm = null;
   // The controllers, one per concern (see the module comment).
@@ -256,18 +253,7 @@ export class InloopWidget extends HTMLElement {
 
   /** Dispatches `change` (detail: the state) when the state differs from the last one sent. */
   emitChange() {
-    if (!this.dataset.ready) return;
-    let state;
-    try {
-      state = this.state;
-    } catch {
-      return;
-    }
-    const key = JSON.stringify(state);
-    if (key === this.#lastState) return;
-    const first = this.#lastState === null;
-    this.#lastState = key;
-    if (!first) this.dispatchEvent(new CustomEvent("change", { detail: state }));
+    this.#presets.emitChange();
   }
 
   /**

@@ -2,11 +2,12 @@
 // kept in memory in every hash mode, read before the attributes; the `hash` attribute's
 // modes ("on", "link", "off"); the widget's own prefix when a second widget of a kind is
 // on the page; a preset attribute's keys forgotten when a host sets it; the parts of a
-// link ignored for malformed percent-encoding, noted.
+// link ignored for malformed percent-encoding, noted; the `change` event when the
+// widget's state changes.
 //
 // The controller of elements/base.mjs for that concern: the widget passes itself; the
-// controller reads the widget's attributes, `ns`, `state` and static `ns` / `presetKeys`,
-// and calls its public `note`, `clearNote` and `emitChange`.
+// controller reads the widget's attributes, `ns`, `state`, `dataset` and static `ns` /
+// `presetKeys`, and calls its public `note`, `clearNote` and `emitChange`.
 
 import { clearNamespace, hasAnchor, malformedParts, quote, readHash, readKey, saveNamespace, stateUrl } from "./hash.mjs";
 
@@ -27,6 +28,8 @@ export class Presets {
   /** hash="link": the link's keys no longer read (forgotten, or every key after a Reset). */
   #linkIgnored = new Set();
   #linkReset = false;
+  /** The last state sent in a `change` event (as JSON; null: none yet). */
+  #lastState = null;
 
   /** `host`: the widget whose presets these are. */
   constructor(host) {
@@ -184,5 +187,22 @@ export class Presets {
     const list = mine.map(({ raw }) => `"${quote(raw)}"`).join(", ");
     const s = mine.length > 1 ? "s" : "";
     host.note("hash", `Ignored ${mine.length} part${s} of the link with malformed percent-encoding: ${list}. The rest of the link was used.`);
+  }
+
+  /** Dispatches `change` (detail: the state) when the state differs from the last one sent. */
+  emitChange() {
+    const host = this.#host;
+    if (!host.dataset.ready) return;
+    let state;
+    try {
+      state = host.state;
+    } catch {
+      return;
+    }
+    const key = JSON.stringify(state);
+    if (key === this.#lastState) return;
+    const first = this.#lastState === null;
+    this.#lastState = key;
+    if (!first) host.dispatchEvent(new CustomEvent("change", { detail: state }));
   }
 }
