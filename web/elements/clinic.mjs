@@ -11,6 +11,8 @@ import { el, fmt, setAttr, setText } from "../lib/dom.mjs";
 import { compileClinicWasm, loadPageWasm } from "../lib/wasm.mjs";
 import { ClinicWorker } from "../lib/clinic-client.mjs";
 import { ClinicGrade } from "./clinic-grade.mjs";
+import { clinicTable, describe, fillClaims, fillOptima, fillTable } from "../lib/clinic-panels.mjs";
+import { ClinicSpread } from "../lib/clinic-spread.mjs";
 
 /** The stages of a run on one seed, in order (the progress bar counts them). */
 const STAGES = [
@@ -19,12 +21,6 @@ const STAGES = [
   "checking the chapter's claims and Exercise 5",
   "bootstrapping the intervals",
 ];
-
-/** A claim's figure as the README prints it (4 decimals), small ones in exponent form. */
-function figure(v) {
-  if (typeof v !== "number" || !Number.isFinite(v)) return "–";
-  return v !== 0 && Math.abs(v) < 1e-3 ? v.toExponential(2) : v.toFixed(4);
-}
 
 /** The Calibration Clinic: the opening slider, the PIT instrument, the table and the register. */
 export class InloopClinic extends InloopWidget {
@@ -42,7 +38,6 @@ export class InloopClinic extends InloopWidget {
   #c = null;
   #compiled = null;
   #worker = null;
-  #spreadWorker = null;
   /** Which run the stages belong to; a new seed makes older results stale. */
   #run = 0;
   #seed = null;
@@ -70,9 +65,8 @@ export class InloopClinic extends InloopWidget {
   #optimaBox = null;
   #table = [];
   #intervals = null;
+  /** The spread over the robustness seeds (lib/clinic-spread.mjs). */
   #spread = null;
-  #spreadButton = null;
-  #spreadStatus = null;
   #tableBody = null;
   #claims = null;
   #claimsSummary = null;
@@ -136,22 +130,12 @@ export class InloopClinic extends InloopWidget {
       el("p", { class: "caption", text: "Exercise 5: the width that minimizes the held-out NLL and the one that minimizes the ECE, with what one update makes of each (computed once the table is)." }),
     ]);
     this.#tableBody = el("tbody");
-    this.#spreadButton = this.button("spread over the robustness seeds", () => this.#computeSpread(), {
-      "data-action": "spread",
+    this.#spread = new ClinicSpread(this, {
+      seeds: () => this.#c.robustness_seeds,
+      compiled: () => this.#compiled,
+      onDone: () => this.#fillTable(),
     });
-    this.#spreadStatus = el("span", { class: "caption", "data-spread": "" });
-    const table = el("table", { class: "clinic" }, [
-      el("caption", { class: "caption" }, [
-        "The clinic table, computed in this page (the clinic example's code). Under each figure: its 95% bootstrap " +
-          "interval on this seed's held-out readings (ECE, PIT χ², NLL) and, once computed, ± its standard deviation over the robustness seeds.",
-      ]),
-      el("thead", {}, [
-        el("tr", {}, ["model", "claimed σ_hit", "held-out NLL", "ECE", "PIT χ²", "ESS after update", "posterior error"].map(
-          (h) => el("th", { scope: "col", text: h }),
-        )),
-      ]),
-      this.#tableBody,
-    ]);
+    const table = clinicTable(this.#tableBody);
     this.#claimsSummary = el("summary", { text: "The chapter's claims on this seed (after the table)" });
     this.#claimsList = el("ol", { class: "claims-list" });
     this.#claims = el("details", { class: "claims" }, [this.#claimsSummary, this.#claimsList]);
@@ -167,7 +151,7 @@ export class InloopClinic extends InloopWidget {
       el("div", { class: "pair" }, [this.#relCanvas, this.#pitCanvas, this.#beforeCanvas, this.#afterCanvas]),
       this.panel("optima", this.#optimaBox),
       this.panel("table", el("div", { class: "table-box" }, [table])),
-      this.panel("table", el("div", { class: "controls" }, [this.#spreadButton, this.#spreadStatus])),
+      this.panel("table", el("div", { class: "controls" }, this.#spread.nodes)),
       this.panel("claims", this.#claims),
     );
     // The grade panel for the reader's own files (clinic-grade.mjs).
@@ -213,7 +197,7 @@ export class InloopClinic extends InloopWidget {
     this.#sigmaExact = this.#presetSigma();
     this.#placeSlider(this.#sigmaExact);
     this.#tiles.chi2.node.firstChild.textContent = `PIT χ² (${c.pit_dof} d.o.f.)`;
-    this.#spreadButton.textContent = `spread over ${c.robustness_seeds} seeds`;
+    this.#spread.setSeeds(c.robustness_seeds);
     this.#rowButtons = this.wasm.ClinicView.rows().map(({ id, short_label }) =>
       this.button(short_label, () => this.#loadRow(id), { "data-row": id, "aria-pressed": "false" }),
     );
@@ -466,161 +450,20 @@ export class InloopClinic extends InloopWidget {
     }
   }
 
-  /** The robustness seeds' spread, once per page, in a second worker with its progress. */
-  async #computeSpread() {
-    if (this.#spread || this.#spreadWorker) return;
-    const n = this.#c.robustness_seeds;
-    this.#spreadButton.disabled = true;
-    this.#spreadWorker = new ClinicWorker(this.#compiled);
-    this.#spreadStatus.textContent = `running seed 1 of ${n}…`;
-    try {
-      const { spread } = await this.#spreadWorker.call("spread", { n }, ({ done, total }) => {
-        this.#spreadStatus.textContent = done < total ? `running seed ${done + 1} of ${total}…` : "aggregating…";
-      });
-      this.#spread = spread;
-      this.#spreadStatus.textContent = `± standard deviation over seeds 1 to ${spread.seeds}.`;
-      this.dataset.spread = "true";
-      this.#fillTable();
-    } catch (e) {
-      this.#spreadButton.disabled = false;
-      throw e;
-    } finally {
-      this.#spreadWorker.terminate();
-      this.#spreadWorker = null;
-    }
-  }
-
   #fillTable() {
-    const shown = this.#snap?.shown;
-    const intervals = new Map((this.#intervals?.rows ?? []).map((r) => [r.id, r]));
-    const spread = new Map((this.#spread?.rows ?? []).map((r) => [r.id, r]));
-    const headers = ["claimed σ_hit", "held-out NLL", "ECE", "PIT χ²", "ESS after update", "posterior error"];
-    this.#tableBody.replaceChildren(
-      ...this.#table.map((r) => {
-        const boot = intervals.get(r.id);
-        const cells = spread.get(r.id);
-        const sd = (column, digits, unit = "") => {
-          const k = cells ? cells.columns.indexOf(column) : -1;
-          return k < 0 ? "" : `±${fmt(cells.cells[k].sd, digits)}${unit}`;
-        };
-        const range = (b, digits) => (b ? `[${fmt(b[0], digits)}, ${fmt(b[1], digits)}]` : "");
-        const cell = (value, uncertainty) =>
-          el("td", {}, [
-            el("span", { class: "vals" }, [
-              el("span", { class: "v", text: value }),
-              ...uncertainty.filter(Boolean).map((u) => el("span", { class: "u", text: u })),
-            ]),
-          ]);
-        const tds = [
-          cell(`${fmt(r.claimed_sigma_hit, 3)} m`, [sd("sigma_hit", 3, " m")]),
-          cell(fmt(r.nll, 3), [range(boot?.nll, 3), sd("nll", 3)]),
-          cell(fmt(r.ece, 4), [range(boot?.ece, 4), sd("ece", 4)]),
-          cell(fmt(r.pit_chi2, 0), [range(boot?.pit_chi2, 0), sd("pit_chi2", 0)]),
-          cell(`${fmt(r.ess_percent, 2)}%`, [sd("ess_percent", 2, "%")]),
-          cell(`${fmt(r.posterior_error, 3)} m`, [sd("posterior_error", 3, " m")]),
-        ];
-        tds.forEach((td, i) => td.setAttribute("data-label", headers[i]));
-        return el("tr", { "data-row": r.id, class: r.id === shown ? "active" : "" }, [
-          el("th", { scope: "row", text: r.label }),
-          ...tds,
-        ]);
-      }),
-    );
+    fillTable(this.#tableBody, this.#table, { shown: this.#snap?.shown, intervals: this.#intervals, spread: this.#spread.spread });
   }
 
   /** Exercise 5's panel and the two marks on the slider's track. */
   #fillOptima() {
-    const o = this.#optima;
-    const caption = this.#optimaBox.firstChild;
-    if (!o) {
-      this.#optimaBox.replaceChildren(caption);
-      this.#markers.replaceChildren();
-      return;
-    }
-    const [lo, hi] = this.#c.sigma_hit_range;
-    const where = (sigma) => Math.min(1, Math.max(0, (sigma - lo) / (hi - lo)));
-    const entries = [
-      ["nll", "NLL-optimal", o.nll],
-      ["ece", "ECE-optimal", o.ece],
-    ];
-    // The narrower width's label sits left of its tick, the wider's right, so they never overlap.
-    const wider = o.ece.sigma_hit >= o.nll.sigma_hit ? "ece" : "nll";
-    this.#markers.replaceChildren(
-      ...entries.map(([key, name, t]) => {
-        const marker = el("span", {
-          class: `marker ${key} ${key === wider ? "right" : "left"}`,
-          "data-marker": key,
-          "data-sigma": String(t.sigma_hit),
-          text: key === "nll" ? "NLL" : "ECE",
-          title: `${name} width ${fmt(t.sigma_hit, 3)} m`,
-        });
-        // Through the CSSOM: a strict Content-Security-Policy refuses style attributes.
-        marker.style.setProperty("--at", String(where(t.sigma_hit)));
-        return marker;
-      }),
-    );
-    const panel = ([key, name, t]) =>
-      el("div", { class: "optimum", "data-optimum": key }, [
-        el("p", { class: "optimum-title" }, [`${name} σ_hit `, el("strong", { "data-tile": `${key}-sigma`, text: `${fmt(t.sigma_hit, 3)} m` })]),
-        el("div", { class: "tiles" }, [
-          ["ESS after one update", `${fmt(t.ess_percent, 2)}%`, "ess"],
-          ["posterior error", `${fmt(t.posterior_error, 3)} m`, "error"],
-          ["held-out NLL", fmt(t.nll, 3), "nll"],
-          ["ECE", fmt(t.ece, 4), "ece"],
-        ].map(([label, value, k]) =>
-          el("div", { class: "tile" }, [
-            el("span", { class: "tile-label", text: label }),
-            el("span", { class: "tile-value", "data-tile": `${key}-${k}`, text: value }),
-          ]),
-        )),
-        this.button(`show ${fmt(100 * t.sigma_hit, 1)} cm`, () => this.#showWidth(t.sigma_hit), { "data-show-optimum": key }),
-      ]);
-    this.#optimaBox.replaceChildren(caption, el("div", { class: "pair optima-pair" }, entries.map(panel)));
+    const show = (key, label, sigma) => this.button(label, () => this.#showWidth(sigma), { "data-show-optimum": key });
+    fillOptima(this.#optimaBox, this.#markers, this.#optima, this.#c?.sigma_hit_range, show);
   }
 
-  /**
-   * The claims panel: every claim's verdict over the distribution seeds (baked natively;
-   * the page cannot run them all) with its count, beside this seed's one draw.
-   */
+  /** The claims panel (null: not computed yet). */
   #fillClaims(claims) {
-    if (!claims) {
-      this.#claimsSummary.textContent = "The chapter's claims (after the table)";
-      this.#claimsList.replaceChildren();
-      return;
-    }
-    const counted = claims.filter((c) => c.kind === "chapter" && c.distribution);
-    const tally = (v) => counted.filter((c) => c.distribution.verdict === v).length;
-    const seeds = counted.length ? counted[0].distribution.seeds : 0;
-    this.#claimsSummary.textContent =
-      `The chapter's claims over seeds 1-${seeds}: ${tally("holds")} hold, ${tally("fails")} fail, ` +
-      `${tally("unsettled")} unsettled; seed ${this.#seed} is one draw`;
-    const verdictOf = (c) => {
-      const d = c.distribution;
-      if (!d) return el("span", { class: `verdict ${c.pass ? "pass" : "fail"}`, text: c.pass ? "HOLDS" : "FAILS" });
-      const count = d.interval
-        ? `book ${d.verdict === "holds" ? "inside" : "outside"} [${figure(d.interval[0])}, ${figure(d.interval[1])}]`
-        : `${d.holds}/${d.seeds} seeds`;
-      return el("span", { class: `verdict ${d.verdict === "holds" ? "pass" : d.verdict === "fails" ? "fail" : "unsettled"}`, text: `${d.verdict.toUpperCase()} (${count})` });
-    };
-    this.#claimsList.replaceChildren(
-      ...claims.map((c) =>
-        el("li", { "data-claim": c.id, "data-pass": String(c.pass), "data-ours": String(c.ours), "data-kind": c.kind, "data-verdict": c.distribution ? c.distribution.verdict : "" }, [
-          verdictOf(c),
-          c.kind === "chapter" ? "" : ` ${c.kind}`,
-          " ",
-          el("span", { class: "claim-text", text: c.reading ? `${c.text} (reading: ${c.reading})` : c.text }),
-          el("span", { class: "claim-figures" }, [
-            c.line ? `line ${c.line} · ` : "the project's claim · ",
-            el("code", { text: c.id }),
-            ` · book ${c.book} · one draw (seed ${this.#seed}): `,
-            el("strong", { text: figure(c.ours) }),
-            c.pass ? " passes" : " fails",
-          ]),
-        ]),
-      ),
-    );
+    fillClaims(this.#claimsSummary, this.#claimsList, claims, this.#seed);
   }
-
   draw(dpr, dark) {
     this.#grade.draw(dpr, dark);
     if (!this.handle.ready()) return;
@@ -641,7 +484,6 @@ export class InloopClinic extends InloopWidget {
     const s = this.#snap;
     if (!s) return;
     const t = this.#tiles;
-    const dof = this.#c.pit_dof;
     setText(t.sigma.value, `${fmt(s.claimed_sigma_hit, 3)} m`);
     setText(t.nll.value, fmt(s.nll, 3));
     setText(t.ece.value, fmt(s.ece, 4));
@@ -650,24 +492,12 @@ export class InloopClinic extends InloopWidget {
     setText(t.error.value, `${fmt(s.posterior_error, 3)} m`);
     for (const b of this.#rowButtons) setAttr(b, "aria-pressed", String(b.dataset.row === s.shown));
     for (const tr of this.#tableBody.querySelectorAll("tr")) tr.classList.toggle("active", tr.dataset.row === s.shown);
-    const shape = s.pit_flat ? "close to flat" : "far from flat";
-    this.label(this.#relCanvas, "aria-label",
-      `Reliability curve for ${s.label}: expected calibration error ${fmt(s.ece, 4)}; the diagonal is perfect calibration.`,
-    );
-    this.label(this.#pitCanvas, "aria-label",
-      `PIT histogram of ${s.n} held-out readings for ${s.label}: chi-squared ${fmt(s.pit_chi2, 1)} on ${dof} degrees of freedom, ${shape}.`,
-    );
-    this.label(this.#beforeCanvas, "aria-label",
-      `${this.#c.clouds} particle clouds in the Apartment before the update: the mean of each is ${fmt(s.prior_error, 3)} m from its true pose on average.`,
-    );
-    this.label(this.#afterCanvas, "aria-label",
-      `The same clouds after one weighting step: ESS ${fmt(s.ess_percent, 2)}% of the particles, ` +
-        `posterior error ${fmt(s.posterior_error, 3)} m against a prior error of ${fmt(s.prior_error, 3)} m.`,
-    );
-    this.say(
-      `${s.label}: claimed σ_hit ${fmt(s.claimed_sigma_hit, 3)} m, held-out NLL ${fmt(s.nll, 3)}, ECE ${fmt(s.ece, 4)}, ` +
-        `PIT χ² ${fmt(s.pit_chi2, 1)}; after one update the ESS is ${fmt(s.ess_percent, 2)}% and the posterior error ${fmt(s.posterior_error, 3)} m.`,
-    );
+    const text = describe(s, this.#c);
+    this.label(this.#relCanvas, "aria-label", text.reliability);
+    this.label(this.#pitCanvas, "aria-label", text.pit);
+    this.label(this.#beforeCanvas, "aria-label", text.before);
+    this.label(this.#afterCanvas, "aria-label", text.after);
+    this.say(text.summary);
   }
 }
 
