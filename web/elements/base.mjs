@@ -123,7 +123,6 @@ export class InloopWidget extends HTMLElement {
   #fallback = null;
   #started = false;
   #wasm = null;
-  // The controllers, one per concern (see the module comment).
   #presets = new Presets(this);
   #theme = new Theme(this);
   #status = new Status(this);
@@ -315,10 +314,7 @@ export class InloopWidget extends HTMLElement {
 
   // ---------------------------------------------------------------- building blocks for build()
 
-  /**
-   * A labelled range slider with its live output; `configure({ min, max, step, value })`
-   * sets its range later (in `setup()`), until then it is disabled unless `min` and `max` are given.
-   */
+  /** A labelled range slider with its output, disabled without `min`/`max` until `configure({ min, max, step, value })`. */
   slider(options) {
     return slider(this.ns, options);
   }
