@@ -8,6 +8,7 @@
 
 import { InloopWidget, reflectAttributes } from "./base.mjs";
 import { el, fmt, setAttr, setText } from "../lib/dom.mjs";
+import { downloadBlob } from "../lib/export.mjs";
 import { compileClinicWasm, loadPageWasm } from "../lib/wasm.mjs";
 import { ClinicWorker } from "../lib/clinic-client.mjs";
 import { ClinicGrade } from "./clinic-grade.mjs";
@@ -68,7 +69,6 @@ export class InloopClinic extends InloopWidget {
   /** The spread over the robustness seeds (lib/clinic-spread.mjs). */
   #spread = null;
   #tableBody = null;
-  #claims = null;
   #claimsSummary = null;
   #claimsList = null;
   #snap = null;
@@ -138,7 +138,7 @@ export class InloopClinic extends InloopWidget {
     const table = clinicTable(this.#tableBody);
     this.#claimsSummary = el("summary", { text: "The chapter's claims on this seed (after the table)" });
     this.#claimsList = el("ol", { class: "claims-list" });
-    this.#claims = el("details", { class: "claims" }, [this.#claimsSummary, this.#claimsList]);
+    const claims = el("details", { class: "claims" }, [this.#claimsSummary, this.#claimsList]);
     this.append(
       el("div", { class: "controls" }, [this.#sigmaSlider.wrap]),
       this.panel("controls", el("div", { class: "controls" }, [...this.seedControls(), ...this.linkButtons()])),
@@ -152,7 +152,7 @@ export class InloopClinic extends InloopWidget {
       this.panel("optima", this.#optimaBox),
       this.panel("table", el("div", { class: "table-box" }, [table])),
       this.panel("table", el("div", { class: "controls" }, this.#spread.nodes)),
-      this.panel("claims", this.#claims),
+      this.panel("claims", claims),
     );
     // The grade panel for the reader's own files (clinic-grade.mjs).
     this.#grade = new ClinicGrade(this);
@@ -396,10 +396,7 @@ export class InloopClinic extends InloopWidget {
   /** Offers the baked clinic weights as a file (a local blob: no request leaves the page). */
   async #downloadBaked() {
     const { weights } = await this.#ask("baked", { which: "clinic" });
-    const blob = new Blob([JSON.stringify(weights, null, 1)], { type: "application/json" });
-    const a = el("a", { href: URL.createObjectURL(blob), download: "inloop-clinic-weights.json" });
-    a.click();
-    setTimeout(() => URL.revokeObjectURL(a.href), 0);
+    downloadBlob(new Blob([JSON.stringify(weights, null, 1)], { type: "application/json" }), "inloop-clinic-weights.json");
   }
 
   persist() {
@@ -414,8 +411,7 @@ export class InloopClinic extends InloopWidget {
 
   get state() {
     if (!this.#c) return {};
-    const state = { sigma: Number(this.#sigma().toFixed(4)), seed: this.#seed, shown: this.#snap?.shown ?? "slider" };
-    return state;
+    return { sigma: Number(this.#sigma().toFixed(4)), seed: this.#seed, shown: this.#snap?.shown ?? "slider" };
   }
 
   numbers() {
