@@ -4,12 +4,14 @@
 //! perf profiles of the goal items) with the machine's name into one results JSON, prints
 //! the side-by-side table, and rewrites the README's "speed" block from that JSON.
 //!
-//!     bench-report --native N.json --wasm W.json --peers P.json [--browser B.json]
-//!                  [--profile ID=perf-report.txt ...] [--size RAW,GZIP]
-//!                  [--native-build TEXT] [--wasm-build TEXT] [--page-build TEXT]
-//!                  [--loadavg-before TEXT] --out bench/results.json [--readme README.md]
-//!     bench-report --render bench/results.json [--readme README.md]
-//!                  (print the block, or rewrite the README's block, from a results JSON)
+//! ```text
+//! bench-report --native N.json --wasm W.json --peers P.json [--browser B.json]
+//!              [--profile ID=perf-report.txt ...] [--size RAW,GZIP]
+//!              [--native-build TEXT] [--wasm-build TEXT] [--page-build TEXT]
+//!              [--loadavg-before TEXT] --out bench/results.json [--readme README.md]
+//! bench-report --render bench/results.json [--readme README.md]
+//!              (print the block, or rewrite the README's block, from a results JSON)
+//! ```
 
 use std::process::ExitCode;
 
