@@ -123,28 +123,14 @@ fn src_of(dir: &str) -> PathBuf {
         .join("src")
 }
 
-/// The lab's circles of today, each as the one dependency that points back up (the book's
-/// constants and number formatting sit in `clinic` and `register`): known and left to the
-/// lab's own reorganisation (issue 17's `BOOK_*` move). Any other circle fails.
-const LAB_KNOWN: [(&str, &str); 3] = [
-    ("sensor", "clinic"),
-    ("baked", "clinic"),
-    ("clinic", "register"),
-];
-
 #[test]
 fn the_wasm_and_lab_crates_have_no_import_circle() {
-    for (dir, known) in [("wasm", &[][..]), ("lab", &LAB_KNOWN[..])] {
-        let mut graph = graph(&src_of(dir));
+    for dir in ["wasm", "lab"] {
+        let graph = graph(&src_of(dir));
         assert!(
             graph.len() > 3,
             "{dir}/src: too few modules read: {graph:?}"
         );
-        for (from, to) in known {
-            if let Some(deps) = graph.get_mut(*from) {
-                deps.retain(|d| d != to);
-            }
-        }
         if let Some(cycle) = find_cycle(&graph) {
             panic!(
                 "{dir}/src has an import circle: {} (each module names the next as crate::...)",

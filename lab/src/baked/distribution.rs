@@ -3,7 +3,7 @@
 //! (`clinic::Distributions`), baked because the page cannot run them all.
 //! `tests/tests/clinic_book.rs` fails when it is not what the engine computes.
 
-use crate::clinic::{Distribution, Outcome, Rule};
+use crate::outcome::{Distribution, Outcome, Rule};
 
 /// The verdicts with the true sensor `clinic_sensor`.
 pub const BOOK: &[(&str, Distribution)] = &[

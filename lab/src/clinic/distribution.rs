@@ -86,7 +86,7 @@ impl Distributions {
              //! `tests/tests/clinic_book.rs` fails when it is not what the engine computes.\n",
             self.book.over.seeds
         );
-        let _ = writeln!(s, "use crate::clinic::{{Distribution, Outcome, Rule}};\n");
+        let _ = writeln!(s, "use crate::outcome::{{Distribution, Outcome, Rule}};\n");
         for (name, d) in [
             ("BOOK", &self.book),
             ("RANGE_DEPENDENT", &self.range_dependent),

@@ -413,8 +413,8 @@ pub fn verdict_text(d: &Distribution, kind: ClaimKind) -> String {
             } else {
                 "outside"
             },
-            crate::register::number(lo),
-            crate::register::number(hi),
+            crate::format::number(lo),
+            crate::format::number(hi),
             d.holds,
             d.seeds
         ),
@@ -473,13 +473,13 @@ pub fn markdown_claims(seed: u64, book: &[Claim], stats: &[ClaimStats]) -> Strin
                 c.id,
                 cell_text(&alloc::format!("{}{}", c.text, reading)),
                 cell_text(&c.book.text()),
-                crate::register::number(c.ours),
+                crate::format::number(c.ours),
                 if c.pass { "pass" } else { "fail" },
                 verdict_text(&st.distribution, st.kind),
                 itself,
-                crate::register::number(st.spread.mean),
-                crate::register::number(st.spread.sd),
-                crate::register::number(st.spread.median),
+                crate::format::number(st.spread.mean),
+                crate::format::number(st.spread.sd),
+                crate::format::number(st.spread.median),
             );
         }
     }

@@ -16,6 +16,7 @@
 use alloc::vec::Vec;
 
 use super::book::Book;
+pub use crate::outcome::{Distribution, Outcome, Rule};
 use inloop_core::Interval;
 
 /// Seeds of the distribution: 1 to 100, fixed before any result was looked at.
@@ -29,28 +30,6 @@ pub const FAILS_SHARE: f64 = 0.05;
 
 /// The level of "our interval" for a flat figure: the central 95% of the seeds' values.
 pub const INTERVAL_LEVEL: f64 = 0.95;
-
-/// A claim's verdict over the distribution of runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Outcome {
-    /// Holds on at least 95% of the seeds, or the book's figure is inside our interval.
-    Holds,
-    /// Holds on at most 5% of the seeds, or the book's figure is outside our interval.
-    Fails,
-    /// Between the two.
-    Unsettled,
-}
-
-impl Outcome {
-    /// The JSON and README word: `holds`, `fails` or `unsettled`.
-    pub fn id(self) -> &'static str {
-        match self {
-            Outcome::Holds => "holds",
-            Outcome::Fails => "fails",
-            Outcome::Unsettled => "unsettled",
-        }
-    }
-}
 
 /// What kind of sentence a claim answers, which decides whether its verdict counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -72,35 +51,6 @@ impl ClaimKind {
             ClaimKind::Definitional => "definitional",
         }
     }
-}
-
-/// How a distribution verdict was reached.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Rule {
-    /// Seed by seed, by the claim's own test: `holds` counts the seeds it holds on.
-    Share,
-    /// A flat figure against our central interval `[lo, hi]`; `holds` counts the seeds whose
-    /// value is at least as far from our median as the book's figure (the book's figure
-    /// is a plausible draw of ours when that is not rare).
-    Interval {
-        /// Lower end of our interval.
-        lo: f64,
-        /// Upper end of our interval.
-        hi: f64,
-    },
-}
-
-/// A claim's record over the distribution of runs.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Distribution {
-    /// Seeds run.
-    pub seeds: usize,
-    /// The count the verdict rests on (see [`Rule`]).
-    pub holds: usize,
-    /// The verdict.
-    pub verdict: Outcome,
-    /// How it was reached.
-    pub rule: Rule,
 }
 
 /// The verdict of a claim that held on `holds` of `seeds` seeds.

@@ -166,16 +166,7 @@ pub fn markdown_untested() -> String {
     s
 }
 
-/// A figure for a table: four decimals, or four significant digits in e-notation where
-/// four decimals would hide it (the register's format, also the page's and the book's
-/// inline figures').
-pub fn number(v: f64) -> String {
-    if v != 0.0 && v.abs() < 1e-3 && v.is_finite() {
-        alloc::format!("{v:.3e}")
-    } else {
-        alloc::format!("{v:.4}")
-    }
-}
+pub use crate::format::number;
 
 /// The register as JSON (schema `inloop-register-v1`).
 pub fn register_json(r: &Register) -> String {
