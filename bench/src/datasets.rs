@@ -252,16 +252,9 @@ fn pairs(w: &mut JsonWriter, key: &str, values: &[(f64, f64)]) {
 }
 
 fn beam_model(w: &mut JsonWriter, name: &str, m: &BeamModel) {
-    w.begin_object()
-        .field_string("name", name)
-        .field_number("z_hit", m.z_hit())
-        .field_number("z_short", m.z_short())
-        .field_number("z_max", m.z_max())
-        .field_number("z_rand", m.z_rand())
-        .field_number("sigma_hit", m.sigma_hit())
-        .field_number("lambda_short", m.lambda_short())
-        .field_number("max_range", m.max_range())
-        .end_object();
+    w.begin_object().field_string("name", name);
+    inloop_lab::report_json::write_beam_fields(w, m);
+    w.end_object();
 }
 
 fn log_1d(w: &mut JsonWriter, log: &TrajLog1d) {

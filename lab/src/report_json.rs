@@ -1,9 +1,22 @@
-//! The JSON of one held-out [`CalibrationReport`], written by one function for every report
-//! that carries one (the clinic's rows and likelihood field, the grade's rows, nav2's rows),
-//! so the field names and their order are defined once.
+//! The JSON of one held-out [`CalibrationReport`] and of one beam model's parameters,
+//! each written by one function for every report and file that carries one (the clinic's
+//! rows and likelihood field, the grade's rows and model file, nav2's rows, the peers'
+//! data), so the field names and their order are defined once.
 
-use inloop_core::CalibrationReport;
+use inloop_core::{BeamModel, CalibrationReport};
 use inloop_files::JsonWriter;
+
+/// Writes `m`'s seven numbers into the open object, in the chapter's order: `z_hit`,
+/// `z_short`, `z_max`, `z_rand`, `sigma_hit`, `lambda_short`, `max_range`.
+pub fn write_beam_fields(w: &mut JsonWriter, m: &BeamModel) {
+    w.field_number("z_hit", m.z_hit())
+        .field_number("z_short", m.z_short())
+        .field_number("z_max", m.z_max())
+        .field_number("z_rand", m.z_rand())
+        .field_number("sigma_hit", m.sigma_hit())
+        .field_number("lambda_short", m.lambda_short())
+        .field_number("max_range", m.max_range());
+}
 
 /// Writes `r`'s fields into the open object: `nll`, `ece`, `max_calibration_error`,
 /// `pit_chi2`, `pit_p_value`, `n`, `pit_histogram` (counts) and `reliability`

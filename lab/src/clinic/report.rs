@@ -19,13 +19,7 @@ use inloop_files::JsonWriter;
 
 fn write_model(w: &mut JsonWriter, key: &str, m: &BeamModel) {
     w.key(key).begin_object();
-    w.field_number("z_hit", m.z_hit())
-        .field_number("z_short", m.z_short())
-        .field_number("z_max", m.z_max())
-        .field_number("z_rand", m.z_rand())
-        .field_number("sigma_hit", m.sigma_hit())
-        .field_number("lambda_short", m.lambda_short())
-        .field_number("max_range", m.max_range());
+    crate::report_json::write_beam_fields(w, m);
     w.end_object();
 }
 

@@ -50,14 +50,8 @@ pub fn calibrated_amcl(choice: &ModelChoice, grade: &Grade) -> GradeResult<Strin
 pub fn write_model_fields(w: &mut JsonWriter, model: &GradeModel) {
     match model {
         GradeModel::Beam(m) => {
-            w.field_string("laser_model_type", "beam")
-                .field_number("z_hit", m.z_hit())
-                .field_number("z_short", m.z_short())
-                .field_number("z_max", m.z_max())
-                .field_number("z_rand", m.z_rand())
-                .field_number("sigma_hit", m.sigma_hit())
-                .field_number("lambda_short", m.lambda_short())
-                .field_number("max_range", m.max_range());
+            w.field_string("laser_model_type", "beam");
+            crate::report_json::write_beam_fields(w, m);
         }
         GradeModel::LikelihoodField(m) => {
             w.field_string("laser_model_type", "likelihood_field")
