@@ -61,6 +61,8 @@ pub struct RobotFileError {
     pub file: String,
     /// The 1-based line at fault, when the format has lines and the fault has one.
     pub line: Option<usize>,
+    /// The 1-based character column at fault, for formats read by position (JSON).
+    pub column: Option<usize>,
     /// The key, column or header field at fault, when there is one.
     pub field: Option<Field>,
     /// The human explanation; for keys and header fields it already quotes the name.
@@ -80,8 +82,17 @@ impl RobotFileError {
             kind,
             file: String::from(file),
             line,
+            column: None,
             field,
             message,
+        }
+    }
+
+    /// The same error, pointing at the 1-based character `column` of its line.
+    pub fn at_column(self, column: usize) -> Self {
+        Self {
+            column: Some(column),
+            ..self
         }
     }
 
@@ -95,6 +106,7 @@ fn write_location(
     f: &mut fmt::Formatter<'_>,
     file: &str,
     line: Option<usize>,
+    column: Option<usize>,
     field: Option<&Field>,
 ) -> fmt::Result {
     f.write_str(file)?;
@@ -103,13 +115,15 @@ fn write_location(
     }
     if let Some(Field::Column(c)) = field {
         write!(f, ", column '{c}'")?;
+    } else if let Some(column) = column {
+        write!(f, ", column {column}")?;
     }
     Ok(())
 }
 
 impl fmt::Display for RobotFileError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write_location(f, &self.file, self.line, self.field.as_ref())?;
+        write_location(f, &self.file, self.line, self.column, self.field.as_ref())?;
         write!(f, ": {}", self.message)
     }
 }
@@ -144,7 +158,7 @@ impl Warning {
 
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write_location(f, &self.file, self.line, self.field.as_ref())?;
+        write_location(f, &self.file, self.line, None, self.field.as_ref())?;
         write!(f, ": warning: {}", self.message)
     }
 }

@@ -9,8 +9,9 @@
 //! - [`amcl`]: nav2 AMCL laser-model parameters, read with nav2's defaults, and written
 //!   back in place;
 //! - [`yaml`]: the YAML subset the two YAML formats need;
-//! - [`json`]: the one JSON writer every report and file uses, and the one float
-//!   formatter ([`fmt_f64`]) every format writes numbers with;
+//! - [`json`]: the one JSON codec, the writer every report and file uses and the reader
+//!   of every JSON file, and the one float formatter ([`fmt_f64`]) every format writes
+//!   numbers with; [`decimal`]: the one decimal-to-`f64` conversion they read them with;
 //! - [`error`]: [`RobotFileError`], which names the file, line and field at fault, and
 //!   [`Warning`].
 //!
@@ -28,6 +29,7 @@ extern crate alloc;
 extern crate std;
 
 pub mod amcl;
+pub mod decimal;
 pub mod error;
 pub mod json;
 pub mod map;
@@ -45,7 +47,7 @@ pub use amcl::{
     AmclUpdate, LaserModel,
 };
 pub use error::{ErrorKind, Field, RobotFileError, Warning};
-pub use json::{fmt_f64, JsonWriter};
+pub use json::{fmt_f64, JsonReader, JsonWriter};
 pub use map::{
     load_map, parse_map_yaml, write_map_yaml, write_pgm, Cell, MapMode, MapYaml, OccupancyRule,
     RosMap,
