@@ -9,6 +9,8 @@
 //! - [`amcl`]: nav2 AMCL laser-model parameters, read with nav2's defaults, and written
 //!   back in place;
 //! - [`yaml`]: the YAML subset the two YAML formats need;
+//! - [`beamnet`]: the learned model's weights file (`inloop-beamnet-v1`), for the trainer
+//!   and the browser alike;
 //! - [`json`]: the one JSON codec, the writer every report and file uses and the reader
 //!   of every JSON file, and the one float formatter ([`fmt_f64`]) every format writes
 //!   numbers with; [`decimal`]: the one decimal-to-`f64` conversion they read them with;
@@ -29,6 +31,7 @@ extern crate alloc;
 extern crate std;
 
 pub mod amcl;
+pub mod beamnet;
 pub mod decimal;
 pub mod error;
 pub mod json;

@@ -17,8 +17,8 @@ pub enum TrainError {
         /// What the system said.
         source: std::io::Error,
     },
-    /// A weights file is not the JSON the format describes.
-    Json(serde_json::Error),
+    /// A file is not what its format describes (the error names the file, line and field).
+    File(Box<inloop_files::RobotFileError>),
     /// The command line asked for something that does not exist.
     Usage(String),
     /// An error about the contents of a file, with the file named.
@@ -62,7 +62,7 @@ impl fmt::Display for TrainError {
             TrainError::Core(e) => write!(f, "{e}"),
             TrainError::Candle(e) => write!(f, "candle: {e}"),
             TrainError::Io { path, source } => write!(f, "{path}: {source}"),
-            TrainError::Json(e) => write!(f, "weights file is not valid: {e}"),
+            TrainError::File(e) => write!(f, "{e}"),
             TrainError::Usage(message) => f.write_str(message),
             TrainError::InFile { path, source } => write!(f, "{path}: {source}"),
         }
@@ -75,7 +75,7 @@ impl std::error::Error for TrainError {
             TrainError::Core(e) => Some(e),
             TrainError::Candle(e) => Some(e),
             TrainError::Io { source, .. } => Some(source),
-            TrainError::Json(e) => Some(e),
+            TrainError::File(e) => Some(e.as_ref()),
             TrainError::Usage(_) => None,
             TrainError::InFile { source, .. } => Some(source.as_ref()),
         }
@@ -94,8 +94,8 @@ impl From<candle_core::Error> for TrainError {
     }
 }
 
-impl From<serde_json::Error> for TrainError {
-    fn from(e: serde_json::Error) -> TrainError {
-        TrainError::Json(e)
+impl From<inloop_files::RobotFileError> for TrainError {
+    fn from(e: inloop_files::RobotFileError) -> TrainError {
+        TrainError::File(Box::new(e))
     }
 }

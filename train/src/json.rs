@@ -1,78 +1,31 @@
-//! The JSON form of a weights file (`inloop-beamnet-v1`), for `export` and `import`.
-//!
-//! Parsing is serde's; every check of the content is core's (`check_format`,
-//! `parse_checksum_hex`, `load_weights`), so the browser, which fills the same
-//! `WeightsFile` from the same JSON, rejects exactly what this does.
+//! The JSON form of a weights file (`inloop-beamnet-v1`), for `export` and `import`:
+//! inloop-files' one codec (`inloop_files::beamnet`), which the browser reads with too, so
+//! the trainer and the page write the same bytes and refuse the same files. Every check of
+//! the content past the JSON is core's (`check_format`, `parse_checksum_hex`,
+//! `load_weights`).
 
-use crate::error::TrainResult;
-use inloop_core::weights::{
-    check_format, format_checksum_hex, load_weights, parse_checksum_hex, WeightsFile,
-    WEIGHTS_FORMAT,
-};
+use crate::error::{TrainError, TrainResult};
+use inloop_core::weights::{load_weights, WeightsFile, MAX_HIDDEN};
 use inloop_core::LearnedBeamModel;
-use serde::{Deserialize, Serialize};
+use inloop_files::beamnet::{read_weights, write_weights, WeightsLimits};
 
-/// The file as JSON sees it. Unknown fields are an error: a misspelt field must not
-/// be silently replaced by nothing.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct JsonWeights {
-    /// Always `inloop-beamnet-v1`.
-    pub format: String,
-    /// Hidden width.
-    pub hidden: usize,
-    /// Maximum range, metres.
-    pub max_range: f64,
-    /// Short-exponential rate, 1 / m.
-    pub lambda_short: f64,
-    /// Fitted temperature.
-    pub temperature: f64,
-    /// Flat parameters.
-    pub params: Vec<f64>,
-    /// FNV-1a 64 of `params`, 16 hex digits.
-    pub checksum: String,
-}
+/// What the trainer reads: nets up to core's widest ([`MAX_HIDDEN`], about 0.8 MB of
+/// text), in at most 16 MiB of text (a bound against reading a wrong, huge file).
+pub const TRAINER_LIMITS: WeightsLimits = WeightsLimits {
+    max_bytes: 16 << 20,
+    max_hidden: MAX_HIDDEN,
+    reader: "the trainer reads nets",
+};
 
-impl JsonWeights {
-    /// The JSON form of a weights file.
-    pub fn from_file(file: &WeightsFile) -> JsonWeights {
-        JsonWeights {
-            format: WEIGHTS_FORMAT.to_string(),
-            hidden: file.hidden,
-            max_range: file.max_range,
-            lambda_short: file.lambda_short,
-            temperature: file.temperature,
-            params: file.params.clone(),
-            checksum: format_checksum_hex(file.checksum),
-        }
-    }
-
-    /// Back to core's struct, checking the format tag and the checksum's spelling.
-    pub fn to_file(&self) -> TrainResult<WeightsFile> {
-        check_format(&self.format)?;
-        Ok(WeightsFile {
-            hidden: self.hidden,
-            max_range: self.max_range,
-            lambda_short: self.lambda_short,
-            temperature: self.temperature,
-            params: self.params.clone(),
-            checksum: parse_checksum_hex(&self.checksum)?,
-        })
-    }
-}
-
-/// Serializes a weights file as pretty JSON (serde_json prints every f64 with
-/// round-trip precision).
+/// A weights file as JSON text, one line (what the page's download writes too).
 pub fn to_json(file: &WeightsFile) -> String {
-    // A struct of plain numbers and strings always serializes.
-    serde_json::to_string_pretty(&JsonWeights::from_file(file)).unwrap_or_default()
+    write_weights(file)
 }
 
-/// Parses and validates a JSON weights file into the model it describes
-/// (temperature applied), with a message naming what is wrong otherwise.
-pub fn model_from_json(text: &str) -> TrainResult<(WeightsFile, LearnedBeamModel)> {
-    let json: JsonWeights = serde_json::from_str(text)?;
-    let file = json.to_file()?;
-    let model = load_weights(&file)?;
+/// Parses and validates a JSON weights file (`name` labels the messages) into the model it
+/// describes (temperature applied), with a message naming what is wrong otherwise.
+pub fn model_from_json(text: &str, name: &str) -> TrainResult<(WeightsFile, LearnedBeamModel)> {
+    let file = read_weights(text, name, &TRAINER_LIMITS)?;
+    let model = load_weights(&file).map_err(|e| TrainError::from(e).in_file(name))?;
     Ok((file, model))
 }

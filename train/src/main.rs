@@ -192,7 +192,7 @@ fn import(args: &[String]) -> TrainResult<()> {
         .filter(|a| !a.starts_with("--"))
         .ok_or_else(|| TrainError::usage("import needs a FILE.json"))?;
     let text = std::fs::read_to_string(path).map_err(|e| TrainError::io(path.as_str(), e))?;
-    let (file, model) = model_from_json(&text).map_err(|e| e.in_file(path.as_str()))?;
+    let (file, model) = model_from_json(&text, path)?;
     let which = match flag_value(args, "--sensor")? {
         Some(name) => parse_sensor(name)?,
         None => SensorChoice::ALL

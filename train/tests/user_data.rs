@@ -41,7 +41,7 @@ fn learning_on_a_scan_log_sits_beside_the_grade() {
     // Every row is graded with the grade's PIT draws on the held-out readings.
     assert!(grade_held_out(&learned.fit.model, &user).unwrap() == learned.fit.test_before);
     // The weights file reads back (checksum and all) as the learned model with its temperature.
-    let (file, model) = model_from_json(&to_json(&learned.weights)).unwrap();
+    let (file, model) = model_from_json(&to_json(&learned.weights), "weights.json").unwrap();
     assert_eq!(file, learned.weights);
     assert_eq!(
         model,

@@ -29,7 +29,7 @@ pub const MAX_WEIGHTS_BYTES: usize = 1 << 20;
 pub const MAX_PAGE_HIDDEN: usize = 256;
 
 /// Deepest nesting a weights file may have: the object and its `params` array.
-pub const MAX_WEIGHTS_DEPTH: usize = 2;
+pub const MAX_WEIGHTS_DEPTH: usize = inloop_files::beamnet::WEIGHTS_DEPTH;
 
 /// The trainer's work per call, in epochs times time steps of the log: well under 20 ms of
 /// wasm on this project's 2-core test machine (8 ms measured under Node), so a call stays
