@@ -87,6 +87,20 @@ impl Error {
             other => other,
         }
     }
+
+    /// The input the innermost error is about (`"sigma_hit"`, `"beam model weights"`), so a
+    /// reader can point at the field of its file that holds it.
+    pub fn what(&self) -> &'static str {
+        match self.root() {
+            Error::Empty { what }
+            | Error::NonFinite { what }
+            | Error::OutOfRange { what, .. }
+            | Error::Shape { what, .. }
+            | Error::Invalid { what, .. } => what,
+            // root() never returns a context.
+            Error::Context { source, .. } => source.what(),
+        }
+    }
 }
 
 /// Adds a context to the error of a [`Result`].

@@ -22,8 +22,7 @@ use inloop_core::{
     BeamModel, BeamParams, BeamScore, ObservationModel, ScaleFamily, WEIGHT_SUM_TOLERANCE,
 };
 use inloop_files::amcl::{parse_amcl_params, AmclFile, AmclKey, AmclParams, LaserModel};
-use inloop_files::yaml::{parse_yaml, YamlValue};
-use inloop_files::{ErrorKind, Field, RobotFileError, Warning};
+use inloop_files::{ErrorKind, Field, JsonReader, RobotFileError, Warning};
 
 /// The label of the file [`ModelChoice::nav2_defaults`] stands for.
 pub const NAV2_DEFAULTS_FILE: &str = "nav2_defaults.yaml";
@@ -382,60 +381,140 @@ impl ModelChoice {
     }
 }
 
-/// A model file (`{"format": "inloop-beam-model-v1", ...}`, JSON, which the YAML subset
-/// reads), or `None` if the text has no `format` key (then it is an AMCL file).
+/// A value of a model file's top-level object, where it stands (1-based line).
+enum ModelValue {
+    Number(f64),
+    Text(String),
+    Other,
+}
+
+/// The longest string a model file's value may be (its tags are far shorter).
+const MAX_MODEL_STRING: usize = 256;
+
+/// The top-level fields of `text` if it is a JSON object, in order, each with its line;
+/// `None` if it is not JSON (then it is an AMCL file, whose reader names its faults).
+fn model_fields(text: &str, file: &str) -> Option<Vec<(String, usize, ModelValue)>> {
+    let mut r = JsonReader::new(file, text);
+    if r.peek() != Some(b'{') {
+        return None;
+    }
+    let mut fields = Vec::new();
+    let mut members = r.begin_object("a JSON object").ok()?;
+    while let Some(key) = r.next_key(&mut members, MAX_MODEL_STRING).ok()? {
+        let line = match r.peek() {
+            Some(_) => r.position().0,
+            None => return None,
+        };
+        let value = match r.peek() {
+            Some(b'"') => ModelValue::Text(r.string(MAX_MODEL_STRING).ok()?),
+            Some(b'-' | b'0'..=b'9') => ModelValue::Number(r.number("a value").ok()?),
+            _ => {
+                r.skip_value().ok()?;
+                ModelValue::Other
+            }
+        };
+        fields.push((key, line, value));
+    }
+    r.end("the object").ok()?;
+    Some(fields)
+}
+
+/// A model file (`{"format": "inloop-beam-model-v1", ...}`, JSON, read by the one JSON
+/// reader), or `None` if the text is not a JSON object with a `format` key (then it is an
+/// AMCL file). Each fault names the key at fault and its line.
 fn read_model_file(text: &str, file: &str) -> GradeResult<Option<GradeModel>> {
-    let Ok(doc) = parse_yaml(text, file) else {
+    let Some(fields) = model_fields(text, file) else {
         return Ok(None);
     };
-    let YamlValue::Map(root) = &doc.root.value else {
+    let find = |key: &str| fields.iter().find(|(k, _, _)| k == key);
+    if find("format").is_none() {
         return Ok(None);
+    }
+    let fault = |kind, key: &str, line: Option<usize>, message: String| {
+        RobotFileError::new(kind, file, line, Some(Field::Key(key.to_string())), message)
     };
-    let Some(format_entry) = root.get("format") else {
-        return Ok(None);
+    for (k, (key, line, _)) in fields.iter().enumerate() {
+        if fields[..k].iter().any(|(other, _, _)| other == key) {
+            return Err(fault(
+                ErrorKind::Duplicate,
+                key,
+                Some(*line),
+                format!("'{key}' is given twice in the model file"),
+            )
+            .into());
+        }
+    }
+    let entry = |key: &str| {
+        find(key).ok_or_else(|| {
+            fault(
+                ErrorKind::Missing,
+                key,
+                None,
+                format!("'{key}' is missing from the model file"),
+            )
+        })
     };
-    let tag = format_entry.value.as_str(file, "format")?;
+    let text_of = |key: &str| -> GradeResult<(&str, usize)> {
+        match entry(key)? {
+            (_, line, ModelValue::Text(t)) => Ok((t.as_str(), *line)),
+            (_, line, _) => Err(fault(
+                ErrorKind::Type,
+                key,
+                Some(*line),
+                format!("expected a string for '{key}'"),
+            )
+            .into()),
+        }
+    };
+    let number = |key: &str| -> GradeResult<f64> {
+        match entry(key)? {
+            (_, _, ModelValue::Number(v)) if v.is_finite() => Ok(*v),
+            (_, line, ModelValue::Number(v)) => Err(fault(
+                ErrorKind::Value,
+                key,
+                Some(*line),
+                format!("'{key}' must be a finite number, got {v}"),
+            )
+            .into()),
+            (_, line, _) => Err(fault(
+                ErrorKind::Type,
+                key,
+                Some(*line),
+                format!("expected a number for '{key}'"),
+            )
+            .into()),
+        }
+    };
+    let (tag, tag_line) = text_of("format")?;
     if tag != MODEL_FORMAT {
-        return Err(RobotFileError::new(
+        return Err(fault(
             ErrorKind::Value,
-            file,
-            Some(format_entry.value.line),
-            Some(Field::Key("format".to_string())),
+            "format",
+            Some(tag_line),
             format!("'format' is {tag:?}; a model file is {MODEL_FORMAT:?}"),
         )
         .into());
     }
-    let number = |key: &str| -> GradeResult<f64> {
-        let entry = root.get(key).ok_or_else(|| {
-            RobotFileError::new(
-                ErrorKind::Missing,
-                file,
-                None,
-                Some(Field::Key(key.to_string())),
-                format!("'{key}' is missing from the model file"),
-            )
-        })?;
-        Ok(entry.value.as_finite_f64(file, key)?)
+    let (kind, kind_line) = text_of("laser_model_type")?;
+    // A value core refuses is pointed at by the key core names; a fault of the weights
+    // together (their sum) at the first of them.
+    let at_key = |first: &'static str| {
+        move |e: super::error::GradeError| match e {
+            super::error::GradeError::Compute(c) => {
+                let named = find(c.what()).map(|(k, _, _)| k.as_str());
+                let key = named.unwrap_or(first);
+                fault(
+                    ErrorKind::Value,
+                    key,
+                    find(key).map(|(_, line, _)| *line),
+                    format!("{c}"),
+                )
+                .into()
+            }
+            other => other,
+        }
     };
-    let kind_entry = root.get("laser_model_type").ok_or_else(|| {
-        RobotFileError::new(
-            ErrorKind::Missing,
-            file,
-            None,
-            Some(Field::Key("laser_model_type".to_string())),
-            "'laser_model_type' is missing from the model file".to_string(),
-        )
-    })?;
-    let kind = kind_entry.value.as_str(file, "laser_model_type")?;
-    let at = |key: &str, e: inloop_core::Error| {
-        RobotFileError::new(
-            ErrorKind::Value,
-            file,
-            root.get(key).map(|e| e.value.line),
-            Some(Field::Key(key.to_string())),
-            format!("{e}"),
-        )
-    };
+    let mut ignored = Vec::new();
     let model = match kind {
         "beam" => {
             let p = BeamParams {
@@ -447,37 +526,26 @@ fn read_model_file(text: &str, file: &str) -> GradeResult<Option<GradeModel>> {
                 lambda_short: number("lambda_short")?,
             };
             let max_range = number("max_range")?;
-            let mut ignored = Vec::new();
-            GradeModel::Beam(beam_model(&p, max_range, file, &mut ignored).map_err(
-                |e| match e {
-                    super::error::GradeError::Compute(c) => at("z_hit", c).into(),
-                    other => other,
-                },
-            )?)
-        }
-        "likelihood_field" => {
-            let mut ignored = Vec::new();
-            GradeModel::LikelihoodField(
-                likelihood_field(
-                    number("z_hit")?,
-                    number("z_rand")?,
-                    number("sigma_hit")?,
-                    number("max_range")?,
-                    file,
-                    &mut ignored,
-                )
-                .map_err(|e| match e {
-                    super::error::GradeError::Compute(c) => at("sigma_hit", c).into(),
-                    other => other,
-                })?,
+            GradeModel::Beam(
+                beam_model(&p, max_range, file, &mut ignored).map_err(at_key("z_hit"))?,
             )
         }
-        other => {
-            return Err(RobotFileError::new(
-                ErrorKind::Value,
+        "likelihood_field" => GradeModel::LikelihoodField(
+            likelihood_field(
+                number("z_hit")?,
+                number("z_rand")?,
+                number("sigma_hit")?,
+                number("max_range")?,
                 file,
-                Some(kind_entry.value.line),
-                Some(Field::Key("laser_model_type".to_string())),
+                &mut ignored,
+            )
+            .map_err(at_key("z_hit"))?,
+        ),
+        other => {
+            return Err(fault(
+                ErrorKind::Value,
+                "laser_model_type",
+                Some(kind_line),
                 format!("'laser_model_type' is {other:?}; write beam or likelihood_field"),
             )
             .into())

@@ -451,3 +451,91 @@ fn readings_set_aside_are_counted_not_dropped() {
         .to_string();
     assert!(e.starts_with("scans.csv line 3, column 'range_max'"), "{e}");
 }
+
+/// A model file (JSON) reads back the model it was written from, laid out any way JSON
+/// allows; each fault names its key and the line it stands on, a value core refuses at
+/// the key core names; a text that is not a JSON object is read as an AMCL file.
+#[test]
+fn model_file_faults_name_their_key_and_line() {
+    let lines = [
+        "{",
+        "  \"format\": \"inloop-beam-model-v1\",",
+        "  \"laser_model_type\": \"beam\",",
+        "  \"z_hit\": 0.7, \"z_short\": 0.1, \"z_max\": 0.1, \"z_rand\": 0.1,",
+        "  \"sigma_hit\": 0.05,",
+        "  \"lambda_short\": 1.0,",
+        "  \"note\": {\"written by\": [\"a person\", 1]},",
+        "  \"max_range\": 8.0",
+        "}",
+    ];
+    let text = lines.join("\n");
+    let read = |t: &str| ModelChoice::from_file(t, "m.json");
+    let Ok(ModelChoice::ModelFile { model, .. }) = read(&text) else {
+        panic!("not read as a model file");
+    };
+    let p = BeamParams {
+        z_hit: 0.7,
+        z_short: 0.1,
+        z_max: 0.1,
+        z_rand: 0.1,
+        sigma_hit: 0.05,
+        lambda_short: 1.0,
+    };
+    assert_eq!(model, GradeModel::Beam(inloop_core::BeamModel::from_normalized(p, 8.0).unwrap()));
+    // The model the grade writes reads back bit for bit.
+    let written = super::write::model_json(&model);
+    assert!(matches!(read(&written), Ok(ModelChoice::ModelFile { model: m, .. }) if m == model));
+
+    let err = |t: String| read(&t).unwrap_err().to_string();
+    let cases = [
+        (
+            text.replace("0.05", "-0.05"),
+            "m.json line 5: sigma_hit = -0.05",
+        ),
+        (
+            text.replace("\"z_short\": 0.1", "\"z_short\": -1"),
+            "m.json line 4: z_short",
+        ),
+        (
+            text.replace("0.7", "0.0").replace("0.1", "0.0"),
+            "m.json line 4: beam model weights",
+        ),
+        (
+            text.replace("8.0", "1e999"),
+            "m.json line 8: 'max_range' must be a finite number",
+        ),
+        (
+            text.replace("1.0,", "\"1.0\","),
+            "m.json line 6: expected a number for 'lambda_short'",
+        ),
+        (
+            text.replace("  \"sigma_hit\": 0.05,\n", ""),
+            "m.json: 'sigma_hit' is missing",
+        ),
+        (
+            text.replace("-v1", "-v2"),
+            "m.json line 2: 'format' is \"inloop-beam-model-v2\"",
+        ),
+        (
+            text.replace("\"beam\"", "\"gaussian\""),
+            "m.json line 3: 'laser_model_type' is \"gaussian\"",
+        ),
+        (
+            text.replace("\"max_range\": 8.0", "\"max_range\": 8.0, \"z_hit\": 1"),
+            "m.json line 8: 'z_hit' is given twice",
+        ),
+    ];
+    for (bad, want) in cases {
+        let e = err(bad);
+        assert!(e.starts_with(want), "{want}: {e}");
+    }
+    // Not JSON (a YAML flow mapping), or JSON without a format key: an AMCL file.
+    assert!(matches!(
+        read("{amcl: {ros__parameters: {laser_model_type: beam}}}"),
+        Ok(ModelChoice::Amcl { .. })
+    ));
+    assert!(matches!(
+        read("{\"amcl\": {\"ros__parameters\": {\"laser_model_type\": \"beam\"}}}"),
+        Ok(ModelChoice::Amcl { .. })
+    ));
+}
