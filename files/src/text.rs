@@ -94,7 +94,7 @@ pub(crate) fn is_decimal_float(s: &str) -> bool {
 /// overflows to infinity (`1e400`) is refused, so it cannot pass for a no-return.
 pub(crate) fn parse_csv_number(s: &str) -> Option<f64> {
     if is_decimal_float(s) {
-        let v: f64 = s.parse().ok()?;
+        let v = crate::decimal::parse_decimal(s)?;
         return v.is_finite().then_some(v);
     }
     let body = s.strip_prefix(['+', '-']).unwrap_or(s);

@@ -129,7 +129,7 @@ impl YamlScalar {
             }
         }
         if is_decimal_float(s) {
-            if let Ok(f) = s.parse::<f64>() {
+            if let Some(f) = crate::decimal::parse_decimal(s) {
                 return Resolved::Float(f);
             }
         }

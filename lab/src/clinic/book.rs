@@ -6,6 +6,8 @@
 
 use alloc::string::String;
 
+use inloop_files::decimal::parse_decimal;
+
 use super::rows::ClinicRow;
 
 /// Relative tolerance for a claim the chapter states as "about X": |ours - X| <= 20% of |X|.
@@ -46,7 +48,7 @@ impl Figure {
     /// Its value: the decimal (`e` notation allowed), or the quotient of a fraction; NaN if it
     /// is neither (a test parses every figure of the register).
     pub fn value(&self) -> f64 {
-        let parse = |text: &str| text.trim().parse::<f64>().unwrap_or(f64::NAN);
+        let parse = |text: &str| parse_decimal(text.trim()).unwrap_or(f64::NAN);
         match self.printed.split_once('/') {
             Some((a, b)) => parse(a) / parse(b),
             None => parse(self.printed),
@@ -59,7 +61,7 @@ impl Figure {
     /// values nearer to `a/b` than to any such neighbour.
     pub fn half_unit(&self) -> f64 {
         if let Some((_, b)) = self.printed.split_once('/') {
-            let b = b.trim().parse::<f64>().unwrap_or(f64::NAN);
+            let b = parse_decimal(b.trim()).unwrap_or(f64::NAN);
             return 0.5 / (b * b);
         }
         let mantissa = self.printed.split(['e', 'E']).next().unwrap_or("");
