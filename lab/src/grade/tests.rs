@@ -481,7 +481,10 @@ fn model_file_faults_name_their_key_and_line() {
         sigma_hit: 0.05,
         lambda_short: 1.0,
     };
-    assert_eq!(model, GradeModel::Beam(inloop_core::BeamModel::from_normalized(p, 8.0).unwrap()));
+    assert_eq!(
+        model,
+        GradeModel::Beam(inloop_core::BeamModel::from_normalized(p, 8.0).unwrap())
+    );
     // The model the grade writes reads back bit for bit.
     let written = super::write::model_json(&model);
     assert!(matches!(read(&written), Ok(ModelChoice::ModelFile { model: m, .. }) if m == model));
