@@ -114,7 +114,7 @@ ensure_chromium() {
 # the overage. The budget itself is never raised to pass.
 WASM_MODULES=(
   "pkg|page||150|the page's: the trainer, the Tempering Lab and the Clinic's drawing, loaded with the page|"
-  "pkg-clinic|clinic|z|150|the Clinic's worker's (its lab code runs there, its hot loops are core's), loaded with the page|issue 17 (open): about 153.7 KB, the cut not yet found"
+  "pkg-clinic|clinic|z|150|the Clinic's worker's (its lab code runs there, its hot loops are core's), loaded with the page|"
   "pkg-grade|grade|z|180|the grade Worker's: fetched only by that Worker, when a grade starts, never while the page loads|"
 )
 
