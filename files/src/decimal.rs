@@ -8,13 +8,15 @@
 //! the tests below on every kind of input), so a number reads back to the same bits
 //! natively, in the browser and by `str::parse`.
 //!
-//! The method: at most [`MAX_DIGITS`] significant digits are kept (the rest only say
-//! whether the value lies above them, which is all rounding needs: a value halfway
-//! between two doubles has at most 767 significant digits), the value `D * 10^e` becomes
-//! the fraction `num / den` of two big integers, and 55 bits of their quotient plus "is
-//! anything left" decide the rounding, for normal and subnormal results alike. Inputs of
-//! at most 15 digits and a power of ten up to 22 take Clinger's exact path: one correctly
-//! rounded multiply or divide of two exactly representable numbers.
+//! The method: inputs of at most 19 significant digits are computed exactly in 128-bit
+//! integers where they fit (Clinger's path for at most 15 digits and a power of ten up to
+//! 22: one correctly rounded multiply or divide of two exact doubles; an integer times
+//! `10^e`; a quotient by `10^k`, `k <= 21`), which covers what the workspace's writers and
+//! a scan log print. Otherwise at most [`MAX_DIGITS`] significant digits are kept (the
+//! rest only say whether the value lies above them, which is all rounding needs: a value
+//! halfway between two doubles has at most 767 significant digits), the value `D * 10^e`
+//! becomes the fraction `num / den` of two big integers, and 55 bits of their quotient
+//! plus "is anything left" decide the rounding, for normal and subnormal results alike.
 
 use alloc::vec::Vec;
 use core::cmp::Ordering;
@@ -44,33 +46,26 @@ pub fn parse_decimal(text: &str) -> Option<f64> {
         }
         _ => false,
     };
-    let mut digits: Vec<u8> = Vec::new();
+    // One pass over the digits: their count without leading zeros (`n`), the first 19 of
+    // them as an integer, and the position of the point.
+    let digits_start = at;
     let mut any_digit = false;
-    // Digits after the point, and digits dropped past MAX_DIGITS before the point: the
-    // decimal exponent of the kept digits is `exponent - after_point + dropped_before`.
-    let mut after_point: i64 = 0;
-    let mut dropped_before: i64 = 0;
-    let mut sticky = false;
     let mut seen_point = false;
+    let mut n = 0usize;
+    let mut after_point: i64 = 0;
+    let mut small: u64 = 0;
     while let Some(&c) = b.get(at) {
         match c {
             b'0'..=b'9' => {
                 any_digit = true;
-                let d = c - b'0';
                 if seen_point {
                     after_point += 1;
                 }
-                if digits.is_empty() && d == 0 {
-                    // A leading zero says nothing.
-                } else if digits.len() < MAX_DIGITS {
-                    digits.push(d);
-                } else {
-                    sticky |= d != 0;
-                    if seen_point {
-                        after_point -= 1;
-                    } else {
-                        dropped_before += 1;
+                if n > 0 || c != b'0' {
+                    if n < 19 {
+                        small = small * 10 + u64::from(c - b'0');
                     }
+                    n += 1;
                 }
             }
             b'.' if !seen_point => seen_point = true,
@@ -81,6 +76,7 @@ pub fn parse_decimal(text: &str) -> Option<f64> {
     if !any_digit {
         return None;
     }
+    let digits_end = at;
     let mut exponent: i64 = 0;
     if let Some(b'e' | b'E') = b.get(at) {
         at += 1;
@@ -114,19 +110,97 @@ pub fn parse_decimal(text: &str) -> Option<f64> {
     if at != b.len() {
         return None;
     }
-    // Trailing zeros of the kept digits only scale the value.
-    let mut e10 = exponent - after_point + dropped_before;
-    while digits.len() > 1 && digits.last() == Some(&0) {
-        digits.pop();
-        e10 += 1;
-    }
-    let magnitude = nearest(&digits, e10, sticky);
+    // The value is (all n significant digits) 10^(exponent - after_point); the kept ones
+    // stand n - kept places higher.
+    let e10 = exponent - after_point;
+    let small_value = if n <= 19 {
+        nearest_small(small, n, e10)
+    } else {
+        None
+    };
+    let magnitude = small_value.unwrap_or_else(|| {
+        let (digits, sticky) = significant_digits(&b[digits_start..digits_end]);
+        nearest(&digits, e10 + (n - digits.len()) as i64, sticky)
+    });
     Some(if negative { -magnitude } else { magnitude })
+}
+
+/// The significant digits of `text` (digits and at most one point), without leading
+/// zeros, at most [`MAX_DIGITS`] of them, and whether any digit dropped past the limit was
+/// nonzero.
+fn significant_digits(text: &[u8]) -> (Vec<u8>, bool) {
+    let mut digits: Vec<u8> = Vec::new();
+    let mut sticky = false;
+    for d in text.iter().filter(|&&c| c != b'.').map(|&c| c - b'0') {
+        if digits.is_empty() && d == 0 {
+            // A leading zero says nothing.
+        } else if digits.len() < MAX_DIGITS {
+            digits.push(d);
+        } else {
+            sticky |= d != 0;
+        }
+    }
+    (digits, sticky)
+}
+
+/// The nearest double to `d 10^e10` for `d` of `n <= 19` digits, by exact integer
+/// arithmetic when it fits in 128 bits; `None` otherwise (then the big integer decides).
+fn nearest_small(d: u64, n: usize, e10: i64) -> Option<f64> {
+    if d == 0 {
+        return Some(0.0);
+    }
+    if n <= 15 && e10.abs() <= 22 {
+        // Clinger's fast path: both operands exact, one rounding.
+        let p = (0..e10.abs()).fold(1.0, |acc, _| acc * 10.0);
+        let d = d as f64;
+        return Some(if e10 >= 0 { d * p } else { d / p });
+    }
+    if (0..=38).contains(&e10) {
+        // An integer: its top 55 bits and whether any below them is set.
+        let value = u128::from(d).checked_mul(10u128.pow(e10 as u32))?;
+        let len = 128 - value.leading_zeros() as i64;
+        let (q, sticky) = if len <= 55 {
+            ((value << (55 - len)) as u64, false)
+        } else {
+            let shift = len - 55;
+            ((value >> shift) as u64, value & ((1u128 << shift) - 1) != 0)
+        };
+        return Some(round(q, len - 1, sticky));
+    }
+    if (-21..0).contains(&e10) {
+        // A quotient of two integers below 2^126: 55 bits of it and its remainder.
+        let den = 10u128.pow((-e10) as u32);
+        let d_len = 64 - i64::from(d.leading_zeros());
+        let den_len = 128 - i64::from(den.leading_zeros());
+        let s = 55 + den_len - d_len;
+        let (num, den) = if s >= 0 {
+            (u128::from(d) << s, den)
+        } else {
+            (u128::from(d), den << -s)
+        };
+        let (mut q, mut sticky) = ((num / den) as u64, num % den != 0);
+        // num / den lies in (2^54, 2^56): one bit too many at most.
+        let mut s = s;
+        if q >= 1 << 55 {
+            sticky |= q & 1 == 1;
+            q >>= 1;
+            s -= 1;
+        }
+        return Some(round(q, 54 - s, sticky));
+    }
+    None
 }
 
 /// The nearest double to `0.d1 d2 ... dn * 10^(e10 + n)` (`digits` without leading
 /// zeros), plus a little more when `sticky`.
 fn nearest(digits: &[u8], e10: i64, sticky: bool) -> f64 {
+    let mut digits = digits;
+    let mut e10 = e10;
+    // Trailing zeros only scale the value.
+    while let [rest @ .., 0] = digits {
+        digits = rest;
+        e10 += 1;
+    }
     if digits.is_empty() {
         return 0.0;
     }
@@ -138,12 +212,6 @@ fn nearest(digits: &[u8], e10: i64, sticky: bool) -> f64 {
     }
     if point < -326 {
         return 0.0;
-    }
-    if !sticky && n <= 15 && e10.abs() <= 22 {
-        // Clinger's fast path: both operands exact, one rounding.
-        let d = digits.iter().fold(0.0, |acc, &x| acc * 10.0 + f64::from(x));
-        let p = (0..e10.abs()).fold(1.0, |acc, _| acc * 10.0);
-        return if e10 >= 0 { d * p } else { d / p };
     }
     let mut num = Big::from_digits(digits);
     let mut den = Big::one();
@@ -173,9 +241,13 @@ fn nearest(digits: &[u8], e10: i64, sticky: bool) -> f64 {
         }
         num.shl(1);
     }
-    let sticky = sticky || !num.is_zero();
-    // The value lies in [2^binary, 2^(binary + 1)).
-    let binary = -s;
+    round(q, -s, sticky || !num.is_zero())
+}
+
+/// The double nearest to `q 2^(binary - 54)` plus a little more when `sticky`, for `q` in
+/// `[2^54, 2^55)` (so the value lies in `[2^binary, 2^(binary + 1))`): ties to even, normal
+/// and subnormal alike.
+fn round(q: u64, binary: i64, sticky: bool) -> f64 {
     if binary > 1023 {
         return f64::INFINITY;
     }
@@ -428,6 +500,15 @@ mod tests {
             }
             let e = (rng.next_u64() % 700) as i64 - 350;
             agree(&format!("{text}e{e}"));
+        }
+        // The exact 128-bit paths: up to 19 digits with a power of ten from -25 to 40.
+        for _ in 0..200_000 {
+            let digits = rng.next_u64() % 10u64.pow(1 + (rng.next_u64() % 19) as u32);
+            let e = (rng.next_u64() % 66) as i64 - 25;
+            agree(&format!("{digits}e{e}"));
+            let text = format!("{digits}");
+            let cut = (rng.next_u64() % (text.len() as u64 + 1)) as usize;
+            agree(&format!("{}.{}e{e}", &text[..cut], &text[cut..]));
         }
         // Halfway cases: a double's exact midpoint with its successor, a hair below and
         // above, across the whole range (subnormals included).
