@@ -103,8 +103,8 @@ impl<'a> Line<'a> {
 
     fn number(&mut self, field: &str) -> LogResult<f64> {
         let w = self.word(field)?;
-        match w.parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
+        match inloop_files::decimal::parse_decimal(w) {
+            Some(v) if v.is_finite() => Ok(v),
             _ => Err(self.err(field, format!("'{w}' is not a finite number"))),
         }
     }
