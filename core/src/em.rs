@@ -88,7 +88,7 @@ fn e_step(model: &BeamModel, data: &[(f64, f64)], shares: &mut Vec<Share>) -> ES
     let mut out = EStep::default();
     let mut log_likelihood = 0.0;
     let c = model.constants();
-    let log_atom = crate::vmath::log(model.z_max.max(DENSITY_FLOOR));
+    let log_atom = crate::vmath::log(model.params.z_max.max(DENSITY_FLOOR));
     let mut terms = [(0.0, 0.0, 0.0); BLOCK];
     let mut logs = [0.0; BLOCK];
     let mut values = BlockValues::empty();
@@ -96,9 +96,9 @@ fn e_step(model: &BeamModel, data: &[(f64, f64)], shares: &mut Vec<Share>) -> ES
         values.fill(model, &c, block, false);
         for (i, &(_, z)) in block.iter().enumerate() {
             let components = values.components(model, &c, i);
-            let hit = model.z_hit * components.hit;
-            let short = model.z_short * components.short;
-            let rand = model.z_rand * components.rand;
+            let hit = model.params.z_hit * components.hit;
+            let short = model.params.z_short * components.short;
+            let rand = model.params.z_rand * components.rand;
             // Same terms in the same order as BeamModel::density, so the same bits.
             let total = hit + short + rand;
             terms[i] = (hit, short, rand);
@@ -113,7 +113,7 @@ fn e_step(model: &BeamModel, data: &[(f64, f64)], shares: &mut Vec<Share>) -> ES
         for (i, &(z_star, z)) in block.iter().enumerate() {
             if z >= model.max_range {
                 log_likelihood += log_atom;
-                if model.z_max > 0.0 {
+                if model.params.z_max > 0.0 {
                     out.totals[2] += 1.0;
                     out.used += 1;
                 }
@@ -239,7 +239,7 @@ fn m_step_sigma(model: &BeamModel, shares: &[Share], r_hit: f64) -> f64 {
         });
         -sum_sq / (2.0 * sigma * sigma) - r_hit * crate::vmath::log(sigma) - log_norm
     };
-    maximize_1d(q, model.sigma_hit, closed_form, 2.0, 2.0)
+    maximize_1d(q, model.params.sigma_hit, closed_form, 2.0, 2.0)
 }
 
 /// New `lambda_short`: maximizes `sum r_short log p_short` with p_short's truncation to
@@ -268,7 +268,7 @@ fn m_step_lambda(model: &BeamModel, shares: &[Share], r_short: f64) -> f64 {
     };
     // The truncation pulls the estimate below the closed form, so the bracket reaches
     // further down than up.
-    maximize_1d(q, model.lambda_short, closed_form, 4.0, 2.0)
+    maximize_1d(q, model.params.lambda_short, closed_form, 4.0, 2.0)
 }
 
 /// Fits the beam model's four weights, `sigma_hit` and `lambda_short` to `(z_star, z)` pairs
@@ -340,12 +340,12 @@ pub fn learn_intrinsic_parameters(
         let sigma_hit = if r_hit > 0.0 {
             m_step_sigma(&model, &shares, r_hit)
         } else {
-            model.sigma_hit
+            model.params.sigma_hit
         };
         let lambda_short = if r_short > 0.0 {
             m_step_lambda(&model, &shares, r_short)
         } else {
-            model.lambda_short
+            model.params.lambda_short
         };
         let used = e.used as f64;
         model = BeamModel::new(
@@ -447,21 +447,22 @@ mod tests {
         assert!((ll[0] - mean_ll(&engineer(), &data)).abs() < 1e-12);
         assert!((ll[40] - mean_ll(&fit.model, &data)).abs() < 1e-12);
         let m = fit.model;
-        assert_eq!(m.z_short, 0.0, "the zero-weight trap must hold exactly");
+        assert_eq!(m.z_short(), 0.0, "the zero-weight trap must hold exactly");
         assert!(
-            (m.sigma_hit / 0.11 - 1.0).abs() < 0.15,
+            (m.sigma_hit() / 0.11 - 1.0).abs() < 0.15,
             "sigma_hit {}",
-            m.sigma_hit
+            m.sigma_hit()
         );
-        assert!(m.z_rand > 0.05, "z_rand {}", m.z_rand);
+        assert!(m.z_rand() > 0.05, "z_rand {}", m.z_rand());
         assert_eq!(
-            m.lambda_short, 1.0,
+            m.lambda_short(),
+            1.0,
             "no short responsibility: lambda unchanged"
         );
         assert!(ll[40] > ll[0] + 0.3);
         std::println!(
             "EM engineer->: ll {:.4} -> {:.4}; z_hit {:.4} z_max {:.4} z_rand {:.4} sigma {:.4}; truth ll {:.4}",
-            ll[0], ll[40], m.z_hit, m.z_max, m.z_rand, m.sigma_hit, mean_ll(&truth(), &data)
+            ll[0], ll[40], m.z_hit(), m.z_max(), m.z_rand(), m.sigma_hit(), mean_ll(&truth(), &data)
         );
     }
 
@@ -489,17 +490,17 @@ mod tests {
         }
         let m = fit.model;
         assert!(
-            (m.sigma_hit / 0.11 - 1.0).abs() < 0.1,
+            (m.sigma_hit() / 0.11 - 1.0).abs() < 0.1,
             "sigma {}",
-            m.sigma_hit
+            m.sigma_hit()
         );
-        assert!((m.z_hit - 0.82).abs() < 0.03, "z_hit {}", m.z_hit);
-        assert!((m.z_short - 0.08).abs() < 0.03, "z_short {}", m.z_short);
-        assert!((m.z_max - 0.04).abs() < 0.01, "z_max {}", m.z_max);
+        assert!((m.z_hit() - 0.82).abs() < 0.03, "z_hit {}", m.z_hit());
+        assert!((m.z_short() - 0.08).abs() < 0.03, "z_short {}", m.z_short());
+        assert!((m.z_max() - 0.04).abs() < 0.01, "z_max {}", m.z_max());
         assert!(
-            (m.lambda_short - 1.0).abs() < 0.5,
+            (m.lambda_short() - 1.0).abs() < 0.5,
             "lambda {}",
-            m.lambda_short
+            m.lambda_short()
         );
         // Maximum likelihood beats the truth on its own training data (or ties).
         assert!(ll[ll.len() - 1] >= mean_ll(&truth(), &data) - 1e-3);
@@ -548,7 +549,7 @@ mod tests {
             .collect();
         let init = truth.with_sigma_scale(0.5);
         let fit = learn_intrinsic_parameters(&data, &init, 1).unwrap();
-        let sigma = fit.model.sigma_hit;
+        let sigma = fit.model.sigma_hit();
         let mle = grid_argmax(
             |s| mean_ll(&truth.with_sigma_scale(s / 0.2), &data),
             0.1,
@@ -581,20 +582,26 @@ mod tests {
         let mean = data.iter().map(|p| p.1).sum::<f64>() / 4000.0;
         assert!((mean - (1.0 - 2.0 / (crate::vmath::exp(2.0) - 1.0))).abs() < 0.02);
         let init = BeamModel {
-            lambda_short: 2.0,
+            params: BeamParams {
+                lambda_short: 2.0,
+                ..truth.params
+            },
             ..truth
         };
         let fit = learn_intrinsic_parameters(&data, &init, 1).unwrap();
-        let lambda = fit.model.lambda_short;
+        let lambda = fit.model.lambda_short();
         let with = |l: f64| BeamModel {
-            lambda_short: l,
+            params: BeamParams {
+                lambda_short: l,
+                ..truth.params
+            },
             ..truth
         };
         let mle = grid_argmax(|l| mean_ll(&with(l), &data), 0.5, 1.5);
         assert!((lambda - mle).abs() < 1e-4, "EM {lambda} vs grid MLE {mle}");
         assert!((lambda - 1.0).abs() < 0.1, "{lambda}");
         // Zero hit weight: sigma_hit unchanged.
-        assert_eq!(fit.model.sigma_hit, 0.1);
+        assert_eq!(fit.model.sigma_hit(), 0.1);
     }
 
     #[test]
@@ -613,7 +620,10 @@ mod tests {
             Err(Error::OutOfRange { what: "z", .. })
         ));
         let bad = BeamModel {
-            sigma_hit: 0.0,
+            params: BeamParams {
+                sigma_hit: 0.0,
+                ..init.params
+            },
             ..init
         };
         assert!(learn_intrinsic_parameters(&[(1.0, 1.0)], &bad, 5).is_err());
@@ -636,8 +646,8 @@ mod tests {
         ));
         assert!(learn_intrinsic_parameters(&[(3.0, 3.0)], &init, EM_MAX_ITERATIONS + 1).is_err());
         let zero = learn_intrinsic_parameters(&[(3.0, 3.0)], &init, 0).unwrap();
-        assert!((zero.model.z_hit - init.z_hit).abs() < 1e-15);
-        assert_eq!(zero.model.sigma_hit, init.sigma_hit);
+        assert!((zero.model.z_hit() - init.z_hit()).abs() < 1e-15);
+        assert_eq!(zero.model.sigma_hit(), init.sigma_hit());
         assert_eq!(zero.mean_log_likelihood.len(), 1);
     }
 }

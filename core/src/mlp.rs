@@ -274,12 +274,14 @@ impl LearnedBeamModel {
             sigma.clamp(BEAM_PARAM_MIN, BEAM_PARAM_MAX)
         };
         BeamModel {
-            z_hit: mix.z_hit,
-            z_short: mix.z_short,
-            z_max: mix.z_max,
-            z_rand: mix.z_rand,
-            sigma_hit,
-            lambda_short: mix.lambda_short,
+            params: BeamParams {
+                z_hit: mix.z_hit,
+                z_short: mix.z_short,
+                z_max: mix.z_max,
+                z_rand: mix.z_rand,
+                sigma_hit,
+                lambda_short: mix.lambda_short,
+            },
             max_range: self.net.max_range,
         }
     }
@@ -498,8 +500,8 @@ mod tests {
         let mut sigmas = Vec::new();
         for z_star in [0.5, 3.0, 7.9] {
             let beam = model.beam_at(z_star);
-            sigmas.push(beam.sigma_hit);
-            let weights = beam.z_hit + beam.z_short + beam.z_max + beam.z_rand;
+            sigmas.push(beam.sigma_hit());
+            let weights = beam.z_hit() + beam.z_short() + beam.z_max() + beam.z_rand();
             assert!((weights - 1.0).abs() < 1e-12);
             // The continuous part integrates (piecewise: the short component stops at
             // z_star, so the upper piece starts just above it) with the atom at
@@ -512,7 +514,7 @@ mod tests {
                 4000,
             );
             let atom = model.beam_atom(max_range, z_star);
-            assert!((atom - beam.z_max).abs() < 1e-15 && atom > 0.0);
+            assert!((atom - beam.z_max()).abs() < 1e-15 && atom > 0.0);
             assert!(
                 (below + above + atom - 1.0).abs() < 1e-9,
                 "z* = {z_star}: {}",
@@ -542,18 +544,18 @@ mod tests {
         assert_eq!(hot.scale, 3.0);
         for z_star in [1.0, 6.0] {
             let (a, b) = (model.beam_at(z_star), hot.beam_at(z_star));
-            assert!((b.sigma_hit - 3.0 * a.sigma_hit).abs() < 1e-15);
+            assert!((b.sigma_hit() - 3.0 * a.sigma_hit()).abs() < 1e-15);
             assert_eq!(
-                (a.z_hit, a.z_short, a.z_max, a.z_rand),
-                (b.z_hit, b.z_short, b.z_max, b.z_rand)
+                (a.z_hit(), a.z_short(), a.z_max(), a.z_rand()),
+                (b.z_hit(), b.z_short(), b.z_max(), b.z_rand())
             );
             let mix = model.net.mixture(z_star, model.lambda_short);
-            assert_eq!(a.sigma_hit, mix.sigma_hit);
+            assert_eq!(a.sigma_hit(), mix.sigma_hit);
         }
         assert_eq!(model.scaled(f64::NAN).scale, 1.0);
         // A scale that drives the width out of range is clamped, never NaN.
         let frozen = model.scaled(0.0).beam_at(2.0);
-        assert_eq!(frozen.sigma_hit, BEAM_PARAM_MIN);
+        assert_eq!(frozen.sigma_hit(), BEAM_PARAM_MIN);
         assert!(model.scaled(0.0).beam_log_density(2.0, 2.0).is_finite());
         assert!(LearnedBeamModel::new(varying_fixture(), 0.0).is_err());
         assert!(LearnedBeamModel::new(varying_fixture(), f64::NAN).is_err());

@@ -171,7 +171,11 @@ impl BlockValues {
     ) {
         let n = eval.len().min(BLOCK);
         let v = self;
-        let (k, m, lambda) = (c.inv_sigma_sqrt2, model.max_range, model.lambda_short);
+        let (k, m, lambda) = (
+            c.inv_sigma_sqrt2,
+            model.max_range,
+            model.params.lambda_short,
+        );
         let mut below = Gather::new();
         let mut above = Gather::new();
         let mut plain = Gather::new();
@@ -200,7 +204,7 @@ impl BlockValues {
             if want_cdf && !(d < 0.0 && (d < HIT_CDF_TAIL || 2.0 * (z * k) * b <= 1.0)) {
                 plain.push(i, d);
             }
-            if model.z_short > 0.0 && continuous && z <= zs {
+            if model.params.z_short > 0.0 && continuous && z <= zs {
                 // exp_neg_pair of lambda z (both parts) and of lambda z* (the second).
                 let (x, xs) = (lambda * z, lambda * zs);
                 exp_z.push(i, -x);
@@ -269,7 +273,7 @@ impl BlockValues {
         }
         let g = self.geometry(model, c, i);
         let z = self.z[i];
-        let short = if model.z_short > 0.0 {
+        let short = if model.params.z_short > 0.0 {
             model
                 .short_terms_with(
                     g.z_star,
@@ -318,9 +322,9 @@ impl BeamModel {
     /// The model's per-beam constants (see [`BeamConstants`]).
     pub(crate) fn constants(&self) -> BeamConstants {
         BeamConstants {
-            inv_sigma_sqrt2: core::f64::consts::FRAC_1_SQRT_2 / self.sigma_hit,
+            inv_sigma_sqrt2: core::f64::consts::FRAC_1_SQRT_2 / self.params.sigma_hit,
             inv_max_range: 1.0 / self.max_range,
-            saturated_hit_peak: 2.0 * FRAC_1_SQRT_2PI / (self.sigma_hit * 2.0),
+            saturated_hit_peak: 2.0 * FRAC_1_SQRT_2PI / (self.params.sigma_hit * 2.0),
         }
     }
 
@@ -354,7 +358,7 @@ impl BeamModel {
             let hit_norm2 = (erf_below + erf_above).max(f64::MIN_POSITIVE);
             (
                 1.0 / hit_norm2,
-                2.0 * FRAC_1_SQRT_2PI / (self.sigma_hit * hit_norm2),
+                2.0 * FRAC_1_SQRT_2PI / (self.params.sigma_hit * hit_norm2),
             )
         };
         BeamGeometry {
@@ -376,7 +380,7 @@ impl BeamModel {
 
     /// The short normalizer `1 - e^{-lambda z_star}` for a clamped `z_star`.
     pub(super) fn short_norm(&self, z_star: f64) -> f64 {
-        exp_neg_pair(self.lambda_short * z_star)
+        exp_neg_pair(self.params.lambda_short * z_star)
             .1
             .max(f64::MIN_POSITIVE)
     }
@@ -434,7 +438,7 @@ impl BeamModel {
     /// `(e^{-lambda z}, 1 - e^{-lambda z})`: the short component's one reading-dependent
     /// exponential, which depends on the reading alone (not on `z_star`).
     pub(super) fn short_exp(&self, z: f64) -> (f64, f64) {
-        exp_neg_pair(self.lambda_short * z)
+        exp_neg_pair(self.params.lambda_short * z)
     }
 
     /// [`BeamModel::short_terms`] for the clamped expected range `z_star`, with the
@@ -448,7 +452,7 @@ impl BeamModel {
         short_exp: impl FnOnce() -> (f64, f64),
     ) -> (f64, f64) {
         self.short_terms_with(z_star, z, short_exp, || {
-            exp_neg_pair(self.lambda_short * z_star).1
+            exp_neg_pair(self.params.lambda_short * z_star).1
         })
     }
 
@@ -470,7 +474,7 @@ impl BeamModel {
         }
         let inv_short_norm = 1.0 / short_norm().max(f64::MIN_POSITIVE);
         let (e, one_minus_e) = short_exp();
-        let density = self.lambda_short * e * inv_short_norm;
+        let density = self.params.lambda_short * e * inv_short_norm;
         let cdf = if z >= z_star {
             1.0
         } else {
@@ -509,7 +513,7 @@ impl BeamModel {
                 gauss: |half_x2: f64| vmath::exp(-half_x2),
                 erf_d: erf_sat,
                 short_exp,
-                short_norm: || exp_neg_pair(self.lambda_short * g.z_star).1,
+                short_norm: || exp_neg_pair(self.params.lambda_short * g.z_star).1,
             },
             want_density,
             want_cdf,
@@ -534,22 +538,22 @@ impl BeamModel {
         S: FnOnce() -> (f64, f64),
         N: FnOnce() -> f64,
     {
-        let (short_density, short_cdf) = if self.z_short > 0.0 {
+        let (short_density, short_cdf) = if self.params.z_short > 0.0 {
             self.short_terms_with(g.z_star, z, values.short_exp, values.short_norm)
         } else {
             (0.0, 0.0)
         };
         let density = if want_density {
-            self.z_hit * self.hit_density_from(g, z, values.gauss)
-                + self.z_short * short_density
-                + self.z_rand * g.inv_max_range
+            self.params.z_hit * self.hit_density_from(g, z, values.gauss)
+                + self.params.z_short * short_density
+                + self.params.z_rand * g.inv_max_range
         } else {
             0.0
         };
         let cdf = if want_cdf {
-            (self.z_hit * self.hit_cdf_from(g, z, values.erf_d)
-                + self.z_short * short_cdf
-                + self.z_rand * (z * g.inv_max_range))
+            (self.params.z_hit * self.hit_cdf_from(g, z, values.erf_d)
+                + self.params.z_short * short_cdf
+                + self.params.z_rand * (z * g.inv_max_range))
                 .clamp(0.0, 1.0)
         } else {
             0.0
@@ -569,7 +573,7 @@ impl BeamModel {
         short_exp: impl FnOnce() -> (f64, f64),
     ) -> f64 {
         if z >= self.max_range {
-            return self.z_max.max(DENSITY_FLOOR);
+            return self.params.z_max.max(DENSITY_FLOOR);
         }
         if z.is_nan() || z < 0.0 {
             return DENSITY_FLOOR;
@@ -608,10 +612,10 @@ impl BeamModel {
     /// 54 ln 2` suffices; one extra nat covers every rounding in `H`, in the bounds and in
     /// the log itself (they are all of relative size 1e-15).
     pub(super) fn hit_negligible_beyond(&self, c: &BeamConstants, short_e: f64) -> f64 {
-        let peak_bound = self.z_hit * (2.0 * FRAC_1_SQRT_2PI / self.sigma_hit);
-        let rand_term = self.z_rand * c.inv_max_range;
-        let smallest_other = if self.z_short > 0.0 {
-            rand_term.min(self.z_short * self.lambda_short * short_e)
+        let peak_bound = self.params.z_hit * (2.0 * FRAC_1_SQRT_2PI / self.params.sigma_hit);
+        let rand_term = self.params.z_rand * c.inv_max_range;
+        let smallest_other = if self.params.z_short > 0.0 {
+            rand_term.min(self.params.z_short * self.params.lambda_short * short_e)
         } else {
             rand_term
         };
@@ -641,14 +645,16 @@ impl BeamModel {
         let d = (z - z_star) * c.inv_sigma_sqrt2;
         let erf_above_is_one = (self.max_range - z_star) * c.inv_sigma_sqrt2 >= ERF_SATURATES;
         if d * d > hit_negligible && erf_above_is_one {
-            let short_density = if self.z_short > 0.0 {
+            let short_density = if self.params.z_short > 0.0 {
                 self.short_terms_from(z_star, z, || short_exp).0
             } else {
                 0.0
             };
             let hit = 0.0;
             // continuous()'s sum, term for term.
-            (self.z_hit * hit + self.z_short * short_density + self.z_rand * c.inv_max_range)
+            (self.params.z_hit * hit
+                + self.params.z_short * short_density
+                + self.params.z_rand * c.inv_max_range)
                 .max(DENSITY_FLOOR)
         } else {
             self.continuous_from(&self.geometry(c, z_star), z, || short_exp, true, false)
@@ -663,7 +669,7 @@ impl ObservationModel for BeamModel {
     /// `[0, max_range)`, both floored at `DENSITY_FLOOR` (see the module's measure convention).
     fn beam_log_density(&self, z: f64, z_star: f64) -> f64 {
         if z >= self.max_range {
-            return crate::vmath::log(self.z_max.max(DENSITY_FLOOR));
+            return crate::vmath::log(self.params.z_max.max(DENSITY_FLOOR));
         }
         if z.is_nan() || z < 0.0 {
             return LOG_DENSITY_FLOOR;
@@ -710,7 +716,7 @@ impl ObservationModel for BeamModel {
             }
             // Asked for only by a model with a short component, for a reading at or
             // before z_star.
-            let short_exp = if self.z_short > 0.0 {
+            let short_exp = if self.params.z_short > 0.0 {
                 self.short_exp(z_k)
             } else {
                 (0.0, 0.0)
@@ -738,7 +744,7 @@ impl ObservationModel for BeamModel {
     /// `z_max` for a max-range reading (`z >= max_range`), zero elsewhere.
     fn beam_atom(&self, z: f64, _z_star: f64) -> f64 {
         if z >= self.max_range {
-            self.z_max
+            self.params.z_max
         } else {
             0.0
         }
@@ -750,8 +756,8 @@ impl ObservationModel for BeamModel {
         if z >= self.max_range {
             return BeamScore {
                 cdf: 1.0,
-                atom: self.z_max,
-                log_density: crate::vmath::log(self.z_max.max(DENSITY_FLOOR)),
+                atom: self.params.z_max,
+                log_density: crate::vmath::log(self.params.z_max.max(DENSITY_FLOOR)),
             };
         }
         if z.is_nan() || z < 0.0 {
@@ -770,7 +776,7 @@ impl ObservationModel for BeamModel {
     /// one-reading path's body, then the floored densities' logs run as one more kernel.
     fn beam_scores(&self, eval: &[(f64, f64)], out: &mut [BeamScore]) {
         let c = self.constants();
-        let log_atom = vmath::log(self.z_max.max(DENSITY_FLOOR));
+        let log_atom = vmath::log(self.params.z_max.max(DENSITY_FLOOR));
         let n = eval.len().min(out.len());
         let mut logs = [0.0; BLOCK];
         let mut values = BlockValues::empty();
@@ -780,7 +786,7 @@ impl ObservationModel for BeamModel {
                 *score = if z >= self.max_range {
                     BeamScore {
                         cdf: 1.0,
-                        atom: self.z_max,
+                        atom: self.params.z_max,
                         log_density: log_atom,
                     }
                 } else if !values.continuous[i] {
@@ -816,7 +822,7 @@ impl ObservationModel for BeamModel {
     /// time as in [`BeamModel::beam_scores`] (without the CDF).
     fn beam_log_densities(&self, eval: &[(f64, f64)], out: &mut [f64]) {
         let c = self.constants();
-        let log_atom = vmath::log(self.z_max.max(DENSITY_FLOOR));
+        let log_atom = vmath::log(self.params.z_max.max(DENSITY_FLOOR));
         let n = eval.len().min(out.len());
         let mut values = BlockValues::empty();
         for (pairs, logs) in eval[..n].chunks(BLOCK).zip(out[..n].chunks_mut(BLOCK)) {

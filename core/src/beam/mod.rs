@@ -151,22 +151,29 @@ fn hit_cdf_numerator(d: f64, b: f64, w: f64, erf_d: impl FnOnce(f64) -> f64, erf
 /// BEAM_PARAM_MAX]`. [`BeamModel::new`] checks and normalizes; [`BeamModel::from_normalized`]
 /// checks weights that already sum to one and keeps their bits (for constants); the
 /// `with_*` methods change one parameter and check it. The accessors read the parameters.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Clone, Copy, PartialEq)]
 pub struct BeamModel {
-    /// Weight of the hit (measurement-noise) component.
-    pub(crate) z_hit: f64,
-    /// Weight of the short (unexpected-obstacle) component.
-    pub(crate) z_short: f64,
-    /// Weight of the max-range atom (dropouts).
-    pub(crate) z_max: f64,
-    /// Weight of the uniform floor.
-    pub(crate) z_rand: f64,
-    /// Standard deviation of the hit Gaussian, metres.
-    pub(crate) sigma_hit: f64,
-    /// Rate of the short exponential, 1/metres.
-    pub(crate) lambda_short: f64,
+    /// The six parameters, checked: weights normalized, widths in range.
+    pub(crate) params: BeamParams,
     /// The sensor's maximum range, metres; the atom sits here.
     pub(crate) max_range: f64,
+}
+
+/// The seven numbers flat, as before they were grouped: the trainer prints this form into
+/// the baked nets' headers (`lab/src/baked/clinic_sensor.rs`), so it must not change.
+impl core::fmt::Debug for BeamModel {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let p = &self.params;
+        f.debug_struct("BeamModel")
+            .field("z_hit", &p.z_hit)
+            .field("z_short", &p.z_short)
+            .field("z_max", &p.z_max)
+            .field("z_rand", &p.z_rand)
+            .field("sigma_hit", &p.sigma_hit)
+            .field("lambda_short", &p.lambda_short)
+            .field("max_range", &self.max_range)
+            .finish()
+    }
 }
 
 /// How far from one the weights given to [`BeamModel::from_normalized`] may sum: a few
@@ -219,12 +226,14 @@ impl BeamModel {
         )?;
         let max_range = check_range("max_range", max_range, BEAM_PARAM_MIN, BEAM_PARAM_MAX)?;
         Ok(BeamModel {
-            z_hit: weights[0] / total,
-            z_short: weights[1] / total,
-            z_max: weights[2] / total,
-            z_rand: weights[3] / total,
-            sigma_hit,
-            lambda_short,
+            params: BeamParams {
+                z_hit: weights[0] / total,
+                z_short: weights[1] / total,
+                z_max: weights[2] / total,
+                z_rand: weights[3] / total,
+                sigma_hit,
+                lambda_short,
+            },
             max_range,
         })
     }
@@ -260,15 +269,7 @@ impl BeamModel {
             && param_ok(lambda_short)
             && param_ok(max_range);
         if ok {
-            Some(BeamModel {
-                z_hit,
-                z_short,
-                z_max,
-                z_rand,
-                sigma_hit,
-                lambda_short,
-                max_range,
-            })
+            Some(BeamModel { params, max_range })
         } else {
             None
         }
@@ -277,44 +278,37 @@ impl BeamModel {
     /// The six parameters, as a value to change and check again through [`BeamModel::new`]
     /// (`BeamParams { z_short: 0.1, ..m.params() }`).
     pub const fn params(&self) -> BeamParams {
-        BeamParams {
-            z_hit: self.z_hit,
-            z_short: self.z_short,
-            z_max: self.z_max,
-            z_rand: self.z_rand,
-            sigma_hit: self.sigma_hit,
-            lambda_short: self.lambda_short,
-        }
+        self.params
     }
 
     /// Weight of the hit (measurement-noise) component.
     pub fn z_hit(&self) -> f64 {
-        self.z_hit
+        self.params.z_hit
     }
 
     /// Weight of the short (unexpected-obstacle) component.
     pub fn z_short(&self) -> f64 {
-        self.z_short
+        self.params.z_short
     }
 
     /// Weight of the max-range atom (dropouts).
     pub fn z_max(&self) -> f64 {
-        self.z_max
+        self.params.z_max
     }
 
     /// Weight of the uniform floor.
     pub fn z_rand(&self) -> f64 {
-        self.z_rand
+        self.params.z_rand
     }
 
     /// Standard deviation of the hit Gaussian, metres.
     pub fn sigma_hit(&self) -> f64 {
-        self.sigma_hit
+        self.params.sigma_hit
     }
 
     /// Rate of the short exponential, 1 / metres.
     pub fn lambda_short(&self) -> f64 {
-        self.lambda_short
+        self.params.lambda_short
     }
 
     /// The sensor's maximum range, metres; the atom sits here.
@@ -325,7 +319,13 @@ impl BeamModel {
     /// The same model with another hit width (checked like [`BeamModel::new`]'s).
     pub fn with_sigma_hit(&self, sigma_hit: f64) -> Result<BeamModel> {
         let sigma_hit = check_range("sigma_hit", sigma_hit, BEAM_PARAM_MIN, BEAM_PARAM_MAX)?;
-        Ok(BeamModel { sigma_hit, ..*self })
+        Ok(BeamModel {
+            params: BeamParams {
+                sigma_hit,
+                ..self.params
+            },
+            ..*self
+        })
     }
 
     /// The same model with another maximum range (checked like [`BeamModel::new`]'s).
@@ -403,20 +403,20 @@ impl BeamModel {
         let u = rng.next_f64();
         // Rounding may leave the weights summing just under 1; the remainder goes to the
         // last component with positive weight, never to one whose weight is zero.
-        let last = if self.z_rand > 0.0 {
+        let last = if self.params.z_rand > 0.0 {
             3
-        } else if self.z_max > 0.0 {
+        } else if self.params.z_max > 0.0 {
             2
-        } else if self.z_short > 0.0 {
+        } else if self.params.z_short > 0.0 {
             1
         } else {
             0
         };
-        let component = if u < self.z_hit {
+        let component = if u < self.params.z_hit {
             0
-        } else if u < self.z_hit + self.z_short {
+        } else if u < self.params.z_hit + self.params.z_short {
             1
-        } else if u < self.z_hit + self.z_short + self.z_max {
+        } else if u < self.params.z_hit + self.params.z_short + self.params.z_max {
             2
         } else {
             last
@@ -429,7 +429,7 @@ impl BeamModel {
                 let short_norm = self.short_norm(g.z_star);
                 loop {
                     let v = rng.next_f64();
-                    let z = (-crate::vmath::log1p(-v * short_norm) / self.lambda_short)
+                    let z = (-crate::vmath::log1p(-v * short_norm) / self.params.lambda_short)
                         .clamp(0.0, g.z_star);
                     if z < m {
                         break z;
@@ -451,7 +451,7 @@ impl BeamModel {
     /// clamped `z_star` lies in the interval); otherwise a uniform proposal accepted with
     /// probability `exp(-(z - z_star)^2 / 2 sigma^2) >= e^{-1/2}` is used.
     fn sample_hit(&self, g: &BeamGeometry, rng: &mut Rng) -> f64 {
-        let (m, sigma) = (self.max_range, self.sigma_hit);
+        let (m, sigma) = (self.max_range, self.params.sigma_hit);
         if sigma <= m {
             loop {
                 let z = rng.gaussian(g.z_star, sigma);
@@ -474,13 +474,19 @@ impl BeamModel {
     /// fit_temperature (line 2). `s` should be positive and finite; the product is clamped
     /// into `[BEAM_PARAM_MIN, BEAM_PARAM_MAX]`, and a NaN `s` leaves `sigma_hit` unchanged.
     pub fn with_sigma_scale(&self, s: f64) -> BeamModel {
-        let sigma = self.sigma_hit * s;
+        let sigma = self.params.sigma_hit * s;
         let sigma_hit = if sigma.is_nan() {
-            self.sigma_hit
+            self.params.sigma_hit
         } else {
             sigma.clamp(BEAM_PARAM_MIN, BEAM_PARAM_MAX)
         };
-        BeamModel { sigma_hit, ..*self }
+        BeamModel {
+            params: BeamParams {
+                sigma_hit,
+                ..self.params
+            },
+            ..*self
+        }
     }
 }
 

@@ -134,10 +134,10 @@ fn cdf_is_the_integral_of_density_plus_atom() {
         }
         // The continuous part holds 1 - z_max; the atom carries the rest.
         let below_max = simpson(density, 0.0, zs, 4000) + simpson(right, zs, m, 4000);
-        assert!((below_max - (1.0 - model.z_max)).abs() < 1e-6);
-        assert!((model.beam_cdf(m * (1.0 - 1e-13), z_star) - (1.0 - model.z_max)).abs() < 1e-9);
+        assert!((below_max - (1.0 - model.z_max())).abs() < 1e-6);
+        assert!((model.beam_cdf(m * (1.0 - 1e-13), z_star) - (1.0 - model.z_max())).abs() < 1e-9);
         assert_eq!(model.beam_cdf(m, z_star), 1.0);
-        assert_eq!(model.beam_atom(m, z_star), model.z_max);
+        assert_eq!(model.beam_atom(m, z_star), model.z_max());
         assert_eq!(model.beam_atom(m * 0.999, z_star), 0.0);
     }
 }
@@ -163,7 +163,7 @@ fn cdf_is_monotone_from_zero_to_one() {
 fn max_reading_scores_the_atom_only() {
     // Measure convention: the log density of a reading at max_range is log(z_max).
     let model = true_sensor();
-    let expected = crate::vmath::log(model.z_max);
+    let expected = crate::vmath::log(model.z_max());
     assert_eq!(model.beam_log_density(8.0, 3.0), expected);
     assert_eq!(model.beam_log_density(8.0, 8.0), expected);
     assert_eq!(model.beam_log_density(11.0, 3.0), expected);
@@ -225,7 +225,8 @@ fn score_matches_the_separate_calls_bit_for_bit() {
             assert_eq!(s.log_density, model.beam_log_density(z, z_star));
             // EM weights the components itself and must see the same density.
             let c = model.components(z, z_star);
-            let weighted = model.z_hit * c.hit + model.z_short * c.short + model.z_rand * c.rand;
+            let weighted =
+                model.z_hit() * c.hit + model.z_short() * c.short + model.z_rand() * c.rand;
             assert_eq!(weighted, model.density(z, z_star));
             assert_eq!(c.hit, model.p_hit(z, z_star));
             assert_eq!(c.short, model.p_short(z, z_star));
@@ -244,7 +245,7 @@ fn score_matches_the_separate_calls_bit_for_bit() {
                     1 => m + 0.5,
                     2 => -0.25,
                     3 => 0.0,
-                    4 => z_star + 30.0 * model.sigma_hit,
+                    4 => z_star + 30.0 * model.sigma_hit(),
                     _ => rng.uniform(0.0, m),
                 };
                 (z_star, z)
@@ -409,7 +410,7 @@ fn new_rejects_bad_parameters() {
     )
     .unwrap();
     assert_eq!(
-        (m.z_hit, m.z_short, m.z_max, m.z_rand),
+        (m.z_hit(), m.z_short(), m.z_max(), m.z_rand()),
         (0.5, 0.25, 0.125, 0.125)
     );
 }
@@ -425,10 +426,10 @@ fn extreme_inputs_stay_finite() {
         }
     }
     let sharp = model.with_sigma_scale(0.0);
-    assert_eq!(sharp.sigma_hit, BEAM_PARAM_MIN);
+    assert_eq!(sharp.sigma_hit(), BEAM_PARAM_MIN);
     assert!(sharp.beam_log_density(3.0, 3.0).is_finite());
     assert_eq!(model.with_sigma_scale(f64::NAN), model);
-    assert_eq!(model.scaled(2.0).sigma_hit, 0.22);
+    assert_eq!(model.scaled(2.0).sigma_hit(), 0.22);
 }
 
 /// The facts the shortcuts rely on, from vmath's and libm's documented behaviour (vmath's
@@ -603,7 +604,7 @@ fn negligible_hit_bound_is_tight_but_safe() {
     for model in scan_test_models() {
         let m = model.max_range;
         let c = model.constants();
-        let root2_sigma = core::f64::consts::SQRT_2 * model.sigma_hit;
+        let root2_sigma = core::f64::consts::SQRT_2 * model.sigma_hit();
         for _ in 0..400 {
             let z_star = rng.uniform(0.2 * m, 0.7 * m);
             // Readings before z_star (short term present) and after it (absent).
@@ -707,8 +708,8 @@ fn every_kind_of_pair(model: &BeamModel, rng: &mut Rng, n: usize) -> Vec<(f64, f
                 2 => -0.25,
                 3 => 0.0,
                 4 => f64::NAN,
-                5 => z_star.abs().min(m) + 40.0 * model.sigma_hit,
-                6 => z_star.abs().min(m) + rng.gaussian(0.0, model.sigma_hit),
+                5 => z_star.abs().min(m) + 40.0 * model.sigma_hit(),
+                6 => z_star.abs().min(m) + rng.gaussian(0.0, model.sigma_hit()),
                 _ => rng.uniform(0.0, m),
             };
             (z_star, z)
@@ -1001,10 +1002,29 @@ fn block_components_and_log_densities_equal_the_one_reading_methods() {
                     same(fast.hit, plain.hit) && same(fast.rand, plain.rand),
                     "{z} {z_star}"
                 );
-                if model.z_short > 0.0 {
+                if model.z_short() > 0.0 {
                     assert!(same(fast.short, plain.short), "{z} {z_star}");
                 }
             }
         }
     }
+}
+
+#[test]
+fn debug_prints_the_seven_numbers_flat() {
+    // The trainer writes this form into lab/src/baked/clinic_sensor.rs's first line.
+    let params = BeamParams {
+        z_hit: 0.82,
+        z_short: 0.08,
+        z_max: 0.04,
+        z_rand: 0.06,
+        sigma_hit: 0.11,
+        lambda_short: 1.0,
+    };
+    let model = BeamModel::from_normalized(params, 8.0).unwrap();
+    assert_eq!(
+        alloc::format!("{model:?}"),
+        "BeamModel { z_hit: 0.82, z_short: 0.08, z_max: 0.04, z_rand: 0.06, \
+         sigma_hit: 0.11, lambda_short: 1.0, max_range: 8.0 }"
+    );
 }

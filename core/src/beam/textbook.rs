@@ -18,7 +18,7 @@ use crate::vmath;
 
 /// `1 / (sigma_hit sqrt 2)`, the scale of every erf argument of the hit component.
 fn inv_sigma_sqrt2(m: &BeamModel) -> f64 {
-    core::f64::consts::FRAC_1_SQRT_2 / m.sigma_hit
+    core::f64::consts::FRAC_1_SQRT_2 / m.params.sigma_hit
 }
 
 /// Twice the Gaussian mass `N(z*, sigma^2)` puts on `[0, max_range]`:
@@ -36,7 +36,7 @@ pub fn p_hit(m: &BeamModel, z: f64, z_star: f64) -> f64 {
     }
     let z_star = m.effective_z_star(z_star);
     let d = (z - z_star) * inv_sigma_sqrt2(m);
-    2.0 * FRAC_1_SQRT_2PI / (m.sigma_hit * hit_mass2(m, z_star)) * vmath::exp(-(d * d))
+    2.0 * FRAC_1_SQRT_2PI / (m.params.sigma_hit * hit_mass2(m, z_star)) * vmath::exp(-(d * d))
 }
 
 /// `P_hit(Z <= z | z*)`, the hit component's CDF on `[0, max_range]`:
@@ -85,11 +85,11 @@ fn short(m: &BeamModel, z: f64, z_star: f64) -> (f64, f64) {
         return (0.0, 1.0);
     }
     let inv_mass = 1.0
-        / exp_neg_pair(m.lambda_short * z_star)
+        / exp_neg_pair(m.params.lambda_short * z_star)
             .1
             .max(f64::MIN_POSITIVE);
-    let (e, one_minus_e) = exp_neg_pair(m.lambda_short * z);
-    let density = m.lambda_short * e * inv_mass;
+    let (e, one_minus_e) = exp_neg_pair(m.params.lambda_short * z);
+    let density = m.params.lambda_short * e * inv_mass;
     let cdf = if z >= z_star {
         1.0
     } else {
@@ -111,7 +111,7 @@ pub fn p_rand(m: &BeamModel, z: f64) -> f64 {
 /// zero elsewhere.
 pub fn beam_atom(m: &BeamModel, z: f64) -> f64 {
     if z >= m.max_range {
-        m.z_max
+        m.params.z_max
     } else {
         0.0
     }
@@ -124,12 +124,12 @@ pub fn beam_density(m: &BeamModel, z: f64, z_star: f64) -> f64 {
     if !(z >= 0.0 && z < m.max_range) {
         return 0.0;
     }
-    let short = if m.z_short > 0.0 {
+    let short = if m.params.z_short > 0.0 {
         p_short(m, z, z_star)
     } else {
         0.0
     };
-    m.z_hit * p_hit(m, z, z_star) + m.z_short * short + m.z_rand * p_rand(m, z)
+    m.params.z_hit * p_hit(m, z, z_star) + m.params.z_short * short + m.params.z_rand * p_rand(m, z)
 }
 
 /// `log p(z | z*)` under the measure convention: `log z_max` for a max-range reading, the
@@ -137,7 +137,7 @@ pub fn beam_density(m: &BeamModel, z: f64, z_star: f64) -> f64 {
 /// a reading below zero (or NaN) has no mass and scores the floor.
 pub fn beam_log_density(m: &BeamModel, z: f64, z_star: f64) -> f64 {
     if z >= m.max_range {
-        return vmath::log(m.z_max.max(DENSITY_FLOOR));
+        return vmath::log(m.params.z_max.max(DENSITY_FLOOR));
     }
     if z.is_nan() || z < 0.0 {
         return LOG_DENSITY_FLOOR;
@@ -154,12 +154,14 @@ pub fn beam_cdf(m: &BeamModel, z: f64, z_star: f64) -> f64 {
     if z.is_nan() || z <= 0.0 {
         return 0.0;
     }
-    let short = if m.z_short > 0.0 {
+    let short = if m.params.z_short > 0.0 {
         short_cdf(m, z, z_star)
     } else {
         0.0
     };
-    (m.z_hit * hit_cdf(m, z, z_star) + m.z_short * short + m.z_rand * (z * (1.0 / m.max_range)))
+    (m.params.z_hit * hit_cdf(m, z, z_star)
+        + m.params.z_short * short
+        + m.params.z_rand * (z * (1.0 / m.max_range)))
         .clamp(0.0, 1.0)
 }
 
