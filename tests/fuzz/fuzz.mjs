@@ -456,9 +456,14 @@ if (!alive.ok) stats.deaths++;
 
 // The handles held here are all the modules hold (nothing leaked, no borrow left set).
 const held = Object.fromEntries(Object.entries(pools).map(([k, p]) => [k, p.live.length]));
+// Each module's liveHandles names exactly the kinds of its pools (0 when none is alive).
+const misnamed = [page, clinic, grade].flatMap((mod) => {
+  const named = Object.keys(mod.m.liveHandles()).sort().join(", ");
+  const pooled = Object.keys(pools).filter((k) => pools[k].m === mod.m).sort().join(", ");
+  return named === pooled ? [] : [`${mod.dir}: liveHandles names ${named}, the pools ${pooled}`];
+});
 const counted = { ...page.m.liveHandles(), ...clinic.m.liveHandles(), ...grade.m.liveHandles() };
-// A kind a module never made is absent from its liveHandles: none alive.
-const leaked = Object.keys(held).filter((k) => (counted[k] ?? 0) !== held[k]).map((k) => `${k}: ${counted[k] ?? 0} alive, ${held[k]} held`);
+const leaked = Object.keys(held).filter((k) => counted[k] !== held[k]).map((k) => `${k}: ${counted[k]} alive, ${held[k]} held`);
 
 const memoryEnd = modules.map((m) => m.memory.buffer.byteLength);
 const growth = memoryEnd.map((b, k) => b - (memoryBase?.[k] ?? b));
@@ -474,6 +479,7 @@ if (stats.nonErrors.length) failures.push(`thrown values that are not Errors: ${
 if (stats.unnamed.length) failures.push(`refusals that do not name their input:\n  ${stats.unnamed.join("\n  ")}`);
 if (uncalled.length) failures.push(`exports never called: ${uncalled.join(", ")}`);
 if (growth.some((g) => g > MEMORY_BOUND)) failures.push(`memory grew past the bound: ${growth.map(MiB).join(", ")}`);
+if (misnamed.length) failures.push(`kinds misnamed: ${misnamed.join("; ")}`);
 if (leaked.length) failures.push(`live objects differ from those held: ${leaked.join("; ")}`);
 if (failures.length) {
   consoleError(`fuzz: FAILED\n- ${failures.join("\n- ")}`);

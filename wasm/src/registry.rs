@@ -25,7 +25,7 @@ const MAX_HANDLE: u64 = 1 << 53;
 thread_local! {
     static NEXT: Cell<u64> = const { Cell::new(1) };
     /// How many objects of each kind made so far are alive, kept by every table's
-    /// `insert` and `remove`, so `liveHandles` needs no list of the kinds a module holds.
+    /// `insert` and `remove`, so `liveHandles` reads a count by the kind's name alone.
     static LIVE: RefCell<Vec<(&'static str, usize)>> = const { RefCell::new(Vec::new()) };
 }
 
@@ -40,9 +40,12 @@ fn count(what: &'static str, change: isize) {
     });
 }
 
-/// Every kind of object made so far, with how many of it are alive, in the order first made.
-pub fn live() -> Vec<(&'static str, usize)> {
-    LIVE.with(|live| live.borrow().clone())
+/// How many objects called `what` are alive (0 for a kind never made).
+pub fn alive(what: &str) -> usize {
+    LIVE.with(|live| {
+        let live = live.borrow();
+        live.iter().find(|(k, _)| *k == what).map_or(0, |(_, n)| *n)
+    })
 }
 
 /// A table of live objects of one kind, named `what` in messages. A page holds a handful
@@ -228,7 +231,9 @@ mod tests {
         let inner = a.with(h2, |_| Ok(a.with(h2, |v| Ok(*v)))).unwrap();
         assert!(inner.unwrap_err().0.contains("busy"));
         assert_eq!(a.len(), 1);
-        let counted = |what| live().iter().find(|(k, _)| *k == what).map(|(_, n)| *n);
-        assert_eq!((counted("Thing"), counted("Other")), (Some(1), None));
+        assert_eq!(
+            (alive("Thing"), alive("Other"), alive("Nothing")),
+            (1, 0, 0)
+        );
     }
 }

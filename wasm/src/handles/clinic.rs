@@ -12,6 +12,10 @@ use crate::limits::{MAX_NAME_CHARS, MAX_WEIGHTS_BYTES};
 use crate::registry::{free, insert, with, Registry};
 use crate::weights::parse_weights;
 
+/// The kinds of object this module's handles make (each table's name), which `liveHandles`
+/// reports even when none is alive.
+pub(crate) const KINDS: &[&str] = &["Clinic", "SeedSpread"];
+
 thread_local! {
     static CLINICS: Registry<ClinicVm> = const { Registry::new("Clinic") };
     static SPREADS: Registry<SeedSpreadVm> = const { Registry::new("SeedSpread") };

@@ -12,6 +12,10 @@ use crate::js;
 use crate::limits::MAX_NAME_CHARS;
 use crate::registry::{free, insert, with, Registry};
 
+/// The kinds of object this module's handles make (each table's name), which `liveHandles`
+/// reports even when none is alive.
+pub(crate) const KINDS: &[&str] = &["Grader"];
+
 thread_local! {
     static GRADERS: Registry<GradeVm> =
         const { Registry::new("Grader") };

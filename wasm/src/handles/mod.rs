@@ -74,13 +74,26 @@ pub fn limits() -> JsResult<JsValue> {
     to_js(&crate::limits::Limits::current())
 }
 
-/// How many objects of each kind made so far are alive, `{FilterTrainer, TemperingLab,
-/// ...}` (a test of the wrappers' `free`, and of the fuzz harness, which must not grow them);
-/// a kind this module never made is absent.
+/// The kinds of object this build's handles make: each gated module's list, under the same
+/// feature as its `mod` line above.
+const KINDS: &[&[&str]] = &[
+    #[cfg(feature = "page")]
+    page::KINDS,
+    #[cfg(feature = "clinic")]
+    clinic::KINDS,
+    #[cfg(feature = "grade")]
+    grade::KINDS,
+];
+
+/// How many objects of each kind this module can make are alive, `{FilterTrainer: 0,
+/// TemperingLab: 1, ...}`: every kind named, 0 when none is alive, so a test of the
+/// wrappers' `free` or of the fuzz harness (which must not grow them) can tell "none
+/// alive" from "wrong name".
 #[wasm_bindgen(js_name = liveHandles)]
 pub fn live_handles() -> JsResult<JsValue> {
     let out = js_sys::Object::new();
-    for (kind, n) in crate::registry::live() {
+    for &kind in KINDS.iter().copied().flatten() {
+        let n = crate::registry::alive(kind);
         // A fresh plain object: setting a property runs no caller code and cannot throw.
         let _ = js_sys::Reflect::set(&out, &JsValue::from_str(kind), &JsValue::from(n as f64));
     }

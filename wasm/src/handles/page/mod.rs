@@ -13,6 +13,10 @@ pub(crate) mod grade_row;
 pub(crate) mod tempering;
 pub(crate) mod trainer;
 
+/// The kinds of object this module's handles make (each table's name), which `liveHandles`
+/// reports even when none is alive.
+pub(crate) const KINDS: &[&str] = &["FilterTrainer", "TemperingLab", "ClinicView"];
+
 /// An SVG request for a plot this widget does not have.
 pub(crate) fn unknown_panel(name: &str, valid: &str) -> WidgetError {
     WidgetError::new(format!(
