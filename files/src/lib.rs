@@ -34,6 +34,7 @@ pub mod map;
 pub mod pairs;
 pub mod pgm;
 pub mod scans;
+mod stream;
 mod text;
 pub mod yaml;
 

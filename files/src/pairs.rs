@@ -30,10 +30,11 @@ use alloc::vec::Vec;
 
 use super::error::{ErrorKind, Field, RobotFileError, Warning};
 use super::scans::{
-    classify, col_err, finite_cell, is_skippable, range_cell, split_cell, Progress, Reading,
-    ReadingCounts, ScanLimits, SplitTag,
+    classify, col_err, finite_cell, range_cell, split_cell, Progress, Reading, ReadingCounts,
+    ScanLimits, SplitTag,
 };
-use super::text::{csv_cells, fmt_f64, parse_csv_number, show, LineAssembler, LineSink};
+use super::stream::{check_row_limit, end_warnings, no_header, RowSink, RowStream};
+use super::text::{csv_cells, fmt_f64, parse_csv_number, show};
 
 /// One pair: the expected range, the classified reading, and where it came from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -135,7 +136,18 @@ fn max_range_key_err(
     )
 }
 
-impl PairSink {
+/// The pairs' lines: the `# max_range:` comment, the header, the rows.
+impl RowSink for PairSink {
+    type Item = Pair;
+
+    fn has_header(&self) -> bool {
+        self.header.is_some()
+    }
+
+    fn queue(&mut self) -> &mut VecDeque<Pair> {
+        &mut self.queue
+    }
+
     /// Reads a `# max_range: v` comment, if this comment is one.
     fn comment(&mut self, line: usize, text: &str) -> Result<(), RobotFileError> {
         let body = text.trim_start().trim_start_matches('#').trim();
@@ -276,17 +288,12 @@ impl PairSink {
         Ok(())
     }
 
-    fn row(&mut self, line: usize, text: &str, h: PairHeader) -> Result<(), RobotFileError> {
+    fn row(&mut self, line: usize, text: &str) -> Result<(), RobotFileError> {
         let file = self.file.as_str();
-        if self.rows >= self.limits.max_readings {
-            return Err(RobotFileError::new(
-                ErrorKind::Limit,
-                file,
-                Some(line),
-                None,
-                format!("more than {} rows (the limit)", self.limits.max_readings),
-            ));
-        }
+        let Some(h) = self.header else {
+            return Ok(());
+        };
+        check_row_limit(file, line, self.rows, self.limits.max_readings, "rows")?;
         let mut cells: [Option<&str>; 4] = [None; 4];
         let mut count = 0;
         for (i, cell) in csv_cells(text).enumerate() {
@@ -376,28 +383,10 @@ impl PairSink {
     }
 }
 
-impl LineSink for PairSink {
-    fn line(&mut self, line: usize, text: &str) -> Result<(), RobotFileError> {
-        if text.trim_start().starts_with('#') {
-            return self.comment(line, text);
-        }
-        if is_skippable(text) {
-            return Ok(());
-        }
-        match self.header {
-            None => self.header(line, text),
-            Some(h) => self.row(line, text, h),
-        }
-    }
-}
-
 /// An incremental parser for the simple `z_star,z` form; used like [`super::scans::ScanStream`].
 #[derive(Debug)]
 pub struct PairStream {
-    lines: LineAssembler,
-    sink: PairSink,
-    failed: Option<RobotFileError>,
-    finished: bool,
+    inner: RowStream<PairSink>,
 }
 
 impl PairStream {
@@ -408,119 +397,79 @@ impl PairStream {
 
     /// A parser with explicit limits (`max_readings` bounds the rows).
     pub fn with_limits(file: &str, max_range: Option<f64>, limits: ScanLimits) -> Self {
+        let sink = PairSink {
+            file: file.to_string(),
+            limits,
+            caller_max: max_range,
+            file_max: None,
+            header: None,
+            names: Vec::new(),
+            queue: VecDeque::new(),
+            rows: 0,
+            counts: ReadingCounts::default(),
+            warnings: Vec::new(),
+        };
         Self {
-            lines: LineAssembler::new(file, limits.max_line_bytes),
-            sink: PairSink {
-                file: file.to_string(),
-                limits,
-                caller_max: max_range,
-                file_max: None,
-                header: None,
-                names: Vec::new(),
-                queue: VecDeque::new(),
-                rows: 0,
-                counts: ReadingCounts::default(),
-                warnings: Vec::new(),
-            },
-            failed: None,
-            finished: false,
+            inner: RowStream::new(file, limits.max_line_bytes, sink),
         }
-    }
-
-    fn guard(&self) -> Result<(), RobotFileError> {
-        if let Some(e) = &self.failed {
-            return Err(e.clone());
-        }
-        if self.finished {
-            return Err(RobotFileError::new(
-                ErrorKind::Usage,
-                &self.sink.file,
-                None,
-                None,
-                "the parser was already finished".to_string(),
-            ));
-        }
-        Ok(())
     }
 
     /// Feeds the next chunk; completed rows wait in [`PairStream::next_pair`].
     pub fn push(&mut self, bytes: &[u8]) -> Result<(), RobotFileError> {
-        self.guard()?;
-        let r = self.lines.push(&mut self.sink, bytes);
-        if let Err(e) = &r {
-            self.failed = Some(e.clone());
-        }
-        r
+        self.inner.push(bytes)
     }
 
     /// The oldest parsed pair not yet taken.
     pub fn next_pair(&mut self) -> Option<Pair> {
-        self.sink.queue.pop_front()
+        self.inner.next_row()
     }
 
     /// Takes every parsed pair not yet taken, oldest first.
     pub fn drain_pairs(&mut self) -> impl Iterator<Item = Pair> + '_ {
-        self.sink.queue.drain(..)
+        self.inner.drain_rows()
     }
 
     /// The max range in force, once the header has been read.
     pub fn max_range(&self) -> Option<f64> {
-        self.sink.header.map(|h| h.max_range)
+        self.inner.sink().header.map(|h| h.max_range)
     }
 
     /// Bytes, lines and rows so far (`readings` equals `rows`).
     pub fn progress(&self) -> Progress {
         Progress {
-            bytes: self.lines.bytes(),
-            lines: self.lines.lines(),
-            rows: self.sink.rows,
-            readings: self.sink.rows,
+            bytes: self.inner.bytes(),
+            lines: self.inner.lines(),
+            rows: self.inner.sink().rows,
+            readings: self.inner.sink().rows,
         }
     }
 
     /// Ends the input and returns the summary; waiting pairs can be taken afterwards.
     pub fn finish(&mut self) -> Result<PairSummary, RobotFileError> {
-        self.guard()?;
-        self.finished = true;
-        let r = self.lines.finish(&mut self.sink).and_then(|()| {
-            let file = self.sink.file.as_str();
+        self.inner.finish(|sink| {
+            let file = sink.file.as_str();
             let Some(PairHeader {
                 max_range,
                 source: max_range_source,
                 ..
-            }) = self.sink.header
+            }) = sink.header
             else {
-                return Err(RobotFileError::new(
-                    ErrorKind::Missing,
-                    file,
-                    None,
-                    None,
-                    "no header row `z_star,z`: the file holds nothing but blank lines and comments"
-                        .to_string(),
-                ));
+                return Err(no_header(file, Some("z_star,z")));
             };
-            let mut warnings = self.sink.warnings.clone();
-            if self.sink.rows == 0 {
-                warnings.push(Warning::new(
-                    file,
-                    None,
-                    None,
-                    "the file has a header but no rows".to_string(),
-                ));
-            }
-            warnings.extend(self.sink.counts.warnings(file));
             Ok(PairSummary {
-                rows: self.sink.rows,
+                rows: sink.rows,
                 max_range,
                 max_range_source,
-                counts: self.sink.counts,
-                warnings,
+                counts: sink.counts,
+                warnings: end_warnings(
+                    file,
+                    &sink.warnings,
+                    sink.rows,
+                    "rows",
+                    sink.counts.warnings(file),
+                ),
             })
-        });
-        if let Err(e) = &r {
-            self.failed = Some(e.clone());
-        }
-        r
+        })
     }
 }
 

@@ -43,7 +43,8 @@ use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 
 use super::error::{ErrorKind, Field, RobotFileError, Warning};
-use super::text::{csv_cells, fmt_f64, parse_csv_number, show, LineAssembler, LineSink};
+use super::stream::{check_row_limit, end_warnings, no_header, RowSink, RowStream};
+use super::text::{csv_cells, fmt_f64, parse_csv_number, show};
 
 /// Most beams one scan row may hold (100,000; a 0.1° lidar has 3,600).
 pub const MAX_BEAMS_PER_SCAN: usize = 100_000;
@@ -397,12 +398,6 @@ pub(crate) fn col_err(
     )
 }
 
-/// Is the line blank or a `#` comment?
-pub(crate) fn is_skippable(text: &str) -> bool {
-    let t = text.trim_start();
-    t.is_empty() || t.starts_with('#')
-}
-
 /// Parses a cell that must be a finite number, naming the column on failure.
 pub(crate) fn finite_cell(
     file: &str,
@@ -468,7 +463,18 @@ struct ScanSink {
     warnings: Vec<Warning>,
 }
 
-impl ScanSink {
+/// The scans' lines: comments skipped, the header, the rows.
+impl RowSink for ScanSink {
+    type Item = Scan;
+
+    fn has_header(&self) -> bool {
+        self.layout.is_some()
+    }
+
+    fn queue(&mut self) -> &mut VecDeque<Scan> {
+        &mut self.queue
+    }
+
     fn header(&mut self, line: usize, text: &str) -> Result<(), RobotFileError> {
         let file = self.file.as_str();
         let names: Vec<&str> = csv_cells(text).collect();
@@ -597,15 +603,7 @@ impl ScanSink {
         let Some(layout) = self.layout.as_ref() else {
             return Ok(());
         };
-        if self.rows >= self.limits.max_rows {
-            return Err(RobotFileError::new(
-                ErrorKind::Limit,
-                file,
-                Some(line),
-                None,
-                format!("more than {} scan rows (the limit)", self.limits.max_rows),
-            ));
-        }
+        check_row_limit(file, line, self.rows, self.limits.max_rows, "scan rows")?;
         let header_cols = layout.fixed.len()
             + match layout.ranges {
                 RangeLayout::Named(n) => n,
@@ -821,27 +819,12 @@ impl ScanSink {
     }
 }
 
-impl LineSink for ScanSink {
-    fn line(&mut self, line: usize, text: &str) -> Result<(), RobotFileError> {
-        if is_skippable(text) {
-            Ok(())
-        } else if self.layout.is_none() {
-            self.header(line, text)
-        } else {
-            self.row(line, text)
-        }
-    }
-}
-
 /// An incremental scan parser: push chunks of any size as they arrive (a browser reading
 /// a big file in slices), take the finished scans out between pushes, then `finish`.
 /// Results never depend on the chunking. After an error every call returns that error.
 #[derive(Debug)]
 pub struct ScanStream {
-    lines: LineAssembler,
-    sink: ScanSink,
-    failed: Option<RobotFileError>,
-    finished: bool,
+    inner: RowStream<ScanSink>,
 }
 
 impl ScanStream {
@@ -852,111 +835,67 @@ impl ScanStream {
 
     /// A parser for the file labelled `file`, with the given limits.
     pub fn with_limits(file: &str, limits: ScanLimits) -> Self {
+        let sink = ScanSink {
+            file: file.to_string(),
+            limits,
+            layout: None,
+            queue: VecDeque::new(),
+            rows: 0,
+            readings: 0,
+            counts: ReadingCounts::default(),
+            warnings: Vec::new(),
+        };
         Self {
-            lines: LineAssembler::new(file, limits.max_line_bytes),
-            sink: ScanSink {
-                file: file.to_string(),
-                limits,
-                layout: None,
-                queue: VecDeque::new(),
-                rows: 0,
-                readings: 0,
-                counts: ReadingCounts::default(),
-                warnings: Vec::new(),
-            },
-            failed: None,
-            finished: false,
+            inner: RowStream::new(file, limits.max_line_bytes, sink),
         }
-    }
-
-    fn guard(&self) -> Result<(), RobotFileError> {
-        if let Some(e) = &self.failed {
-            return Err(e.clone());
-        }
-        if self.finished {
-            return Err(RobotFileError::new(
-                ErrorKind::Usage,
-                &self.sink.file,
-                None,
-                None,
-                "the parser was already finished".to_string(),
-            ));
-        }
-        Ok(())
     }
 
     /// Feeds the next chunk; completed rows become scans waiting in [`ScanStream::next_scan`].
     pub fn push(&mut self, bytes: &[u8]) -> Result<(), RobotFileError> {
-        self.guard()?;
-        let r = self.lines.push(&mut self.sink, bytes);
-        if let Err(e) = &r {
-            self.failed = Some(e.clone());
-        }
-        r
+        self.inner.push(bytes)
     }
 
     /// The oldest parsed scan not yet taken.
     pub fn next_scan(&mut self) -> Option<Scan> {
-        self.sink.queue.pop_front()
+        self.inner.next_row()
     }
 
     /// Takes every parsed scan not yet taken, oldest first.
     pub fn drain_scans(&mut self) -> impl Iterator<Item = Scan> + '_ {
-        self.sink.queue.drain(..)
+        self.inner.drain_rows()
     }
 
     /// Bytes, lines, rows and readings so far.
     pub fn progress(&self) -> Progress {
         Progress {
-            bytes: self.lines.bytes(),
-            lines: self.lines.lines(),
-            rows: self.sink.rows,
-            readings: self.sink.readings,
+            bytes: self.inner.bytes(),
+            lines: self.inner.lines(),
+            rows: self.inner.sink().rows,
+            readings: self.inner.sink().readings,
         }
     }
 
     /// Ends the input: parses a last line without a line break and returns the summary.
     /// Scans still waiting can be taken afterwards.
     pub fn finish(&mut self) -> Result<ScanSummary, RobotFileError> {
-        self.guard()?;
-        self.finished = true;
-        let r = self
-            .lines
-            .finish(&mut self.sink)
-            .and_then(|()| self.summary());
-        if let Err(e) = &r {
-            self.failed = Some(e.clone());
-        }
-        r
-    }
-
-    fn summary(&self) -> Result<ScanSummary, RobotFileError> {
-        let file = self.sink.file.as_str();
-        let Some(layout) = &self.sink.layout else {
-            return Err(RobotFileError::new(
-                ErrorKind::Missing,
-                file,
-                None,
-                None,
-                "no header row: the file holds nothing but blank lines and comments".to_string(),
-            ));
-        };
-        let mut warnings = self.sink.warnings.clone();
-        if self.sink.rows == 0 {
-            warnings.push(Warning::new(
-                file,
-                None,
-                None,
-                "the file has a header but no scans".to_string(),
-            ));
-        }
-        warnings.extend(self.sink.counts.warnings(file));
-        Ok(ScanSummary {
-            rows: self.sink.rows,
-            readings: self.sink.readings,
-            counts: self.sink.counts,
-            layout: layout.ranges,
-            warnings,
+        self.inner.finish(|sink| {
+            let file = sink.file.as_str();
+            let Some(layout) = &sink.layout else {
+                return Err(no_header(file, None));
+            };
+            Ok(ScanSummary {
+                rows: sink.rows,
+                readings: sink.readings,
+                counts: sink.counts,
+                layout: layout.ranges,
+                warnings: end_warnings(
+                    file,
+                    &sink.warnings,
+                    sink.rows,
+                    "scans",
+                    sink.counts.warnings(file),
+                ),
+            })
         })
     }
 }

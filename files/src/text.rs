@@ -1,13 +1,9 @@
 //! Small text helpers shared by the formats: quoting values in messages, the one float
-//! formatter (`json::fmt_f64`, re-exported), number grammar checks, CSV cells, and the
-//! chunked line assembler behind the streaming CSV parsers.
+//! formatter (`json::fmt_f64`, re-exported), number grammar checks and CSV cells.
 
-use alloc::format;
 use alloc::string::String;
-use alloc::vec::Vec;
 use core::fmt::Write;
 
-use super::error::{ErrorKind, RobotFileError};
 pub(crate) use super::json::fmt_f64;
 
 /// At most this many characters of a user's value are quoted back in a message.
@@ -176,129 +172,13 @@ fn quoted_cell(s: &str) -> Option<(&str, Option<&str>)> {
     }
 }
 
-/// What a line-oriented parser does with each complete line the assembler hands it.
-pub(crate) trait LineSink {
-    /// Handles line number `line` (1-based), already stripped of its `\r\n`/`\n`, its
-    /// UTF-8 checked and, for line 1, its byte-order mark removed.
-    fn line(&mut self, line: usize, text: &str) -> Result<(), RobotFileError>;
-}
-
-/// Turns chunks of bytes into whole lines, whatever the chunk boundaries: a line split
-/// across chunks is buffered (up to `max_line_bytes`), so results never depend on how
-/// the input was sliced.
-#[derive(Debug)]
-pub(crate) struct LineAssembler {
-    pending: Vec<u8>,
-    lines: usize,
-    bytes: u64,
-    max_line_bytes: usize,
-    file: String,
-}
-
-impl LineAssembler {
-    pub(crate) fn new(file: &str, max_line_bytes: usize) -> Self {
-        Self {
-            pending: Vec::new(),
-            lines: 0,
-            bytes: 0,
-            max_line_bytes,
-            file: String::from(file),
-        }
-    }
-
-    /// Bytes pushed so far.
-    pub(crate) fn bytes(&self) -> u64 {
-        self.bytes
-    }
-
-    /// Complete lines handed on so far.
-    pub(crate) fn lines(&self) -> usize {
-        self.lines
-    }
-
-    fn too_long(&self) -> RobotFileError {
-        RobotFileError::new(
-            ErrorKind::Limit,
-            &self.file,
-            Some(self.lines.saturating_add(1)),
-            None,
-            format!(
-                "line is longer than {} bytes (the limit); is this really a CSV file with one \
-                 row per line?",
-                self.max_line_bytes
-            ),
-        )
-    }
-
-    fn emit<S: LineSink>(&mut self, sink: &mut S, raw: &[u8]) -> Result<(), RobotFileError> {
-        self.lines = self.lines.saturating_add(1);
-        let mut raw = raw.strip_suffix(b"\r").unwrap_or(raw);
-        if self.lines == 1 {
-            raw = raw.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(raw);
-        }
-        match core::str::from_utf8(raw) {
-            Ok(text) => sink.line(self.lines, text),
-            Err(e) => Err(RobotFileError::new(
-                ErrorKind::Syntax,
-                &self.file,
-                Some(self.lines),
-                None,
-                format!(
-                    "not valid UTF-8 text (bad byte at column {})",
-                    e.valid_up_to() + 1
-                ),
-            )),
-        }
-    }
-
-    /// Feeds a chunk: every line it completes goes to `sink`, the unfinished tail waits.
-    pub(crate) fn push<S: LineSink>(
-        &mut self,
-        sink: &mut S,
-        bytes: &[u8],
-    ) -> Result<(), RobotFileError> {
-        self.bytes = self.bytes.saturating_add(bytes.len() as u64);
-        let mut rest = bytes;
-        while let Some(pos) = rest.iter().position(|&b| b == b'\n') {
-            let (head, tail) = rest.split_at(pos);
-            rest = tail.get(1..).unwrap_or(&[]);
-            if self.pending.len().saturating_add(head.len()) > self.max_line_bytes {
-                return Err(self.too_long());
-            }
-            if self.pending.is_empty() {
-                self.emit(sink, head)?;
-            } else {
-                let mut line = core::mem::take(&mut self.pending);
-                line.extend_from_slice(head);
-                let result = self.emit(sink, &line);
-                line.clear();
-                self.pending = line;
-                result?;
-            }
-        }
-        if self.pending.len().saturating_add(rest.len()) > self.max_line_bytes {
-            return Err(self.too_long());
-        }
-        self.pending.extend_from_slice(rest);
-        Ok(())
-    }
-
-    /// Hands on the last line if the input did not end with a line break.
-    pub(crate) fn finish<S: LineSink>(&mut self, sink: &mut S) -> Result<(), RobotFileError> {
-        if self.pending.is_empty() {
-            return Ok(());
-        }
-        let line = core::mem::take(&mut self.pending);
-        self.emit(sink, &line)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     use super::*;
+    use alloc::vec::Vec;
 
     #[test]
     fn float_grammar() {
