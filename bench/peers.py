@@ -108,7 +108,7 @@ def grade(v, log_density):
     return {
         "ece": float(gaps.mean()),
         "max_calibration_error": float(gaps.max()),
-        "mean_nll": float(-log_density.mean()),
+        "nll": float(-log_density.mean()),
         "pit_chi2": float(np.sum((hist - expected) ** 2 / expected)),
         "pit_histogram": [int(c) for c in hist],
         "coverage_counts": [int(c) for c in counts],
@@ -291,7 +291,7 @@ def item_c(data, reps):
         "coverage_equal": got["coverage_counts"] == want["coverage_counts"],
         "ece_rel": rel(got["ece"], want["ece"]),
         "pit_chi2_rel": rel(got["pit_chi2"], want["pit_chi2"]),
-        "mean_nll_rel": rel(got["mean_nll"], want["mean_nll"]),
+        "mean_nll_rel": rel(got["nll"], want["nll"]),
         "tolerance": "counts exact; ECE, chi2 1e-12; NLL 1e-9",
     }
     rows.append(dict(id="c.beam", work="calibrate 1200 beam readings (true sensor)",
@@ -309,7 +309,7 @@ def item_c(data, reps):
         "histogram_equal": got["pit_histogram"] == want["pit_histogram"],
         "coverage_equal": got["coverage_counts"] == want["coverage_counts"],
         "ece_rel": rel(got["ece"], want["ece"]),
-        "mean_nll_rel": rel(got["mean_nll"], want["mean_nll"]),
+        "mean_nll_rel": rel(got["nll"], want["nll"]),
         "tolerance": "counts exact; ECE 1e-12; NLL 1e-9",
     }
     rows.append(dict(id="c.gauss", work="calibrate 1200 Gaussian forecasts", peer="numpy + scipy.special",
@@ -327,7 +327,7 @@ def item_c(data, reps):
         return mace, rmsce, nll
 
     mace, _, nll = uct_metrics(True)
-    check = {"mace_vs_ece_15_16_rel": rel(mace, want["ece"] * 15.0 / 16.0), "nll_rel": rel(nll, want["mean_nll"]),
+    check = {"mace_vs_ece_15_16_rel": rel(mace, want["ece"] * 15.0 / 16.0), "nll_rel": rel(nll, want["nll"]),
              "note": "MACE over linspace(0, 1, 16) = 15/16 of our ECE (its extra level p = 0 has gap 0; its "
                      "reflected PIT leaves the average unchanged on a symmetric grid)", "tolerance": 1e-9}
     for vec in (True, False):

@@ -272,18 +272,11 @@ fn header(w: &mut JsonWriter, what: &str) {
         .field_string("generator", "bench/src/datasets.rs");
 }
 
+/// `r` as every report writes it (`write_calibration_report`: `nll`, `ece`, ...), then the
+/// coverage counts behind its reliability fractions, which bench/peers.py compares exactly.
 fn report(w: &mut JsonWriter, key: &str, r: &CalibrationReport) {
     w.key(key).begin_object();
-    w.field_number("ece", r.ece)
-        .field_number("max_calibration_error", r.max_calibration_error)
-        .field_number("mean_nll", r.mean_nll)
-        .field_number("pit_chi2", r.pit_chi2)
-        .field_integer("n", r.n as u64);
-    w.key("pit_histogram").begin_array();
-    for &c in &r.pit_histogram {
-        w.integer(c as u64);
-    }
-    w.end_array();
+    inloop_lab::report_json::write_calibration_report(w, r);
     w.key("coverage_counts").begin_array();
     for b in &r.bins {
         w.integer(b.count as u64);
@@ -535,4 +528,34 @@ pub fn all_files() -> Vec<(&'static str, String)> {
         ("peers_gauss.json", peers_gauss_json()),
         ("bench_data.json", bench_json()),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// bench_data.json's reports are the lab's calibration report (`nll`, as every other
+    /// report says), then the coverage counts the peers compare.
+    #[test]
+    fn a_report_is_the_labs_then_the_coverage_counts() {
+        let (eval, seed) = beam_eval_set();
+        let r = calibrate(&BOOK_TRUE_SENSOR, &eval, &mut Rng::seed_from_u64(seed)).unwrap();
+        let mut lab = JsonWriter::new();
+        lab.begin_object();
+        inloop_lab::report_json::write_calibration_report(&mut lab, &r);
+        lab.end_object();
+        let lab = lab.finish();
+        let mut ours = JsonWriter::new();
+        ours.begin_object();
+        report(&mut ours, "report", &r);
+        ours.end_object();
+        let ours = ours.finish();
+        let fields = lab.strip_suffix('}').unwrap();
+        let rest = ours
+            .strip_prefix(&format!("{{\"report\":{fields},\"coverage_counts\":["))
+            .unwrap_or_else(|| panic!("{ours}"));
+        let counts: Vec<String> = r.bins.iter().map(|b| b.count.to_string()).collect();
+        assert_eq!(rest, format!("{}]}}}}", counts.join(",")));
+        assert!(ours.starts_with("{\"report\":{\"nll\":"), "{ours}");
+    }
 }
