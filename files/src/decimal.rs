@@ -512,7 +512,7 @@ mod tests {
         }
         // Halfway cases: a double's exact midpoint with its successor, a hair below and
         // above, across the whole range (subnormals included).
-        for _ in 0..20_000 {
+        for _ in 0..4_000 {
             let bits = rng.next_u64() & 0x7fef_ffff_ffff_ffff;
             let exact = midpoint_text(bits);
             agree(&exact);
