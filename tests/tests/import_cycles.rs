@@ -3,6 +3,9 @@
 //! back to where it started (one module one idea: an idea's owner never needs its users).
 //! Read from the sources, so a circle fails here with its modules named, before any review.
 
+mod common;
+
+use common::rust_files;
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -10,22 +13,6 @@ use std::path::{Path, PathBuf};
 /// The dependencies of a crate's top-level modules: module -> the modules its code names
 /// as `crate::x` (comments left out; a module's submodules count as the module).
 type Graph = BTreeMap<String, Vec<String>>;
-
-/// Every `.rs` file under `dir`.
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<_> = fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.expect("a directory entry").path())
-        .collect();
-    entries.sort();
-    for path in entries {
-        if path.is_dir() {
-            rust_files(&path, out);
-        } else if path.extension().is_some_and(|x| x == "rs") {
-            out.push(path);
-        }
-    }
-}
 
 /// The top-level module a file under `src` belongs to (`handles/page/tempering.rs` ->
 /// `handles`), or `None` for the crate root (`lib.rs`).

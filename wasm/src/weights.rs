@@ -77,10 +77,11 @@ mod tests {
         assert!(baked("nope").unwrap_err().0.contains("not a baked model"));
     }
 
-    /// Hostile files are refused before they cost memory or stack: deep nesting, huge
-    /// params arrays, wide nets, unknown and doubled fields, wrong types.
+    /// The page's limits hold, before a file costs memory or stack: its nesting, its
+    /// size, the widest net it loads and that net's parameter count (the codec's other
+    /// refusals are inloop-files' tests).
     #[test]
-    fn hostile_files_are_refused_with_their_position() {
+    fn the_page_limits_are_held() {
         let text = baked("clinic").unwrap();
         let deep = format!(
             "{{\"params\": {}1{}}}",
@@ -88,57 +89,26 @@ mod tests {
             "]".repeat(100_000)
         );
         let e = parse_weights(&deep, "deep.json").unwrap_err();
+        let deeper = format!("nesting deeper than {MAX_WEIGHTS_DEPTH} levels");
         assert!(
-            e.0.contains("'params' entry 0") && e.0.contains("nesting"),
+            e.0.contains("'params' entry 0") && e.0.contains(&deeper),
             "{e}"
         );
-        let deep = "{\"format\":".repeat(50_000);
-        let e = parse_weights(&deep, "deep.json").unwrap_err();
-        let deeper = format!("nesting deeper than {MAX_WEIGHTS_DEPTH} levels");
-        assert!(e.0.contains(&deeper), "{e}");
-
         let many = format!("{{\"params\": [{}0]}}", "0,".repeat(3000));
         let e = parse_weights(&many, "many.json").unwrap_err();
-        assert!(e.0.contains("more than 2053 entries"), "{e}");
+        let most = inloop_core::mlp::BeamNet::flat_len(MAX_PAGE_HIDDEN);
+        assert!(e.0.contains(&format!("more than {most} entries")), "{e}");
         let huge = " ".repeat(MAX_WEIGHTS_BYTES + 1);
-        assert!(parse_weights(&huge, "huge.json")
-            .unwrap_err()
-            .0
-            .contains("bytes"));
-
+        let e = parse_weights(&huge, "huge.json").unwrap_err();
+        assert!(
+            e.0.contains(&format!("more than the {MAX_WEIGHTS_BYTES}")),
+            "{e}"
+        );
         let wide = text.replace("\"hidden\":64", "\"hidden\":4096");
         let e = parse_weights(&wide, "wide.json").unwrap_err();
-        assert!(e.0.contains("hidden = 4096"), "{e}");
-        let e = parse_weights(&text.replace("\"hidden\"", "\"hiden\""), "w.json").unwrap_err();
-        assert!(e.0.contains("unknown field 'hiden'"), "{e}");
-        let e = parse_weights(
-            &text.replace("\"hidden\":64", "\"hidden\":\"64\""),
-            "w.json",
-        )
-        .unwrap_err();
-        assert!(e.0.contains("'hidden' must be a number"), "{e}");
-        let twice = text.replacen('{', "{\"hidden\":64,", 1);
-        assert!(parse_weights(&twice, "w.json")
-            .unwrap_err()
-            .0
-            .contains("twice"));
-        let e = parse_weights("{\"format\": \"x\"} trailing", "w.json").unwrap_err();
-        assert!(e.0.contains("text after"), "{e}");
-        for bad in [
-            "",
-            "[",
-            "{",
-            "{\"format\"",
-            "{\"format\":\"a",
-            "nul",
-            "{\"hidden\": 01}",
-            "{\"hidden\": 1.}",
-            "{\"hidden\": -}",
-        ] {
-            let e = parse_weights(bad, "b.json").unwrap_err();
-            assert!(e.0.starts_with("b.json"), "{bad:?}: {e}");
-        }
-        let long = format!("{{\"format\": \"{}\"}}", "x".repeat(1 << 16));
-        assert!(parse_weights(&long, "w.json").unwrap_err().0.len() < 200);
+        let range = format!(
+            "hidden = 4096 is out of range; the page loads nets 1 to {MAX_PAGE_HIDDEN} wide"
+        );
+        assert!(e.0.starts_with("wide.json") && e.0.contains(&range), "{e}");
     }
 }
