@@ -380,9 +380,10 @@ cmd_bench() {
 
   say "bench: the page's wasm modules (their sizes) and the same work as wasm32 under Node"
   build_web
-  local module sizes=()
-  for module in $(module_dirs); do
-    sizes+=(--size "web/$module=$(wc -c <"web/$module/inloop_wasm_bg.wasm"),$(gzip -9 -c "web/$module/inloop_wasm_bg.wasm" | wc -c)")
+  local entry module sizes=()
+  for entry in "${WASM_MODULES[@]}"; do
+    module="$(module_field "$entry" 1)"
+    sizes+=(--size "web/$module=$(wc -c <"web/$module/inloop_wasm_bg.wasm"),$(gzip -9 -c "web/$module/inloop_wasm_bg.wasm" | wc -c),$(module_field "$entry" 4)")
   done
   WASM_CRATE=bench/wasm wasm_pack_release --target nodejs --out-dir "$out/pkg-bench"
   node bench/node.mjs "$out/pkg-bench" "$out/wasm.json" </dev/null

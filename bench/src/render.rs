@@ -442,12 +442,15 @@ fn browser_table(s: &mut String, results: &Value) {
         if let (Some(module), Some(raw), Some(gz)) =
             (size["module"].as_str(), num(size, "raw"), num(size, "gzip"))
         {
+            // Each module's own budget (build.sh's WASM_MODULES); a run from before budgets
+            // travelled with the sizes had the page's 150 KB for all.
+            let budget = num(size, "budget_kb").unwrap_or(150.0);
             let _ = writeln!(
                 s,
-                "| wasm module `{module}` ({build}) | {:.1} KB raw, {:.1} KB gzip | <= 150 KB gzip: {} |",
+                "| wasm module `{module}` ({build}) | {:.1} KB raw, {:.1} KB gzip | <= {budget} KB gzip: {} |",
                 raw / 1024.0,
                 gz / 1024.0,
-                met(gz / 1024.0 <= 150.0)
+                met(gz / 1024.0 <= budget)
             );
         }
     }

@@ -6,7 +6,7 @@
 //!
 //! ```text
 //! bench-report --native N.json --wasm W.json --peers P.json [--browser B.json]
-//!              [--profile ID=perf-report.txt ...] [--size RAW,GZIP]
+//!              [--profile ID=perf-report.txt ...] [--size MODULE=RAW,GZIP,BUDGET_KB ...]
 //!              [--native-build TEXT] [--wasm-build TEXT] [--page-build TEXT]
 //!              [--loadavg-before TEXT] --out bench/results.json [--readme README.md]
 //! bench-report --render bench/results.json [--readme README.md]
@@ -113,19 +113,21 @@ fn run() -> Result<(), String> {
             let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
             profiles.insert(id.to_string(), parse_perf(&text));
         } else if key == "size" {
-            // --size MODULE=RAW,GZIP, once per wasm module the page loads.
-            let (module, bytes) = value
-                .split_once('=')
-                .ok_or("--size needs MODULE=RAW,GZIP")?;
-            let (raw, gz) = bytes
-                .split_once(',')
-                .ok_or("--size needs MODULE=RAW,GZIP")?;
-            let parse = |v: &str| {
-                v.trim()
-                    .parse::<u64>()
-                    .map_err(|e| format!("--size {value}: {e}"))
+            // --size MODULE=RAW,GZIP,BUDGET_KB, once per wasm module (build.sh's table).
+            let bad = || format!("--size {value}: needs MODULE=RAW,GZIP,BUDGET_KB");
+            let (module, bytes) = value.split_once('=').ok_or_else(bad)?;
+            let numbers: Vec<u64> = bytes
+                .split(',')
+                .map(|v| {
+                    v.trim()
+                        .parse::<u64>()
+                        .map_err(|e| format!("--size {value}: {e}"))
+                })
+                .collect::<Result<_, _>>()?;
+            let [raw, gz, budget_kb] = numbers[..] else {
+                return Err(bad());
             };
-            sizes.push(json!({ "module": module, "raw": parse(raw)?, "gzip": parse(gz)? }));
+            sizes.push(json!({ "module": module, "raw": raw, "gzip": gz, "budget_kb": budget_kb }));
         } else {
             opts.insert(key, Value::String(value));
         }
