@@ -1013,17 +1013,8 @@ fn block_components_and_log_densities_equal_the_one_reading_methods() {
 #[test]
 fn debug_prints_the_seven_numbers_flat() {
     // The trainer writes this form into lab/src/baked/clinic_sensor.rs's first line.
-    let params = BeamParams {
-        z_hit: 0.82,
-        z_short: 0.08,
-        z_max: 0.04,
-        z_rand: 0.06,
-        sigma_hit: 0.11,
-        lambda_short: 1.0,
-    };
-    let model = BeamModel::from_normalized(params, 8.0).unwrap();
     assert_eq!(
-        alloc::format!("{model:?}"),
+        alloc::format!("{:?}", true_sensor()),
         "BeamModel { z_hit: 0.82, z_short: 0.08, z_max: 0.04, z_rand: 0.06, \
          sigma_hit: 0.11, lambda_short: 1.0, max_range: 8.0 }"
     );
